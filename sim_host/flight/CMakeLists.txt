@@ -11,7 +11,7 @@ endif()
 add_library(boundloc_flight STATIC flight_gen.cpp flight_replay.cpp problem_json_bridge.cpp)
 target_include_directories(boundloc_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(boundloc_flight PUBLIC boundloc_node boundloc_replay boundloc_render boundloc_arena boundloc_mcap
-  boundloc_sim_common PRIVATE boundloc_flags)
+  boundloc_sim_common PRIVATE boundloc_report boundloc_flags)
 add_executable(boundloc-flight-gen gen_main.cpp)
 target_link_libraries(boundloc-flight-gen PRIVATE boundloc_flight boundloc_flags)
 target_compile_definitions(boundloc-flight-gen PRIVATE

@@ -13,6 +13,7 @@
 
 #include "boundloc/node/frame_pipeline.hpp"
 #include "boundloc/node/node.hpp"
+#include "boundloc/report/svg.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/platform/posix_clock.hpp"
 #include "flight.hpp"
@@ -146,98 +147,116 @@ class FlightObserver final : public replay::ReplayObserver {
   std::uint64_t truth_t_ = ~0ull;
 };
 
-void write_svg(const std::string& path, const std::vector<EpochRecord>& ep, const camera::LandmarkMap& map,
-               const Problem& scene) {
-  const double x0 = -3.8, x1 = 3.8, y0 = -4.2, y1 = 4.2, S = 80.0;  // px per metre
-  const double W = (x1 - x0) * S, H = (y1 - y0) * S;
-  auto X = [&](double x) { return (x - x0) * S; };
-  auto Y = [&](double y) { return (y1 - y) * S; };  // y up
-  std::ofstream f(path);
-  const double panel_h = 220, total_h = H + 40 + 2 * (panel_h + 30);
-  f << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W + 20 << "' height='" << total_h
-    << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-  f << "<text x='10' y='16'>Bundled flight: guaranteed (x, y) domains per epoch (hulls), truth (line), "
-       "estimates (dots); top view, metres</text>\n<g transform='translate(10,25)'>\n";
-  f << "<rect x='0' y='0' width='" << W << "' height='" << H << "' fill='none' stroke='#999'/>\n";
-  for (int g = -3; g <= 3; ++g)
-    f << "<line x1='" << X(g) << "' y1='0' x2='" << X(g) << "' y2='" << H << "' stroke='#eee'/>"
-      << "<text x='" << X(g) + 2 << "' y='" << H - 4 << "' fill='#888'>" << g << "</text>\n";
-  for (int g = -4; g <= 4; ++g)
-    f << "<line x1='0' y1='" << Y(g) << "' x2='" << W << "' y2='" << Y(g) << "' stroke='#eee'/>"
-      << "<text x='2' y='" << Y(g) - 2 << "' fill='#888'>" << g << "</text>\n";
-  for (const auto& t : map.tags())
-    f << "<rect x='" << X(t.p_w[0]) - 4 << "' y='" << Y(t.p_w[1]) - 4 << "' width='8' height='8' fill='black'/>"
-      << "<text x='" << X(t.p_w[0]) + 6 << "' y='" << Y(t.p_w[1]) + 4 << "' font-size='10'>tag " << t.id << "</text>\n";
-  const double bx = scene.base_p_w[0].mid(), by = scene.base_p_w[1].mid();
-  f << "<path d='M" << X(bx) << " " << Y(by) - 7 << " l6 11 l-12 0 z' fill='green'/><text x='" << X(bx) - 60 << "' y='"
-    << Y(by) + 16 << "' fill='green'>UWB base</text>\n";
+std::string fmt(const char* f, double a, double b = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b);
+  return buf;
+}
+
+// The figure: top view of the arena (tags, UWB base, per-epoch (x, y) hulls of both
+// robots, truth, estimates), then robot 1's x(t) and y(t) (domain band, truth, estimate).
+// Legends sit below the axes, so nothing hides the data.
+bool write_svg(const std::string& path, const std::vector<EpochRecord>& ep, const camera::LandmarkMap& map,
+               const Problem& scene, bool use_deadline) {
   const char* col[2] = {"#1f5fbf", "#d46a00"};
-  for (int ri = 1; ri >= 0; --ri) {
-    for (const auto& e : ep) {
-      if (static_cast<std::size_t>(ri) >= e.robots.size()) continue;
-      const auto& r = e.robots[static_cast<std::size_t>(ri)];
-      if (r.empty) continue;
-      f << "<rect x='" << X(r.h[0][0]) << "' y='" << Y(r.h[1][1]) << "' width='" << (r.h[0][1] - r.h[0][0]) * S
-        << "' height='" << (r.h[1][1] - r.h[1][0]) * S << "' fill='" << col[ri] << "' fill-opacity='" << (ri == 0 ? 0.08 : 0.02) << "' stroke='"
-        << col[ri] << "' stroke-opacity='" << (ri == 0 ? 0.5 : 0.15) << "' stroke-width='0.7'/>\n";
-    }
-    f << "<polyline fill='none' stroke='black' stroke-width='1.2' points='";
-    for (const auto& e : ep)
-      if (static_cast<std::size_t>(ri) < e.robots.size() && e.robots[static_cast<std::size_t>(ri)].have_truth)
-        f << X(e.robots[static_cast<std::size_t>(ri)].truth[0]) << "," << Y(e.robots[static_cast<std::size_t>(ri)].truth[1]) << " ";
-    f << "'/>\n";
+  const double fig_w = 720;
+  std::size_t outside = 0;
+  for (const auto& e : ep)
+    for (const auto& r : e.robots) outside += r.have_truth && !r.inside ? 1 : 0;
+  const double t0 = ep.empty() ? 0.0 : static_cast<double>(ep.front().t_us) * 1e-6;
+  const double t1 = ep.empty() ? 1.0 : static_cast<double>(ep.back().t_us) * 1e-6;
+  report::SvgFigure fig(1, 3, fig_w, 300);
+  fig.row_heights({800, 300, 300});
+  fig.title("Bundled flight: guaranteed pose domains of two UAVs along the trajectory",
+            std::to_string(ep.size()) + " epochs over " + fmt("%.1f", t1 - t0) + " s (one per camera frame), " +
+                (use_deadline ? "solver deadline from the node configuration" : "no solver deadline (deterministic)") +
+                "; truth outside its domain: " + std::to_string(outside) + " robot-epochs");
+
+  report::SvgPanel& top = fig.add(report::SvgPanel(-3.7, 3.9, -4.1, 4.6, "Top view of the arena: (x, y) domains per epoch",
+                                                   "x (m)", "y (m)", /*equal_aspect=*/true));
+  top.compact_ticks(true);
+  top.tick_steps(1.0, 1.0);
+  top.legend_below(true);
+  for (int ri = 1; ri >= 0; --ri)  // robot 2's wide hulls underneath
     for (const auto& e : ep) {
       if (static_cast<std::size_t>(ri) >= e.robots.size()) continue;
       const auto& r = e.robots[static_cast<std::size_t>(ri)];
       if (!r.empty)
-        f << "<circle cx='" << X(r.est[0]) << "' cy='" << Y(r.est[1]) << "' r='1.8' fill='" << col[ri] << "'/>\n";
-      if (r.have_truth && !r.inside)
-        f << "<circle cx='" << X(r.truth[0]) << "' cy='" << Y(r.truth[1]) << "' r='5' fill='none' stroke='red'/>\n";
+        top.rect(r.h[0][0], r.h[0][1], r.h[1][0], r.h[1][1], col[ri], col[ri], ri == 0 ? 0.08 : 0.02,
+                 ri == 0 ? 0.6 : 0.2);
     }
-    f << "<text x='" << W - 260 << "' y='" << 20 + 16 * ri << "' fill='" << col[ri] << "'>robot " << (ri + 1)
-      << (ri == 0 ? " (camera + UWB + autopilot)" : " (UWB + autopilot, via coop)") << "</text>\n";
+  for (const auto& t : map.tags()) {
+    top.marker(t.p_w[0], t.p_w[1], "s", "#000", 3.5);
+    const bool right = t.p_w[0] > 0;  // label towards the room's centre
+    top.text(t.p_w[0] + (right ? -0.12 : 0.12), t.p_w[1] - 0.05, "tag " + std::to_string(t.id), "#000", 10,
+             right ? "end" : "start");
   }
-  f << "</g>\n";
-  // Panels: x(t) and y(t) of robot 1 (domain band, truth).
-  if (!ep.empty()) {
-    const double t0 = static_cast<double>(ep.front().t_us) * 1e-6, t1 = static_cast<double>(ep.back().t_us) * 1e-6;
-    for (int comp = 0; comp < 2; ++comp) {
-      const double oy = H + 40 + comp * (panel_h + 30);
-      double lo = 1e9, hi = -1e9;
-      for (const auto& e : ep)
-        if (!e.robots.empty() && e.robots[0].have_truth) {
-          lo = std::min(lo, e.robots[0].truth[comp]);
-          hi = std::max(hi, e.robots[0].truth[comp]);
-        }
-      if (lo > hi) continue;
-      lo -= 0.4, hi += 0.4;  // domains wider than the panel are clipped
-      auto TX = [&](double t) { return 40 + (t - t0) / std::max(t1 - t0, 1e-9) * (W - 60); };
-      auto VY = [&](double v) { return oy + panel_h - (std::clamp(v, lo, hi) - lo) / (hi - lo) * panel_h; };
-      f << "<g transform='translate(10,0)'><rect x='40' y='" << oy << "' width='" << W - 60 << "' height='" << panel_h
-        << "' fill='none' stroke='#999'/>\n<text x='44' y='" << oy + 14 << "'>robot 1 " << (comp == 0 ? "x" : "y")
-        << " (m) vs time (s): domain (band), truth (black), estimate (blue); " << lo << " .. " << hi << "</text>\n";
-      f << "<path fill='" << col[0] << "' fill-opacity='0.25' d='";
-      bool first = true;
-      for (const auto& e : ep)
-        if (!e.robots.empty() && !e.robots[0].empty) {
-          f << (first ? "M" : "L") << TX(static_cast<double>(e.t_us) * 1e-6) << " " << VY(e.robots[0].h[comp][1]) << " ";
-          first = false;
-        }
-      for (auto it = ep.rbegin(); it != ep.rend(); ++it)
-        if (!it->robots.empty() && !it->robots[0].empty)
-          f << "L" << TX(static_cast<double>(it->t_us) * 1e-6) << " " << VY(it->robots[0].h[comp][0]) << " ";
-      f << "Z'/>\n<polyline fill='none' stroke='black' points='";
-      for (const auto& e : ep)
-        if (!e.robots.empty() && e.robots[0].have_truth)
-          f << TX(static_cast<double>(e.t_us) * 1e-6) << "," << VY(e.robots[0].truth[comp]) << " ";
-      f << "'/>\n<polyline fill='none' stroke='" << col[0] << "' stroke-dasharray='3,2' points='";
-      for (const auto& e : ep)
-        if (!e.robots.empty() && !e.robots[0].empty)
-          f << TX(static_cast<double>(e.t_us) * 1e-6) << "," << VY(e.robots[0].est[comp]) << " ";
-      f << "'/></g>\n";
+  const double bx = scene.base_p_w[0].mid(), by = scene.base_p_w[1].mid();
+  top.marker(bx, by, "^", "#1a8a1a", 6);
+  top.text(bx - 0.12, by - 0.32, "UWB base", "#1a8a1a", 10, bx > 0 ? "end" : "start");
+  for (int ri = 1; ri >= 0; --ri) {
+    std::vector<double> xs, ys;
+    for (const auto& e : ep)
+      if (static_cast<std::size_t>(ri) < e.robots.size() && e.robots[static_cast<std::size_t>(ri)].have_truth) {
+        xs.push_back(e.robots[static_cast<std::size_t>(ri)].truth[0]);
+        ys.push_back(e.robots[static_cast<std::size_t>(ri)].truth[1]);
+      }
+    top.line(xs, ys, "#000", 1.2);
+    for (const auto& e : ep) {
+      if (static_cast<std::size_t>(ri) >= e.robots.size()) continue;
+      const auto& r = e.robots[static_cast<std::size_t>(ri)];
+      if (!r.empty) top.marker(r.est[0], r.est[1], ".", col[ri], 1.8);
+      if (r.have_truth && !r.inside) top.marker(r.truth[0], r.truth[1], "o", "#e00", 5);
     }
   }
-  f << "</svg>\n";
+  top.legend("robot 1 domain, (x, y) hull per epoch (camera + UWB + autopilot)", col[0], "rect");
+  top.legend("robot 2 domain (UWB + autopilot via coop, no camera)", col[1], "rect");
+  top.legend("truth", "#000");
+  top.legend("robot 1 estimate", col[0], ".");
+  top.legend("robot 2 estimate", col[1], ".");
+  top.legend("truth outside its domain (circled)", "#e00", "o");
+  top.legend("AprilTag on a wall", "#000", "s");
+  top.legend("UWB base anchor", "#1a8a1a", "^");
+
+  static const char* names[2] = {"x", "y"};
+  for (int comp = 0; comp < 2; ++comp) {
+    double lo = 1e9, hi = -1e9;
+    for (const auto& e : ep)
+      if (!e.robots.empty() && e.robots[0].have_truth) {
+        lo = std::min(lo, e.robots[0].truth[comp]);
+        hi = std::max(hi, e.robots[0].truth[comp]);
+      }
+    if (lo > hi) lo = -1.0, hi = 1.0;
+    lo -= 0.5, hi += 0.5;
+    std::vector<double> ts, blo, bhi, tt, tv, et, ev;
+    std::size_t clipped = 0;
+    for (const auto& e : ep) {
+      if (e.robots.empty()) continue;
+      const auto& r = e.robots[0];
+      const double t = static_cast<double>(e.t_us) * 1e-6 - t0;
+      if (r.have_truth) tt.push_back(t), tv.push_back(r.truth[comp]);
+      if (r.empty) {  // a gap in the band and the estimate
+        ts.push_back(t), blo.push_back(NAN), bhi.push_back(NAN), et.push_back(t), ev.push_back(NAN);
+        continue;
+      }
+      ts.push_back(t), blo.push_back(r.h[comp][0]), bhi.push_back(r.h[comp][1]);
+      et.push_back(t), ev.push_back(r.est[comp]);
+      clipped += r.h[comp][0] < lo || r.h[comp][1] > hi ? 1 : 0;
+    }
+    std::string title = std::string("Robot 1 ") + names[comp] + "(t): domain, truth and estimate";
+    if (clipped > 0) title += " (band clipped at the panel edge in " + std::to_string(clipped) + " epochs)";
+    report::SvgPanel& p = fig.add(report::SvgPanel(0.0, std::max(t1 - t0, 1e-3), lo, hi, title,
+                                                   "time since the first frame (s)", std::string(names[comp]) + " (m)"));
+    p.compact_ticks(true);
+    p.legend_below(true);
+    p.band(ts, blo, bhi, col[0], 0.3);
+    p.line(tt, tv, "#000", 1.2);
+    p.line(et, ev, col[0], 1.2, "3,2");
+    p.legend("domain (hull of " + std::string(names[comp]) + " per epoch)", col[0], "rect");
+    p.legend("truth", "#000");
+    p.legend("estimate", col[0], "dash");
+  }
+  return fig.write(path);
 }
 
 }  // namespace
@@ -332,7 +351,10 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     }
     out.robots.push_back(rs);
   }
-  if (!opt.svg_path.empty()) write_svg(opt.svg_path, obs.epochs, *map, *scene);
+  if (!opt.svg_path.empty() && !write_svg(opt.svg_path, obs.epochs, *map, *scene, opt.use_deadline)) {
+    err = "cannot write " + opt.svg_path;
+    return false;
+  }
   return true;
 }
 
