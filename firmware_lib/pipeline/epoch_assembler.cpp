@@ -157,6 +157,11 @@ void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t) noexcep
 }
 
 bool EpochAssembler::age(const Timed& s, std::uint64_t t_epoch_us, double& age_s) noexcept {
+  std::uint64_t worst_us = 0;
+  return age(s, t_epoch_us, age_s, worst_us);
+}
+
+bool EpochAssembler::age(const Timed& s, std::uint64_t t_epoch_us, double& age_s, std::uint64_t& worst_us) noexcept {
   if (!s.valid) return false;
   const std::uint64_t lo = s.t_us > s.slack_us ? s.t_us - s.slack_us : 0;
   const std::uint64_t a = t_epoch_us > lo ? t_epoch_us - lo : 0;
@@ -167,6 +172,25 @@ bool EpochAssembler::age(const Timed& s, std::uint64_t t_epoch_us, double& age_s
     return false;
   }
   age_s = rnd::next_up(static_cast<double>(worst) * 1e-6);
+  worst_us = worst;
+  return true;
+}
+
+bool EpochAssembler::image_at(const Img& im, std::uint64_t t_epoch_us, Interval& u, Interval& v) noexcept {
+  double a = 0.0;
+  std::uint64_t worst_us = 0;
+  if (!age(im, t_epoch_us, a, worst_us)) return false;
+  u = im.u;
+  v = im.v;
+  if (worst_us == 0) return true;  // at its own frame time the interval holds as it is
+  const double rate = cfg_.image_rate_px_per_s;
+  if (!(rate > 0.0 && std::isfinite(rate))) {
+    ++counters_.image_aged;
+    return false;
+  }
+  const double w = rnd::next_up(rate * a);
+  u = widen(u, w);
+  v = widen(v, w);
   return true;
 }
 
@@ -196,11 +220,9 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out) 
     if (age(st.base, t_epoch_us, dt))
       r.set_range_to_base(intersect(widen(st.base.r, rnd::next_up(cfg_.max_speed_mps * dt)), Interval(0.0, kInf)));
     for (std::size_t k = 0; k < st.n_img; ++k) {
-      double di = 0.0;
-      // Image points are bounded for their frame time; a frame older than max_age is dropped.
-      // TODO(#6): widen by the pixel motion over the frame age once the camera path gives a bound.
-      if (!age(st.img[k], t_epoch_us, di)) continue;
-      if (!r.add_image_point(st.img[k].landmark, st.img[k].u, st.img[k].v)) ++counters_.full;
+      Interval u, v;
+      if (!image_at(st.img[k], t_epoch_us, u, v)) continue;
+      if (!r.add_image_point(st.img[k].landmark, u, v)) ++counters_.full;
     }
   }
   // Inter-robot ranges: both ends may have measured the pair; both intervals contain
@@ -269,8 +291,11 @@ codec::CoopMessage EpochAssembler::own_message(std::uint64_t t_epoch_us, std::ui
     if (j == cfg_.self_index || !age(st.peer[j], t_epoch_us, dt)) continue;
     m.ranges[m.n_ranges++] = {static_cast<std::uint8_t>(cfg_.robots[j].robot_id), st.peer[j].r, dt_of(st.peer[j])};
   }
+  // Image points go out as at their frame time, with dt at that time: the receiver widens
+  // for the whole age from the frame (widening here as well would count it twice).
   for (std::size_t k = 0; k < st.n_img && m.n_image_points < codec::kCoopMaxImagePoints; ++k) {
-    if (!age(st.img[k], t_epoch_us, dt)) continue;
+    Interval u, v;
+    if (!image_at(st.img[k], t_epoch_us, u, v)) continue;
     m.image_points[m.n_image_points++] = {static_cast<std::uint16_t>(st.img[k].landmark), st.img[k].u, st.img[k].v,
                                           dt_of(st.img[k])};
   }

@@ -9,6 +9,8 @@
 /// time* when the configured bounds hold: value ± (wire rounding + sensor bound +
 /// drift), where drift = max rate × the largest possible |t_epoch − t_capture|
 /// (the capture happened in [t_rx − max_latency, t_rx]). Bounds are rounded outward.
+/// Image points are widened by image_rate_px_per_s × their age (image_rate.hpp derives
+/// that rate); without a rate they are used only at their own frame time.
 /// No heap; work per call is bounded by the capacities.
 #include <array>
 #include <cstddef>
@@ -48,6 +50,12 @@ struct AssemblerConfig {
   double max_vertical_speed_mps = 1.0;  ///< vertical speed bound (widens altitude), m/s
   double max_angular_rate_rps = 1.0;    ///< angular rate bound (widens attitude), rad/s
   double image_bound_px = 0.0;      ///< extra widening of image intervals (the camera path sizes them)
+  /// Bound on |du/dt| and |dv/dt| of the undistorted pixel coordinates of any landmark in
+  /// view of any robot's camera whose points this assembler uses (own and teammates'),
+  /// pixels per second, valid over max_age_us (see image_rate_bound()). An image point of
+  /// worst age a > 0 is widened by rate × a; with 0 (or a value that is not finite and
+  /// > 0) it is used only at its own frame time (age 0) and dropped otherwise.
+  double image_rate_px_per_s = 0.0;
 };
 
 /// Counters of what the assembler dropped (part of the interface).
@@ -59,6 +67,9 @@ struct AssemblerCounters {
   std::uint32_t full = 0;              ///< items dropped because a capacity was reached
   std::uint32_t inconsistent = 0;      ///< epochs where a measurement contradicted the prior
   std::uint32_t epochs = 0;            ///< calls of assemble()
+  /// Image points not used (by assemble() or own_message()) because they were away from
+  /// their frame time while image_rate_px_per_s gave no bound.
+  std::uint32_t image_aged = 0;
 };
 
 /// Outcome of EpochAssembler::assemble().
@@ -88,7 +99,9 @@ class EpochAssembler {
 
   /// Fills out for the epoch at t_epoch_us (host clock) from the current samples.
   [[nodiscard]] AssembleStatus assemble(std::uint64_t t_epoch_us, Problem& out) noexcept;
-  /// This robot's own measurements at t_epoch_us, as intervals, for broadcasting.
+  /// This robot's own measurements at t_epoch_us, as intervals, for broadcasting. Each
+  /// interval is the one at its capture time and dt says when that was (the receiver
+  /// widens for age); image points are subject to the same age rule as in assemble().
   [[nodiscard]] codec::CoopMessage own_message(std::uint64_t t_epoch_us, std::uint16_t seq) noexcept;
   /// What was dropped so far.
   [[nodiscard]] const AssemblerCounters& counters() const noexcept { return counters_; }
@@ -116,6 +129,10 @@ class EpochAssembler {
   [[nodiscard]] int robot_of_id(std::int32_t id) const noexcept;
   /// Worst |t_epoch - capture| of a sample, or false if stale.
   [[nodiscard]] bool age(const Timed& s, std::uint64_t t_epoch_us, double& age_s) noexcept;
+  /// age() plus the worst age in whole microseconds.
+  [[nodiscard]] bool age(const Timed& s, std::uint64_t t_epoch_us, double& age_s, std::uint64_t& worst_us) noexcept;
+  /// Image point im at t_epoch_us, widened for its age; false if not usable (stale or aged, counted).
+  [[nodiscard]] bool image_at(const Img& im, std::uint64_t t_epoch_us, Interval& u, Interval& v) noexcept;
   void add_image(RobotState& st, std::int32_t landmark, const Interval& u, const Interval& v, std::uint64_t t_us,
                  std::uint64_t slack_us) noexcept;
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/nlink.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
@@ -40,7 +42,8 @@ Problem scene() {
 TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   // GIVEN robot 1 with attitude, altitude, a base range, a range to robot 2 and an
   // image point; robot 2's cooperative message with its own measurements
-  const AssemblerConfig cfg = two_robots();
+  AssemblerConfig cfg = two_robots();
+  cfg.image_rate_px_per_s = 100.0;
   const Problem sc = scene();
   EpochAssembler a(cfg, sc);
   Problem p;
@@ -106,6 +109,10 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   EXPECT_TRUE(r1.range_to_base_m.contains(4.2 + 0.1 + 0.012 - 1e-9));
   ASSERT_EQ(r1.n_image_points, 1u);
   EXPECT_EQ(r1.image_points[0].landmark_id, 7);
+  EXPECT_TRUE(Interval(100 - 3.0, 101 + 3.0).is_subset(r1.image_points[0].u_px));  // 100 px/s x 30 ms
+  EXPECT_TRUE(Interval(200 - 3.0, 201 + 3.0).is_subset(r1.image_points[0].v_px));
+  EXPECT_TRUE(r1.image_points[0].u_px.is_subset(Interval(100 - 3.0 - 1e-9, 101 + 3.0 + 1e-9)));
+  EXPECT_EQ(a.counters().image_aged, 0u);
   EXPECT_TRUE(p.robots[1].prior[pose::kZ].is_subset(Interval(1.2 - 0.06, 1.3 + 0.06)));
   ASSERT_EQ(p.n_inter_ranges, 1u);
   EXPECT_GE(p.inter_ranges[0].range_m.lb(), 2.45 - 0.2 - 1e-9);  // teammate's (widened 2 x 2 m/s x 50 ms)
@@ -168,6 +175,146 @@ TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   ASSERT_EQ(b.assemble(2'010'000, p), AssembleStatus::Ok);
   ASSERT_EQ(p.n_inter_ranges, 1u);
   EXPECT_TRUE(p.inter_ranges[0].range_m.contains(2.0 + 0.1));
+}
+
+/// i is [lo, hi] up to the assembler's outward rounding (no widening for age).
+bool as_given(const Interval& i, double lo, double hi) {
+  return Interval(lo, hi).is_subset(i) && i.is_subset(Interval(lo - 1e-12, hi + 1e-12));
+}
+
+hal::ImagePointSample image_point(std::uint64_t t_us) {
+  hal::ImagePointSample ip;
+  ip.t_sample_us = t_us;
+  ip.landmark_id = 7;
+  ip.u_px = Interval(100, 101);
+  ip.v_px = Interval(200, 201);
+  return ip;
+}
+
+TEST(EpochAssembler, WithoutARateImagePointsAreUsedOnlyAtTheirFrameTime) {
+  // GIVEN no image rate bound and a frame at t
+  const AssemblerConfig cfg = two_robots();
+  ASSERT_EQ(cfg.image_rate_px_per_s, 0.0);
+  EpochAssembler a(cfg, scene());
+  const std::uint64_t t = 3'000'000;
+  a.on_image_point(image_point(t));
+  Problem p;
+  // WHEN assembled at the frame time THEN the point is used as it is
+  ASSERT_EQ(a.assemble(t, p), AssembleStatus::Ok);
+  ASSERT_EQ(p.robots[0].n_image_points, 1u);
+  EXPECT_TRUE(as_given(p.robots[0].image_points[0].u_px, 100, 101));
+  EXPECT_TRUE(as_given(p.robots[0].image_points[0].v_px, 200, 201));
+  EXPECT_EQ(a.counters().image_aged, 0u);
+  // WHEN assembled 1 us after or before THEN it is dropped and counted (not stale)
+  ASSERT_EQ(a.assemble(t + 1, p), AssembleStatus::Ok);
+  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  ASSERT_EQ(a.assemble(t - 1, p), AssembleStatus::Ok);
+  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  EXPECT_EQ(a.counters().image_aged, 2u);
+  EXPECT_EQ(a.counters().stale, 0u);
+  // and own_message does not send it away from the frame time either
+  codec::CoopMessage m = a.own_message(t + 20'000, 1);
+  EXPECT_EQ(m.n_image_points, 0u);
+  EXPECT_EQ(a.counters().image_aged, 3u);
+  m = a.own_message(t, 2);
+  ASSERT_EQ(m.n_image_points, 1u);
+  EXPECT_EQ(m.image_points[0].dt_us, 0);
+  // A rate that is not a bound (NaN, infinite, negative) counts as none.
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), kInf, -5.0}) {
+    AssemblerConfig c = two_robots();
+    c.image_rate_px_per_s = bad;
+    EpochAssembler b(c, scene());
+    b.on_image_point(image_point(t));
+    ASSERT_EQ(b.assemble(t + 10, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[0].n_image_points, 0u) << bad;
+    EXPECT_EQ(b.counters().image_aged, 1u) << bad;
+  }
+}
+
+TEST(EpochAssembler, ImagePointsAreWidenedByRateTimesWorstAge) {
+  AssemblerConfig cfg = two_robots();
+  cfg.image_rate_px_per_s = 200.0;
+  EpochAssembler a(cfg, scene());
+  const std::uint64_t t = 3'000'000;
+  a.on_image_point(image_point(t));
+  Problem p;
+  for (std::int64_t age_us : {-100'000, -40'000, 25'000, 100'000}) {  // +-max_age included
+    ASSERT_EQ(a.assemble(static_cast<std::uint64_t>(static_cast<std::int64_t>(t) + age_us), p), AssembleStatus::Ok);
+    ASSERT_EQ(p.robots[0].n_image_points, 1u) << age_us;
+    const double w = 200.0 * static_cast<double>(age_us < 0 ? -age_us : age_us) * 1e-6;
+    const Interval& u = p.robots[0].image_points[0].u_px;
+    EXPECT_TRUE(Interval(100 - w, 101 + w).is_subset(u)) << age_us;
+    EXPECT_TRUE(u.is_subset(Interval(100 - w - 1e-9, 101 + w + 1e-9))) << age_us;
+    EXPECT_TRUE(Interval(200 - w, 201 + w).is_subset(p.robots[0].image_points[0].v_px)) << age_us;
+  }
+  ASSERT_EQ(a.assemble(t + 100'001, p), AssembleStatus::Ok);  // beyond max_age: stale
+  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  EXPECT_EQ(a.counters().stale, 1u);
+  EXPECT_EQ(a.counters().image_aged, 0u);
+}
+
+TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
+  // GIVEN robot 2's message at T with an image point captured 20 ms before it
+  const std::uint64_t T = 4'000'000;
+  codec::CoopMessage m;
+  m.robot_id = 2;
+  m.t_epoch_us = T;
+  m.n_image_points = 1;
+  m.image_points[0] = {7, Interval(300, 302), Interval(50, 52), -20'000};
+  Problem p;
+  {
+    // WHEN robot 1 has a rate bound THEN the point is widened by rate x |epoch - (T + dt)|
+    AssemblerConfig cfg = two_robots();
+    cfg.image_rate_px_per_s = 500.0;
+    EpochAssembler a(cfg, scene());
+    a.on_coop(m, T + 1'000);
+    ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);  // its frame time: as sent
+    ASSERT_EQ(p.robots[1].n_image_points, 1u);
+    EXPECT_TRUE(as_given(p.robots[1].image_points[0].u_px, 300, 302));
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);  // 20 ms later: +-10 px
+    ASSERT_EQ(p.robots[1].n_image_points, 1u);
+    EXPECT_TRUE(Interval(290, 312).is_subset(p.robots[1].image_points[0].u_px));
+    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(290 - 1e-9, 312 + 1e-9)));
+    EXPECT_TRUE(Interval(40, 62).is_subset(p.robots[1].image_points[0].v_px));
+    ASSERT_EQ(a.assemble(T - 50'000, p), AssembleStatus::Ok);  // 30 ms before it: +-15 px
+    EXPECT_TRUE(Interval(285, 317).is_subset(p.robots[1].image_points[0].u_px));
+    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(285 - 1e-9, 317 + 1e-9)));
+  }
+  {
+    // WHEN it has none THEN the point is used only at T + dt
+    EpochAssembler a(two_robots(), scene());
+    a.on_coop(m, T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(a.counters().image_aged, 1u);
+    ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].n_image_points, 1u);
+  }
+}
+
+TEST(EpochAssembler, AgingImagePointsNeedNoHeap) {
+  AssemblerConfig cfg = two_robots();
+  cfg.image_rate_px_per_s = 300.0;
+  EpochAssembler a(cfg, scene());
+  Problem p;
+  codec::CoopMessage in;
+  in.robot_id = 2;
+  in.t_epoch_us = 1'000'000;
+  in.n_image_points = 1;
+  in.image_points[0] = {7, Interval(300, 302), Interval(50, 52), -5'000};
+  test::AllocGuard g;
+  std::size_t used = 0;
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    const std::uint64_t t = 1'000'000 + 10'000 * k;
+    a.on_image_point(image_point(t));
+    in.t_epoch_us = t;
+    a.on_coop(in, t);
+    if (a.assemble(t + 30'000, p) == AssembleStatus::Ok) used += p.robots[0].n_image_points + p.robots[1].n_image_points;
+    const codec::CoopMessage m = a.own_message(t + 30'000, static_cast<std::uint16_t>(k));
+    used += m.n_image_points;
+  }
+  EXPECT_EQ(g.count(), 0u);
+  EXPECT_EQ(used, 150u);  // own point in the problem and the message, the teammate's in the problem
 }
 
 }  // namespace
