@@ -204,6 +204,8 @@ void parse(const json& doc, Problem& p) {
 
 json iv(const Interval& a) { return json::array({a.lb(), a.ub()}); }
 
+json box3_json(const Box3& b) { return json::array({iv(b[0]), iv(b[1]), iv(b[2])}); }
+
 json pose_json(const Pose& p) {
   json o = json::object();
   for (std::size_t k = 0; k < 6; ++k) o[kPoseNames[k]] = p[k];
@@ -211,6 +213,45 @@ json pose_json(const Pose& p) {
 }
 
 }  // namespace
+
+json problem_to_json(const Problem& p, std::span<const Pose> truth) {
+  json d;
+  d["format"] = "boundloc-problem/1";
+  const Camera& c = p.camera;
+  json R = json::array();
+  for (std::size_t r = 0; r < 3; ++r)
+    R.push_back(json::array({c.R_cam_robot[3 * r], c.R_cam_robot[3 * r + 1], c.R_cam_robot[3 * r + 2]}));
+  d["camera"] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height},
+                 {"R_cam_robot", R}, {"t_cam_robot", json::array({c.t_cam_robot[0], c.t_cam_robot[1], c.t_cam_robot[2]})}};
+  d["base_station"] = {{"position", box3_json(p.base_p_w)}};
+  d["landmarks"] = json::array();
+  for (std::size_t i = 0; i < p.n_landmarks; ++i)
+    d["landmarks"].push_back({{"id", p.landmarks[i].id}, {"position", box3_json(p.landmarks[i].p_w)}});
+  d["robots"] = json::array();
+  for (std::size_t k = 0; k < p.n_robots; ++k) {
+    const RobotInput& r = p.robots[k];
+    json jr;
+    jr["id"] = r.id;
+    for (std::size_t c6 = 0; c6 < 6; ++c6) jr["prior"][kPoseNames[c6]] = iv(r.prior[c6]);
+    jr["image_points"] = json::array();
+    for (std::size_t o = 0; o < r.n_image_points; ++o)
+      jr["image_points"].push_back({{"landmark", r.image_points[o].landmark_id},
+                                    {"u", iv(r.image_points[o].u_px)},
+                                    {"v", iv(r.image_points[o].v_px)}});
+    if (r.has_range_to_base) jr["range_to_base"] = iv(r.range_to_base_m);
+    if (k < truth.size()) jr["truth"] = pose_json(truth[k]);
+    d["robots"].push_back(jr);
+  }
+  d["inter_ranges"] = json::array();
+  for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
+    d["inter_ranges"].push_back(
+        {{"a", p.inter_ranges[i].a}, {"b", p.inter_ranges[i].b}, {"range", iv(p.inter_ranges[i].range_m)}});
+  d["solver"] = {{"epsilon", p.solver.epsilon_m},
+                 {"epsilon_yaw", p.solver.epsilon_yaw_rad},
+                 {"max_boxes", p.solver.max_boxes},
+                 {"deadline_ms", static_cast<double>(p.solver.deadline_us) / 1000.0}};
+  return d;
+}
 
 bool parse_problem(const std::string& text, Problem& p, ReadError& err) {
   json doc;

@@ -3,11 +3,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "replay_pipeline.hpp"
+#include "boundloc/sim/problem_json.hpp"
 
 namespace boundloc::flight {
 
-std::string scene_json_text(const Problem& scene) { return replay::problem_to_json(scene).dump(); }
+std::string scene_json_text(const Problem& scene) { return sim::problem_to_json(scene).dump(); }
 
 std::string assembler_json_text(const pipeline::AssemblerConfig& a, double epoch_period_s) {
   nlohmann::json j;

@@ -4,6 +4,8 @@
 #include <cinttypes>
 #include <fstream>
 
+#include "boundloc/sim/problem_json.hpp"
+
 namespace boundloc::replay {
 namespace {
 
@@ -94,49 +96,17 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
 }
 
 nlohmann::json problem_to_json(const Problem& p, const nlohmann::json* truth) {
-  nlohmann::json j;
-  j["format"] = "boundloc-problem/1";
-  const Camera& c = p.camera;
-  j["camera"] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height},
-                 {"R_cam_robot",
-                  {{c.R_cam_robot[0], c.R_cam_robot[1], c.R_cam_robot[2]},
-                   {c.R_cam_robot[3], c.R_cam_robot[4], c.R_cam_robot[5]},
-                   {c.R_cam_robot[6], c.R_cam_robot[7], c.R_cam_robot[8]}}},
-                 {"t_cam_robot", {c.t_cam_robot[0], c.t_cam_robot[1], c.t_cam_robot[2]}}};
-  j["base_station"] = {{"position", {iv(p.base_p_w[0]), iv(p.base_p_w[1]), iv(p.base_p_w[2])}}};
-  j["landmarks"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < p.n_landmarks; ++i) {
-    const Landmark& l = p.landmarks[i];
-    j["landmarks"].push_back({{"id", l.id}, {"position", {iv(l.p_w[0]), iv(l.p_w[1]), iv(l.p_w[2])}}});
-  }
-  j["robots"] = nlohmann::json::array();
-  static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  for (std::size_t i = 0; i < p.n_robots; ++i) {
-    const RobotInput& r = p.robots[i];
-    nlohmann::json rj;
-    rj["id"] = r.id;
-    for (std::size_t k = 0; k < 6; ++k) rj["prior"][names[k]] = iv(r.prior[k]);
-    rj["image_points"] = nlohmann::json::array();
-    for (std::size_t k = 0; k < r.n_image_points; ++k)
-      rj["image_points"].push_back(
-          {{"landmark", r.image_points[k].landmark_id}, {"u", iv(r.image_points[k].u_px)}, {"v", iv(r.image_points[k].v_px)}});
-    if (r.has_range_to_base) rj["range_to_base"] = iv(r.range_to_base_m);
-    if (truth != nullptr && truth->contains("robots")) {
-      for (const auto& t : (*truth)["robots"])
-        if (t.value("id", -1) == r.id) {
-          nlohmann::json tj;
-          for (const char* n : names)
-            if (t.contains(n)) tj[n] = t[n];
-          rj["truth"] = tj;
-        }
-    }
-    j["robots"].push_back(rj);
-  }
-  j["inter_ranges"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
-    j["inter_ranges"].push_back({{"a", p.inter_ranges[i].a}, {"b", p.inter_ranges[i].b}, {"range", iv(p.inter_ranges[i].range_m)}});
-  j["solver"] = {{"epsilon", p.solver.epsilon_m}, {"epsilon_yaw", p.solver.epsilon_yaw_rad},
-                 {"max_boxes", p.solver.max_boxes}, {"deadline_ms", static_cast<double>(p.solver.deadline_us) / 1000.0}};
+  nlohmann::json j = sim::problem_to_json(p);
+  if (truth == nullptr || !truth->contains("robots")) return j;
+  static const char* const names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (auto& rj : j["robots"])
+    for (const auto& t : (*truth)["robots"])
+      if (t.value("id", -1) == rj["id"].get<int>()) {
+        nlohmann::json tj;  // the recorded values as they are (by robot id, present components only)
+        for (const char* n : names)
+          if (t.contains(n)) tj[n] = t[n];
+        rj["truth"] = tj;
+      }
   return j;
 }
 

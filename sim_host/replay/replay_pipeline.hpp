@@ -34,7 +34,9 @@ namespace boundloc::replay {
 bool parse_assembler_config(const std::string& json_text, const Problem& scene, pipeline::AssemblerConfig& cfg,
                             std::uint64_t& epoch_period_us, std::string& err);
 
-/// A problem as a problem-v1 JSON document; truth (by robot id) is added when given.
+/// A problem as a problem-v1 JSON document (sim::problem_to_json, the shared writer);
+/// when truth (a recorded truth document {"robots": [{"id", "x", ...}]}) is given,
+/// each robot gets the truth entry with its id, its pose components copied as recorded.
 nlohmann::json problem_to_json(const Problem& p, const nlohmann::json* truth = nullptr);
 
 /// One decoded sample as a JSON object (for the line output).

@@ -2,12 +2,15 @@
 // boundloc-solve and the problem/result JSON: exit codes, messages, batches.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -170,3 +173,163 @@ TEST(ProblemJson, RejectsMeaninglessValues) {
 }
 
 }  // namespace
+
+// ---- the problem writer (sim::problem_to_json) read back by boundloc-solve's reader ----
+
+namespace {
+
+// Bit-exact double comparison (-0.0 and 0.0 differ, as do all distinct doubles).
+void same_bits(double a, double b, const std::string& what) {
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b)) << what << ": " << a << " vs " << b;
+}
+void same_iv(const Interval& a, const Interval& b, const std::string& what) {
+  same_bits(a.lb(), b.lb(), what + ".lo");
+  same_bits(a.ub(), b.ub(), what + ".hi");
+}
+
+// Every field of the problem-v1 format, compared exactly.
+void expect_same_problem(const Problem& a, const Problem& b) {
+  same_bits(a.camera.fx, b.camera.fx, "fx");
+  same_bits(a.camera.fy, b.camera.fy, "fy");
+  same_bits(a.camera.cx, b.camera.cx, "cx");
+  same_bits(a.camera.cy, b.camera.cy, "cy");
+  EXPECT_EQ(a.camera.width, b.camera.width);
+  EXPECT_EQ(a.camera.height, b.camera.height);
+  for (std::size_t i = 0; i < 9; ++i) same_bits(a.camera.R_cam_robot[i], b.camera.R_cam_robot[i], "R_cam_robot");
+  for (std::size_t i = 0; i < 3; ++i) same_bits(a.camera.t_cam_robot[i], b.camera.t_cam_robot[i], "t_cam_robot");
+  for (std::size_t i = 0; i < 3; ++i) same_iv(a.base_p_w[i], b.base_p_w[i], "base");
+  ASSERT_EQ(a.n_landmarks, b.n_landmarks);
+  for (std::size_t l = 0; l < a.n_landmarks; ++l) {
+    EXPECT_EQ(a.landmarks[l].id, b.landmarks[l].id);
+    for (std::size_t i = 0; i < 3; ++i) same_iv(a.landmarks[l].p_w[i], b.landmarks[l].p_w[i], "landmark");
+  }
+  ASSERT_EQ(a.n_robots, b.n_robots);
+  for (std::size_t r = 0; r < a.n_robots; ++r) {
+    const RobotInput &x = a.robots[r], &y = b.robots[r];
+    EXPECT_EQ(x.id, y.id);
+    for (std::size_t k = 0; k < 6; ++k) same_iv(x.prior[k], y.prior[k], "prior");
+    ASSERT_EQ(x.n_image_points, y.n_image_points);
+    for (std::size_t o = 0; o < x.n_image_points; ++o) {
+      EXPECT_EQ(x.image_points[o].landmark_id, y.image_points[o].landmark_id);
+      same_iv(x.image_points[o].u_px, y.image_points[o].u_px, "u");
+      same_iv(x.image_points[o].v_px, y.image_points[o].v_px, "v");
+    }
+    EXPECT_EQ(x.has_range_to_base, y.has_range_to_base);
+    if (x.has_range_to_base) same_iv(x.range_to_base_m, y.range_to_base_m, "range_to_base");
+  }
+  ASSERT_EQ(a.n_inter_ranges, b.n_inter_ranges);
+  for (std::size_t i = 0; i < a.n_inter_ranges; ++i) {
+    EXPECT_EQ(a.inter_ranges[i].a, b.inter_ranges[i].a);
+    EXPECT_EQ(a.inter_ranges[i].b, b.inter_ranges[i].b);
+    same_iv(a.inter_ranges[i].range_m, b.inter_ranges[i].range_m, "inter_range");
+  }
+  same_bits(a.solver.epsilon_m, b.solver.epsilon_m, "epsilon");
+  same_bits(a.solver.epsilon_yaw_rad, b.solver.epsilon_yaw_rad, "epsilon_yaw");
+  EXPECT_EQ(a.solver.max_boxes, b.solver.max_boxes);
+  EXPECT_EQ(a.solver.deadline_us, b.solver.deadline_us);
+}
+
+// A problem using every field, with numbers that have no short decimal form.
+Problem awkward_problem() {
+  Problem p;
+  p.camera.fx = 426.8825036040236;
+  p.camera.fy = 1.0 / 3.0 * 1000.0;
+  p.camera.cx = 424.9969624435153;
+  p.camera.cy = -0.0;
+  p.camera.width = 848;
+  p.camera.height = 481;
+  const double c = std::cos(0.1), s = std::sin(0.1);  // camera tilted down 0.1 rad
+  p.camera.R_cam_robot = {0, -1, 0, s, 0, -c, c, 0, s};
+  p.camera.t_cam_robot = {0.01, -0.02, 1e-17};
+  p.base_p_w = Box3{std::array<Interval, 3>{Interval(0.1, 0.30000000000000004), Interval(-5e-324, 5e-324), Interval(1.8)}};
+  EXPECT_TRUE(p.add_landmark(10, Box3{std::array<Interval, 3>{Interval(-2.8289765417109995, -2.814451058309405),
+                                                            Interval(3.6, 3.6157795687186436), Interval(1.1, 1.2)}}));
+  EXPECT_TRUE(p.add_landmark(-7, Box3{std::array<Interval, 3>{Interval(1e-300, 2e-300), Interval(8.0), Interval(0.5, 0.7)}}));
+  PoseBox prior;
+  const Interval comp[6] = {Interval(-4, 4), Interval(0.5, 7), Interval(1.49, 1.51),
+                            Interval(-0.01, 0.01), Interval(-0.01, 0.01), Interval(-3.141592653589793, 3.141592653589793)};
+  for (std::size_t k = 0; k < 6; ++k) prior[k] = comp[k];
+  const std::int32_t r0 = p.add_robot(1, prior);
+  const std::int32_t r1 = p.add_robot(2, prior);
+  const std::int32_t r2 = p.add_robot(30, prior);  // sees nothing, no base range
+  EXPECT_TRUE(r0 >= 0 && r1 >= 0 && r2 >= 0);
+  RobotInput& a = p.robots[static_cast<std::size_t>(r0)];
+  EXPECT_TRUE(a.add_image_point(10, Interval(64.3, 65.3), Interval(280.1, 281.1)));
+  EXPECT_TRUE(a.add_image_point(-7, Interval(1e5 / 3.0, 1e5 / 3.0 + 1.0), Interval(0.0)));
+  a.set_range_to_base(Interval(4.14, 4.24));
+  RobotInput& b = p.robots[static_cast<std::size_t>(r1)];
+  EXPECT_TRUE(b.add_image_point(10, Interval(100.0, 101.5), Interval(200.25, 201.75)));
+  b.set_range_to_base(Interval(0.0, 0.1));
+  EXPECT_TRUE(p.add_inter_range(1, 2, Interval(1.6692623996734617, 1.7892625427246096)));
+  EXPECT_TRUE(p.add_inter_range(30, 1, Interval(2.45, 2.55)));
+  p.solver.epsilon_m = 0.017;
+  p.solver.epsilon_yaw_rad = 0.0123;
+  p.solver.max_boxes = 123456789012ull;
+  p.solver.deadline_us = 100000;
+  return p;
+}
+
+}  // namespace
+
+TEST(ProblemJson, WriterRoundTripGivesTheIdenticalProblem) {
+  // GIVEN a problem that uses every field of the format
+  const Problem p = awkward_problem();
+  ASSERT_TRUE(p.validate().ok());
+  // WHEN it is written and read back by boundloc-solve's reader
+  const std::string text = sim::problem_to_json(p).dump(1);
+  Problem q;
+  sim::ReadError err;
+  ASSERT_TRUE(sim::parse_problem(text, q, err)) << err.text() << "\n" << text;
+  // THEN every field is the same to the bit, and writing it again gives the same text
+  expect_same_problem(p, q);
+  EXPECT_EQ(sim::problem_to_json(q).dump(1), text);
+  // and the robot without a base range or image points has none in the file
+  const auto doc = nlohmann::json::parse(text);
+  EXPECT_FALSE(doc["robots"][2].contains("range_to_base"));
+  EXPECT_TRUE(doc["robots"][2]["image_points"].empty());
+  EXPECT_EQ(doc["format"], "boundloc-problem/1");
+}
+
+TEST(ProblemJson, WriterDeadlineRoundTrips) {
+  // deadline_ms is written as a floating-point number of ms; the reader takes ceil(ms * 1000) µs.
+  for (const std::uint64_t us : {0ull, 1ull, 999ull, 1000ull, 1500ull, 33333ull, 100000ull, 1234567ull, 86400000000ull}) {
+    Problem p = awkward_problem();
+    p.solver.deadline_us = us;
+    Problem q;
+    sim::ReadError err;
+    ASSERT_TRUE(sim::parse_problem(sim::problem_to_json(p).dump(), q, err)) << err.text();
+    EXPECT_EQ(q.solver.deadline_us, us);
+  }
+}
+
+TEST(ProblemJson, WriterTruthByRobotIndexIsWrittenButNotRead) {
+  const Problem p = awkward_problem();
+  const std::vector<Pose> truth = {Pose{0.3, 3.9, 1.5, 0.001, -0.002, 1.55}, Pose{-1.0 / 3.0, 2.0, 1.5, 0, 0, -0.1}};
+  const auto doc = sim::problem_to_json(p, truth);
+  EXPECT_FALSE(doc["robots"][2].contains("truth"));  // only two truths given
+  std::array<Pose, kMaxRobots> got{};
+  std::array<bool, kMaxRobots> has{};
+  ASSERT_TRUE(sim::read_truth(nlohmann::json::parse(doc.dump()), got, has));
+  EXPECT_TRUE(has[0] && has[1] && !has[2]);
+  for (std::size_t r = 0; r < 2; ++r)
+    for (std::size_t k = 0; k < 6; ++k) same_bits(got[r][k], truth[r][k], "truth");
+  Problem q;
+  sim::ReadError err;
+  ASSERT_TRUE(sim::parse_problem(doc.dump(), q, err)) << err.text();
+  expect_same_problem(p, q);
+}
+
+TEST(ProblemJson, EveryBundledProblemFileRoundTrips) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(kData)) {
+    if (e.path().extension() != ".json") continue;
+    Problem p;
+    sim::ReadError err;
+    ASSERT_TRUE(sim::read_problem_file(e.path().string(), p, err)) << e.path() << ": " << err.text();
+    Problem q;
+    ASSERT_TRUE(sim::parse_problem(sim::problem_to_json(p).dump(2), q, err)) << e.path() << ": " << err.text();
+    expect_same_problem(p, q);
+    ++n;
+  }
+  EXPECT_GE(n, 5u);
+}

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// \file
-/// Reading problem files and writing result files (formats/problem-v1.md), host side.
-/// The reader never reads `truth`; it accepts every field of the format, ignores
-/// unknown ones, and rejects malformed input with the path of the offending field.
+/// Reading and writing problem files and writing result files (formats/problem-v1.md),
+/// host side. The reader never reads `truth`; it accepts every field of the format,
+/// ignores unknown ones, and rejects malformed input with the path of the offending
+/// field. The writer is the one problem writer of the host tools (boundloc-sim export,
+/// boundloc-replay, the flight tools).
 #include <chrono>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -33,6 +36,16 @@ struct ReadError {
 /// The truth poses of a problem file, by robot index (for evaluation tools only; the
 /// solver never sees them). n_found counts the robots that had one.
 bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, std::array<bool, kMaxRobots>& has);
+
+/// The problem-v1 document of p: every field of the format, `image_points` and
+/// `inter_ranges` always (possibly empty), `range_to_base` when the robot has one,
+/// `solver.deadline_ms` as a floating-point number of milliseconds (deadline_us / 1000,
+/// exact for every deadline below 2^53 µs). Numbers are JSON numbers that nlohmann's
+/// dump() prints in the shortest form that reads back to the same double, so
+/// parse_problem() of the dump gives back the same Problem. `truth[k]`, when present,
+/// is written as `robots[k].truth` (robot index order, all six components); robots
+/// beyond truth.size() get no truth.
+[[nodiscard]] nlohmann::json problem_to_json(const Problem& p, std::span<const Pose> truth = {});
 
 /// The result document: status ok / empty / error, robots, stats (solve_ms given).
 [[nodiscard]] nlohmann::json result_to_json(const Problem& p, const Result& r, double solve_ms);

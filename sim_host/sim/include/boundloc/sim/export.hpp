@@ -8,7 +8,7 @@
 #include "boundloc/sim/campaign.hpp"
 
 #if BOUNDLOC_SIM_HAVE_COMMON
-#include <nlohmann/json.hpp>
+#include "boundloc/sim/problem_json.hpp"  // problem_to_json(), the problem writer export uses
 #endif
 
 namespace boundloc::sim {
@@ -22,10 +22,5 @@ namespace boundloc::sim {
 [[nodiscard]] bool campaign_problems(const std::string& what, const CampaignOptions& opt,
                                      std::vector<Problem>& problems, std::vector<std::vector<Pose>>& truths,
                                      std::string& error);
-
-#if BOUNDLOC_SIM_HAVE_COMMON
-/// The problem-v1 document of p, with `truth` for each robot that has one in `truth`.
-[[nodiscard]] nlohmann::json problem_to_json(const Problem& p, const std::vector<Pose>& truth);
-#endif
 
 }  // namespace boundloc::sim
