@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "boundloc/camera/image_point.hpp"
@@ -165,6 +166,11 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     else if (key == "max_angular_rate_rps") ok = nonneg(c.max_angular_rate_rps);
     else if (key == "max_age_ms") ok = positive(c.max_age_ms);
     else if (key == "max_latency_ms") ok = nonneg(c.max_latency_ms);
+    else if (key == "min_landmark_depth_m") ok = positive(c.min_landmark_depth_m);
+    else if (key == "image_rate_px_s") {
+      ok = nonneg(c.image_rate_px_s);
+      c.image_rate_set = ok;
+    }
     else if (key == "frame_period_ms") ok = positive(c.frame_period_ms);
     else if (key == "budget_fraction") {
       ok = positive(c.budget_fraction);
@@ -233,6 +239,24 @@ bool scene_landmarks(const camera::LandmarkMap& map, Problem& scene, std::string
   return true;
 }
 
+pipeline::ImageRateInput image_rate_inputs(const NodeConfig& c, const camera::CameraModel& cam) {
+  pipeline::ImageRateInput in;
+  in.fx_px = cam.fx;
+  in.fy_px = cam.fy;
+  // Unknown before check_injective(): no bound then.
+  in.x_max = cam.domain_half_width > 0.0 ? cam.domain_half_width : kInf;
+  in.y_max = in.x_max;
+  in.angular_rate_rps = c.max_angular_rate_rps;
+  // The optical centre also moves by the rotation of its lever arm.
+  const Interval t2 = sqr(Interval(c.camera_translation[0])) + sqr(Interval(c.camera_translation[1])) +
+                      sqr(Interval(c.camera_translation[2]));
+  in.speed_mps = (Interval(c.max_speed_mps) + Interval(c.max_angular_rate_rps) * sqrt(t2)).ub();
+  in.min_depth_m = c.min_landmark_depth_m;
+  // The assembler uses points up to max_age_us (the truncated value below).
+  in.max_age_s = rnd::next_up(static_cast<double>(static_cast<std::uint64_t>(c.max_age_ms * 1000.0)) * 1e-6);
+  return in;
+}
+
 bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const camera::LandmarkMap& map, Problem& scene,
                  pipeline::AssemblerConfig& a, std::string& error) {
   scene = Problem{};
@@ -259,6 +283,12 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   a.max_speed_mps = c.max_speed_mps;
   a.max_vertical_speed_mps = c.max_vertical_speed_mps;
   a.max_angular_rate_rps = c.max_angular_rate_rps;
+  if (c.image_rate_set) {
+    a.image_rate_px_per_s = c.image_rate_px_s;
+  } else {
+    const std::optional<pipeline::ImageRateBound> rate = pipeline::image_rate_bound(image_rate_inputs(c, cam));
+    a.image_rate_px_per_s = rate ? rate->rate_px_per_s : 0.0;
+  }
   auto add = [&](std::int32_t id, std::uint32_t node) {
     if (scene.add_robot(id, prior) < 0) return false;
     pipeline::RobotSensorConfig& r = a.robots[a.n_robots++];

@@ -33,6 +33,9 @@
 ///     prior = xlo xhi ylo yhi zlo zhi rolllo rollhi pitchlo pitchhi yawlo yawhi  (all robots)
 ///     max_speed_mps = 1   max_vertical_speed_mps = 0.5   max_angular_rate_rps = 0.5
 ///     max_age_ms = 150   max_latency_ms = 30
+///     min_landmark_depth_m = 0.3   # camera depth of any landmark in view at a frame time [0.3]
+///     image_rate_px_s = 900        # bound on the undistorted pixel speed of a landmark in view
+///                                  # (own and teammates' cameras), px/s [derived, see build_scene]
 ///     frame_period_ms = 200        # camera frame period; one epoch per frame
 ///     budget_fraction = 0.5        # solver deadline = fraction x frame period [0.5]
 ///     epsilon_m = 0.05   epsilon_yaw_rad = 0.02
@@ -52,6 +55,7 @@
 #include "boundloc/camera/landmark_map.hpp"
 #include "boundloc/hal/clock.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
+#include "boundloc/pipeline/image_rate.hpp"
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
 #include "boundloc/solver.hpp"
@@ -91,6 +95,9 @@ struct NodeConfig {
   bool prior_set = false;
   double max_speed_mps = 1.0, max_vertical_speed_mps = 0.5, max_angular_rate_rps = 0.5;
   double max_age_ms = 150, max_latency_ms = 30;
+  double min_landmark_depth_m = 0.3;
+  bool image_rate_set = false;   ///< image_rate_px_s given: used instead of the derived bound
+  double image_rate_px_s = 0.0;
   double frame_period_ms = 200, budget_fraction = 0.5;
   double epsilon_m = 0.05, epsilon_yaw_rad = 0.02;
   double heading_offset_rad = 0.0;
@@ -112,7 +119,18 @@ bool scene_landmarks(const camera::LandmarkMap& map, Problem& scene, std::string
 /// The Problem template (camera = undistorted pinhole of the calibration, base,
 /// landmarks, robots with the prior, solver settings with the deadline) and the
 /// assembler configuration of this robot and its teammates.
+/// The image rate bound is image_rate_px_s when given, else derived by
+/// image_rate_bound() (see image_rate_inputs()); 0 (image points used only at their
+/// frame time) when no bound exists, e.g. for 1 m/s over 150 ms at 0.3 m depth.
 bool build_scene(const NodeConfig& cfg, const camera::CameraModel& cam, const camera::LandmarkMap& map, Problem& scene,
                  pipeline::AssemblerConfig& acfg, std::string& error);
+
+/// Inputs of the derived image rate bound: fx, fy of the calibration; the field of view
+/// |x|, |y| <= cam.domain_half_width (undistort_box keeps every undistorted point in that
+/// square; infinite, so no bound, before check_injective()); the angular rate bound; the speed of
+/// the optical centre, max_speed_mps + max_angular_rate_rps |camera_translation|;
+/// min_landmark_depth_m; and max_age_ms. It bounds this robot's camera: give
+/// image_rate_px_s when teammates' image points come from cameras that move faster.
+pipeline::ImageRateInput image_rate_inputs(const NodeConfig& cfg, const camera::CameraModel& cam);
 
 }  // namespace boundloc::node
