@@ -10,7 +10,14 @@ set(CMAKE_LIBRARY_ARCHITECTURE ${_triple})
 
 find_program(BOUNDLOC_QEMU_AARCH64 NAMES qemu-aarch64 qemu-aarch64-static)
 if(BOUNDLOC_QEMU_AARCH64)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${BOUNDLOC_QEMU_AARCH64} -L /usr/${_triple})
+  # With Debian's multiarch libc6:arm64 installed (toolchain/install-deps.sh does, for
+  # the node's OpenCV), run on its own loader and libraries: under -L the cross
+  # package's loader would pick up the multiarch libc of another build, which hangs.
+  if(EXISTS /lib/${_triple}/libc.so.6 AND EXISTS /lib/ld-linux-aarch64.so.1)
+    set(CMAKE_CROSSCOMPILING_EMULATOR ${BOUNDLOC_QEMU_AARCH64})
+  else()
+    set(CMAKE_CROSSCOMPILING_EMULATOR ${BOUNDLOC_QEMU_AARCH64} -L /usr/${_triple})
+  endif()
 endif()
 
 # Target libraries come from /usr/<triple> and Debian multiarch; header-only

@@ -24,9 +24,18 @@ host_pkgs=(
   python3                             # issue-5 CI stages: fuzz seed corpus, pty feeder
 )
 cross_pkgs=(g++-aarch64-linux-gnu)
+# The ARM64 node links Debian's arm64 OpenCV core/imgproc and AprilTag runtime
+# (multiarch). Only these co-install with the host's OpenCV: imgcodecs:arm64
+# needs libgdal32, which is not Multi-Arch, and libapriltag-dev:arm64 shares a
+# CMake file with the amd64 one (the amd64 headers serve both).
+cross_arch_pkgs=(libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libapriltag3:arm64)
+if [ $cross = 1 ] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  echo "install-deps: adding the arm64 architecture (multiarch)"
+  $SUDO dpkg --add-architecture arm64
+fi
 
 missing=()
-for p in "${host_pkgs[@]}" $([ $cross = 1 ] && echo "${cross_pkgs[@]}"); do
+for p in "${host_pkgs[@]}" $([ $cross = 1 ] && echo "${cross_pkgs[@]}" "${cross_arch_pkgs[@]}"); do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
 # node/npm may come from outside Debian on some images; accept what is on PATH.

@@ -4,9 +4,29 @@
 # the SDK export and the ARM64 build are unaffected when OpenCV or AprilTag are
 # absent). Needs OpenCV core + imgproc and AprilTag; imgcodecs (PNG/JPEG frames)
 # and videoio (V4L2, video files) are used when present.
-find_package(OpenCV QUIET COMPONENTS core imgproc)
 set(_apriltag_target "")
 if(CMAKE_CROSSCOMPILING)
+  # Debian's OpenCV CMake files come with libopencv-dev, which cannot be
+  # co-installed for a second architecture (imgcodecs pulls in libgdal, not
+  # Multi-Arch). libopencv-{core,imgproc}-dev:<arch> give the libraries and
+  # headers: import those two modules directly.
+  find_library(BOUNDLOC_OPENCV_CORE_LIBRARY NAMES opencv_core
+    PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
+  find_library(BOUNDLOC_OPENCV_IMGPROC_LIBRARY NAMES opencv_imgproc
+    PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
+  find_path(BOUNDLOC_OPENCV_CVCONFIG_DIR opencv2/cvconfig.h
+    PATHS /usr/include/${CMAKE_LIBRARY_ARCHITECTURE}/opencv4 NO_DEFAULT_PATH)
+  find_path(BOUNDLOC_OPENCV_INCLUDE_DIR opencv2/core.hpp PATHS /usr/include/opencv4 NO_DEFAULT_PATH)
+  if(BOUNDLOC_OPENCV_CORE_LIBRARY AND BOUNDLOC_OPENCV_IMGPROC_LIBRARY AND BOUNDLOC_OPENCV_CVCONFIG_DIR
+     AND BOUNDLOC_OPENCV_INCLUDE_DIR AND NOT TARGET opencv_core)
+    add_library(opencv_core SHARED IMPORTED)
+    set_target_properties(opencv_core PROPERTIES IMPORTED_LOCATION ${BOUNDLOC_OPENCV_CORE_LIBRARY}
+      INTERFACE_INCLUDE_DIRECTORIES "${BOUNDLOC_OPENCV_CVCONFIG_DIR};${BOUNDLOC_OPENCV_INCLUDE_DIR}")
+    add_library(opencv_imgproc SHARED IMPORTED)
+    set_target_properties(opencv_imgproc PROPERTIES IMPORTED_LOCATION ${BOUNDLOC_OPENCV_IMGPROC_LIBRARY}
+      INTERFACE_LINK_LIBRARIES opencv_core)
+    set(OpenCV_FOUND TRUE)
+  endif()
   # Debian's apriltag CMake files live in /usr/share and name the host's
   # library: on a cross build look for the target's runtime library directly.
   find_library(BOUNDLOC_APRILTAG_LIBRARY NAMES apriltag libapriltag.so.3
@@ -19,6 +39,7 @@ if(CMAKE_CROSSCOMPILING)
     set(_apriltag_target boundloc_apriltag_imported)
   endif()
 else()
+  find_package(OpenCV QUIET COMPONENTS core imgproc)
   find_package(apriltag QUIET)
   if(TARGET apriltag::apriltag)
     set(_apriltag_target apriltag::apriltag)

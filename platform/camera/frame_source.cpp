@@ -27,11 +27,13 @@ bool have_videoio() noexcept { return BOUNDLOC_CAMERA_HAVE_VIDEOIO != 0; }
 
 namespace {
 
+#if BOUNDLOC_CAMERA_HAVE_VIDEOIO
 std::uint64_t monotonic_us() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
 }
+#endif
 
 bool starts_with(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
 

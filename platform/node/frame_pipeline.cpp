@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 
 namespace boundloc::node {
 
@@ -80,9 +81,25 @@ void app(std::string& s, const char* fmt, ...) {
   va_end(ap);
   if (n > 0) s.append(b, static_cast<std::size_t>(n < 255 ? n : 255));
 }
+/// v in 6 significant digits when that rounds outward (down for a lower bound, up for an
+/// upper one), else in 17, which is exact: a logged domain still contains the solver's.
+void bound(std::string& s, double v, bool lower) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  const double back = std::strtod(b, nullptr);
+  if (lower ? back > v : back < v) std::snprintf(b, sizeof b, "%.17g", v);
+  s += b;
+}
 void iv(std::string& s, const Interval& i) {
-  if (i.is_empty()) app(s, "null");
-  else app(s, "[%.6g,%.6g]", i.lb(), i.ub());
+  if (i.is_empty()) {
+    app(s, "null");
+    return;
+  }
+  s += '[';
+  bound(s, i.lb(), true);
+  s += ',';
+  bound(s, i.ub(), false);
+  s += ']';
 }
 }  // namespace
 

@@ -17,6 +17,8 @@ cross=1
 [ "${1:-}" = "--no-cross" ] && cross=0
 triple=aarch64-linux-gnu
 qemu=(qemu-aarch64 -L "/usr/$triple")
+# Same rule as toolchain/aarch64-linux-gnu.cmake: with multiarch libc6:arm64, no -L.
+[ -e "/lib/$triple/libc.so.6" ] && [ -e /lib/ld-linux-aarch64.so.1 ] && qemu=(qemu-aarch64)
 aggr_host="-O3 -ffast-math -march=native -funroll-loops"
 aggr_a64="-O3 -ffast-math -mcpu=cortex-a76 -funroll-loops"
 consumer_src="tests/consumer/main.cpp tests/consumer/rigour_checks.cpp tests/consumer/alloc_count.cpp tests/consumer/api_rules.cpp"

@@ -5,6 +5,15 @@
 // SIGTERM must stop it with exit 0, and its log must hold guaranteed domains. Bad
 // inputs (a corrupt frame, a missing calibration, a map without the seen tags, a camera
 // folder that does not exist) are reported and the node keeps running on the other sensors.
+//
+// Another build of the node can be tested through the same harness (CI runs the ARM64
+// node under qemu this way, tests/ci.d/60-arm64-node.sh):
+//   BOUNDLOC_NODE_EXE       the node binary (default: this build's)
+//   BOUNDLOC_NODE_EMULATOR  a command prefix, e.g. "qemu-aarch64 -L /usr/aarch64-linux-gnu"
+//   BOUNDLOC_NODE_FRAMES    jpg (default) or pgm (decoded here; a node without imgcodecs reads PGM)
+//   BOUNDLOC_NODE_SLOWDOWN  plays the flight this many times slower (frame times and serial
+//                           pace alike, so the recorded motion only gets slower and every
+//                           rate bound still holds) for a node that is slower than real time
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -22,14 +31,19 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/mavlink.hpp"
+#include "boundloc/node/frame_pipeline.hpp"
 #include "boundloc/node/node.hpp"
+#include "boundloc/result.hpp"
 #include "boundloc/platform/serial_port.hpp"
 #include "mcap.hpp"
 
@@ -42,6 +56,38 @@ const std::string kData = std::string(BOUNDLOC_TEST_DATA_DIR) + "/flight";
 std::string slurp(const std::string& p) {
   std::ifstream f(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(f), {}};
+}
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::string(v) : fallback;
+}
+bool pgm_frames() { return env_or("BOUNDLOC_NODE_FRAMES", "jpg") == "pgm"; }
+double slowdown() { return std::max(1.0, std::strtod(env_or("BOUNDLOC_NODE_SLOWDOWN", "1").c_str(), nullptr)); }
+
+/// argv of the node under test: [emulator words...] node config.
+std::vector<std::string> node_argv(const std::string& config) {
+  std::vector<std::string> a;
+  std::istringstream em(env_or("BOUNDLOC_NODE_EMULATOR", ""));
+  for (std::string w; em >> w;) a.push_back(w);
+  a.push_back(env_or("BOUNDLOC_NODE_EXE", BOUNDLOC_NODE_EXE));
+  a.push_back(config);
+  return a;
+}
+
+/// Writes a recorded JPEG frame as given, or decoded to a binary PGM (P5).
+void write_frame(const fs::path& base, const std::vector<std::uint8_t>& jpeg) {
+  if (!pgm_frames()) {
+    std::ofstream f(base.string() + ".jpg", std::ios::binary);
+    f.write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(jpeg.size()));
+    return;
+  }
+  const cv::Mat img = cv::imdecode(cv::Mat(1, static_cast<int>(jpeg.size()), CV_8U, const_cast<std::uint8_t*>(jpeg.data())),
+                                   cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(img.empty());
+  std::ofstream f(base.string() + ".pgm", std::ios::binary);
+  f << "P5\n" << img.cols << " " << img.rows << "\n255\n";
+  for (int r = 0; r < img.rows; ++r) f.write(reinterpret_cast<const char*>(img.ptr(r)), img.cols);
 }
 
 struct Outcome {
@@ -102,14 +148,18 @@ Outcome run_node(const NodeSetup& su, double seconds) {
   std::uint64_t t0 = ~0ull;
   for (const auto& m : rec.messages()) t0 = std::min(t0, m.log_time_ns / 1000);
   const std::uint64_t t_end = t0 + static_cast<std::uint64_t>(seconds * 1e6);
+  const double slow = slowdown();
+  auto stretched = [&](std::uint64_t t_us) {  // recording time -> played time offset from t0
+    return static_cast<std::uint64_t>(std::llround(static_cast<double>(t_us - t0) * slow));
+  };
   int k = 0;
   for (const auto& m : rec.messages()) {
     if (m.log_time_ns / 1000 >= t_end) continue;
     if (m.channel_id == ch["/truth"]) o.truth.emplace_back(m.data.begin(), m.data.end());
     if (m.channel_id != ch["/camera/front"]) continue;
-    std::ofstream f(dir / "frames" / (std::to_string(m.log_time_ns / 1000) + ".jpg"), std::ios::binary);
-    if (su.corrupt_frame && k == 3) f << "this is not a JPEG file";
-    else f.write(reinterpret_cast<const char*>(m.data.data()), static_cast<std::streamsize>(m.data.size()));
+    const fs::path base = dir / "frames" / std::to_string(t0 + stretched(m.log_time_ns / 1000));
+    if (su.corrupt_frame && k == 3) std::ofstream(base.string() + (pgm_frames() ? ".pgm" : ".jpg")) << "this is not an image";
+    else write_frame(base, m.data);
     ++k;
   }
   boundloc::platform::PtyPair uwb, ap, coop;
@@ -129,8 +179,24 @@ Outcome run_node(const NodeSetup& su, double seconds) {
   set("calibration", su.bad_calibration ? (dir / "calibration.yaml").string() : kData + "/calibration.yaml");
   set("landmarks", su.empty_map ? (dir / "landmarks.txt").string() : kData + "/landmarks.txt");
   // Receive times are taken by the node's reader thread; allow for scheduling on a loaded test machine.
+  // A play slowed down S times is the same flight at 1/S of its speeds: the rate bounds
+  // shrink by S (the widening over a played age stays that of the real age), the frame
+  // period (and so the solver's deadline) and the staleness limit grow by S. The transport
+  // latency bound is a property of the node's reader, not of the flight: not scaled.
+  auto ms = [&](double v) { return std::to_string(static_cast<long>(std::lround(v * slow))); };
+  auto rate = [&](const std::string& key) {
+    const auto p = conf.find("\n" + key + " =");
+    ASSERT_NE(p, std::string::npos) << key;
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", std::strtod(conf.c_str() + p + key.size() + 3, nullptr) / slow);
+    set(key, b);
+  };
+  rate("max_speed_mps");
+  rate("max_vertical_speed_mps");
+  rate("max_angular_rate_rps");
   set("max_latency_ms", "100");
-  set("max_age_ms", "400");
+  set("max_age_ms", ms(400));
+  set("frame_period_ms", ms(200));
   set("log", (dir / "epochs.jsonl").string());
   if (su.bad_calibration) std::ofstream(dir / "calibration.yaml") << "%YAML:1.0\n---\ncamera_matrix: [ not a matrix\n";
   if (su.empty_map) {  // a valid map of a tag the flight never sees: every detection is an unknown id
@@ -139,15 +205,19 @@ Outcome run_node(const NodeSetup& su, double seconds) {
   }
   std::ofstream(dir / "node.conf") << conf;
 
+  const std::vector<std::string> args = node_argv((dir / "node.conf").string());
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 2);
-    execl(BOUNDLOC_NODE_EXE, BOUNDLOC_NODE_EXE, (dir / "node.conf").c_str(), static_cast<char*>(nullptr));
+    execvp(argv[0], argv.data());
     _exit(127);
   }
   // Wait until the node has opened its ports (opening a port flushes what was written before).
-  for (int i = 0; i < 300; ++i) {
+  for (int i = 0; i < static_cast<int>(300 * slow); ++i) {
     if (slurp((dir / "stderr.txt").string()).find("boundloc-node: running") != std::string::npos) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -162,11 +232,11 @@ Outcome run_node(const NodeSetup& su, double seconds) {
     else if (m.channel_id == ch["/serial/autopilot"]) p = &ap;
     else if (m.channel_id == ch["/serial/coop"]) p = &coop;
     if (p == nullptr) continue;
-    std::this_thread::sleep_until(wall0 + std::chrono::microseconds(t - t0));
+    std::this_thread::sleep_until(wall0 + std::chrono::microseconds(stretched(t)));
     EXPECT_TRUE(p->write_all(m.data.data(), m.data.size()));
   }
   // Let the node finish the frames it has (a loaded machine makes it lag), then stop it.
-  for (int i = 0; i < 150; ++i) {
+  for (int i = 0; i < static_cast<int>(150 * slow); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     const std::string log = slurp((dir / "epochs.jsonl").string());
     if (static_cast<int>(std::count(log.begin(), log.end(), '\n')) >= k + 1) break;
@@ -265,6 +335,70 @@ TEST(NodeIntegration, DomainsContainTheRecordedTruth) {
     ++checked;
   }
   EXPECT_GE(checked, 10u);
+}
+
+/// Position of robot `id`'s object in an epoch line or a truth line.
+std::size_t robot_at(const std::string& s, int id) { return s.find("{\"id\":" + std::to_string(id) + ","); }
+
+/// The whole bundled flight (or BOUNDLOC_NODE_FLIGHT_S seconds of it): every frame epoch of
+/// both robots contains the recorded truth in all six components (yaw modulo 2 pi).
+TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
+  const double secs = std::strtod(env_or("BOUNDLOC_NODE_FLIGHT_S", "12").c_str(), nullptr);
+  const Outcome o = run_node({}, secs);
+  EXPECT_EQ(o.status, 0) << o.err;
+  const auto ls = lines(o.log);
+  const std::size_t frames = o.truth.size();
+  ASSERT_GE(frames, 5u);
+  ASSERT_GE(ls.size(), frames) << o.err;
+  static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  std::size_t checked = 0, with_tags = 0, guaranteed_epochs = 0;
+  for (std::size_t k = 0; k < frames; ++k) {
+    const std::string& l = ls[k];
+    ASSERT_NE(l.find("\"image\":true"), std::string::npos) << "epoch " << k << ": " << l;
+    if (l.find("\"tags\":0") == std::string::npos) ++with_tags;
+    if (l.find("\"hull\":null") != std::string::npos) continue;  // proved empty: no claim to check
+    ++guaranteed_epochs;
+    for (int id : {1, 2}) {
+      const auto r = robot_at(l, id), t = robot_at(o.truth[k], id);
+      ASSERT_NE(r, std::string::npos) << l;
+      ASSERT_NE(t, std::string::npos) << o.truth[k];
+      for (int c = 0; c < 6; ++c) {
+        const double lo = field(l, names[c], 0, r), hi = field(l, names[c], 1, r);
+        double tv = field(o.truth[k], names[c], 0, t);
+        if (c == 5) {  // yaw: the domain may be any 2 pi window
+          while (tv < lo) tv += 2.0 * M_PI;
+          while (tv - 2.0 * M_PI >= lo) tv -= 2.0 * M_PI;
+        }
+        EXPECT_TRUE(lo <= tv && tv <= hi) << "epoch " << k << " robot " << id << " " << names[c] << " truth " << tv
+                                          << " outside [" << lo << ", " << hi << "]: " << l;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(guaranteed_epochs, frames) << o.log;  // the bounds hold in the recording: no epoch is empty
+  EXPECT_GE(with_tags, frames - frames / 10) << o.log;
+  std::printf("whole flight: %zu frame epochs, %zu with tags, %zu robot domains checked in 6 components\n", frames,
+              with_tags, checked);
+}
+
+TEST(NodeEpochLog, BoundsAreWrittenOutward) {
+  auto res = std::make_unique<boundloc::Result>();
+  res->n_robots = 1;
+  res->robots[0].id = 1;
+  res->robots[0].n_boxes = 1;
+  // Values whose 6-digit forms round inward (up for a lower bound, down for an upper one).
+  const double lo[6] = {1.0000006, -2.0000004, 0.1234567, -0.30000049, 1e-7 + 3e-13, -3.14159265358979};
+  const double hi[6] = {1.0000096, -1.9999996, 0.1234571, 0.30000049, 2e-7 - 3e-13, 3.14159265358979};
+  for (int c = 0; c < 6; ++c) res->robots[0].hull[static_cast<std::size_t>(c)] = boundloc::Interval(lo[c], hi[c]);
+  boundloc::node::EpochReport rep;
+  rep.result = res.get();
+  const std::string l = boundloc::node::epoch_json(rep, 1);
+  static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (int c = 0; c < 6; ++c) {
+    EXPECT_LE(field(l, names[c], 0), lo[c]) << names[c] << ": " << l;
+    EXPECT_GE(field(l, names[c], 1), hi[c]) << names[c] << ": " << l;
+  }
+  EXPECT_NE(l.find("\"x\":[1,1.00001]"), std::string::npos) << l;  // short when 6 digits are outward
 }
 
 TEST(NodeIntegration, CorruptFrameIsReportedAndTheNodeGoesOn) {
