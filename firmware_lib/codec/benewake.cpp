@@ -2,6 +2,7 @@
 #include "boundloc/codec/benewake.hpp"
 
 #include "boundloc/codec/checksum.hpp"
+#include "boundloc/codec/sample_header.hpp"
 #include "boundloc/codec/wire.hpp"
 
 namespace boundloc::codec {
@@ -25,13 +26,9 @@ void BenewakeDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_
     ++counters_.no_measurement;
     return;
   }
-  hal::AltitudeSample s;
-  s.t_sample_us = t_rx_us;
-  s.t_rx_us = t_rx_us;
-  s.source = cfg_.source;
+  hal::AltitudeSample s = make_sample<hal::AltitudeSample>(t_rx_us, cfg_.source, kBenewakeQuantM);
   s.kind = hal::AltitudeKind::RangeDown;
   s.altitude_m = static_cast<double>(d) / 100.0;
-  s.quant_m = kBenewakeQuantM;
   ++counters_.samples;
   sink.on_altitude(s);
 }

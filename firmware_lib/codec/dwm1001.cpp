@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "boundloc/codec/dwm1001.hpp"
 
+#include "boundloc/codec/sample_header.hpp"
 #include "boundloc/codec/wire.hpp"
 
 namespace boundloc::codec {
@@ -93,14 +94,10 @@ void Dwm1001Decoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_r
     return;
   }
   if (type == kPosition) {
-    hal::PositionSample p;
-    p.t_sample_us = t_rx_us;
-    p.t_rx_us = t_rx_us;
-    p.source = cfg_.source;
+    hal::PositionSample p = make_sample<hal::PositionSample>(t_rx_us, cfg_.source, kDwmQuantM);
     p.x_m = wire::i32(&f[2]) / 1000.0;
     p.y_m = wire::i32(&f[6]) / 1000.0;
     p.z_m = wire::i32(&f[10]) / 1000.0;
-    p.quant_m = kDwmQuantM;
     p.quality_pct = f[14];
     ++counters_.samples;
     sink.on_position(p);
@@ -120,14 +117,10 @@ void Dwm1001Decoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_r
         ++counters_.no_measurement;
         continue;
       }
-      hal::RangeSample s;
-      s.t_sample_us = t_rx_us;
-      s.t_rx_us = t_rx_us;
-      s.source = cfg_.source;
+      hal::RangeSample s = make_sample<hal::RangeSample>(t_rx_us, cfg_.source, kDwmQuantM);
       s.from_node = cfg_.self_node;
       s.to_node = wire::u16(&e[0]);
       s.range_m = d_m;
-      s.quant_m = kDwmQuantM;
       ++counters_.samples;
       sink.on_range(s);
     }

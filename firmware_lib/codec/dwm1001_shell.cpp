@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "boundloc/codec/sample_header.hpp"
+
 namespace boundloc::codec {
 namespace {
 
@@ -114,14 +116,10 @@ void Dwm1001ShellDecoder::line(std::uint64_t t_rx_us, hal::SampleSink& sink) noe
     double x = 0, y = 0, z = 0, q = 0;
     if (at + 4 < k && number(t[at + 1], x) && number(t[at + 2], y) && number(t[at + 3], z) && number(t[at + 4], q) &&
         q >= 0 && q <= 100 && q == std::floor(q)) {
-      hal::PositionSample p;
-      p.t_sample_us = t_rx_us;
-      p.t_rx_us = t_rx_us;
-      p.source = cfg_.source;
+      hal::PositionSample p = make_sample<hal::PositionSample>(t_rx_us, cfg_.source, kDwmShellQuantM);
       p.x_m = x;
       p.y_m = y;
       p.z_m = z;
-      p.quant_m = kDwmShellQuantM;
       p.quality_pct = static_cast<std::uint8_t>(q);
       ++counters_.samples;
       sink.on_position(p);
@@ -145,14 +143,10 @@ void Dwm1001ShellDecoder::line(std::uint64_t t_rx_us, hal::SampleSink& sink) noe
       std::uint32_t id = 0;
       if (i + 5 < k && hex_id(t[i + 1], id) && number(t[i + 2], x) && number(t[i + 3], y) && number(t[i + 4], z) &&
           number(t[i + 5], d) && d > 0.0 && d <= cfg_.max_range_m) {
-        hal::RangeSample s;
-        s.t_sample_us = t_rx_us;
-        s.t_rx_us = t_rx_us;
-        s.source = cfg_.source;
+        hal::RangeSample s = make_sample<hal::RangeSample>(t_rx_us, cfg_.source, kDwmShellQuantM);
         s.from_node = cfg_.self_node;
         s.to_node = id;
         s.range_m = d;
-        s.quant_m = kDwmShellQuantM;
         ++counters_.samples;
         sink.on_range(s);
         any = true;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "boundloc/codec/checksum.hpp"
+#include "boundloc/codec/sample_header.hpp"
 #include "boundloc/codec/sha256.hpp"
 #include "boundloc/codec/wire.hpp"
 
@@ -188,15 +189,11 @@ void MavlinkDecoder::emit(const MavFrame& f, std::uint64_t t_rx_us, MavlinkSink&
       ++counters_.bad_value;
       return;
     }
-    hal::AttitudeSample s;
-    s.t_sample_us = t_rx_us;
-    s.t_rx_us = t_rx_us;
-    s.device_time_us = static_cast<std::uint64_t>(a.time_boot_ms) * 1000u;
-    s.source = cfg_.source;
+    hal::AttitudeSample s = make_sample<hal::AttitudeSample>(t_rx_us, cfg_.source, kFloatAngleQuant,
+                                                             static_cast<std::uint64_t>(a.time_boot_ms) * 1000u);
     s.roll_rad = r;
     s.pitch_rad = -p;
     s.yaw_rad = wrap_pi(cfg_.heading_offset_rad - y);
-    s.quant_rad = kFloatAngleQuant;
     ++counters_.samples;
     sink.on_attitude(s);
   } else if (f.msgid == mavmsg::kDistanceSensor) {
@@ -207,14 +204,10 @@ void MavlinkDecoder::emit(const MavFrame& f, std::uint64_t t_rx_us, MavlinkSink&
       ++counters_.no_measurement;
       return;
     }
-    hal::AltitudeSample s;
-    s.t_sample_us = t_rx_us;
-    s.t_rx_us = t_rx_us;
-    s.device_time_us = static_cast<std::uint64_t>(d.time_boot_ms) * 1000u;
-    s.source = cfg_.source;
+    hal::AltitudeSample s = make_sample<hal::AltitudeSample>(t_rx_us, cfg_.source, 0.005,
+                                                             static_cast<std::uint64_t>(d.time_boot_ms) * 1000u);
     s.kind = hal::AltitudeKind::RangeDown;
     s.altitude_m = d.current_distance / 100.0;
-    s.quant_m = 0.005;
     ++counters_.samples;
     sink.on_altitude(s);
   } else if (f.msgid == mavmsg::kAltitude) {
@@ -228,14 +221,9 @@ void MavlinkDecoder::emit(const MavFrame& f, std::uint64_t t_rx_us, MavlinkSink&
         ++counters_.bad_value;
         return;
       }
-      hal::AltitudeSample s;
-      s.t_sample_us = t_rx_us;
-      s.t_rx_us = t_rx_us;
-      s.device_time_us = a.time_usec;
-      s.source = cfg_.source;
+      hal::AltitudeSample s = make_sample<hal::AltitudeSample>(t_rx_us, cfg_.source, float_quant(v), a.time_usec);
       s.kind = kind;
       s.altitude_m = v;
-      s.quant_m = float_quant(v);
       ++counters_.samples;
       sink.on_altitude(s);
     };

@@ -2,6 +2,7 @@
 #include "boundloc/codec/nlink.hpp"
 
 #include "boundloc/codec/checksum.hpp"
+#include "boundloc/codec/sample_header.hpp"
 #include "boundloc/codec/wire.hpp"
 
 namespace boundloc::codec {
@@ -64,15 +65,10 @@ void NlinkDecoder::emit_range(std::uint32_t from, std::uint32_t to, std::int32_t
     ++counters_.no_measurement;
     return;
   }
-  hal::RangeSample s;
-  s.t_sample_us = t_rx_us;
-  s.t_rx_us = t_rx_us;
-  s.device_time_us = device_time_us;
-  s.source = cfg_.source;
+  hal::RangeSample s = make_sample<hal::RangeSample>(t_rx_us, cfg_.source, kNlinkRangeQuantM, device_time_us);
   s.from_node = from;
   s.to_node = to;
   s.range_m = range_m;
-  s.quant_m = kNlinkRangeQuantM;
   s.fp_rssi_dbm = static_cast<float>(fp) / -2.0f;
   s.rx_rssi_dbm = static_cast<float>(rx) / -2.0f;
   ++counters_.samples;
