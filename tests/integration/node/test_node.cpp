@@ -352,12 +352,17 @@ TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
   ASSERT_GE(ls.size(), frames) << o.err;
   static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   std::size_t checked = 0, with_tags = 0, guaranteed_epochs = 0;
+  double detect_ms = 0, solve_ms = 0, wx = 0, wy = 0;
   for (std::size_t k = 0; k < frames; ++k) {
     const std::string& l = ls[k];
+    detect_ms += field(l, "detect_ms", 0) / static_cast<double>(frames);
+    solve_ms += field(l, "solve_ms", 0) / static_cast<double>(frames);
     ASSERT_NE(l.find("\"image\":true"), std::string::npos) << "epoch " << k << ": " << l;
     if (l.find("\"tags\":0") == std::string::npos) ++with_tags;
     if (l.find("\"hull\":null") != std::string::npos) continue;  // proved empty: no claim to check
     ++guaranteed_epochs;
+    wx += (field(l, "x", 1, robot_at(l, 1)) - field(l, "x", 0, robot_at(l, 1))) / static_cast<double>(frames);
+    wy += (field(l, "y", 1, robot_at(l, 1)) - field(l, "y", 0, robot_at(l, 1))) / static_cast<double>(frames);
     for (int id : {1, 2}) {
       const auto r = robot_at(l, id), t = robot_at(o.truth[k], id);
       ASSERT_NE(r, std::string::npos) << l;
@@ -377,8 +382,9 @@ TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
   }
   EXPECT_EQ(guaranteed_epochs, frames) << o.log;  // the bounds hold in the recording: no epoch is empty
   EXPECT_GE(with_tags, frames - frames / 10) << o.log;
-  std::printf("whole flight: %zu frame epochs, %zu with tags, %zu robot domains checked in 6 components\n", frames,
-              with_tags, checked);
+  std::printf("whole flight: %zu frame epochs, %zu with tags, %zu robot domains checked in 6 components; "
+              "robot 1 mean width x %.3f m, y %.3f m; mean detection %.1f ms, solving %.1f ms\n",
+              frames, with_tags, checked, wx, wy, detect_ms, solve_ms);
 }
 
 TEST(NodeEpochLog, BoundsAreWrittenOutward) {
