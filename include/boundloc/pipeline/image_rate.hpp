@@ -22,8 +22,13 @@
 /// (at the first exit time t* < A the point would still be strictly inside it),
 /// so the returned rate max(fx Bx, fy By) holds for |t - t_frame| <= A. The box
 /// is found by iterating X' <- xmax + Bx(X', Y') A (with a small inflation) from
-/// the field of view until the inequalities are verified; every bound is
-/// rounded outward.
+/// the field of view until the inequalities are verified.
+/// A cone also holds, without iteration: the distance rho = |P| changes at most at V
+/// and the ray's angle theta off the optical axis at most at W + V / rho, so over
+/// the age rho >= rho' = Zmin - V A and theta <= theta' = atan(hypot(xmax, ymax))
+/// + W A + V A / rho'; if theta' < pi/2, |x|, |y| <= tan(theta') and Z >= rho' cos(theta').
+/// The rates are taken on the box intersected with the cone, or on the cone alone
+/// when no box is found. Every bound is rounded outward.
 #include <optional>
 
 namespace boundloc::pipeline {
@@ -52,8 +57,8 @@ struct ImageRateBound {
 /// that is in the field of view at depth >= min_depth_m at the frame time, valid for
 /// every motion within the rate bounds over |t - t_frame| <= max_age_s (see the
 /// file comment). Pure, no heap, at most 64 iterations. Empty when an input is
-/// out of range or not finite, or when no bound exists over that age (the depth
-/// can reach zero, or the enlarged field of view does not settle).
+/// out of range or not finite, or when no bound exists over that age (the
+/// landmark can reach the camera or 90 degrees off its axis).
 [[nodiscard]] std::optional<ImageRateBound> image_rate_bound(const ImageRateInput& in) noexcept;
 
 }  // namespace boundloc::pipeline

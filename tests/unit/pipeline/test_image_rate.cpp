@@ -121,6 +121,19 @@ TEST(ImageRate, RefusesBadInputs) {
   EXPECT_FALSE(image_rate_bound(in).has_value());
 }
 
+TEST(ImageRate, ConeBoundsFastRotationWhereNoBoxSettles) {
+  // 0.3 rad of rotation takes a corner of a 75-degree view to 1.13 rad off axis: the
+  // box iteration diverges (its bound grows with x^2), the cone gives tan(0.83 + 0.3).
+  const auto b = image_rate_bound({427, 429, 0.77, 0.77, 2.0, 0.0, 1.0, 0.15});
+  ASSERT_TRUE(b.has_value());
+  const double r = std::tan(std::atan(std::hypot(0.77, 0.77)) + 0.3);
+  EXPECT_GE(b->x_max, r * (1 - 1e-12));
+  EXPECT_LE(b->x_max, r * (1 + 1e-9));
+  EXPECT_GE(b->rate_px_per_s, 429 * 2.0 * (1 + r * r));  // rotation about x at (0, r)
+  // Beyond 90 degrees there is none.
+  EXPECT_FALSE(image_rate_bound({427, 429, 0.77, 0.77, 2.0, 0.0, 1.0, 0.4}).has_value());
+}
+
 TEST(ImageRate, AtAgeZeroIsTheMotionFieldBoundOnTheFieldOfView) {
   // Pure rotation about the camera y axis at the image centre: |du/dt| = fx W exactly.
   ImageRateInput in{400, 300, 0.0, 0.0, 2.0, 0.0, 1.0, 0.0};
@@ -190,10 +203,10 @@ TEST(ImageRate, WidenedPointContainsTheTruthAtTheEpochForAnyMotionWithinTheBound
     in.fy_px = in.fx_px * (0.95 + 0.1 * u01(rng));
     in.x_max = 0.2 + 0.8 * u01(rng);
     in.y_max = 0.15 + 0.6 * u01(rng);
-    in.angular_rate_rps = u01(rng) < 0.1 ? 0.0 : 2.0 * u01(rng);
-    in.speed_mps = u01(rng) < 0.1 ? 0.0 : 1.5 * u01(rng);
-    in.min_depth_m = 0.5 + 3.5 * u01(rng);
-    const auto max_age_us = static_cast<std::uint64_t>(10'000 + 140'000 * u01(rng));
+    in.angular_rate_rps = u01(rng) < 0.1 ? 0.0 : 3.0 * u01(rng);
+    in.speed_mps = u01(rng) < 0.1 ? 0.0 : 2.0 * u01(rng);
+    in.min_depth_m = 0.3 + 3.0 * u01(rng);
+    const auto max_age_us = static_cast<std::uint64_t>(10'000 + 290'000 * u01(rng));
     in.max_age_s = rnd::next_up(static_cast<double>(max_age_us) * 1e-6);
     const auto bound = image_rate_bound(in);
     if (!bound) {
