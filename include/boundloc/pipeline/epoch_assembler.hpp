@@ -53,8 +53,8 @@ struct AssemblerConfig {
   /// Bound on |du/dt| and |dv/dt| of the undistorted pixel coordinates of any landmark in
   /// view of any robot's camera whose points this assembler uses (own and teammates'),
   /// pixels per second, valid over max_age_us (see image_rate_bound()). An image point of
-  /// worst age a > 0 is widened by rate × a; with 0 (or a value that is not finite and
-  /// > 0) it is used only at its own frame time (age 0) and dropped otherwise.
+  /// worst age a > 0 is widened by rate × a; with 0 (or any value that is not a finite
+  /// positive number) it is used only at its own frame time (age 0), else dropped.
   double image_rate_px_per_s = 0.0;
 };
 
