@@ -123,7 +123,7 @@ void EpochAssembler::add_image(RobotState& st, std::int32_t landmark, const Inte
 }
 
 void EpochAssembler::on_image_point(const hal::ImagePointSample& s) noexcept {
-  add_image(state_[cfg_.self_index], s.landmark_id, s.u_px, s.v_px, s.t_sample_us, 0);
+  add_image(state_[cfg_.self_index], s.landmark_id, s.u_px, s.v_px, s.t_sample_us, cfg_.camera_latency_us);
 }
 
 void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t) noexcept {
@@ -133,39 +133,44 @@ void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t) noexcep
     return;
   }
   RobotState& st = state_[static_cast<std::size_t>(i)];
-  auto at = [&](std::int32_t dt) noexcept {
-    const std::int64_t t = static_cast<std::int64_t>(m.t_epoch_us) + dt;
-    return t < 0 ? std::uint64_t{0} : static_cast<std::uint64_t>(t);
+  // dt is the earliest possible capture minus T (own_message()); the sender's window has
+  // the team-wide length `slack`, so the capture lies in [T + dt, T + dt + slack].
+  auto window = [&](std::int32_t dt, std::uint64_t slack) noexcept {
+    const std::int64_t hi = static_cast<std::int64_t>(m.t_epoch_us) + dt + static_cast<std::int64_t>(slack);
+    return Timed{true, hi < 0 ? std::uint64_t{0} : static_cast<std::uint64_t>(hi), slack};
   };
-  if (m.has_attitude) {
-    st.att = Att{{true, at(m.attitude_dt_us), 0}, m.roll_rad, m.pitch_rad, m.yaw_rad};
-  }
-  if (m.has_altitude) st.alt = Alt{{true, at(m.altitude_dt_us), 0}, m.z_m};
-  if (m.has_base_range) st.base = Rng{{true, at(m.base_range_dt_us), 0}, m.base_range_m};
+  const std::uint64_t lat = cfg_.max_latency_us;
+  if (m.has_attitude) st.att = Att{window(m.attitude_dt_us, lat), m.roll_rad, m.pitch_rad, m.yaw_rad};
+  if (m.has_altitude) st.alt = Alt{window(m.altitude_dt_us, lat), m.z_m};
+  if (m.has_base_range) st.base = Rng{window(m.base_range_dt_us, lat), m.base_range_m};
   for (std::size_t k = 0; k < m.n_ranges && k < codec::kCoopMaxRanges; ++k) {
     const int j = robot_of_id(m.ranges[k].peer_robot);
     if (j < 0 || j == i) {
       ++counters_.unknown_robot;
       continue;
     }
-    st.peer[static_cast<std::size_t>(j)] = Rng{{true, at(m.ranges[k].dt_us), 0}, m.ranges[k].range_m};
+    st.peer[static_cast<std::size_t>(j)] = Rng{window(m.ranges[k].dt_us, lat), m.ranges[k].range_m};
   }
   for (std::size_t k = 0; k < m.n_image_points && k < codec::kCoopMaxImagePoints; ++k) {
     const codec::CoopImagePoint& p = m.image_points[k];
-    add_image(st, p.landmark_id, p.u_px, p.v_px, at(p.dt_us), 0);
+    const Timed w = window(p.dt_us, cfg_.camera_latency_us);
+    add_image(st, p.landmark_id, p.u_px, p.v_px, w.t_us, w.slack_us);
   }
 }
 
-bool EpochAssembler::age(const Timed& s, std::uint64_t t_epoch_us, double& age_s) noexcept {
+bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s) noexcept {
   std::uint64_t worst_us = 0;
-  return age(s, t_epoch_us, age_s, worst_us);
+  return age(s, e, age_s, worst_us);
 }
 
-bool EpochAssembler::age(const Timed& s, std::uint64_t t_epoch_us, double& age_s, std::uint64_t& worst_us) noexcept {
+bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us) noexcept {
   if (!s.valid) return false;
+  // sup |epoch - capture| over epoch in [e_lo, e.t_us] and capture in [lo, s.t_us]:
+  // max(e.t_us - lo, s.t_us - e_lo), at least one of them >= 0.
   const std::uint64_t lo = s.t_us > s.slack_us ? s.t_us - s.slack_us : 0;
-  const std::uint64_t a = t_epoch_us > lo ? t_epoch_us - lo : 0;
-  const std::uint64_t b = s.t_us > t_epoch_us ? s.t_us - t_epoch_us : 0;
+  const std::uint64_t e_lo = e.t_us > e.slack_us ? e.t_us - e.slack_us : 0;
+  const std::uint64_t a = e.t_us > lo ? e.t_us - lo : 0;
+  const std::uint64_t b = s.t_us > e_lo ? s.t_us - e_lo : 0;
   const std::uint64_t worst = a > b ? a : b;
   if (worst > cfg_.max_age_us) {
     ++counters_.stale;
@@ -176,12 +181,13 @@ bool EpochAssembler::age(const Timed& s, std::uint64_t t_epoch_us, double& age_s
   return true;
 }
 
-bool EpochAssembler::image_at(const Img& im, std::uint64_t t_epoch_us, Interval& u, Interval& v) noexcept {
-  double a = 0.0;
-  std::uint64_t worst_us = 0;
-  if (!age(im, t_epoch_us, a, worst_us)) return false;
+bool EpochAssembler::image_at(const Img& im, Epoch e, bool same_instant, Interval& u, Interval& v) noexcept {
   u = im.u;
   v = im.v;
+  if (same_instant) return true;  // the frame of this epoch: exposed at the true epoch instant
+  double a = 0.0;
+  std::uint64_t worst_us = 0;
+  if (!age(im, e, a, worst_us)) return false;
   if (worst_us == 0) return true;  // at its own frame time the interval holds as it is
   const double rate = cfg_.image_rate_px_per_s;
   if (!(rate > 0.0 && std::isfinite(rate))) {
@@ -194,7 +200,8 @@ bool EpochAssembler::image_at(const Img& im, std::uint64_t t_epoch_us, Interval&
   return true;
 }
 
-AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out) noexcept {
+AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, std::uint64_t epoch_slack_us) noexcept {
+  const Epoch ep{t_epoch_us, epoch_slack_us};
   out = scene_;
   ++counters_.epochs;
   bool consistent = true;
@@ -203,13 +210,13 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out) 
     RobotState& st = state_[i];
     PoseBox prior = rc.prior;
     double dt = 0.0;
-    if (age(st.att, t_epoch_us, dt)) {
+    if (age(st.att, ep, dt)) {
       const double w = rnd::next_up(cfg_.max_angular_rate_rps * dt);
       consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
       consistent &= prior[pose::kPitch].narrow(widen(st.att.pitch, w));
       if (rc.use_yaw) consistent &= prior[pose::kYaw].narrow(widen(st.att.yaw, w));
     }
-    if (age(st.alt, t_epoch_us, dt))
+    if (age(st.alt, ep, dt))
       consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));
     const std::int32_t idx = out.add_robot(rc.robot_id, prior);
     if (idx < 0) {
@@ -217,11 +224,15 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out) 
       continue;
     }
     RobotInput& r = out.robots[static_cast<std::size_t>(idx)];
-    if (age(st.base, t_epoch_us, dt))
+    if (age(st.base, ep, dt))
       r.set_range_to_base(intersect(widen(st.base.r, rnd::next_up(cfg_.max_speed_mps * dt)), Interval(0.0, kInf)));
+    // The own frame stamped t_epoch_us, when the epoch window is its exposure window, was
+    // taken at the true epoch instant (whichever it is in the window).
+    const bool this_frame = i == cfg_.self_index && st.img_frame_us == t_epoch_us &&
+                            epoch_slack_us == cfg_.camera_latency_us;
     for (std::size_t k = 0; k < st.n_img; ++k) {
       Interval u, v;
-      if (!image_at(st.img[k], t_epoch_us, u, v)) continue;
+      if (!image_at(st.img[k], ep, this_frame, u, v)) continue;
       if (!r.add_image_point(st.img[k].landmark, u, v)) ++counters_.full;
     }
   }
@@ -233,11 +244,11 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out) 
       bool have = false;
       double dt = 0.0;
       const double two_v = 2.0 * cfg_.max_speed_mps;  // both ends move
-      if (age(state_[i].peer[j], t_epoch_us, dt)) {
+      if (age(state_[i].peer[j], ep, dt)) {
         r = intersect(r, widen(state_[i].peer[j].r, rnd::next_up(two_v * dt)));
         have = true;
       }
-      if (age(state_[j].peer[i], t_epoch_us, dt)) {
+      if (age(state_[j].peer[i], ep, dt)) {
         r = intersect(r, widen(state_[j].peer[i].r, rnd::next_up(two_v * dt)));
         have = true;
       }
@@ -264,38 +275,39 @@ codec::CoopMessage EpochAssembler::own_message(std::uint64_t t_epoch_us, std::ui
   m.robot_id = static_cast<std::uint8_t>(rc.robot_id);
   m.seq = seq;
   m.t_epoch_us = t_epoch_us;
+  const Epoch ep{t_epoch_us, 0};
   auto dt_of = [&](const Timed& t) noexcept {
-    // The receiver widens from this time; use the earliest possible capture.
+    // The earliest possible capture: on_coop() adds the team-wide window length back.
     const std::int64_t lo = static_cast<std::int64_t>(t.t_us) - static_cast<std::int64_t>(t.slack_us);
     return static_cast<std::int32_t>(lo - static_cast<std::int64_t>(t_epoch_us));
   };
   double dt = 0.0;
-  if (age(st.att, t_epoch_us, dt)) {
+  if (age(st.att, ep, dt)) {
     m.has_attitude = true;
     m.roll_rad = st.att.roll;
     m.pitch_rad = st.att.pitch;
     m.yaw_rad = st.att.yaw;
     m.attitude_dt_us = dt_of(st.att);
   }
-  if (age(st.alt, t_epoch_us, dt)) {
+  if (age(st.alt, ep, dt)) {
     m.has_altitude = true;
     m.z_m = st.alt.z;
     m.altitude_dt_us = dt_of(st.alt);
   }
-  if (age(st.base, t_epoch_us, dt)) {
+  if (age(st.base, ep, dt)) {
     m.has_base_range = true;
     m.base_range_m = st.base.r;
     m.base_range_dt_us = dt_of(st.base);
   }
   for (std::size_t j = 0; j < cfg_.n_robots && m.n_ranges < codec::kCoopMaxRanges; ++j) {
-    if (j == cfg_.self_index || !age(st.peer[j], t_epoch_us, dt)) continue;
+    if (j == cfg_.self_index || !age(st.peer[j], ep, dt)) continue;
     m.ranges[m.n_ranges++] = {static_cast<std::uint8_t>(cfg_.robots[j].robot_id), st.peer[j].r, dt_of(st.peer[j])};
   }
   // Image points go out as at their frame time, with dt at that time: the receiver widens
   // for the whole age from the frame (widening here as well would count it twice).
   for (std::size_t k = 0; k < st.n_img && m.n_image_points < codec::kCoopMaxImagePoints; ++k) {
     Interval u, v;
-    if (!image_at(st.img[k], t_epoch_us, u, v)) continue;
+    if (!image_at(st.img[k], ep, false, u, v)) continue;
     m.image_points[m.n_image_points++] = {static_cast<std::uint16_t>(st.img[k].landmark), st.img[k].u, st.img[k].v,
                                           dt_of(st.img[k])};
   }

@@ -11,6 +11,25 @@
 /// (the capture happened in [t_rx − max_latency, t_rx]). Bounds are rounded outward.
 /// Image points are widened by image_rate_px_per_s × their age (image_rate.hpp derives
 /// that rate); without a rate they are used only at their own frame time.
+///
+/// Time windows. Every stored sample has a capture window [t − slack, t]: own attitude,
+/// altitude and ranges [t_rx − max_latency_us, t_rx]; own image points
+/// [t_frame − camera_latency_us, t_frame] (a live camera stamps a frame when it is
+/// grabbed, after the exposure). The epoch itself may be uncertain too: assemble()'s
+/// epoch_slack_us says the true epoch instant lies in [t_epoch − slack, t_epoch]. A
+/// sample's worst age is the largest |e − c| over e in the epoch window and c in its
+/// capture window. The one exception: the own image points of the frame stamped t_epoch,
+/// when the epoch window is that frame's exposure window (epoch_slack_us ==
+/// camera_latency_us), were taken at the true epoch instant: age 0.
+///
+/// Teammates. The cooperative wire format (codec/coop.hpp, version 1) carries one time
+/// per sample, dt = the earliest possible capture minus the sender's t_epoch. The
+/// receiver rebuilds the window from the team-wide bounds of its own configuration:
+/// [T + dt, T + dt + max_latency_us] for attitude, altitude and ranges,
+/// [T + dt, T + dt + camera_latency_us] for image points. This assumes that every robot
+/// of the team runs with the same max_latency_us and camera_latency_us (a robot whose
+/// bound is larger makes the receiver's windows too short); own_message() and
+/// on_coop() then agree exactly: the receiver's window is the sender's.
 /// No heap; work per call is bounded by the capacities.
 #include <array>
 #include <cstddef>
@@ -45,7 +64,13 @@ struct AssemblerConfig {
   std::size_t self_index = 0;       ///< which robot this assembler runs on
   std::uint32_t base_node = 0;      ///< UWB node id of the base station
   std::uint64_t max_age_us = 200'000;      ///< samples older (or newer) than this are dropped
-  std::uint64_t max_latency_us = 5'000;    ///< transport latency bound (capture before arrival)
+  /// Transport latency bound (capture before arrival) of attitude, altitude and ranges;
+  /// team-wide: also the window of teammates' samples of those kinds (see the file comment).
+  std::uint64_t max_latency_us = 5'000;
+  /// Camera latency bound: the exposure of an own frame stamped t lies in [t − camera_latency_us,
+  /// t] (0: the stamp is the exposure time, e.g. replayed frames). Team-wide like
+  /// max_latency_us: also the window of teammates' image points.
+  std::uint64_t camera_latency_us = 0;
   double max_speed_mps = 2.0;       ///< horizontal + vertical speed bound of any robot
   double max_vertical_speed_mps = 1.0;  ///< vertical speed bound (widens altitude), m/s
   double max_angular_rate_rps = 1.0;    ///< angular rate bound (widens attitude), rad/s
@@ -92,19 +117,31 @@ class EpochAssembler {
   void on_altitude(const hal::AltitudeSample& s) noexcept;
   /// Keeps the UWB range s as the latest base or teammate range (unknown nodes counted, dropped).
   void on_range(const hal::RangeSample& s) noexcept;
-  /// Adds the own image point s (a newer frame time replaces older points; unknown landmarks are dropped).
+  /// Adds the own image point s, exposed in [s.t_sample_us − camera_latency_us, s.t_sample_us]
+  /// (a newer frame time replaces older points; unknown landmarks are dropped).
   void on_image_point(const hal::ImagePointSample& s) noexcept;
-  /// Takes teammate m's measurements as its latest (unknown robots are dropped; t_rx_us is not used).
+  /// Takes teammate m's measurements as its latest (unknown robots are dropped; t_rx_us is
+  /// not used). Each sample's capture window is rebuilt from its dt and the team-wide
+  /// max_latency_us / camera_latency_us (see the file comment).
   void on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us) noexcept;
 
-  /// Fills out for the epoch at t_epoch_us (host clock) from the current samples.
-  [[nodiscard]] AssembleStatus assemble(std::uint64_t t_epoch_us, Problem& out) noexcept;
-  /// This robot's own measurements at t_epoch_us, as intervals, for broadcasting. Each
-  /// interval is the one at its capture time and dt says when that was (the receiver
-  /// widens for age); image points are subject to the same age rule as in assemble().
+  /// Fills out for the epoch whose true instant lies in [t_epoch_us − epoch_slack_us,
+  /// t_epoch_us] (host clock) from the current samples: every interval contains the true
+  /// value at that instant, whichever it is. For a camera frame stamped t after its exposure,
+  /// call assemble(t, out, camera_latency_us): the frame's own image points are then at age 0
+  /// (the epoch is their exposure) and every other sample is aged against the whole window.
+  /// With epoch_slack_us = 0 the epoch is exactly t_epoch_us.
+  [[nodiscard]] AssembleStatus assemble(std::uint64_t t_epoch_us, Problem& out,
+                                        std::uint64_t epoch_slack_us = 0) noexcept;
+  /// This robot's own measurements at t_epoch_us (an exact instant), as intervals, for
+  /// broadcasting. Each interval is the one at its capture time and dt is the earliest
+  /// possible capture (window start) minus t_epoch_us; the receiver rebuilds the window
+  /// and widens for age. Image points are subject to the same age rule as in assemble().
   [[nodiscard]] codec::CoopMessage own_message(std::uint64_t t_epoch_us, std::uint16_t seq) noexcept;
   /// What was dropped so far.
   [[nodiscard]] const AssemblerCounters& counters() const noexcept { return counters_; }
+  /// The configuration it runs with.
+  [[nodiscard]] const AssemblerConfig& config() const noexcept { return cfg_; }
 
  private:
   struct Timed {
@@ -127,12 +164,18 @@ class EpochAssembler {
   };
   [[nodiscard]] int robot_of_node(std::uint32_t node) const noexcept;
   [[nodiscard]] int robot_of_id(std::int32_t id) const noexcept;
-  /// Worst |t_epoch - capture| of a sample, or false if stale.
-  [[nodiscard]] bool age(const Timed& s, std::uint64_t t_epoch_us, double& age_s) noexcept;
+  /// The epoch window [t_epoch_us - slack_us, t_epoch_us].
+  struct Epoch {
+    std::uint64_t t_us = 0;
+    std::uint64_t slack_us = 0;
+  };
+  /// Worst |e - c| of a sample (e in the epoch window, c in its capture window), or false if stale.
+  [[nodiscard]] bool age(const Timed& s, Epoch e, double& age_s) noexcept;
   /// age() plus the worst age in whole microseconds.
-  [[nodiscard]] bool age(const Timed& s, std::uint64_t t_epoch_us, double& age_s, std::uint64_t& worst_us) noexcept;
-  /// Image point im at t_epoch_us, widened for its age; false if not usable (stale or aged, counted).
-  [[nodiscard]] bool image_at(const Img& im, std::uint64_t t_epoch_us, Interval& u, Interval& v) noexcept;
+  [[nodiscard]] bool age(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us) noexcept;
+  /// Image point im at epoch e, widened for its age (none when same_instant: taken at the
+  /// true epoch instant); false if not usable (stale or aged, counted).
+  [[nodiscard]] bool image_at(const Img& im, Epoch e, bool same_instant, Interval& u, Interval& v) noexcept;
   void add_image(RobotState& st, std::int32_t landmark, const Interval& u, const Interval& v, std::uint64_t t_us,
                  std::uint64_t slack_us) noexcept;
 
