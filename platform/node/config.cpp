@@ -166,6 +166,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     else if (key == "max_angular_rate_rps") ok = nonneg(c.max_angular_rate_rps);
     else if (key == "max_age_ms") ok = positive(c.max_age_ms);
     else if (key == "max_latency_ms") ok = nonneg(c.max_latency_ms);
+    else if (key == "camera_latency_ms") ok = nonneg(c.camera_latency_ms);
     else if (key == "min_landmark_depth_m") ok = positive(c.min_landmark_depth_m);
     else if (key == "image_rate_px_s") {
       ok = nonneg(c.image_rate_px_s);
@@ -280,6 +281,7 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   a.base_node = c.base_node;
   a.max_age_us = static_cast<std::uint64_t>(c.max_age_ms * 1000.0);
   a.max_latency_us = static_cast<std::uint64_t>(c.max_latency_ms * 1000.0);
+  a.camera_latency_us = static_cast<std::uint64_t>(std::ceil(c.camera_latency_ms * 1000.0));  // a bound: up
   a.max_speed_mps = c.max_speed_mps;
   a.max_vertical_speed_mps = c.max_vertical_speed_mps;
   a.max_angular_rate_rps = c.max_angular_rate_rps;

@@ -55,7 +55,9 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
     }
     out.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
-  out.assemble = asm_.assemble(t_us, *problem_);
+  // An epoch with a frame is that frame's exposure, which lies in [t_us - camera latency,
+  // t_us]; the assembler ages the other samples against that whole window.
+  out.assemble = asm_.assemble(t_us, *problem_, image != nullptr ? asm_.config().camera_latency_us : 0);
   out.problem = problem_.get();
   problem_->solver.deadline_us = deadline_us;
   const auto t1 = std::chrono::steady_clock::now();

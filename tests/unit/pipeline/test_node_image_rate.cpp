@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "boundloc/node/frame_pipeline.hpp"
 #include "boundloc/node/node.hpp"
 #include "boundloc/pipeline/image_rate.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
@@ -102,6 +103,60 @@ TEST(NodeImageRate, UncheckedCameraGivesNoBound) {
   l->cam.domain_half_width = 0.0;  // as the node's fallback camera when the calibration fails
   EXPECT_FALSE(pipeline::image_rate_bound(image_rate_inputs(l->cfg, l->cam)).has_value());
   EXPECT_EQ(scene_rate(*l), 0.0);
+}
+
+TEST(NodeCameraLatency, KeyDefaultsToZeroAndIsChecked) {
+  const auto l = load("");
+  EXPECT_EQ(l->cfg.camera_latency_ms, 0.0);  // the bundled flight: frame times are exposures
+  auto scene = std::make_unique<Problem>();
+  auto a = std::make_unique<pipeline::AssemblerConfig>();
+  std::string e;
+  ASSERT_TRUE(build_scene(l->cfg, l->cam, l->map, *scene, *a, e)) << e;
+  EXPECT_EQ(a->camera_latency_us, 0u);
+  const auto live = load("camera_latency_ms = 33.3334\n");
+  ASSERT_TRUE(build_scene(live->cfg, live->cam, live->map, *scene, *a, e)) << e;
+  EXPECT_EQ(a->camera_latency_us, 33'334u);  // rounded up: a bound
+  NodeConfig c;
+  EXPECT_FALSE(parse_node_config("boundloc-node 1\ncamera_latency_ms = -1\n", "", c, e));
+  EXPECT_EQ(e, "line 2: camera_latency_ms: must be >= 0");
+}
+
+/// Width of robot 1's roll interval after one FramePipeline epoch at t_f (attitude received
+/// at t_f), with a (blank) frame or without.
+double roll_width(const std::string& extra, bool with_frame) {
+  const auto l = load(extra);
+  auto scene = std::make_unique<Problem>();
+  auto acfg = std::make_unique<pipeline::AssemblerConfig>();
+  std::string e;
+  EXPECT_TRUE(build_scene(l->cfg, l->cam, l->map, *scene, *acfg, e)) << e;
+  auto a = std::make_unique<pipeline::EpochAssembler>(*acfg, *scene);
+  FramePipeline pipe(*a, l->cam, l->map);
+  EXPECT_TRUE(pipe.init(l->cfg.pixel_bound_px, l->cfg.refine_edges, e)) << e;
+  const std::uint64_t t_f = 5'000'000;
+  hal::AttitudeSample s;
+  s.t_sample_us = s.t_rx_us = t_f;
+  a->on_attitude(s);
+  const cv::Mat blank(static_cast<int>(l->cam.height), static_cast<int>(l->cam.width), CV_8UC1, cv::Scalar(128));
+  hal::ManualClock clock;
+  EpochReport rep;
+  pipe.epoch(t_f, with_frame ? &blank : nullptr, clock, 0, rep);
+  EXPECT_EQ(rep.have_image, with_frame);
+  EXPECT_NE(rep.problem, nullptr);
+  return rep.problem != nullptr ? rep.problem->robots[0].prior[pose::kRoll].diam() : 0.0;
+}
+
+TEST(NodeCameraLatency, FrameEpochsAreAgedOverTheExposureWindowOthersAreExact) {
+  // max_latency_ms 30 and max_angular_rate_rps 0.5 in the bundled config.
+  const double w_lat = 2 * 0.5 * 0.030;
+  // GIVEN camera_latency_ms = 80: a frame's epoch is anywhere in [t_f - 80 ms, t_f]
+  const double frame = roll_width("camera_latency_ms = 80\n", true);
+  const double none = roll_width("camera_latency_ms = 80\n", false);
+  // THEN the attitude received at t_f is widened for 80 ms at the frame's epoch, for the
+  // 30 ms transport window at an exact epoch without a frame
+  EXPECT_NEAR(frame - none, 2 * 0.5 * 0.080 - w_lat, 1e-9);
+  // and with 0 (the bundled flight) both are as before: the 30 ms window only
+  EXPECT_NEAR(roll_width("", true), none, 1e-12);
+  EXPECT_NEAR(roll_width("", false), none, 1e-12);
 }
 
 }  // namespace

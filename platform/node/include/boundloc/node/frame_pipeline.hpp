@@ -46,6 +46,8 @@ class FramePipeline {
 
   /// Processes one epoch at t_us: if `image` is non-null, detects and feeds its image
   /// points (frame time t_us), then assembles and solves with `deadline_us` on `clock`.
+  /// With an image the epoch is the frame's exposure, in [t_us - camera_latency_us, t_us]
+  /// of the assembler's configuration; without one it is exactly t_us.
   void epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clock, std::uint64_t deadline_us,
              EpochReport& out);
 

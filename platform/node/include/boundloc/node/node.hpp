@@ -33,6 +33,11 @@
 ///     prior = xlo xhi ylo yhi zlo zhi rolllo rollhi pitchlo pitchhi yawlo yawhi  (all robots)
 ///     max_speed_mps = 1   max_vertical_speed_mps = 0.5   max_angular_rate_rps = 0.5
 ///     max_age_ms = 150   max_latency_ms = 30
+///     camera_latency_ms = 0        # the exposure of a frame stamped t lies in [t - this, t]:
+///                                  # > 0 for a live camera (V4L2 stamps at grab time, after
+///                                  # the exposure); 0 for replayed/aligned frames [0]. Like
+///                                  # max_latency_ms it must be the same on every robot of the
+///                                  # team (it also sizes the windows of teammates' samples)
 ///     min_landmark_depth_m = 0.3   # camera depth of any landmark in view at a frame time [0.3]
 ///     image_rate_px_s = 900        # bound on the undistorted pixel speed of a landmark in view
 ///                                  # (own and teammates' cameras), px/s [derived, see build_scene]
@@ -95,6 +100,7 @@ struct NodeConfig {
   bool prior_set = false;
   double max_speed_mps = 1.0, max_vertical_speed_mps = 0.5, max_angular_rate_rps = 0.5;
   double max_age_ms = 150, max_latency_ms = 30;
+  double camera_latency_ms = 0;  ///< frame exposure in [t_frame - this, t_frame]
   double min_landmark_depth_m = 0.3;
   bool image_rate_set = false;   ///< image_rate_px_s given: used instead of the derived bound
   double image_rate_px_s = 0.0;
