@@ -166,8 +166,8 @@ class EpochAssembler {
   [[nodiscard]] int robot_of_id(std::int32_t id) const noexcept;
   /// The epoch window [t_epoch_us - slack_us, t_epoch_us].
   struct Epoch {
-    std::uint64_t t_us = 0;
-    std::uint64_t slack_us = 0;
+    std::uint64_t t_us = 0;      ///< latest possible epoch instant (host clock)
+    std::uint64_t slack_us = 0;  ///< the instant lies in [t_us - slack_us, t_us]
   };
   /// Worst |e - c| of a sample (e in the epoch window, c in its capture window), or false if stale.
   [[nodiscard]] bool age(const Timed& s, Epoch e, double& age_s) noexcept;
