@@ -111,7 +111,12 @@ void legend_key(std::ostringstream& o, double lx, double ly, const std::string& 
       << "' stroke-width='1.2'/>";
   else
     o << "<line x1='" << num(lx) << "' y1='" << num(cy) << "' x2='" << num(lx + 14) << "' y2='" << num(cy)
-      << "' stroke='" << color << "' stroke-width='2'" << (kind == "dash" ? " stroke-dasharray='3,2'" : "") << "/>";
+      << "' stroke='" << color << "' stroke-width='2'"
+      << (kind == "dash" ? std::string(" stroke-dasharray='3,2'")
+                         : kind.rfind("line:", 0) == 0 && kind.size() > 5
+                               ? " stroke-dasharray='" + esc(kind.substr(5)) + "'"
+                               : std::string())
+      << "/>";
 }
 }  // namespace
 

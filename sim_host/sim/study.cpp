@@ -123,10 +123,23 @@ report::SvgPanel room_panel(const Room& room, const std::string& title) {
   report::SvgPanel p(room.x_min - 0.3, room.x_max + 0.3, room.y_min - 0.5, room.y_max + 0.3, title, "x (m)", "y (m)",
                      true);
   p.rect(room.x_min, room.x_max, room.y_min, room.y_max, "none", "#888", 0.0);
-  for (const auto& l : room.landmarks) p.marker(l[0], l[1], "s", "#2a2", 4);
+  for (std::size_t i = 0; i < room.landmarks.size(); ++i) {
+    const auto& l = room.landmarks[i];
+    p.marker(l[0], l[1], "s", "#2a2", 4);
+    p.text(l[0], l[1] - 0.28, "L" + std::to_string(i + 1), "#171", 10, "middle");
+  }
   p.marker(room.base[0], room.base[1], "+", "#000", 6);
   p.text(room.base[0] + 0.15, room.base[1] + 0.1, "base", "#000", 10);
+  p.compact_ticks(true);
+  p.tick_steps(1.0, 1.0);
+  p.legend_below(true);  // never over the data
   return p;
+}
+
+/// Legend entries of the room's fixed elements (after the data's own entries).
+void room_legend(report::SvgPanel& p) {
+  p.legend("landmark (known position)", "#2a2", "s");
+  p.legend("base station", "#000", "+");
 }
 
 void draw_boxes(report::SvgPanel& p, const RobotOutcome& r, const std::string& color) {
@@ -251,11 +264,15 @@ void Study::single() {
   body_.paragraph(t.str().substr(1));
   std::fprintf(out_, "%s", t.str().c_str());
   const Room room = paper_room();
-  report::SvgFigure f(1, 1, 620, 600);
-  auto& p = f.add(room_panel(room, "Fig. 3: single robot, 3 landmarks, 50 positions"));
+  report::SvgFigure f(1, 1, 620, 640);
+  f.title("Fig. 3: single robot, three landmarks, " + std::to_string(out.size()) + " test positions",
+          "Top view of the pose domain's subpaving (x, y) at each position, one solve each; epsilon " +
+              fmt(1000 * opt_.epsilon_m, 0) + " mm");
+  auto& p = f.add(room_panel(room, ""));
   for (const Outcome& o : out)
     if (!o.robots.empty()) draw_boxes(p, o.robots[0], "#1f5fbf");
   p.legend("subpaving (x, y)", "#1f5fbf", "rect");
+  room_legend(p);
   (void)f.write(fig("fig3_single.svg"));
   body_.image("figure 3", "fig3_single.svg");
 }
@@ -297,8 +314,12 @@ void Study::coop() {
                     "the spread of the errors, plus the epsilon effect the paper notes).");
   }
   const Room room = paper_room();
-  report::SvgFigure f(1, 1, 620, 600);
-  auto& p = f.add(room_panel(room, "Fig. 4: R1 fixed (blue, circled), R2 at the other positions (red)"));
+  report::SvgFigure f(1, 1, 620, 640);
+  const auto r1p = test_positions()[static_cast<std::size_t>(used[static_cast<std::size_t>(r1)])];
+  f.title("Fig. 4: two robots, full visibility",
+          "R1 fixed at (" + fmt(r1p[0], 1) + ", " + fmt(r1p[1], 1) +
+              ") m (blue, circled); R2 at each other position (red), one solve per pair");
+  auto& p = f.add(room_panel(room, ""));
   bool r1_drawn = false;
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (!keep[i] || out[i].robots.size() < 2) continue;
@@ -309,8 +330,10 @@ void Study::coop() {
       r1_drawn = true;
     }
   }
-  p.legend("R1", "#1f5fbf", "rect");
-  p.legend("R2", "#d62728", "rect");
+  p.legend("R1 subpaving (x, y)", "#1f5fbf", "rect");
+  p.legend("R1 true position", "#1f5fbf", "o");
+  p.legend("R2 subpavings", "#d62728", "rect");
+  room_legend(p);
   (void)f.write(fig("fig4_coop.svg"));
   body_.image("figure 4", "fig4_coop.svg");
 }
@@ -353,10 +376,17 @@ void Study::reduced() {
                   (ex.empty() ? "." : " (e.g. " + ex + ")."));
   std::fprintf(out_, "%sTwo-part domains of R2: %zu of %zu\n", t.str().c_str(), two_part, n);
   const Room room = paper_room();
-  report::SvgFigure f(2, 2, 520, 500);
+  report::SvgFigure f(2, 2, 520, 560);
+  f.title("Fig. 5: two robots, R2 sees one landmark (L2, the middle one)",
+          "R1 (blue, circled) sees the three landmarks; R2's subpaving (red) at each other test position; "
+          "one panel per position of R1");
   for (int r1 : r1s) {
     const auto pos = test_positions()[static_cast<std::size_t>(used[static_cast<std::size_t>(r1)])];
-    auto& p = f.add(room_panel(room, "Fig. 5: R1 at (" + fmt(pos[0], 1) + ", " + fmt(pos[1], 1) + "), R2 sees 1"));
+    auto& p = f.add(room_panel(room, "R1 at (" + fmt(pos[0], 1) + ", " + fmt(pos[1], 1) + ") m"));
+    p.legend("R1 subpaving", "#1f5fbf", "rect");
+    p.legend("R1 true position", "#1f5fbf", "o");
+    p.legend("R2 subpavings", "#d62728", "rect");
+    room_legend(p);
     bool drawn = false;
     for (std::size_t i = 0; i < out.size(); ++i) {
       if (cf[i].pos[0] != r1 || out[i].robots.size() < 2) continue;
@@ -405,6 +435,11 @@ void Study::estimates() {
   std::fprintf(out_, "Table III (both robots, full visibility)\n%sTable IV (R2, reduced visibility)\n%s",
                a.str().c_str(), b.str().c_str());
   report::SvgFigure f(2, 2, 520, 400);
+  f.row_heights({400, 448});  // the bottom row also holds the legend (three rows below the axes)
+  f.title("Fig. 6: cumulative distribution of the point-estimate errors, reduced visibility (" +
+              std::to_string(re.size()) + " configurations)",
+          "Fraction of configurations with an error up to the abscissa; axis cut at 1.5 x the largest 95th "
+          "percentile of the first three methods");
   const char* colors[kNumMethods] = {"#1f5fbf", "#000", "#d62728", "#2a2", "#999"};
   const char* dashes[kNumMethods] = {"2,3", "", "6,3", "1,2", "4,4"};
   for (int r = 0; r < 2; ++r)
@@ -414,9 +449,11 @@ void Study::estimates() {
         xmax = std::max(xmax, 1.5 * summarize(errors(re, r, m)[static_cast<std::size_t>(q)]).p95);
       if (!(xmax > 0)) xmax = 1;
       report::SvgPanel p(0, xmax, 0, 1.02,
-                         std::string("Fig. 6: R") + std::to_string(r + 1) + (q == 0 ? " horizontal" : " heading") +
-                             " error CDF",
-                         q == 0 ? "error (cm)" : "error (deg)", "fraction");
+                         std::string("R") + std::to_string(r + 1) + (q == 0 ? " horizontal" : " heading") +
+                             " error",
+                         q == 0 ? "horizontal error (cm)" : "heading error (deg)", "fraction of configurations");
+      p.compact_ticks(true);
+      p.tick_steps(0, 0.2);
       for (int m = 0; m < kNumMethods; ++m) {
         std::vector<double> xs, fs;
         report::ecdf(errors(re, r, m)[static_cast<std::size_t>(q)], xs, fs);
@@ -428,9 +465,9 @@ void Study::estimates() {
           sy.push_back(fs[i]);
         }
         p.line(sx, sy, colors[m], 1.5, dashes[m]);
-        p.legend(kMethods[m], colors[m]);
+        if (r == 1) p.legend(kMethods[m], colors[m], std::string("line:") + dashes[m]);
       }
-      p.legend_bottom(true);
+      p.legend_below(true);  // never over the curves
       f.add(p);
     }
   (void)f.write(fig("fig6_cdf.svg"));
@@ -536,7 +573,12 @@ void Study::trajectory() {
   std::fprintf(out_, "%s%s\n", t.str().c_str(), buf);
 
   report::SvgFigure f(3, 2, 480, 300);
-  const char* comp[3] = {"x (cm)", "y (cm)", "yaw (deg)"};
+  f.row_heights({300, 320});  // the bottom row also holds the legend below the axes
+  f.title("Fig. 8: trajectory campaign, pose domain bounds, CoB and EKF estimates minus the truth over time",
+          "Two robots flying along x at 10 Hz; shaded: epochs with a measurement beyond its bound (tracking "
+          "failure); gaps in the bounds: epochs proved inconsistent (empty)");
+  const char* comp[3] = {"x", "y", "yaw"};
+  const char* unit[3] = {"cm", "cm", "deg"};
   const std::size_t idx[3] = {pose::kX, pose::kY, pose::kYaw};
   for (std::size_t k = 0; k < 2; ++k)
     for (int c = 0; c < 3; ++c) {
@@ -558,8 +600,30 @@ void Study::trajectory() {
         if (r) ymax = std::max({ymax, std::fabs(lo.back()), std::fabs(hi.back())});
       }
       ymax = std::min(ymax * 1.1, c < 2 ? 80.0 : 10.0);
+      // Epochs where a curve leaves the panel (the EKF's peaks): named in the axis label.
+      std::string off;
+      double t_first = -1, t_last = -1, peak = 0;
+      bool only_ekf = true;
+      for (std::size_t i = 0; i < ts.size(); ++i) {
+        double a = 0;
+        for (double v : {lo[i], hi[i], cb[i], ek[i]})
+          if (std::isfinite(v)) a = std::max(a, std::fabs(v));
+        if (a <= ymax) continue;
+        for (double v : {lo[i], hi[i], cb[i]})
+          if (std::isfinite(v) && std::fabs(v) > ymax) only_ekf = false;
+        if (t_first < 0) t_first = ts[i];
+        t_last = ts[i];
+        peak = std::max(peak, a);
+      }
+      if (t_first >= 0)
+        off = std::string(only_ekf ? "; EKF" : "; curves") + " off scale at t = " + fmt(t_first, 1) + (t_last > t_first ? "-" + fmt(t_last, 1) : std::string()) +
+              " s (peak " + fmt(peak, 1) + " " + unit[c] + ")";
       report::SvgPanel p(0, ep.back().t_s, -ymax, ymax,
-                         "Fig. 8: R" + std::to_string(k + 1) + " " + comp[c] + " minus truth", "t (s)", comp[c]);
+                         "R" + std::to_string(k + 1) + " " + comp[c] + " minus truth", "t (s)" + off,
+                         std::string(comp[c]) + " error (" + unit[c] + ")");
+      p.compact_ticks(true);
+      p.tick_steps(ep.back().t_s >= 15.0 ? 5.0 : 0.0, 0);  // 5 s steps on the full 30 s flight
+      p.legend_below(true);
       for (const auto& e : ep)
         if (e.bound_violations) p.rect(e.t_s - 0.05, e.t_s + 0.05, -ymax, ymax, "#fc8", "none", 0.6);
       p.line(ts, lo, "#1f5fbf", 1.2);
@@ -568,10 +632,10 @@ void Study::trajectory() {
       p.line(ts, ek, "#d62728", 1.0, "4,2");
       std::vector<double> zero(ts.size(), 0.0);
       p.line(ts, zero, "#888", 0.6, "1,2");
-      if (k == 0 && c == 0) {
+      if (k == 1) {
         p.legend("domain bounds", "#1f5fbf");
         p.legend("CoB", "#000");
-        p.legend("EKF", "#d62728");
+        p.legend("EKF", "#d62728", "line:4,2");
         p.legend("bound violated", "#fc8", "rect");
       }
       f.add(p);

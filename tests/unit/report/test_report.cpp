@@ -82,3 +82,21 @@ TEST(Svg, CompactTicksTitleRowHeightsAndBand) {
   EXPECT_NE(s.find(">0.25</text>"), std::string::npos);   // second panel: legacy two decimals, step 0.25
   EXPECT_NE(s.find("Z' fill='#36c'"), std::string::npos);  // the band is a closed filled path
 }
+
+TEST(Svg, LegendKeyCarriesTheCurvesDashPattern) {
+  SvgPanel p(0, 1, 0, 1, "t", "x (m)", "y (m)");
+  p.line({0, 1}, {0, 1}, "#c00", 1.5, "6,3");
+  p.legend("dashed curve", "#c00", "line:6,3");
+  p.legend("plain curve", "#000", "line");
+  p.legend("bare prefix", "#00f", "line:");
+  p.legend_below(true);
+  const std::string s = p.render(0, 0, 400, 300);
+  // the curve and its key: two dash arrays 6,3; the plain and bare keys have none
+  std::size_t n = 0;
+  for (auto at = s.find("stroke-dasharray='6,3'"); at != std::string::npos; at = s.find("stroke-dasharray='6,3'", at + 1))
+    ++n;
+  EXPECT_EQ(n, 2u);
+  EXPECT_EQ(s.find("stroke-dasharray=''"), std::string::npos);
+  const auto key = s.rfind("<line", s.find(">dashed curve<"));
+  EXPECT_NE(s.substr(key, s.find("/>", key) - key).find("stroke-dasharray='6,3'"), std::string::npos);
+}

@@ -26,7 +26,8 @@ class SvgPanel {
   /// Text at (x, y); `anchor` "start" (default), "middle" or "end".
   void text(double x, double y, const std::string& s, const std::string& color = "#000", double size = 11.0,
             const std::string& anchor = "");
-  /// Legend entry; kind "line", "dash", "rect", or a marker shape ("o", ".", "s", "^", "x", "+").
+  /// Legend entry; kind "line", "dash", "line:<dasharray>" (a line with the dash pattern the curve
+  /// uses, e.g. "line:6,3"), "rect", or a marker shape ("o", ".", "s", "^", "x", "+").
   void legend(const std::string& label, const std::string& color, const std::string& kind = "line");
   /// Where the legend goes: top right (default) or bottom right of the plot area.
   void legend_bottom(bool bottom) { legend_bottom_ = bottom; }
