@@ -280,7 +280,7 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   a = pipeline::AssemblerConfig{};
   a.base_node = c.base_node;
   a.max_age_us = static_cast<std::uint64_t>(c.max_age_ms * 1000.0);
-  a.max_latency_us = static_cast<std::uint64_t>(c.max_latency_ms * 1000.0);
+  a.max_latency_us = static_cast<std::uint64_t>(std::ceil(c.max_latency_ms * 1000.0));  // a bound: up
   a.camera_latency_us = static_cast<std::uint64_t>(std::ceil(c.camera_latency_ms * 1000.0));  // a bound: up
   a.max_speed_mps = c.max_speed_mps;
   a.max_vertical_speed_mps = c.max_vertical_speed_mps;
