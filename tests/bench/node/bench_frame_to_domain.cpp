@@ -189,6 +189,15 @@ void feed(pipeline::EpochAssembler& a, const Event& e) {
   else if (const auto* c = std::get_if<std::pair<codec::CoopMessage, std::uint64_t>>(&e)) a.on_coop(c->first, c->second);
 }
 
+/// Plays the flight into a: the sensor samples untimed, `on_frame(frame)` at each frame.
+template <class OnFrame>
+void play(const Flight& f, pipeline::EpochAssembler& a, OnFrame&& on_frame) {
+  for (const Event& e : f.events) {
+    if (const auto* fi = std::get_if<std::size_t>(&e)) on_frame(f.frames[*fi], *fi);
+    else feed(a, e);
+  }
+}
+
 void add_robot_widths(const Result& r, double& wx_sum, double& n) {
   if (r.n_robots == 0 || r.robots[0].hull.is_empty()) return;
   wx_sum += r.robots[0].hull[pose::kX].diam();
@@ -258,15 +267,9 @@ void BM_AssembleSolve(benchmark::State& state) {
   for (auto _ : state) {
     auto a = std::make_unique<pipeline::EpochAssembler>(f.acfg, f.scene);  // fresh state, untimed
     double iter_s = 0;
-    for (const Event& e : f.events) {
-      const auto* fi = std::get_if<std::size_t>(&e);
-      if (fi == nullptr) {
-        feed(*a, e);
-        continue;
-      }
-      const Frame& fr = f.frames[*fi];
+    play(f, *a, [&](const Frame& fr, std::size_t fi) {
       const Stamp t0 = stamp();
-      for (const camera::ImagePoint& p : f.points[*fi]) {  // as FramePipeline::epoch
+      for (const camera::ImagePoint& p : f.points[fi]) {  // as FramePipeline::epoch
         hal::ImagePointSample s;
         s.t_sample_us = fr.t_us;
         s.t_rx_us = fr.t_us;
@@ -292,7 +295,7 @@ void BM_AssembleSolve(benchmark::State& state) {
         add_robot_widths(*result, wx, n_wx);
         boxes += static_cast<double>(result->stats.boxes_processed);
       }
-    }
+    });
     state.SetIterationTime(iter_s);
   }
   st.finish(state, f.frames.size());
@@ -316,13 +319,7 @@ void BM_FrameToDomain(benchmark::State& state) {
     if (!pipe->init(f.cfg.pixel_bound_px, f.cfg.refine_edges, err)) return state.SkipWithError(err.c_str());
     node::EpochReport rep;
     double iter_s = 0;
-    for (const Event& e : f.events) {
-      const auto* fi = std::get_if<std::size_t>(&e);
-      if (fi == nullptr) {
-        feed(*a, e);
-        continue;
-      }
-      const Frame& fr = f.frames[*fi];
+    play(f, *a, [&](const Frame& fr, std::size_t) {
       const Stamp t0 = stamp();
       const cv::Mat img = cv::imdecode(fr.jpeg, cv::IMREAD_GRAYSCALE);
       pipe->epoch(fr.t_us, img.empty() ? nullptr : &img, clock, /*deadline_us=*/0, rep);
@@ -330,7 +327,7 @@ void BM_FrameToDomain(benchmark::State& state) {
       bad += img.empty() || !rep.have_image ? 1 : 0;
       if (rep.status == SolveStatus::Infeasible) infeasible += 1;
       else add_robot_widths(*rep.result, wx, n_wx);
-    }
+    });
     state.SetIterationTime(iter_s);
   }
   st.finish(state, f.frames.size());
