@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,14 +33,18 @@ struct Text {
   double y = -1;  // -1: no y attribute (the rotated y-axis label)
 };
 
+/// Every <text ATTRS>BODY</text> of an SVG (no std::regex: GCC 12's <regex> trips
+/// -Wmaybe-uninitialized under the ASan build's -O2).
 std::vector<Text> texts(const std::string& s) {
   std::vector<Text> out;
-  static const std::regex re("<text([^>]*)>([^<]*)</text>");
-  static const std::regex ry(" y='([-0-9.]+)'");
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), re); it != std::sregex_iterator(); ++it) {
-    Text t{(*it)[1].str(), (*it)[2].str()};
-    std::smatch m;
-    if (std::regex_search(t.attrs, m, ry)) t.y = std::stod(m[1].str());
+  for (std::size_t p = s.find("<text"); p != std::string::npos; p = s.find("<text", p + 1)) {
+    const std::size_t gt = s.find('>', p);
+    const std::size_t end = gt == std::string::npos ? gt : s.find("</text>", gt);
+    if (end == std::string::npos) break;
+    Text t{s.substr(p + 5, gt - p - 5), s.substr(gt + 1, end - gt - 1)};
+    if (t.body.find('<') != std::string::npos) continue;  // not a plain text element
+    const std::size_t y = t.attrs.find(" y='");
+    if (y != std::string::npos) t.y = std::stod(t.attrs.substr(y + 4));
     out.push_back(t);
   }
   return out;
