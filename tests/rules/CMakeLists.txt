@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: Apache-2.0
+# The layering rules of DESIGN.md, checked on the tree (and on a tree that breaks
+# each rule, so the check itself is known to fail when it should).
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layering.Tree
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Layering.CatchesViolations
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_check_layering.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py)
+set_tests_properties(Layering.Tree Layering.CatchesViolations PROPERTIES LABELS "host-only")
