@@ -19,6 +19,11 @@ if(BOUNDLOC_BUILD_SHARED)
   set(BOUNDLOC_LIBRARY_TYPE SHARED)
 endif()
 
+# Outside data for tests and host tools (real AprilTag photographs, ITF1788 vectors,
+# the MILUV arena): the shared/ folder beside the checkout unless told otherwise.
+set(BOUNDLOC_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared test data (data/apriltag-test-images, data/itf1788, data/miluv-config)")
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

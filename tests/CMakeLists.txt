@@ -24,7 +24,7 @@ function(boundloc_add_gtest name)
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest_main boundloc_flags)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
-    BOUNDLOC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    BOUNDLOC_SHARED_DIR="${BOUNDLOC_SHARED_DIR}"
     BOUNDLOC_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)

@@ -15,6 +15,6 @@ target_link_libraries(boundloc_flight PUBLIC boundloc_node boundloc_replay bound
 add_executable(boundloc-flight-gen gen_main.cpp)
 target_link_libraries(boundloc-flight-gen PRIVATE boundloc_flight boundloc_flags)
 target_compile_definitions(boundloc-flight-gen PRIVATE
-  BOUNDLOC_DEFAULT_ARENA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/miluv-config")
+  BOUNDLOC_DEFAULT_ARENA_DIR="${BOUNDLOC_SHARED_DIR}/data/miluv-config")
 add_executable(boundloc-flight-replay replay_main.cpp)
 target_link_libraries(boundloc-flight-replay PRIVATE boundloc_flight boundloc_flags)

@@ -12,4 +12,4 @@ target_link_libraries(boundloc_render PUBLIC boundloc::core boundloc_camera open
 add_executable(boundloc-camera-eval camera_eval_main.cpp)
 target_link_libraries(boundloc-camera-eval PRIVATE boundloc_render boundloc_arena boundloc_flags)
 target_compile_definitions(boundloc-camera-eval PRIVATE
-  BOUNDLOC_DEFAULT_ARENA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/miluv-config")
+  BOUNDLOC_DEFAULT_ARENA_DIR="${BOUNDLOC_SHARED_DIR}/data/miluv-config")
