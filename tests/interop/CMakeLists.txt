@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-# Helper for the npm interoperability stage (tests/ci.d/51-issue5-interop.sh); host only.
+# Helper for the npm interoperability stage (tests/ci.d/51-npm-interop.sh); host only.
 find_package(nlohmann_json 3 QUIET)
 if(NOT CMAKE_CROSSCOMPILING AND nlohmann_json_FOUND)
   add_executable(mavlink_interop_tool mavlink_interop_tool.cpp)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Helper for the node-mavlink interoperability check (tests/ci.d/51-issue5-interop.sh):
+// Helper for the node-mavlink interoperability check (tests/ci.d/51-npm-interop.sh):
 //   mavlink_interop_tool encode OUT.bin OUT.json [SEED]  frames we encode + their field values
 //   mavlink_interop_tool decode IN.bin OUT.json          what our decoder makes of frames
 // Field names follow node-mavlink (camelCase); 64-bit integers are strings.
