@@ -19,13 +19,13 @@ need=(tests/interop/mavlink_interop_tool tests/interop/mcap_summary sim_host/rep
 have=1
 for b in "${need[@]}"; do [ -x "$bin/$b" ] || have=0; done
 if [ $have = 0 ]; then
-  bin=build/interop-issue5
+  bin=build/interop
   cmake -S . -B "$bin" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBOUNDLOC_BUILD_BENCH=OFF >/dev/null
   cmake --build "$bin" -j "$(nproc)" --target mavlink_interop_tool mcap_summary boundloc-synth-recording \
     boundloc-record boundloc-replay
 fi
 
-npmdir=build/npm-issue5
+npmdir=build/npm-interop
 mkdir -p "$npmdir"
 cp tests/interop/package.json tests/interop/package-lock.json tests/interop/*.mjs "$npmdir"/
 (cd "$npmdir" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
@@ -71,4 +71,4 @@ if [ "$n" != 200 ]; then
 fi
 echo "record -> replay: 50 captured frames, 200 range samples"
 passed=$((passed + 1))
-echo "issue5 interop: $passed passed, 0 failed"
+echo "npm interop: $passed passed, 0 failed"
