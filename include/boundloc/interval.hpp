@@ -317,6 +317,10 @@ class Interval {
   [[nodiscard]] static constexpr Interval entire() noexcept { return Interval(); }
   /// [lo, hi] taken as given: the caller promises lo <= hi or the empty pattern.
   [[nodiscard]] static constexpr Interval raw(double lo, double hi) noexcept { return Interval(lo, hi, Raw{}); }
+  /// A bounded-error measurement: every real within bound_abs of value,
+  /// [value - bound_abs, value + bound_abs] rounded outward. A NaN, infinite or
+  /// negative bound, or a non-finite value, gives the empty interval.
+  [[nodiscard]] static constexpr Interval measurement(double value, double bound_abs) noexcept;
 
   /// Lower bound (+inf when empty).
   [[nodiscard]] constexpr double lb() const noexcept { return lo_; }
@@ -430,6 +434,11 @@ constexpr bool narrow(Interval& x, const Interval& y) noexcept { return x.narrow
 [[nodiscard]] constexpr Interval operator-(const Interval& a, const Interval& b) noexcept {
   if (a.is_empty() || b.is_empty()) return Interval::empty();
   return Interval::raw(rnd::sub_down(a.lb(), b.ub()), rnd::sub_up(a.ub(), b.lb()));
+}
+
+constexpr Interval Interval::measurement(double value, double bound_abs) noexcept {
+  if (!(bound_abs >= 0.0) || bound_abs == kInf || !(value - value == 0.0)) return empty();
+  return raw(rnd::sub_down(value, bound_abs), rnd::add_up(value, bound_abs));
 }
 /// a * b, bounds rounded outward (empty if an operand is empty).
 [[nodiscard]] constexpr Interval operator*(const Interval& a, const Interval& b) noexcept {

@@ -162,7 +162,7 @@ namespace detail {
 /// Periodic inverse: x ∩ ∪_k (shift + k * period + branch) for the branches given,
 /// each an enclosure of one inverse branch's values. Leaves x unchanged when it is
 /// too wide or too far from zero for the enumeration of k to stay short.
-template <int NB>
+template <std::size_t NB>
 inline bool periodic_rev(Interval& x, const Interval (&branch)[NB], const Interval& period) noexcept {
   if (x.is_empty()) return false;
   if (x.is_unbounded() || x.diam() > 8.0 * period.ub() || x.mag() > 1e9) return true;
@@ -171,7 +171,7 @@ inline bool periodic_rev(Interval& x, const Interval (&branch)[NB], const Interv
   Interval r = Interval::empty();
   for (long long k = kmin; k <= kmax; ++k) {  // at most 14 values of k
     const Interval shift = Interval(static_cast<double>(k)) * period;
-    for (int b = 0; b < NB; ++b) r.unite(intersect(x, branch[b] + shift));
+    for (std::size_t b = 0; b < NB; ++b) r.unite(intersect(x, branch[b] + shift));
   }
   x = r;
   return !x.is_empty();

@@ -3,12 +3,29 @@
 /// \file
 /// One localisation epoch as a fixed-capacity value: camera, landmarks, base
 /// station, robots with prior boxes and measurements, ranges, solver settings.
-/// Frames and conventions are those of formats/problem-v1.md (paper section II):
-/// rotation R->W = Rz(yaw) * Ry(pitch) * Rx(roll); X_c = R_cam_robot * X_r + t_cam_robot;
-/// u = fx * X_c / Z_c + cx, v = fy * Y_c / Z_c + cy, Z_c > 0. Units: m, rad, px.
+/// Units: metres, radians, pixels.
+///
+/// Frames (the conventions of the problem-file format and of the paper, section II):
+/// - World W: right-handed, z up. The codecs that talk to an autopilot take W as
+///   x North, y West, z Up (NWU): a PX4/ArduPilot local NED position (n, e, d) is
+///   (x, y, z) = (n, -e, -d) in W, and a NED attitude (roll, pitch, yaw) is
+///   (roll, -pitch, -yaw) here.
+/// - Robot (body) R: x forward, y left, z up (FLU), origin at the UWB antenna / centre
+///   of gravity. PX4's body frame FRD is (x, -y, -z) of R.
+/// - Pose: x, y, z of R's origin in W and roll, pitch, yaw with the rotation
+///   R->W = Rz(yaw) * Ry(pitch) * Rx(roll). Yaw is periodic (an interval may cross
+///   +-pi); roll and pitch stay within (-pi/2, pi/2).
+/// - Camera C: optical axis z forward, x right, y down (computer-vision convention).
+///   A point X_r in R is X_c = R_cam_robot * X_r + t_cam_robot in C; the pinhole is
+///   u = fx * X_c / Z_c + cx, v = fy * Y_c / Z_c + cy with Z_c > 0, on undistorted
+///   pixels. t_cam_robot is the robot origin seen from the camera, in C; from the
+///   camera's position in R (the lever arm) it is -R_cam_robot * lever_arm: use
+///   Camera::mount().
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
+#include <type_traits>
 
 #include "boundloc/box.hpp"
 #include "boundloc/capacities.hpp"
@@ -43,8 +60,19 @@ struct Camera {
   std::int32_t height = 480;  ///< image height, pixels (informative)
   /// R_cam_robot, row-major: X_c = R_cam_robot * X_r + t_cam_robot. Default: forward-looking.
   std::array<double, 9> R_cam_robot{0, -1, 0, 0, 0, -1, 1, 0, 0};
-  /// t_cam_robot in C, metres.
+  /// t_cam_robot in C, metres (the robot origin in camera coordinates).
   std::array<double, 3> t_cam_robot{0, 0, 0};
+
+  /// Sets the extrinsics from the camera's orientation and its position in R: the
+  /// optical centre at lever_arm_r_m (metres, robot frame: x forward, y left, z up),
+  /// so t_cam_robot = -R_cam_robot * lever_arm_r_m.
+  constexpr void mount(const std::array<double, 9>& r_cam_robot, const std::array<double, 3>& lever_arm_r_m) noexcept {
+    R_cam_robot = r_cam_robot;
+    for (std::size_t i = 0; i < 3; ++i) {
+      t_cam_robot[i] = -(r_cam_robot[3 * i] * lever_arm_r_m[0] + r_cam_robot[3 * i + 1] * lever_arm_r_m[1] +
+                         r_cam_robot[3 * i + 2] * lever_arm_r_m[2]);
+    }
+  }
 };
 
 /// A surveyed landmark: identifier and a box for its position in W.
@@ -82,6 +110,15 @@ struct RobotInput {
     has_range_to_base = true;
     range_to_base_m = range_m;
   }
+  /// A plain number is not a measurement: say its bound, with
+  /// Interval::measurement(value, bound) or Interval(lo, hi).
+  template <class T>
+    requires std::is_arithmetic_v<T>
+  void set_range_to_base(T) = delete;
+  /// A plain number is not a measurement (see set_range_to_base).
+  template <class U, class V>
+    requires(std::is_arithmetic_v<U> || std::is_arithmetic_v<V>)
+  bool add_image_point(std::int32_t, U, V) = delete;
 };
 
 /// Range between the antennas of robots with ids a and b, metres.
@@ -178,6 +215,11 @@ struct ProblemCheck {
 [[nodiscard]] const char* to_string(ProblemError e) noexcept;
 /// Short name of a field ("robots[].image_points").
 [[nodiscard]] const char* to_string(ProblemField f) noexcept;
+/// Writes "what at where" with both indices, e.g. "unknown landmark id at
+/// robots[1].image_points[3]" or "prior component empty or not finite at
+/// robots[0].prior.yaw", NUL-terminated and truncated to out.size() - 1 characters.
+/// Returns the characters written (without the NUL); no heap.
+std::size_t describe(const ProblemCheck& check, std::span<char> out) noexcept;
 
 /// One localisation epoch (paper eq. 3). A plain value: fill it, validate(), solve.
 struct Problem {
@@ -198,6 +240,10 @@ struct Problem {
   [[nodiscard]] std::int32_t add_robot(std::int32_t id, const PoseBox& prior) noexcept;
   /// Appends an inter-robot range; false when full.
   [[nodiscard]] bool add_inter_range(std::int32_t a, std::int32_t b, Interval range_m) noexcept;
+  /// A plain number is not a measurement (see RobotInput::set_range_to_base).
+  template <class T>
+    requires std::is_arithmetic_v<T>
+  bool add_inter_range(std::int32_t, std::int32_t, T) = delete;
 
   /// Index of the landmark with this id, or -1.
   [[nodiscard]] std::int32_t find_landmark(std::int32_t id) const noexcept;

@@ -79,7 +79,8 @@ class Solver {
   void finish(Result& out) const noexcept;
 
   /// start(), step() until done or budget, finish(). Returns the status.
-  SolveStatus solve(const Problem& problem, WorkspaceView ws, const hal::Clock* clock, Result& out) noexcept;
+  [[nodiscard]] SolveStatus solve(const Problem& problem, WorkspaceView ws, const hal::Clock* clock,
+                                  Result& out) noexcept;
 
   /// Counters so far.
   [[nodiscard]] const SolveStats& stats() const noexcept { return stats_; }

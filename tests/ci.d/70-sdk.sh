@@ -21,6 +21,8 @@ qemu=(qemu-aarch64 -L "/usr/$triple")
 [ -e "/lib/$triple/libc.so.6" ] && [ -e /lib/ld-linux-aarch64.so.1 ] && qemu=(qemu-aarch64)
 aggr_host="-O3 -ffast-math -march=native -funroll-loops"
 aggr_a64="-O3 -ffast-math -mcpu=cortex-a76 -funroll-loops"
+# The consumer's own standard and strict warnings (the .pc files carry no -std).
+strict="-std=c++23 -Wall -Wextra -Wconversion -Wsign-conversion -Werror"
 consumer_src="tests/consumer/main.cpp tests/consumer/rigour_checks.cpp tests/consumer/alloc_count.cpp tests/consumer/api_rules.cpp"
 lib_opts=(-G Ninja -DCMAKE_BUILD_TYPE=Release -DBOUNDLOC_BUILD_TESTS=OFF -DBOUNDLOC_BUILD_SIM=OFF
           -DBOUNDLOC_BUILD_BENCH=OFF -DBOUNDLOC_WERROR=ON)
@@ -90,7 +92,7 @@ step "host: consumer via pkg-config and a plain compiler command"
 pc() { PKG_CONFIG_PATH="$1" PKG_CONFIG_SYSROOT_DIR='' pkg-config "${@:2}"; }
 read -r -a pc_flags <<<"$(pc "$B/host-prefix/lib/pkgconfig" --cflags --libs boundloc-platform)"
 # shellcheck disable=SC2086
-quiet g++ $aggr_host $consumer_src "${pc_flags[@]}" \
+quiet g++ $aggr_host $strict $consumer_src "${pc_flags[@]}" \
   -o "$B/consumer-pc-host"
 run_consumer "$B/consumer-pc-host"
 
@@ -99,7 +101,7 @@ if command -v clang++ >/dev/null; then
   # clang warns that -fno-fast-math overrides the -ffp-contract=fast of -ffast-math
   # (-Woverriding-t-option): that is the intended effect.
   # shellcheck disable=SC2086
-  quiet clang++ $aggr_host $consumer_src "${pc_flags[@]}" -o "$B/consumer-pc-clang"
+  quiet clang++ $aggr_host $strict $consumer_src "${pc_flags[@]}" -o "$B/consumer-pc-clang"
   run_consumer "$B/consumer-pc-clang"
 fi
 
@@ -130,6 +132,12 @@ step "host: every installed header compiles on its own (consumer flags, pkg-conf
 hdr_pc=boundloc-platform
 [ -f "$B/host-prefix/lib/pkgconfig/boundloc-camera.pc" ] && hdr_pc=boundloc-camera  # adds OpenCV
 read -r -a pc_cflags <<<"$(pc "$B/host-prefix/lib/pkgconfig" --cflags $hdr_pc)"
+# Our headers must be clean under the strict warnings on their own; OpenCV's folders
+# (boundloc-camera) are taken as system folders, as a consumer would.
+for i in "${!pc_cflags[@]}"; do
+  f=${pc_cflags[$i]}
+  [[ $f == -I* && $f != "-I$B/host-prefix/include" ]] && pc_cflags[$i]="-isystem${f#-I}"
+done
 headers=$(cd "$B/host-prefix/include" && find boundloc -name '*.hpp' | sort)
 n_hdr=0
 for h in $headers; do
@@ -139,7 +147,7 @@ for h in $headers; do
 done
 # shellcheck disable=SC2086
 printf '%s\n' "$B"/hdr_*.cpp | xargs -P "$jobs" -I{} sh -c \
-  "g++ $aggr_host -Wall -Wextra ${pc_cflags[*]} -fsyntax-only {} 2>>'$log.hdr' || { echo {}; cat {}; exit 255; }" \
+  "g++ $aggr_host $strict ${pc_cflags[*]} -fsyntax-only {} 2>>'$log.hdr' || { echo {}; cat {}; exit 255; }" \
   || { cat "$log.hdr"; fail "a public header does not compile on its own"; }
 echo "    $n_hdr headers"
 
@@ -199,7 +207,7 @@ if [ $cross = 1 ]; then
   step "arm64: consumer via pkg-config and $triple-g++, run under qemu"
   read -r -a pc_flags <<<"$(pc "$a64_libdir/pkgconfig" --cflags --libs boundloc-platform)"
   # shellcheck disable=SC2086
-  quiet $triple-g++ $aggr_a64 $consumer_src "${pc_flags[@]}" \
+  quiet $triple-g++ $aggr_a64 $strict $consumer_src "${pc_flags[@]}" \
     -o "$B/consumer-pc-a64"
   run_consumer "$B/consumer-pc-a64" qemu
 

@@ -7,6 +7,12 @@
 # floating-point options boundloc::core exports come after them and win.
 cmake_minimum_required(VERSION 3.22)
 project(boundloc_consumer VERSION 1.0 LANGUAGES CXX)
+# The consumer picks its own standard (boundloc needs C++20 or later) and strict
+# warnings: the public headers must compile clean under them.
+set(CONSUMER_CXX_STANDARD 23 CACHE STRING "C++ standard of the consumer")
+set(CMAKE_CXX_STANDARD ${CONSUMER_CXX_STANDARD})
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CONSUMER_WARNINGS -Wall -Wextra -Wconversion -Wsign-conversion -Werror)
 
 set(BOUNDLOC_SOURCE_DIR "" CACHE PATH "Build boundloc from this source tree (add_subdirectory) instead of find_package")
 option(CONSUMER_WITH_CAMERA "Also build camera_probe against boundloc::camera (needs OpenCV and AprilTag)" OFF)
@@ -23,7 +29,7 @@ else()
 endif()
 
 add_executable(boundloc_consumer main.cpp rigour_checks.cpp alloc_count.cpp api_rules.cpp)
-target_compile_options(boundloc_consumer PRIVATE -Wall -Wextra -Werror)
+target_compile_options(boundloc_consumer PRIVATE ${CONSUMER_WARNINGS})
 target_link_libraries(boundloc_consumer PRIVATE boundloc::core boundloc::platform)
 if(NOT BOUNDLOC_SOURCE_DIR)  # the headers must be those of the package version found
   target_compile_definitions(boundloc_consumer PRIVATE CONSUMER_PACKAGE_VERSION_MAJOR=${boundloc_VERSION_MAJOR}
@@ -35,7 +41,7 @@ add_test(NAME boundloc_consumer COMMAND boundloc_consumer)
 
 if(CONSUMER_WITH_CAMERA)
   add_executable(camera_probe camera_probe.cpp)
-  target_compile_options(camera_probe PRIVATE -Wall -Wextra -Werror)
+  target_compile_options(camera_probe PRIVATE ${CONSUMER_WARNINGS})
   target_link_libraries(camera_probe PRIVATE boundloc::camera)
   add_test(NAME camera_probe COMMAND camera_probe)
 endif()

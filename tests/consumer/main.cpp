@@ -115,8 +115,9 @@ int main() {
               boundloc::to_string(status), static_cast<unsigned long long>(g_result.stats.boxes_processed),
               static_cast<unsigned long long>(g_result.stats.solve_us), static_cast<unsigned long long>(allocs));
   if (status == boundloc::SolveStatus::InvalidProblem) {
-    std::printf("epoch: invalid problem: %s at %s[%d]\n", boundloc::to_string(g_result.check.error),
-                boundloc::to_string(g_result.check.field), g_result.check.index);
+    char why[96];
+    (void)boundloc::describe(g_result.check, why);
+    std::printf("epoch: invalid problem: %s\n", why);
     return 1;
   }
   if (status == boundloc::SolveStatus::Infeasible) {

@@ -47,7 +47,8 @@ void run(benchmark::State& state, test::Scenario sc, double eps, SearchMode mode
     if (const char* e = std::getenv("BOUNDLOC_BENCH_STOP_RATIO")) p.solver.stop_ratio = std::atof(e);
     if (const char* e = std::getenv("BOUNDLOC_BENCH_POLISH")) p.solver.polish_accepted = std::atoi(e) != 0;
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    const boundloc::SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
+    benchmark::DoNotOptimize(st);
     benchmark::DoNotOptimize(g_res.robots[0].hull);
     state.PauseTiming();
     boxes += static_cast<double>(g_res.stats.boxes_processed);

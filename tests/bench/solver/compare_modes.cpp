@@ -28,7 +28,7 @@ static void run(const Problem& p, const test::Truth& t, SearchMode mode, Project
   q.solver.projection = proj;
   Solver s;
   const auto t0 = std::chrono::steady_clock::now();
-  s.solve(q, g_ws.view(), nullptr, g_res);
+  (void)s.solve(q, g_ws.view(), nullptr, g_res);  // status checked through g_res
   a.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   a.boxes += static_cast<double>(g_res.stats.boxes_processed);
   for (std::size_t r = 0; r < t.n; ++r) {

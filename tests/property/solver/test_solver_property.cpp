@@ -57,7 +57,7 @@ TEST_P(Guarantee, TruthInsideHullAndOneBox) {
     ASSERT_TRUE(gen.make(c.sc, c.mode, i % 4 == 0 ? 0.03 : 0.06, p, truth));
     p.solver.epsilon_yaw_rad = p.solver.epsilon_m / 2.0;
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     expect_contains(g_res, truth, c.name, i);
     if (HasFailure()) return;
   }
@@ -110,7 +110,7 @@ TEST(GuaranteeJoint, JointModeEncloses) {
     p.solver.mode = SearchMode::Joint;
     p.solver.projection = i % 4 < 2 ? ProjectionContractor::Polar : ProjectionContractor::Both;
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     expect_contains(g_res, truth, "joint", i);
   }
 }
@@ -129,7 +129,7 @@ TEST(GuaranteeCameras, OffsetTiltedCameraAndWideYawPrior) {
     ASSERT_TRUE(gen.make(scs[i % 2], i % 2 ? ErrorMode::OnBounds : ErrorMode::Inside, 0.06, p, truth));
     ASSERT_TRUE(p.validate().ok());
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     expect_contains(g_res, truth, "camera", i);
     EXPECT_LT(g_res.robots[0].hull[pose::kX].diam(), 3.0);
   }
@@ -165,7 +165,7 @@ TEST(NoHeap, SolvingAllocatesNothing) {
     p.solver.deadline_us = 1000000;
     Solver s;
     test::AllocGuard guard;
-    s.solve(p, g_ws.view(), &clock, g_res);
+    (void)s.solve(p, g_ws.view(), &clock, g_res);  // status checked through g_res
     Solver s2;
     (void)s2.start(p, g_ws.view(), &clock);
     s2.step(3);

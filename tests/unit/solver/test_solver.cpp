@@ -75,7 +75,7 @@ TEST(Solver, StepByStepEndsLikeSolve) {
   test::Truth t;
   ASSERT_TRUE(gen.make(test::Scenario::TwoOneLandmark, test::ErrorMode::Inside, 0.06, p, t));
   Solver a;
-  a.solve(p, g_ws.view(), nullptr, g_res);
+  (void)a.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const PoseBox h1 = g_res.robots[1].hull;
   const auto n1 = g_res.stats.boxes_processed;
   Solver b;
@@ -139,7 +139,7 @@ TEST(Solver, BlindRobotYawIsNotBisected) {
   test::Truth t;
   ASSERT_TRUE(gen.make(test::Scenario::ThreeOneBlind, test::ErrorMode::Inside, 0.06, p, t));
   Solver s;
-  s.solve(p, g_ws.view(), nullptr, g_res);
+  (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const RobotResult& blind = g_res.robots[2];
   ASSERT_GT(blind.n_boxes, 0u);
   for (std::size_t i = 0; i < blind.n_boxes; ++i)
@@ -153,11 +153,11 @@ TEST(Solver, JointAndDecoupledAgreeOnAnEasyProblem) {
   test::Truth t;
   ASSERT_TRUE(gen.make(test::Scenario::TwoFull, test::ErrorMode::Zero, 0.06, p, t));
   Solver a;
-  a.solve(p, g_ws.view(), nullptr, g_res);
+  (void)a.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const PoseBox d0 = g_res.robots[0].hull;
   p.solver.mode = SearchMode::Joint;
   Solver b;
-  b.solve(p, g_ws.view(), nullptr, g_res);
+  (void)b.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const PoseBox j0 = g_res.robots[0].hull;
   EXPECT_TRUE(j0.contains(t.pose[0]));
   EXPECT_TRUE(d0.contains(t.pose[0]));
