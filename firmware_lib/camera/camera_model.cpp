@@ -7,6 +7,12 @@ namespace boundloc::camera {
 namespace {
 
 constexpr int kInjectivityGrid = 48;
+// Field-of-view proof: pieces per side of the square, bisection depth per piece,
+// and growth steps of the square beyond the sampled guess.
+constexpr int kFovPieces = 64;
+constexpr int kFovDepth = 8;
+constexpr int kFovGrowSteps = 12;
+constexpr double kFovFirstGrowth = 1.0 / 4096.0;
 constexpr int kMaxGrowSteps = 12;
 constexpr int kTightenSteps = 2;
 constexpr int kMaxNewtonSteps = 30;
@@ -39,6 +45,21 @@ J2 jacobian_i(const std::array<double, 5>& k, const Interval& x, const Interval&
   const Interval xy2 = two * x * y * Lp + two * p1 * x + two * p2 * y;
   return {L + two * sqr(x) * Lp + two * p1 * y + Interval(6.0) * p2 * x, xy2, xy2,
           L + two * sqr(y) * Lp + Interval(6.0) * p1 * y + two * p2 * x};
+}
+
+// D over a box: the natural extension intersected with the mean-value form
+// D(m) + J(X) (X - m) (per component, the mean-value theorem on the segment).
+I2 distort_enclose(const std::array<double, 5>& k, const Interval& x, const Interval& y) noexcept {
+  I2 nat = distort_i(k, x, y);
+  const Interval mx(x.mid()), my(y.mid());
+  const I2 dm = distort_i(k, mx, my);
+  const J2 J = jacobian_i(k, x, y);
+  const Interval ex = x - mx, ey = y - my;
+  const Interval mvx = dm.x + J.a * ex + J.b * ey, mvy = dm.y + J.c * ex + J.d * ey;
+  // Both contain the range; an empty meet could only come from a NaN: keep the natural form then.
+  if (nat.x.intersects(mvx)) nat.x.narrow(mvx);
+  if (nat.y.intersects(mvy)) nat.y.narrow(mvy);
+  return nat;
 }
 
 void distort_d(const std::array<double, 5>& k, double x, double y, double& xd, double& yd) noexcept {
@@ -112,45 +133,114 @@ bool CameraModel::undistort_normalized(double u_px, double v_px, double& x, doub
   return std::fabs(fxd - xd) + std::fabs(fyd - yd) < 1e-12;
 }
 
+namespace {
+
+// True when the pixel image of D over the normalised box x * y is proved to
+// miss the closed rectangle [u0, u1] x [v0, v1].
+bool image_misses(const CameraModel& c, const Interval& x, const Interval& y, double u0, double u1, double v0,
+                  double v1) noexcept {
+  const I2 d = distort_enclose(c.dist, x, y);
+  const Interval u = Interval(c.fx) * d.x + Interval(c.cx), v = Interval(c.fy) * d.y + Interval(c.cy);
+  return u.lb() > u1 || u.ub() < u0 || v.lb() > v1 || v.ub() < v0;
+}
+
+// True when D maps the whole boundary of the square [-t, t]^2 outside the
+// pixel rectangle: each side is cut into kFovPieces pieces, each piece bisected
+// (depth first, at most kFovDepth levels) until its interval image misses it.
+// Consecutive pieces share their end points, so the pieces cover every side.
+bool boundary_misses(const CameraModel& c, double t, double u0, double u1, double v0, double v1) noexcept {
+  struct Seg {
+    double lo, hi;
+    int depth;
+  };
+  for (int side = 0; side < 4; ++side) {
+    const double fixed = side % 2 == 0 ? t : -t;
+    for (int i = 0; i < kFovPieces; ++i) {
+      const double lo = i == 0 ? -t : -t + (2.0 * t) * i / kFovPieces;
+      const double hi = i + 1 == kFovPieces ? t : -t + (2.0 * t) * (i + 1) / kFovPieces;
+      std::array<Seg, kFovDepth + 2> stack{};
+      std::size_t n = 0;
+      stack[n++] = {lo, hi, 0};
+      while (n > 0) {  // at most 2^(kFovDepth + 1) evaluations per piece
+        const Seg s = stack[--n];
+        const Interval run(s.lo, s.hi), pt(fixed);
+        if (side < 2 ? image_misses(c, pt, run, u0, u1, v0, v1) : image_misses(c, run, pt, u0, u1, v0, v1)) continue;
+        if (s.depth == kFovDepth) return false;
+        const double m = 0.5 * s.lo + 0.5 * s.hi;
+        stack[n++] = {s.lo, m, s.depth + 1};
+        stack[n++] = {m, s.hi, s.depth + 1};
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 CameraError CameraModel::check_injective() noexcept {
   domain_half_width = 0.0;
+  fov_half_width = 0.0;
   if (!(std::isfinite(fx) && std::isfinite(fy) && fx > 0.0 && fy > 0.0 && std::isfinite(cx) && std::isfinite(cy)))
     return CameraError::BadIntrinsics;
   for (double k : dist)
     if (!std::isfinite(k)) return CameraError::BadDistortion;
   if (width == 0 || height == 0 || width > 100000 || height > 100000) return CameraError::BadSize;
-  // Field of view: undistort points along the image border (pixel edges at -0.5 and size - 0.5).
+  // The image rectangle R (pixel edges at -0.5 and size - 0.5).
   const double u0 = -0.5, u1 = static_cast<double>(width) - 0.5;
   const double v0 = -0.5, v1 = static_cast<double>(height) - 0.5;
+  if (is_pinhole()) {  // x = (u - cx) / fx exactly: the extreme is at a corner of R
+    const Interval Fx(fx), Fy(fy), Cx(cx), Cy(cy);
+    const double t = std::max(std::max(((Interval(u0) - Cx) / Fx).mag(), ((Interval(u1) - Cx) / Fx).mag()),
+                              std::max(((Interval(v0) - Cy) / Fy).mag(), ((Interval(v1) - Cy) / Fy).mag()));
+    fov_half_width = t;
+    domain_half_width = rnd::mul_up(t, kDomainMargin);
+    return CameraError::Ok;
+  }
+  // A guess: the numerically undistorted border, 65 points per side (not a bound).
   constexpr int kSteps = 64;
   double h = 0.0;
   for (int i = 0; i <= kSteps; ++i) {
-    const double t = static_cast<double>(i) / kSteps;
-    const double pts[4][2] = {{u0 + t * (u1 - u0), v0}, {u0 + t * (u1 - u0), v1},
-                              {u0, v0 + t * (v1 - v0)}, {u1, v0 + t * (v1 - v0)}};
+    const double s = static_cast<double>(i) / kSteps;
+    const double pts[4][2] = {{u0 + s * (u1 - u0), v0}, {u0 + s * (u1 - u0), v1},
+                              {u0, v0 + s * (v1 - v0)}, {u1, v0 + s * (v1 - v0)}};
     for (const auto& p : pts) {
       double x = 0, y = 0;
       if (!undistort_normalized(p[0], p[1], x, y)) return CameraError::BadDistortion;
       h = std::max(h, std::max(std::fabs(x), std::fabs(y)));
     }
   }
-  h *= kDomainMargin;
-  if (is_pinhole()) {
-    domain_half_width = h;
-    return CameraError::Ok;
+  // An anchor: a point whose image is proved inside R.
+  double ax = 0, ay = 0;
+  if (!undistort_normalized(0.5 * (u0 + u1), 0.5 * (v0 + v1), ax, ay)) return CameraError::BadDistortion;
+  {
+    const I2 d = distort_i(dist, Interval(ax), Interval(ay));
+    const Interval u = Interval(fx) * d.x + Interval(cx), v = Interval(fy) * d.y + Interval(cy);
+    if (!(u.lb() > u0 && u.ub() < u1 && v.lb() > v0 && v.ub() < v1)) return CameraError::BadDistortion;
   }
+  // The proof (see the file comment): D injective on S = [-m t, m t]^2 (m = kDomainMargin),
+  // D(boundary of T = [-t, t]^2) outside R, and the anchor in T; then every
+  // x in S with D(x) in R lies in T.
+  double t = 0.0;
+  double growth = kFovFirstGrowth;
+  for (int k = 0; k < kFovGrowSteps && t == 0.0; ++k, growth *= 2.0) {
+    const double c = rnd::mul_up(h, 1.0 + growth);
+    if (std::fabs(ax) < c && std::fabs(ay) < c && boundary_misses(*this, c, u0, u1, v0, v1)) t = c;
+  }
+  if (t == 0.0) return CameraError::BadDistortion;
+  const double hd = rnd::mul_up(t, kDomainMargin);
   // D is injective on the convex square when J + J^T is positive definite on it.
-  const double step = 2.0 * h / kInjectivityGrid;
+  const double step = 2.0 * hd / kInjectivityGrid;
   for (int i = 0; i < kInjectivityGrid; ++i) {
-    const Interval X(-h + i * step, i + 1 == kInjectivityGrid ? h : -h + (i + 1) * step);
+    const Interval X(-hd + i * step, i + 1 == kInjectivityGrid ? hd : -hd + (i + 1) * step);
     for (int j = 0; j < kInjectivityGrid; ++j) {
-      const Interval Y(-h + j * step, j + 1 == kInjectivityGrid ? h : -h + (j + 1) * step);
+      const Interval Y(-hd + j * step, j + 1 == kInjectivityGrid ? hd : -hd + (j + 1) * step);
       const J2 J = jacobian_i(dist, X, Y);
       const Interval s = (J.b + J.c) * Interval(0.5);
       if (!(J.a.lb() > 0.0) || !((J.a * J.d - sqr(s)).lb() > 0.0)) return CameraError::NotInjective;
     }
   }
-  domain_half_width = h;
+  fov_half_width = t;
+  domain_half_width = hd;
   return CameraError::Ok;
 }
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "boundloc/assert.hpp"
+
 namespace boundloc::camera {
 namespace {
 
@@ -16,6 +18,8 @@ constexpr double kMaxAbsCosCorner = 0.96;
 // Absolute slack, in pixels, for the rounding of the polygon clipping below
 // (coordinates below 1e5 px, a few dozen operations of relative error 1e-16).
 constexpr double kClipSlackPx = 1e-6;
+// Pieces of an edge in the sagitta bound (each enclosed in interval arithmetic).
+constexpr int kSagittaPieces = 16;  // a power of two: i / 16 is exact
 
 double cross(P2 o, P2 a, P2 b) noexcept { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 
@@ -65,71 +69,145 @@ std::size_t clip(std::array<P2, kMaxPoly>& a, std::size_t n, const std::array<P2
   return n;
 }
 
-// Sagitta, in distorted pixels, of the image of the straight edge between two
-// detected corners: the largest distance of the distorted image of the
-// undistorted segment from the chord. False if a corner cannot be undistorted.
-bool edge_sagitta(const CameraModel& cam, const std::array<double, 2>& a, const std::array<double, 2>& b,
-                  double& sagitta) noexcept {
-  sagitta = 0.0;
-  if (cam.is_pinhole()) return true;
-  double xa = 0, ya = 0, xb = 0, yb = 0;
-  if (!cam.undistort_normalized(a[0], a[1], xa, ya) || !cam.undistort_normalized(b[0], b[1], xb, yb)) return false;
-  const double cu = b[0] - a[0], cv = b[1] - a[1];
-  const double len = std::sqrt(cu * cu + cv * cv);
-  if (!(len > 0.0)) return true;
-  constexpr int kSamples = 8;
-  for (int i = 1; i < kSamples; ++i) {
-    const double t = static_cast<double>(i) / kSamples;
-    double xd = 0, yd = 0;
-    cam.distort_normalized(xa + t * (xb - xa), ya + t * (yb - ya), xd, yd);
-    const double du = cam.fx * xd + cam.cx - a[0], dv = cam.fy * yd + cam.cy - a[1];
-    sagitta = std::max(sagitta, std::fabs(du * cv - dv * cu) / len);
-  }
+// Polynomials in t of degree <= kPolyDegree with interval coefficients.
+constexpr std::size_t kPolyDegree = 7;
+using Poly = std::array<Interval, kPolyDegree + 1>;
+
+Poly poly(const Interval& c0, const Interval& c1 = Interval(0.0)) noexcept {
+  Poly p;
+  p.fill(Interval(0.0));
+  p[0] = c0;
+  p[1] = c1;
+  return p;
+}
+Poly add(const Poly& a, const Poly& b) noexcept {
+  Poly r;
+  for (std::size_t i = 0; i <= kPolyDegree; ++i) r[i] = a[i] + b[i];
+  return r;
+}
+Poly scale(const Poly& a, const Interval& c) noexcept {
+  Poly r;
+  for (std::size_t i = 0; i <= kPolyDegree; ++i) r[i] = a[i] * c;
+  return r;
+}
+// Product; the callers' degrees sum to at most kPolyDegree (asserted).
+Poly mul(const Poly& a, const Poly& b) noexcept {
+  Poly r = poly(Interval(0.0));
+  for (std::size_t i = 0; i <= kPolyDegree; ++i)
+    for (std::size_t j = 0; j <= kPolyDegree; ++j) {
+      if (a[i] == Interval(0.0) || b[j] == Interval(0.0)) continue;  // above the degree
+      BOUNDLOC_ASSERT(i + j <= kPolyDegree);
+      r[i + j] += a[i] * b[j];
+    }
+  return r;
+}
+// Coefficients q of p(t0 + s) = sum q_k s^k, enclosing those of every t0 in `t0`
+// (repeated synthetic division).
+Poly taylor_shift(const Poly& p, const Interval& t0) noexcept {
+  Poly q = p;
+  for (std::size_t i = 0; i < kPolyDegree; ++i)
+    for (std::size_t j = kPolyDegree; j-- > i;) q[j] += t0 * q[j + 1];
+  return q;
+}
+
+// |cos| and |sin| of the image angle at corner k (between the edges to k+1 and
+// to k-1), in interval arithmetic; false for a zero-length edge.
+bool corner_angle(const TagCorners& det, std::size_t k, Interval& abs_cos, Interval& abs_sin) noexcept {
+  const auto& p = det.corners_px[k];
+  const auto& q = det.corners_px[(k + 1) % 4];
+  const auto& r = det.corners_px[(k + 3) % 4];
+  const Interval ax = Interval(q[0]) - Interval(p[0]), ay = Interval(q[1]) - Interval(p[1]);
+  const Interval bx = Interval(r[0]) - Interval(p[0]), by = Interval(r[1]) - Interval(p[1]);
+  const Interval nn = sqrt((sqr(ax) + sqr(ay)) * (sqr(bx) + sqr(by)));
+  if (!(nn.lb() > 0.0) || nn.is_unbounded()) return false;
+  abs_cos = abs(ax * bx + ay * by) / nn;
+  abs_sin = abs(ax * by - ay * bx) / nn;
+  abs_cos.narrow(Interval(0.0, 1.0));
+  abs_sin.narrow(Interval(0.0, 1.0));
   return true;
 }
 
 }  // namespace
 
+bool edge_sagitta_bound(const CameraModel& cam, const std::array<double, 2>& a, const std::array<double, 2>& b,
+                        double& sagitta_px) noexcept {
+  sagitta_px = 0.0;
+  if (cam.is_pinhole()) return true;
+  // Numerical undistorted end points: the bound is for the edge between them,
+  // measured from the chord a-b, so their residual |D(x~a) - a| (about 1e-13 px)
+  // is inside it (f(0) below encloses it).
+  double pa[2], pb[2];
+  if (!cam.undistort_normalized(a[0], a[1], pa[0], pa[1]) || !cam.undistort_normalized(b[0], b[1], pb[0], pb[1]))
+    return false;
+  const Interval x0(pa[0]), y0(pa[1]), ex = Interval(pb[0]) - x0, ey = Interval(pb[1]) - y0;
+  const Interval a0(a[0]), a1(a[1]);
+  const Interval cu = Interval(b[0]) - a0, cv = Interval(b[1]) - a1;
+  const Interval len = sqrt(sqr(cu) + sqr(cv));
+  if (!(len.lb() > 0.0)) return true;  // coincident corners: no edge (refused by the angle check)
+  // Along x(t) = x~a + t (x~b - x~a), D is a polynomial of degree 7 in t, and so is
+  // f(t) = cross(chord, D(x(t)) - a) in pixels^2; the sagitta is max |f| / len over [0, 1].
+  const Interval k1(cam.dist[0]), k2(cam.dist[1]), p1(cam.dist[2]), p2(cam.dist[3]), k3(cam.dist[4]);
+  const Interval two(2.0);
+  const Poly X = poly(x0, ex), Y = poly(y0, ey);
+  const Poly r2 = add(mul(X, X), mul(Y, Y));
+  const Poly L = add(poly(Interval(1.0)), mul(r2, add(poly(k1), mul(r2, add(poly(k2), scale(r2, k3))))));
+  const Poly xy = mul(X, Y);
+  const Poly xd = add(add(mul(X, L), scale(xy, two * p1)), scale(add(r2, scale(mul(X, X), two)), p2));
+  const Poly yd = add(add(mul(Y, L), scale(add(r2, scale(mul(Y, Y), two)), p1)), scale(xy, two * p2));
+  Poly du = scale(xd, Interval(cam.fx)), dv = scale(yd, Interval(cam.fy));
+  du[0] += Interval(cam.cx) - a0;
+  dv[0] += Interval(cam.cy) - a1;
+  const Poly f = add(scale(du, cv), scale(dv, -cu));
+  // On each piece [tm - h, tm + h] of [0, 1]: the Taylor coefficients of f at tm
+  // (exact shift, in interval arithmetic), summed over s in [-h, h].
+  const Interval n(static_cast<double>(kSagittaPieces));
+  double worst = 0.0;
+  for (int i = 0; i < kSagittaPieces; ++i) {
+    const Interval T = Interval(static_cast<double>(i), static_cast<double>(i + 1)) / n;
+    const Interval tm(T.mid());
+    const Interval S = T - tm;
+    const Poly q = taylor_shift(f, tm);
+    Interval range = q[kPolyDegree];
+    for (std::size_t k = kPolyDegree; k-- > 0;) range = q[k] + S * range;
+    if (range.is_empty() || range.is_unbounded()) return false;
+    worst = std::max(worst, (Interval(range.mag()) / len).ub());
+  }
+  sagitta_px = worst;
+  return std::isfinite(worst);
+}
+
 bool curvature_allowance(const TagCorners& det, const CameraModel& cam, std::array<double, 4>& allowance_px) noexcept {
   std::array<double, 4> sag{};
   for (std::size_t k = 0; k < 4; ++k)
-    if (!edge_sagitta(cam, det.corners_px[k], det.corners_px[(k + 1) % 4], sag[k])) return false;
+    if (!edge_sagitta_bound(cam, det.corners_px[k], det.corners_px[(k + 1) % 4], sag[k])) return false;
   for (std::size_t k = 0; k < 4; ++k) {
     // Corner k joins edges k-1 (from corner k-1) and k (to corner k+1).
-    const auto& p = det.corners_px[k];
-    const auto& q = det.corners_px[(k + 1) % 4];
-    const auto& r = det.corners_px[(k + 3) % 4];
-    const double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
-    const double na = std::sqrt(ax * ax + ay * ay), nb = std::sqrt(bx * bx + by * by);
-    const double sin_angle = na > 0 && nb > 0 ? std::fabs(ax * by - ay * bx) / (na * nb) : 0.0;
-    const double s = sag[k] + sag[(k + 3) % 4];
-    if (s == 0.0) {
+    const Interval s = Interval(sag[k]) + Interval(sag[(k + 3) % 4]);
+    if (s.ub() == 0.0) {
       allowance_px[k] = 0.0;
       continue;
     }
-    if (!(sin_angle > 0.2)) return false;  // a corner sharper than ~12 degrees: no allowance is trustworthy
-    allowance_px[k] = s / sin_angle;
+    Interval abs_cos, abs_sin;
+    if (!corner_angle(det, k, abs_cos, abs_sin)) return false;
+    if (!(abs_sin.lb() > 0.2)) return false;  // a corner sharper than ~12 degrees: no allowance is trustworthy
+    allowance_px[k] = (s / abs_sin).ub();
   }
   return true;
 }
 
 TagPointsStatus corner_half_widths(const TagCorners& det, double pixel_bound_px, const CameraModel& cam,
                                    std::array<double, 4>& half_width_px) noexcept {
-  std::array<double, 4> angle_factor{};
+  std::array<Interval, 4> angle_factor{};
   for (std::size_t k = 0; k < 4; ++k) {
-    const auto& p = det.corners_px[k];
-    const auto& q = det.corners_px[(k + 1) % 4];
-    const auto& r = det.corners_px[(k + 3) % 4];
-    const double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
-    const double na = std::sqrt(ax * ax + ay * ay), nb = std::sqrt(bx * bx + by * by);
-    if (!(na > 0.0 && nb > 0.0)) return TagPointsStatus::BadGeometry;
-    const double abs_cos = std::fabs(ax * bx + ay * by) / (na * nb);
-    if (!(abs_cos < kMaxAbsCosCorner)) return TagPointsStatus::BadGeometry;
-    angle_factor[k] = 1.0 / std::sqrt(1.0 - abs_cos);
+    Interval abs_cos, abs_sin;
+    if (!corner_angle(det, k, abs_cos, abs_sin)) return TagPointsStatus::BadGeometry;
+    if (!(abs_cos.ub() < kMaxAbsCosCorner)) return TagPointsStatus::BadGeometry;
+    angle_factor[k] = Interval(1.0) / sqrt(Interval(1.0) - abs_cos);
   }
   std::array<double, 4> curv{};
   if (!curvature_allowance(det, cam, curv)) return TagPointsStatus::UndistortFailed;
-  for (std::size_t k = 0; k < 4; ++k) half_width_px[k] = pixel_bound_px * angle_factor[k] + curv[k];
+  for (std::size_t k = 0; k < 4; ++k)
+    half_width_px[k] = (Interval(pixel_bound_px) * angle_factor[k] + Interval(curv[k])).ub();
   return TagPointsStatus::Ok;
 }
 

@@ -20,11 +20,20 @@
 /// y in Y has exactly one preimage in X and all of them lie in K(X) (Krawczyk's
 /// theorem); X is grown from a first guess until that holds, then tightened
 /// by X <- K(X). Preimages outside X are excluded by check_injective(): D is
-/// injective on the square of half-width `domain_half_width` when the
+/// injective on the square S of half-width `domain_half_width` when the
 /// symmetric part of J is positive definite on it (checked with intervals on
 /// a grid at initialisation); the result is also required to lie in that
 /// domain. Hence the returned box contains the true undistorted point of every
 /// distorted point in the input box, rounding included.
+///
+/// The field of view (check_injective): with R the image rectangle in distorted
+/// pixels and T = [-t, t]^2 (t = `fov_half_width`, S = [-1.1 t, 1.1 t]^2), it
+/// proves in interval arithmetic that D maps the whole boundary of T outside R
+/// (each side in 64 pieces, bisected up to 8 times until the piece's interval
+/// image misses R: an enclosure of every point, not samples) and one point of
+/// T into R. D is injective on S, so D(boundary T) is a Jordan curve, R (connected,
+/// disjoint from it) lies inside it, and every x in S with D(x) in R lies in T.
+/// A sampled border (65 points per side) is only the first guess of t.
 
 #include <array>
 #include <cstdint>
@@ -49,6 +58,10 @@ struct CameraModel {
   /// Half-width, in normalised undistorted coordinates, of the square on which
   /// D is proved injective; set by check_injective(), 0 before.
   double domain_half_width = 0.0;
+  /// Half-width t of the proved field-of-view box: every x in the domain square
+  /// whose distorted pixel lies in the image lies in [-t, t]^2 (file comment);
+  /// domain_half_width = 1.1 t. Set by check_injective(), 0 before.
+  double fov_half_width = 0.0;
 
   /// True when all distortion coefficients are zero.
   [[nodiscard]] bool is_pinhole() const noexcept {
@@ -56,9 +69,10 @@ struct CameraModel {
       if (k != 0.0) return false;
     return true;
   }
-  /// Checks values (finite, f > 0, size > 0) and proves D injective over the
-  /// field of view (with a 10 % margin); sets domain_half_width. Init-time:
-  /// bounded work (a 48 x 48 grid of interval evaluations).
+  /// Checks values (finite, f > 0, size > 0), proves the field-of-view box
+  /// and D injective over it with a 10 % margin (file comment); sets
+  /// fov_half_width and domain_half_width. Init-time, bounded work: at most 12
+  /// candidate boxes of 4 x 64 x 2^9 interval evaluations, and a 48 x 48 grid.
   [[nodiscard]] CameraError check_injective() noexcept;
 
   /// Distortion of a normalised point (double, not rigorous: for simulation and guesses).

@@ -24,14 +24,26 @@ struct TagCorners {
 /// Outcome of tag_image_points() and corner_half_widths().
 enum class TagPointsStatus : std::uint8_t { Ok, BadInput, BadGeometry, UndistortFailed, NoCentre, CapacityFull };
 
+/// Upper bound, in distorted pixels, of the sagitta of the image of the
+/// straight undistorted edge between two detected corners a and b: the largest
+/// distance from the chord a-b of D(x), x on the segment between the numerical
+/// undistortions of a and b (their residual is inside the bound). Along the
+/// segment, the distance times |a-b| is a polynomial of degree 7 in the edge
+/// parameter t; its coefficients are computed in interval arithmetic, [0, 1] is
+/// cut into 16 pieces and each piece enclosed by the Taylor expansion at its
+/// midpoint, so the bound covers every point of the edge, rounding included.
+/// 0 for a pinhole camera; false if an end cannot be undistorted.
+[[nodiscard]] bool edge_sagitta_bound(const CameraModel& cam, const std::array<double, 2>& a,
+                                      const std::array<double, 2>& b, double& sagitta_px) noexcept;
+
 /// Extra half-width, per corner, for lens curvature: the detector fits straight
 /// lines to edges that the lens bends, which moves the corners. With s_a, s_b
-/// the sagittas (distorted pixels) of the images of the two straight edges at
-/// corner k and theta its angle in the image, allowance_k = (s_a + s_b) / sin(theta)
+/// the sagitta bounds (edge_sagitta_bound) of the two edges at corner k and
+/// theta its angle in the image, allowance_k = (s_a + s_b) / sin(theta)
 /// (a least-squares line through an arc of sagitta s lies within 2s/3 of the
-/// chord; the corner moves by the two lines' offsets over sin theta). Zero for
-/// a pinhole camera. False if a corner cannot be undistorted or an angle is
-/// below ~12 degrees.
+/// chord; the corner moves by the two lines' offsets over sin theta), rounded
+/// up. Zero for a pinhole camera. False if a corner cannot be undistorted or
+/// an angle is below ~12 degrees.
 [[nodiscard]] bool curvature_allowance(const TagCorners& det, const CameraModel& cam,
                                        std::array<double, 4>& allowance_px) noexcept;
 
@@ -39,9 +51,13 @@ enum class TagPointsStatus : std::uint8_t { Ok, BadInput, BadGeometry, Undistort
 /// right-angled corner, where it is the error of two edge lines crossing at
 /// 90 degrees; two lines with the same perpendicular errors crossing at angle
 /// theta move their intersection by up to 1 / sqrt(1 - |cos theta|) times more,
-/// so half_width_k = b / sqrt(1 - |cos theta_k|) + curvature_allowance_k.
-/// BadGeometry for a degenerate quad or a corner sharper than ~16 degrees,
-/// UndistortFailed if a corner cannot be undistorted; Ok otherwise.
+/// so half_width_k = b / sqrt(1 - |cos theta_k|) + curvature_allowance_k,
+/// evaluated in outward-rounded interval arithmetic (an upper bound).
+/// b itself is a modelling assumption (the detector's corner accuracy,
+/// measured, not proved: see DetectorConfig::pixel_bound_px and the
+/// integration guide's "Corner accuracy" section). BadGeometry for a
+/// degenerate quad or a corner sharper than ~16 degrees, UndistortFailed if a
+/// corner cannot be undistorted; Ok otherwise.
 [[nodiscard]] TagPointsStatus corner_half_widths(const TagCorners& det, double pixel_bound_px, const CameraModel& cam,
                                                  std::array<double, 4>& half_width_px) noexcept;
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "support/alloc_guard.hpp"
 
@@ -192,4 +193,66 @@ TEST(CameraModel, UndistortBoxContainsTruthMiluv) {
   EXPECT_EQ(cov.failed, 0);
   EXPECT_EQ(cov.covered, cov.n);
   EXPECT_LT(cov.mean_growth, 1.01);
+}
+
+namespace {
+
+// Largest |x|, |y| of the numerically undistorted image border, 10^5 points per side.
+double dense_border_extent(const bc::CameraModel& c, int n, int& failed) {
+  const double u0 = -0.5, u1 = c.width - 0.5, v0 = -0.5, v1 = c.height - 0.5;
+  double h = 0.0;
+  failed = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    const double pts[4][2] = {{u0 + t * (u1 - u0), v0}, {u0 + t * (u1 - u0), v1},
+                              {u0, v0 + t * (v1 - v0)}, {u1, v0 + t * (v1 - v0)}};
+    for (const auto& p : pts) {
+      double x = 0, y = 0;
+      if (!c.undistort_normalized(p[0], p[1], x, y)) {
+        ++failed;
+        continue;
+      }
+      h = std::max(h, std::max(std::fabs(x), std::fabs(y)));
+    }
+  }
+  return h;
+}
+
+// The field-of-view half-width the model claims (before the injectivity margin).
+double fov_extent(const bc::CameraModel& c) { return c.fov_half_width; }
+
+}  // namespace
+
+// Dense check of the field-of-view box: every one of 4 x 10^5 undistorted border
+// points lies in it. A lens with an off-centre principal point puts the extreme
+// border point between the 65 samples per side of a sampled bound.
+TEST(CameraModel, FovBoxCoversDenseBorder) {
+  std::vector<std::pair<const char*, bc::CameraModel>> lenses;
+  lenses.emplace_back("miluv", miluv());
+  lenses.emplace_back("barrel", barrel());
+  bc::CameraModel off = barrel();
+  off.fx = off.fy = 497.0;
+  off.cx = 333.6;
+  off.cy = 249.8;
+  off.dist = {-0.373419, -0.00654087, -0.000748231, -2.6273e-05, 0.0497421};
+  lenses.emplace_back("off-centre barrel", off);
+  bc::CameraModel pin = barrel();
+  pin.cx = 301.3;
+  pin.dist = {0.12, 0.02, 0.003, -0.002, 0.0};
+  lenses.emplace_back("pincushion", pin);
+  bc::CameraModel hole = barrel();
+  hole.dist = {};
+  lenses.emplace_back("pinhole", hole);
+  constexpr int kDense = 100000;
+  for (auto& [name, c] : lenses) {
+    ASSERT_EQ(c.check_injective(), bc::CameraError::Ok) << name;
+    int failed = 0;
+    const double dense = dense_border_extent(c, kDense, failed);
+    EXPECT_EQ(failed, 0) << name;
+    const double fov = fov_extent(c);
+    std::printf("%s: dense border extent %.9f, FOV box %.9f (ratio %.6f), domain %.6f, %d points per side\n", name,
+                dense, fov, fov / dense, c.domain_half_width, kDense);
+    EXPECT_GE(fov, dense) << name << ": a dense border point lies " << (dense / fov - 1) << " (relative) outside";
+    EXPECT_LT(fov, dense * 1.01) << name;
+  }
 }

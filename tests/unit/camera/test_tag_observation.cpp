@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "boundloc/camera/landmark_map.hpp"
 #include "support/alloc_guard.hpp"
@@ -154,4 +155,170 @@ TEST(TagObservation, PointsContainTruth) {
     EXPECT_EQ(covered, points);
     EXPECT_LT(no_centre, tags / 100);
   }
+}
+
+namespace {
+
+// Distance of the distorted image of the straight undistorted edge a-b from its
+// chord, at n - 1 interior points (double; the dense reference of the tests).
+double dense_sagitta(const bc::CameraModel& cam, const std::array<double, 2>& a, const std::array<double, 2>& b,
+                     int n) {
+  double xa = 0, ya = 0, xb = 0, yb = 0;
+  EXPECT_TRUE(cam.undistort_normalized(a[0], a[1], xa, ya) && cam.undistort_normalized(b[0], b[1], xb, yb));
+  const double cu = b[0] - a[0], cv = b[1] - a[1], len = std::sqrt(cu * cu + cv * cv);
+  double s = 0;
+  for (int i = 1; i < n; ++i) {
+    const double t = static_cast<double>(i) / n;
+    double xd = 0, yd = 0;
+    cam.distort_normalized(xa + t * (xb - xa), ya + t * (yb - ya), xd, yd);
+    const double du = cam.fx * xd + cam.cx - a[0], dv = cam.fy * yd + cam.cy - a[1];
+    s = std::max(s, std::fabs(du * cv - dv * cu) / len);
+  }
+  return s;
+}
+
+// The allowance of curvature_allowance() computed from dense sagittas.
+std::array<double, 4> dense_allowance(const bc::TagCorners& d, const bc::CameraModel& cam, int n) {
+  std::array<double, 4> sag{}, out{};
+  for (std::size_t k = 0; k < 4; ++k) sag[k] = dense_sagitta(cam, d.corners_px[k], d.corners_px[(k + 1) % 4], n);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& p = d.corners_px[k];
+    const auto& q = d.corners_px[(k + 1) % 4];
+    const auto& r = d.corners_px[(k + 3) % 4];
+    const double ax = q[0] - p[0], ay = q[1] - p[1], bx = r[0] - p[0], by = r[1] - p[1];
+    const double sin_angle = std::fabs(ax * by - ay * bx) / (std::hypot(ax, ay) * std::hypot(bx, by));
+    out[k] = (sag[k] + sag[(k + 3) % 4]) / sin_angle;
+  }
+  return out;
+}
+
+}  // namespace
+
+// A wide-angle lens and a large tag whose edges bend asymmetrically: the
+// extreme of an edge's sagitta falls between 8 samples. The allowance must
+// cover the dense (10^5 points per edge) allowance.
+TEST(TagObservation, CurvatureAllowanceCoversDenseSamples) {
+  bc::CameraModel c;
+  c.fx = c.fy = 219.16389119210106;
+  c.cx = 326.41163081563803;
+  c.cy = 205.95883741853208;
+  c.dist = {-0.23871504539565971, 0.071185121885002367, 0.0027832154775190134, 0.0024809430939110311,
+            0.010539495065144134};
+  c.width = 640;
+  c.height = 480;
+  ASSERT_EQ(c.check_injective(), bc::CameraError::Ok);
+  bc::TagCorners d;
+  d.corners_px = {{{550.33771931521733, 260.35277123624951},
+                   {327.07185420447826, 285.23960975429651},
+                   {302.1850156864312, 61.973744643557367},
+                   {525.45088079717038, 37.086906125510296}}};
+  std::array<double, 4> al{};
+  ASSERT_TRUE(bc::curvature_allowance(d, c, al));
+  const std::array<double, 4> dense = dense_allowance(d, c, 100000);
+  for (std::size_t k = 0; k < 4; ++k) {
+    std::printf("corner %zu: allowance %.4f px, dense %.4f px (ratio %.4f)\n", k, al[k], dense[k], al[k] / dense[k]);
+    EXPECT_GE(al[k], dense[k]) << "corner " << k;
+  }
+}
+
+// Corner half-widths are upper bounds, rounding included: against a long double
+// evaluation of b / sqrt(1 - |cos theta|) (pinhole: no curvature term).
+TEST(TagObservation, HalfWidthsRoundUp) {
+  const bc::CameraModel pin = lens(false);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> U(-1, 1);
+  int n = 0, below = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    bc::TagCorners d;
+    const double cu = 320 + 100 * U(rng), cv = 240 + 80 * U(rng);
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double a = 0.5 * M_PI * static_cast<double>(k) + 0.4 * U(rng), r = 40 + 20 * U(rng);
+      d.corners_px[k] = {cu + r * std::cos(a), cv + r * std::sin(a)};
+    }
+    const double b = 1.0 + 0.5 * (U(rng) + 1);
+    std::array<double, 4> hw{};
+    if (bc::corner_half_widths(d, b, pin, hw) != bc::TagPointsStatus::Ok) continue;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const auto& p = d.corners_px[k];
+      const auto& q = d.corners_px[(k + 1) % 4];
+      const auto& r = d.corners_px[(k + 3) % 4];
+      const long double ax = (long double)q[0] - p[0], ay = (long double)q[1] - p[1];
+      const long double bx = (long double)r[0] - p[0], by = (long double)r[1] - p[1];
+      const long double c = std::fabs(ax * bx + ay * by) / std::sqrt((ax * ax + ay * ay) * (bx * bx + by * by));
+      const long double ref = (long double)b / std::sqrt(1.0L - c);
+      ++n;
+      if ((long double)hw[k] < ref * (1.0L - 1e-18L)) {
+        ++below;
+        worst = std::max(worst, static_cast<double>((ref - hw[k]) / ref));
+      }
+    }
+  }
+  std::printf("%d corners, %d half-widths below the long double value (worst relative %.3g)\n", n, below, worst);
+  EXPECT_GT(n, 4000);
+  EXPECT_EQ(below, 0);
+}
+
+// Property: random tags under three lenses; every edge's sagitta bound covers
+// the dense sagitta (10^5 points per edge), and is close to it.
+TEST(TagObservation, SagittaBoundCoversDenseSamples) {
+  std::vector<bc::CameraModel> cams;
+  cams.push_back(lens(true));
+  bc::CameraModel wide = lens(true);
+  wide.fx = wide.fy = 219.16389119210106;
+  wide.cx = 326.41163081563803;
+  wide.cy = 205.95883741853208;
+  wide.dist = {-0.23871504539565971, 0.071185121885002367, 0.0027832154775190134, 0.0024809430939110311,
+               0.010539495065144134};
+  ASSERT_EQ(wide.check_injective(), bc::CameraError::Ok);
+  cams.push_back(wide);
+  bc::CameraModel pin = lens(true);
+  pin.dist = {0.12, 0.02, 0.003, -0.002, 0.0};
+  ASSERT_EQ(pin.check_injective(), bc::CameraError::Ok);
+  cams.push_back(pin);
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> U(0, 1);
+  constexpr int kDense = 100000;
+  int edges = 0, missed = 0;
+  double worst_ratio = 0, sum_ratio = 0, worst_vs_old = 0, sum_vs_old = 0, worst_abs = 0;
+  for (std::size_t ci = 0; ci < cams.size(); ++ci) {
+    const bc::CameraModel& c = cams[ci];
+    for (int trial = 0; trial < 40; ++trial) {
+      bc::TagCorners d;
+      const double cu = 640 * U(rng), cv = 480 * U(rng), r = 20 + 150 * U(rng), a0 = 6.3 * U(rng);
+      bool inside = true;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const double a = a0 + 0.5 * M_PI * static_cast<double>(k) + 0.3 * (U(rng) - 0.5);
+        d.corners_px[k] = {cu + r * std::cos(a), cv + r * std::sin(a)};
+        inside &= d.corners_px[k][0] > 0 && d.corners_px[k][0] < 639 && d.corners_px[k][1] > 0 &&
+                  d.corners_px[k][1] < 479;
+      }
+      if (!inside) continue;
+      for (std::size_t k = 0; k < 4; ++k) {
+        const auto& a = d.corners_px[k];
+        const auto& b = d.corners_px[(k + 1) % 4];
+        double s = 0;
+        ASSERT_TRUE(bc::edge_sagitta_bound(c, a, b, s));
+        const double dense = dense_sagitta(c, a, b, kDense), old = dense_sagitta(c, a, b, 8);
+        ++edges;
+        if (!(s >= dense)) {
+          ++missed;
+          ADD_FAILURE() << "lens " << ci << " trial " << trial << " edge " << k << ": bound " << s << " < dense "
+                        << dense;
+        }
+        const double ratio = (s + 1e-3) / (dense + 1e-3), vs_old = (s + 1e-3) / (old + 1e-3);  // 1e-3 px: no 0/0
+        worst_ratio = std::max(worst_ratio, ratio);
+        worst_vs_old = std::max(worst_vs_old, vs_old);
+        worst_abs = std::max(worst_abs, s - dense);
+        sum_ratio += ratio;
+        sum_vs_old += vs_old;
+      }
+    }
+  }
+  std::printf("%d edges, %d points each: %d bounds below the dense sagitta; bound / dense mean %.4f worst %.4f "
+              "(worst excess %.4f px); bound / 8-sample value mean %.4f worst %.4f\n",
+              edges, kDense, missed, sum_ratio / edges, worst_ratio, worst_abs, sum_vs_old / edges, worst_vs_old);
+  EXPECT_GT(edges, 200);
+  EXPECT_EQ(missed, 0);
+  EXPECT_LT(worst_ratio, 1.5);
 }
