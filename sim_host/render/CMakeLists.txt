@@ -13,3 +13,12 @@ add_executable(boundloc-camera-eval camera_eval_main.cpp)
 target_link_libraries(boundloc-camera-eval PRIVATE boundloc_render boundloc_arena boundloc_flags)
 target_compile_definitions(boundloc-camera-eval PRIVATE
   BOUNDLOC_DEFAULT_ARENA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/miluv-config")
+
+# boundloc-corner-accuracy: the detector's corner error on an integrator's images (needs imgcodecs).
+if(TARGET opencv_imgcodecs)
+  add_library(boundloc_corner_accuracy STATIC corner_accuracy.cpp)
+  target_include_directories(boundloc_corner_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(boundloc_corner_accuracy PUBLIC boundloc_camera opencv_core PRIVATE boundloc_flags)
+  add_executable(boundloc-corner-accuracy corner_accuracy_main.cpp)
+  target_link_libraries(boundloc-corner-accuracy PRIVATE boundloc_corner_accuracy opencv_imgcodecs boundloc_flags)
+endif()

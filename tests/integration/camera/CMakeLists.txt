@@ -11,3 +11,11 @@ boundloc_add_gtest(test_camera_integration
   LIBS boundloc_camera boundloc_render boundloc_arena opencv_imgcodecs opencv_videoio opencv_calib3d
        ${BOUNDLOC_APRILTAG_TARGET}
   LABELS host-only TIMEOUT 300)
+
+if(TARGET boundloc-corner-accuracy)
+  boundloc_add_gtest(test_corner_accuracy SOURCES test_corner_accuracy.cpp LIBS boundloc_corner_accuracy
+    LABELS host-only TIMEOUT 120)
+  target_compile_definitions(test_corner_accuracy PRIVATE
+    BOUNDLOC_CORNER_ACCURACY_EXE="$<TARGET_FILE:boundloc-corner-accuracy>")
+  add_dependencies(test_corner_accuracy boundloc-corner-accuracy)
+endif()
