@@ -3,6 +3,15 @@
 /// \file
 /// From one detected tag (four distorted corner pixels) to bounded-error
 /// undistorted image points of its corners and centre. Pure; no heap.
+///
+/// What is proved and what is assumed: given the detector's corner accuracy
+/// b (`pixel_bound_px`: every detected corner within b per coordinate of the
+/// corner of the detector's straight-edge model, at a right angle), the
+/// half-widths, the curvature allowance and the undistortion below are
+/// rigorous (interval arithmetic over whole edges, outward rounding). b itself
+/// is a modelling assumption, measured on images, not a theorem: see
+/// platform::camera::DetectorConfig::pixel_bound_px for what was measured, and
+/// `boundloc-corner-accuracy` to measure it for your camera.
 
 #include <array>
 #include <cstdint>

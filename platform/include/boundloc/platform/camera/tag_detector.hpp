@@ -33,9 +33,20 @@ struct DetectorConfig {
   float min_decision_margin = 30.0f;  ///< reject weak decodes
   double min_side_px = 20.0;     ///< reject tags whose shortest side is shorter (pixels)
   double border_margin_px = 2.0; ///< reject tags whose white border comes closer than this to the image edge
-  /// Half-width of each corner's pixel box in the distorted image (pixels).
-  /// The validated minimum is kMinBoundNoRefinePx (refine_edges = false) or
-  /// kMinBoundRefinePx (true); see notes/issue-6.md for the measurements.
+  /// Half-width of each corner's pixel box in the distorted image (pixels), at a
+  /// right-angled corner: the detector's corner accuracy. A modelling
+  /// assumption, measured, not proved; every guarantee downstream holds only
+  /// while it holds. Measured: on rendered frames with exact truth (the flight
+  /// defaults above, blur <= 2 px, noise <= 8 grey levels, tags >= 20 px) p99
+  /// 0.58 px, worst 2.6 px at an oblique corner, all inside the half-widths of
+  /// corner_half_widths() (docs/notes/issue-6.md); on the three real photos of
+  /// ../shared/data/apriltag-test-images (47 tags) against the library's own
+  /// reference detections, with the references' settings (decimate 1, sigma 0,
+  /// no refinement, hamming <= 2, no size/margin/border filter), worst 0.139 px
+  /// (agreement with the library, not with surveyed corners). The validated
+  /// minimum is kMinBoundNoRefinePx (refine_edges = false) or kMinBoundRefinePx
+  /// (true). Measure your own camera with `boundloc-corner-accuracy`
+  /// (docs/integration-guide.md, section 10).
   double pixel_bound_px = 1.5;
 
   static constexpr double kMinBoundNoRefinePx = 1.5;  ///< validated minimum pixel_bound_px without edge refinement, pixels

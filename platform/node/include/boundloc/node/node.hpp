@@ -26,7 +26,11 @@
 ///     landmarks = map.txt          # boundloc-landmarks 1 file
 ///     camera_rotation = 0 -1 0 0 0 -1 1 0 0  # R_cam_robot, row-major [forward-looking]
 ///     camera_translation = 0 0 0   # t_cam_robot (m)
-///     pixel_bound_px = 1.5         # detector corner bound [1.5]
+///     pixel_bound_px = 1.5         # detector corner bound [1.5]: an assumption, measured, not
+///                                  # proved (0.139 px worst on the shared real photos against
+///                                  # the library's references; p99 0.58 px, worst 2.6 px on
+///                                  # rendered frames); >= 1.5 (1.0 with refine_edges). Measure
+///                                  # yours: boundloc-corner-accuracy (integration guide, 10)
 ///     refine_edges = 0             # [0]
 ///     range_bound_m = 0.05   attitude_bound_rad = 0.01   altitude_bound_m = 0.03
 ///     altitude = local_up | relative | ground_clearance | range_down  [local_up]
