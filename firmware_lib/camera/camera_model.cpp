@@ -247,12 +247,14 @@ CameraError CameraModel::check_injective() noexcept {
 bool CameraModel::undistort_box(const Interval& u_px, const Interval& v_px, Interval& und_u_px,
                                 Interval& und_v_px) const noexcept {
   if (!(domain_half_width > 0.0) || !finite_nonempty(u_px) || !finite_nonempty(v_px)) return false;
-  if (is_pinhole()) {
+  const Interval Fx(fx), Fy(fy), Cx(cx), Cy(cy);
+  if (is_pinhole()) {  // the identity, kept inside the domain like the distorted case
+    const Interval x = (u_px - Cx) / Fx, y = (v_px - Cy) / Fy, H(-domain_half_width, domain_half_width);
+    if (!(x.is_subset(H) && y.is_subset(H))) return false;
     und_u_px = u_px;
     und_v_px = v_px;
     return true;
   }
-  const Interval Fx(fx), Fy(fy), Cx(cx), Cy(cy);
   const Interval Yx = (u_px - Cx) / Fx;
   const Interval Yy = (v_px - Cy) / Fy;
   double x0 = 0, y0 = 0;

@@ -85,7 +85,8 @@ struct CameraModel {
 
   /// Rigorous enclosure of the undistorted pixel coordinates of every point
   /// of the distorted pixel box u_px x v_px (see file comment). Needs
-  /// check_injective() to have succeeded. Returns false (outputs untouched)
+  /// check_injective() to have succeeded (a pinhole camera: the identity,
+  /// also only inside the domain). Returns false (outputs untouched)
   /// when the box cannot be enclosed: it leaves the proved domain, or the
   /// Krawczyk test fails within a bounded number (12) of growth steps.
   [[nodiscard]] bool undistort_box(const Interval& u_px, const Interval& v_px, Interval& und_u_px,

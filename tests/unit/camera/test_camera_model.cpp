@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "dense_count.hpp"
 #include "support/alloc_guard.hpp"
 
 namespace bc = boundloc::camera;
@@ -159,6 +160,9 @@ TEST(CameraModel, UndistortBoxRejectsBadInput) {
   ASSERT_TRUE(p.undistort_box(Interval(10, 11), Interval(20, 21), uu, vv));
   EXPECT_EQ(uu, Interval(10, 11));
   EXPECT_EQ(vv, Interval(20, 21));
+  // Outside the domain square (1.1 x the field of view): refused, as for a lens.
+  EXPECT_FALSE(p.undistort_box(Interval(-200, -199), Interval(20, 21), uu, vv));
+  EXPECT_FALSE(p.undistort_box(Interval(100, 101), Interval(700, 701), uu, vv));
 }
 
 TEST(CameraModel, UndistortBoxMakesNoHeapAllocation) {
@@ -243,15 +247,15 @@ TEST(CameraModel, FovBoxCoversDenseBorder) {
   bc::CameraModel hole = barrel();
   hole.dist = {};
   lenses.emplace_back("pinhole", hole);
-  constexpr int kDense = 100000;
+  const int n_dense = boundloc::test::dense_count();
   for (auto& [name, c] : lenses) {
     ASSERT_EQ(c.check_injective(), bc::CameraError::Ok) << name;
     int failed = 0;
-    const double dense = dense_border_extent(c, kDense, failed);
+    const double dense = dense_border_extent(c, n_dense, failed);
     EXPECT_EQ(failed, 0) << name;
     const double fov = fov_extent(c);
     std::printf("%s: dense border extent %.9f, FOV box %.9f (ratio %.6f), domain %.6f, %d points per side\n", name,
-                dense, fov, fov / dense, c.domain_half_width, kDense);
+                dense, fov, fov / dense, c.domain_half_width, n_dense);
     EXPECT_GE(fov, dense) << name << ": a dense border point lies " << (dense / fov - 1) << " (relative) outside";
     EXPECT_LT(fov, dense * 1.01) << name;
   }

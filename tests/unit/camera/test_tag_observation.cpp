@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "boundloc/camera/landmark_map.hpp"
+#include "dense_count.hpp"
 #include "support/alloc_guard.hpp"
 
 namespace bc = boundloc::camera;
@@ -214,7 +215,7 @@ TEST(TagObservation, CurvatureAllowanceCoversDenseSamples) {
                    {525.45088079717038, 37.086906125510296}}};
   std::array<double, 4> al{};
   ASSERT_TRUE(bc::curvature_allowance(d, c, al));
-  const std::array<double, 4> dense = dense_allowance(d, c, 100000);
+  const std::array<double, 4> dense = dense_allowance(d, c, boundloc::test::dense_count());
   for (std::size_t k = 0; k < 4; ++k) {
     std::printf("corner %zu: allowance %.4f px, dense %.4f px (ratio %.4f)\n", k, al[k], dense[k], al[k] / dense[k]);
     EXPECT_GE(al[k], dense[k]) << "corner " << k;
@@ -278,7 +279,7 @@ TEST(TagObservation, SagittaBoundCoversDenseSamples) {
   cams.push_back(pin);
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> U(0, 1);
-  constexpr int kDense = 100000;
+  const int n_dense = boundloc::test::dense_count();
   int edges = 0, missed = 0;
   double worst_ratio = 0, sum_ratio = 0, worst_vs_old = 0, sum_vs_old = 0, worst_abs = 0;
   for (std::size_t ci = 0; ci < cams.size(); ++ci) {
@@ -299,7 +300,7 @@ TEST(TagObservation, SagittaBoundCoversDenseSamples) {
         const auto& b = d.corners_px[(k + 1) % 4];
         double s = 0;
         ASSERT_TRUE(bc::edge_sagitta_bound(c, a, b, s));
-        const double dense = dense_sagitta(c, a, b, kDense), old = dense_sagitta(c, a, b, 8);
+        const double dense = dense_sagitta(c, a, b, n_dense), old = dense_sagitta(c, a, b, 8);
         ++edges;
         if (!(s >= dense)) {
           ++missed;
@@ -317,7 +318,7 @@ TEST(TagObservation, SagittaBoundCoversDenseSamples) {
   }
   std::printf("%d edges, %d points each: %d bounds below the dense sagitta; bound / dense mean %.4f worst %.4f "
               "(worst excess %.4f px); bound / 8-sample value mean %.4f worst %.4f\n",
-              edges, kDense, missed, sum_ratio / edges, worst_ratio, worst_abs, sum_vs_old / edges, worst_vs_old);
+              edges, n_dense, missed, sum_ratio / edges, worst_ratio, worst_abs, sum_vs_old / edges, worst_vs_old);
   EXPECT_GT(edges, 200);
   EXPECT_EQ(missed, 0);
   EXPECT_LT(worst_ratio, 1.5);
