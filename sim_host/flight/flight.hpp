@@ -53,6 +53,7 @@ struct ReplayOptions {
 struct RobotSummary {
   std::int32_t id = 0;
   std::size_t epochs = 0, truth_outside = 0, empty = 0;
+  std::size_t checked = 0;  ///< epochs with a truth sample at exactly the epoch's time (the others prove nothing)
   double mean_wx = 0, mean_wy = 0, mean_wyaw = 0, mean_err_xy = 0, max_err_xy = 0;
 };
 
@@ -60,6 +61,8 @@ struct ReplaySummary {
   std::size_t epochs = 0, frames = 0, bad_frames = 0, with_image = 0, infeasible = 0, deadline = 0;
   std::size_t truth_outside = 0;  ///< epochs where some robot's truth is outside its domain (empty included)
   std::size_t outside_nonempty = 0;  ///< epochs where a non-empty domain misses the truth (a real failure)
+  std::size_t truth_samples = 0;     ///< truth messages in the recording
+  std::size_t epochs_checked = 0;    ///< epochs where every robot had a truth sample at the epoch's time
   std::vector<RobotSummary> robots;
   std::vector<double> detect_ms, solve_ms, total_ms;
   std::vector<std::string> device_lines;

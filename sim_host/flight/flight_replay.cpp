@@ -54,6 +54,7 @@ class FlightObserver final : public replay::ReplayObserver {
   void on_range(const hal::RangeSample& s) noexcept override { asm_.on_range(s); }
   void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override { asm_.on_coop(m, t); }
   void on_truth(std::uint64_t t_us, const std::string& json) override {
+    ++sum.truth_samples;
     truth_t_ = t_us;
     try {
       truth_ = nlohmann::json::parse(json);
@@ -88,6 +89,7 @@ class FlightObserver final : public replay::ReplayObserver {
     er.t_us = t_us;
     bool any_out = false, any_out_nonempty = false;
     const Result& r = *rep.result;
+    bool all_checked = r.n_robots > 0;
     std::string truth_note;
     for (std::size_t i = 0; i < r.n_robots; ++i) {
       const RobotResult& rr = r.robots[i];
@@ -108,6 +110,7 @@ class FlightObserver final : public replay::ReplayObserver {
             for (int k = 0; k < 6; ++k) x.truth[k] = tj.value(names[k], 0.0);
           }
       }
+      all_checked &= x.have_truth;
       if (x.have_truth) {
         if (x.empty) {
           x.inside = false;
@@ -122,11 +125,12 @@ class FlightObserver final : public replay::ReplayObserver {
     }
     if (any_out) ++sum.truth_outside;
     if (any_out_nonempty) ++sum.outside_nonempty;
+    if (all_checked) ++sum.epochs_checked;
     if (out_ != nullptr) {
       std::string line = node::epoch_json(rep, cfg_.robot_id);
       line.pop_back();  // closing brace: add the truth check
-      line += ",\"truth_inside\":";
-      line += any_out ? "false" : "true";
+      line += ",\"truth_inside\":";  // null: no truth at this epoch's time, nothing checked
+      line += any_out ? "false" : all_checked ? "true" : "null";
       line += "}";
       std::fprintf(out_, "%s\n", line.c_str());
     }
@@ -328,6 +332,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
       for (const auto& x : e.robots) {
         if (x.id != rs.id) continue;
         ++rs.epochs;
+        if (x.have_truth) ++rs.checked;
         if (x.empty) {
           ++rs.empty;
           if (x.have_truth) ++rs.truth_outside;

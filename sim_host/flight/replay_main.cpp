@@ -4,8 +4,8 @@
 // with the configured deadline; prints one JSON line per epoch (domains, estimates,
 // timing, truth check), a summary, and writes the SVG figure.
 //   boundloc-flight-replay REC.mcap [--svg OUT.svg] [--epochs FILE] [--quiet] [--no-deadline]
-// Exit: 0 ok and the truth inside every epoch's domain; 3 truth outside somewhere;
-// 2 bad input; 1 failure.
+// Exit: 0 ok and the truth inside every epoch's domain (or no truth recorded); 3 truth
+// outside somewhere, or truth recorded but missing at some epoch's time; 2 bad input; 1 failure.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -58,15 +58,19 @@ int main(int argc, char** argv) {
                s.epochs, s.frames, s.bad_frames, s.with_image, s.infeasible, s.deadline);
   for (const auto& r : s.robots)
     std::fprintf(f,
-                 "robot %d: epochs %zu, truth outside %zu, empty %zu, mean hull width x %.3f m y %.3f m yaw %.3f rad, "
+                 "robot %d: epochs %zu, truth checked %zu, truth outside %zu, empty %zu, mean hull width x %.3f m y %.3f m yaw %.3f rad, "
                  "estimate error xy mean %.3f m max %.3f m\n",
-                 r.id, r.epochs, r.truth_outside, r.empty, r.mean_wx, r.mean_wy, r.mean_wyaw, r.mean_err_xy, r.max_err_xy);
+                 r.id, r.epochs, r.checked, r.truth_outside, r.empty, r.mean_wx, r.mean_wy, r.mean_wyaw, r.mean_err_xy, r.max_err_xy);
   std::fprintf(f, "latency per frame (ms): detection mean %.2f p50 %.2f p95 %.2f max %.2f; solving mean %.2f p50 %.2f p95 %.2f max %.2f; "
                "frame-to-domain mean %.2f p95 %.2f max %.2f\n",
                mean(s.detect_ms), pct(s.detect_ms, 50), pct(s.detect_ms, 95), pct(s.detect_ms, 100), mean(s.solve_ms),
                pct(s.solve_ms, 50), pct(s.solve_ms, 95), pct(s.solve_ms, 100), mean(s.total_ms), pct(s.total_ms, 95),
                pct(s.total_ms, 100));
+  std::fprintf(f, "truth checked in %zu of %zu epochs (%zu truth samples)\n", s.epochs_checked, s.epochs,
+               s.truth_samples);
   std::fprintf(f, "TRUTH OUTSIDE THE DOMAIN: %zu of %zu epochs\n", s.truth_outside, s.epochs);
   if (!o.svg_path.empty()) std::fprintf(f, "figure: %s\n", o.svg_path.c_str());
-  return s.truth_outside == 0 ? 0 : 3;
+  const bool unchecked = s.truth_samples > 0 && s.epochs_checked < s.epochs;
+  if (unchecked) std::fprintf(f, "TRUTH MISSING AT %zu of %zu epochs\n", s.epochs - s.epochs_checked, s.epochs);
+  return s.truth_outside == 0 && !unchecked ? 0 : 3;
 }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <cstdlib>
 #include <string>
@@ -41,9 +42,11 @@ TEST(FlightReplay, BundledFlightTruthInsideEveryDomain) {
   EXPECT_EQ(s.bad_frames, 0u);
   EXPECT_EQ(s.with_image, 60u);
   EXPECT_EQ(s.truth_outside, 0u);
+  EXPECT_EQ(s.epochs_checked, s.epochs);  // a truth sample at every epoch's time: nothing passed unchecked
   EXPECT_EQ(s.infeasible, 0u);
   ASSERT_EQ(s.robots.size(), 2u);
   for (const auto& r : s.robots) {
+    EXPECT_EQ(r.checked, s.epochs) << "robot " << r.id;
     EXPECT_EQ(r.truth_outside, 0u) << "robot " << r.id;
     EXPECT_EQ(r.empty, 0u) << "robot " << r.id;
   }
@@ -65,6 +68,47 @@ TEST(FlightReplay, WithDeadlineStillGuaranteed) {
   std::string err;
   ASSERT_TRUE(boundloc::flight::replay_flight(kRec, o, s, err)) << err;
   EXPECT_EQ(s.truth_outside, 0u);  // a deadline stops the search early, never loses the truth
+  EXPECT_EQ(s.epochs, 60u);
+  EXPECT_EQ(s.epochs_checked, s.epochs);
+}
+
+/// A copy of the first `seconds` of the bundled flight with the truth messages moved by shift_us.
+void write_truth_shifted(const std::string& out, std::int64_t shift_us, double seconds) {
+  boundloc::mcap::Reader r;
+  ASSERT_TRUE(r.open(kRec)) << r.error();
+  boundloc::mcap::Writer w;
+  ASSERT_TRUE(w.open(out, r.profile()));
+  std::map<std::uint16_t, std::uint16_t> id;
+  for (const auto& [k, c] : r.channels()) id[k] = w.add_channel(c.topic, c.message_encoding, c.metadata);
+  std::uint64_t t0 = ~0ull;
+  for (const auto& m : r.messages()) t0 = std::min(t0, m.log_time_ns);
+  for (const auto& m : r.messages()) {
+    if (m.log_time_ns >= t0 + static_cast<std::uint64_t>(seconds * 1e9)) continue;
+    const bool truth = r.channels().at(m.channel_id).topic == "/truth";
+    const std::uint64_t t = truth ? static_cast<std::uint64_t>(static_cast<std::int64_t>(m.log_time_ns) + shift_us * 1000)
+                                  : m.log_time_ns;
+    w.write_message(id[m.channel_id], t, m.data.data(), m.data.size());
+  }
+  for (const auto& md : r.metadata()) w.write_metadata(md.name, md.entries);
+  ASSERT_TRUE(w.close());
+}
+
+TEST(FlightReplay, TruthOffTheEpochTimesIsNotCountedAsChecked) {
+  // Truth 1 ms after each frame: no epoch has a truth sample at its time. "Truth outside"
+  // stays 0 (nothing was compared); only the count of checked epochs shows it.
+  const std::string p = tmp("shifted") + ".mcap";
+  write_truth_shifted(p, 1000, 2.0);
+  boundloc::flight::ReplayOptions o;
+  o.quiet = true;
+  boundloc::flight::ReplaySummary s;
+  std::string err;
+  ASSERT_TRUE(boundloc::flight::replay_flight(p, o, s, err)) << err;
+  std::filesystem::remove(p);
+  EXPECT_EQ(s.epochs, 10u);
+  EXPECT_EQ(s.truth_samples, 10u);
+  EXPECT_EQ(s.truth_outside, 0u);
+  EXPECT_EQ(s.epochs_checked, 0u);
+  for (const auto& r : s.robots) EXPECT_EQ(r.checked, 0u) << "robot " << r.id;
 }
 
 TEST(FlightGen, DeterministicFromSeed) {
@@ -141,6 +185,7 @@ TEST(FlightReplay, BrokenTagTrackGivesEmptyOrGuaranteedEpochs) {
   std::string err;
   ASSERT_TRUE(boundloc::flight::replay_flight(kRec, o, s, err)) << err;
   EXPECT_EQ(s.outside_nonempty, 0u);
+  EXPECT_EQ(s.epochs_checked, s.epochs);
   EXPECT_GT(s.infeasible, s.epochs / 2);  // the broken track is detected
   std::printf("broken tag 7: %zu of %zu epochs empty, %zu non-empty epochs missing the truth\n", s.infeasible, s.epochs,
               s.outside_nonempty);

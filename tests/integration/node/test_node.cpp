@@ -94,6 +94,7 @@ struct Outcome {
   int status = -1;
   std::string log, err;
   std::vector<std::string> truth;  ///< truth JSON at each frame written to the folder
+  std::vector<std::uint64_t> truth_t_us, frame_t_us;  ///< recorded times of the truth samples and of the frames
   std::size_t vpe = 0;              ///< VISION_POSITION_ESTIMATE frames the node sent to the autopilot
   double vpe_first_x = NAN, vpe_first_y = NAN;  ///< first estimate, NED (x north = W x, y east = -W y)
   std::size_t coop_out = 0;         ///< cooperative messages the node broadcast
@@ -155,8 +156,12 @@ Outcome run_node(const NodeSetup& su, double seconds) {
   int k = 0;
   for (const auto& m : rec.messages()) {
     if (m.log_time_ns / 1000 >= t_end) continue;
-    if (m.channel_id == ch["/truth"]) o.truth.emplace_back(m.data.begin(), m.data.end());
+    if (m.channel_id == ch["/truth"]) {
+      o.truth.emplace_back(m.data.begin(), m.data.end());
+      o.truth_t_us.push_back(m.log_time_ns / 1000);
+    }
     if (m.channel_id != ch["/camera/front"]) continue;
+    o.frame_t_us.push_back(m.log_time_ns / 1000);
     const fs::path base = dir / "frames" / std::to_string(t0 + stretched(m.log_time_ns / 1000));
     if (su.corrupt_frame && k == 3) std::ofstream(base.string() + (pgm_frames() ? ".pgm" : ".jpg")) << "this is not an image";
     else write_frame(base, m.data);
@@ -319,6 +324,7 @@ TEST(NodeIntegration, DomainsContainTheRecordedTruth) {
   const auto ls = lines(o.log);
   ASSERT_GE(ls.size(), 10u);
   ASSERT_GE(o.truth.size(), ls.size() > 12 ? 12u : ls.size());
+  ASSERT_EQ(o.truth_t_us, o.frame_t_us);  // truth k is at frame k's time
   // One epoch per frame, in order, while frames last (frame k at truth k).
   std::size_t checked = 0;
   for (std::size_t k = 0; k < ls.size() && k < o.truth.size(); ++k) {
@@ -335,6 +341,7 @@ TEST(NodeIntegration, DomainsContainTheRecordedTruth) {
     ++checked;
   }
   EXPECT_GE(checked, 10u);
+  EXPECT_EQ(checked, o.truth.size()) << o.log;  // every frame epoch was checked
 }
 
 /// Position of robot `id`'s object in an epoch line or a truth line.
@@ -350,6 +357,7 @@ TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
   const std::size_t frames = o.truth.size();
   ASSERT_GE(frames, 5u);
   ASSERT_GE(ls.size(), frames) << o.err;
+  ASSERT_EQ(o.truth_t_us, o.frame_t_us);  // truth k is at frame k's time, so line k is checked against it
   static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   std::size_t checked = 0, with_tags = 0, guaranteed_epochs = 0;
   double detect_ms = 0, solve_ms = 0, wx = 0, wy = 0;
@@ -381,6 +389,7 @@ TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
     }
   }
   EXPECT_EQ(guaranteed_epochs, frames) << o.log;  // the bounds hold in the recording: no epoch is empty
+  EXPECT_EQ(checked, 2 * frames);  // both robots of every frame epoch
   EXPECT_GE(with_tags, frames - frames / 10) << o.log;
   std::printf("whole flight: %zu frame epochs, %zu with tags, %zu robot domains checked in 6 components; "
               "robot 1 mean width x %.3f m, y %.3f m; mean detection %.1f ms, solving %.1f ms\n",
