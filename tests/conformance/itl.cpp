@@ -46,7 +46,7 @@ std::string strip_comments(const std::string& t) {
 }
 
 /// Parses a sequence of values ("[a, b]_dec [empty] 3 ...").
-bool parse_values(const std::string& s, std::vector<Value>& out, bool& skip, std::string& reason) {
+bool parse_values(const std::string& s, std::vector<Value>& out, bool& decorated, bool& skip, std::string& reason) {
   std::size_t i = 0;
   while (i < s.size()) {
     if (std::isspace(static_cast<unsigned char>(s[i]))) {
@@ -58,10 +58,14 @@ bool parse_values(const std::string& s, std::vector<Value>& out, bool& skip, std
       if (e == std::string::npos) return false;
       const std::string body = lower(trim(s.substr(i + 1, e - i - 1)));
       i = e + 1;
-      if (i < s.size() && s[i] == '_') {  // decoration
-        skip = true;
-        reason = "decorated";
+      if (i < s.size() && s[i] == '_') {  // decoration: the bare interval is checked
+        const std::size_t d = i + 1;
         while (i < s.size() && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) ++i;
+        decorated = true;
+        if (lower(s.substr(d, i - d)) == "ill") {
+          skip = true;
+          reason = "nai";
+        }
       }
       Value v;
       if (body == "empty") {
@@ -166,8 +170,8 @@ std::vector<Case> parse(const std::string& text, std::vector<std::string>& error
         continue;
       }
       c.op = stmt.substr(0, sp);
-      if (!parse_values(stmt.substr(sp, eq - sp), c.args, c.skip, c.skip_reason) ||
-          !parse_values(stmt.substr(eq + 1), c.results, c.skip, c.skip_reason)) {
+      if (!parse_values(stmt.substr(sp, eq - sp), c.args, c.decorated, c.skip, c.skip_reason) ||
+          !parse_values(stmt.substr(eq + 1), c.results, c.decorated, c.skip, c.skip_reason)) {
         errors.push_back(name + ": bad values in '" + c.text + "'");
         continue;
       }

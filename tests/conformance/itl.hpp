@@ -5,7 +5,9 @@
 ///   testcase name { op arg ... = result ...; ... }
 /// Arguments are intervals [lo, hi], [empty], [entire], [nai] (optionally with a
 /// decoration suffix _com/_dac/_def/_trv/_ill) or plain numbers (the exponent of
-/// pown). Bounds are hex or decimal literals or +-infinity; a decimal lower bound
+/// pown). A decorated interval is read as its bare interval (IEEE 1788 section 12:
+/// the interval part of a decorated result is the bare result); the case is marked
+/// decorated. A NaI (or _ill) makes the case skip, there being no bare interval. Bounds are hex or decimal literals or +-infinity; a decimal lower bound
 /// is read rounded down and an upper bound rounded up (strtod honours the
 /// current rounding mode in glibc), so [0.1, 0.1] is the tightest double interval
 /// containing the real one tenth.
@@ -29,7 +31,8 @@ struct Case {
   std::vector<Value> results;
   int line = 0;
   std::string text;
-  bool skip = false;       ///< decorated or NaI: not a bare-interval case
+  bool decorated = false;  ///< some value carried a decoration (checked on its bare interval)
+  bool skip = false;       ///< NaI or an invalid literal: no bare-interval case to check
   std::string skip_reason;
 };
 

@@ -177,8 +177,9 @@ TEST(Itf1788, KernelContainsEveryExpectedResult) {
   const auto table = ops();
   std::map<std::string, Hist> per_op;
   Hist total;
-  long skipped_dec = 0, skipped_other_op = 0, files = 0;
+  long skipped_other_op = 0, files = 0, decorated = 0;
   std::map<std::string, long> other_ops;
+  std::map<std::string, std::map<std::string, long>> skipped;  // reason -> op -> cases of a kernel operation
   for (const char* f : {"libieeep1788_elem.itl", "libieeep1788_rev.itl", "libieeep1788_mul_rev.itl", "atan2.itl"}) {
     const std::string text = boundloc::itl::read_file(dir + f);
     ASSERT_FALSE(text.empty()) << "cannot read " << dir + f;
@@ -188,16 +189,19 @@ TEST(Itf1788, KernelContainsEveryExpectedResult) {
     EXPECT_TRUE(errors.empty()) << f << ": " << (errors.empty() ? "" : errors.front());
     EXPECT_GT(cases.size(), 10u) << f;
     for (const Case& c : cases) {
-      if (c.skip) {
-        ++skipped_dec;
-        continue;
-      }
       const auto it = table.find(c.op);
       if (it == table.end()) {
         ++skipped_other_op;
         ++other_ops[c.op];
         continue;
       }
+      if (c.skip) {
+        ++skipped[c.skip_reason][c.op];
+        // A NaI has no bare interval; anything else of a kernel operation must be checked.
+        EXPECT_EQ(c.skip_reason, "nai") << f << ":" << c.line << " skipped (" << c.skip_reason << "): " << c.text;
+        continue;
+      }
+      decorated += c.decorated ? 1 : 0;
       if (c.op == "mulRevToPair") {  // the same vectors also for div_to_pair
         std::vector<Interval> k2;
         if (table.at("mulRevToPair/div_to_pair")(c.args, k2)) {
@@ -277,11 +281,21 @@ TEST(Itf1788, KernelContainsEveryExpectedResult) {
     std::printf("[itf1788] %-13s %6ld %6ld %5ld %s\n", op.c_str(), h.cases, h.tight_cases, h.fails, h.str().c_str());
   std::printf("[itf1788] %-13s %6ld %6ld %5ld %s\n", "TOTAL", total.cases, total.tight_cases, total.fails,
               total.str().c_str());
-  std::printf("[itf1788] skipped: %ld decorated/NaI/invalid-literal cases, %ld cases of %zu operations the kernel "
-              "does not have\n",
-              skipped_dec, skipped_other_op, other_ops.size());
+  std::printf("[itf1788] checked %ld cases, %ld of them decorated (their bare intervals)\n", total.cases, decorated);
+  for (const auto& [reason, by_op] : skipped) {
+    long n = 0;
+    std::string list;
+    for (const auto& [op, k] : by_op) n += k, list += " " + op + ":" + std::to_string(k);
+    std::printf("[itf1788] skipped, %s: %ld cases of kernel operations (%s )\n", reason.c_str(), n, list.c_str());
+  }
+  {
+    std::string list;
+    for (const auto& [op, k] : other_ops) list += " " + op + ":" + std::to_string(k);
+    std::printf("[itf1788] skipped, operation not in the kernel: %ld cases of %zu operations (%s )\n",
+                skipped_other_op, other_ops.size(), list.c_str());
+  }
   EXPECT_EQ(files, 4);
-  EXPECT_GT(total.cases, 1500);
+  EXPECT_GE(total.cases, 2617);  // decorated cases included (their bare intervals)
   EXPECT_EQ(total.fails, 0);
   // Every operation the kernel claims must have been exercised.
   for (const char* op : {"add", "sub", "mul", "div", "sqr", "sqrt", "pown", "exp", "log", "sin", "cos", "tan", "asin",
@@ -316,7 +330,14 @@ TEST(Itf1788, ParserReadsLiteralsOutward) {
   EXPECT_EQ(cs[0].op, "add");
   EXPECT_TRUE(cs[0].args[1].x.is_empty());
   EXPECT_EQ(cs[1].args[1].kind, Value::Kind::Number);
-  EXPECT_TRUE(cs[2].skip);
+  EXPECT_FALSE(cs[2].skip);  // decorated: checked on the bare interval
+  EXPECT_TRUE(cs[2].decorated);
+  EXPECT_EQ(cs[2].args[0].x, Interval(1.0, 2.0));
+  const auto nai = boundloc::itl::parse("testcase t { add [nai] [1.0,2.0]_trv = [nai]; neg [empty]_ill = [empty]_ill; }", err);
+  ASSERT_TRUE(err.empty());
+  ASSERT_EQ(nai.size(), 2u);
+  EXPECT_TRUE(nai[0].skip);
+  EXPECT_EQ(nai[1].skip_reason, "nai");
 }
 
 }  // namespace
