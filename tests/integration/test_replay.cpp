@@ -117,7 +117,7 @@ TEST(ReplayIntegration, SyntheticFlightThroughPtys) {
   EXPECT_EQ(cap.coops, 20);
 
   // AND every assembled epoch contains the truth at the epoch time
-  ASSERT_GE(cap.problems.size(), 19u);
+  ASSERT_EQ(cap.problems.size(), 20u);
   int checked = 0;
   for (const auto& e : cap.problems) {
     ASSERT_EQ(e.st, pipeline::AssembleStatus::Ok);
@@ -138,7 +138,7 @@ TEST(ReplayIntegration, SyntheticFlightThroughPtys) {
     }
     ++checked;
   }
-  EXPECT_GE(checked, 19);
+  EXPECT_EQ(checked, 20);  // every epoch of the 2 s at 100 ms was checked against the truth
   std::filesystem::remove(p);
 }
 
