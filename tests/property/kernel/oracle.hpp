@@ -51,6 +51,17 @@ inline std::uint64_t seed() {
   return 0x1788'2026ULL;
 }
 
+/// Seed of the fresh points: BOUNDLOC_PROPERTY_SEED when set, else new each run; printed
+/// by the caller so a failure can be replayed.
+inline std::uint64_t fresh_seed() {
+  if (const char* e = std::getenv("BOUNDLOC_PROPERTY_SEED")) return std::strtoull(e, nullptr, 10);
+  static const std::uint64_t s = [] {
+    std::random_device rd;
+    return (static_cast<std::uint64_t>(rd()) << 32 | rd()) % 1'000'000'000'000ULL;
+  }();
+  return s;
+}
+
 /// Ordinal of a double: consecutive doubles have consecutive ordinals (+0 and -0 share 0).
 inline std::int64_t ordinal(double x) {
   const auto b = std::bit_cast<std::int64_t>(x);

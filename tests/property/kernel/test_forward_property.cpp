@@ -10,7 +10,11 @@
 // points whose MPFI enclosures are computed once (the exact range of a monotone
 // piece is the hull of its end values; extrema of sin/cos and poles of tan are
 // located with floor((x - offset) / pi) in 1200-bit MPFR); a further random subset
-// and all edge inputs go through MPFI's own interval functions.
+// and all edge inputs go through MPFI's own interval functions. Besides that fixed
+// pool, each run encloses >= 100,000 fresh points per function (atan2: a grid of
+// (y, x) points), drawn from a new seed that is printed ("[fresh] ... seed N") and
+// replayed with BOUNDLOC_PROPERTY_SEED=N; each is checked as a point, as the end of a
+// thin interval and of a wide one.
 #include <gmp.h>
 
 #include <algorithm>
@@ -333,19 +337,26 @@ struct Pool {
   }
 };
 
-void build_pool(Pool& pool, Gen& g, Profile p, std::size_t n, std::initializer_list<double> extra) {
+/// n draws (or, with distinct, draws until n distinct points), the extra points and
+/// 0, +-1, +-inf, sorted without duplicates.
+void build_pool(Pool& pool, Gen& g, Profile p, std::size_t n, std::initializer_list<double> extra,
+                bool distinct = false) {
   for (std::size_t i = 0; i < n; ++i) pool.x.push_back(g.value(p, true));
-  for (double e : extra) pool.x.push_back(e);
-  for (double e : {0.0, kInf, -kInf, 1.0, -1.0}) pool.x.push_back(e);
-  for (double& v : pool.x)
-    if (v == 0.0) v = 0.0;  // one zero
-  std::sort(pool.x.begin(), pool.x.end());
-  pool.x.erase(std::unique(pool.x.begin(), pool.x.end()), pool.x.end());
+  for (int round = 0; round < 100; ++round) {
+    for (double e : extra) pool.x.push_back(e);
+    for (double e : {0.0, kInf, -kInf, 1.0, -1.0}) pool.x.push_back(e);
+    for (double& v : pool.x)
+      if (v == 0.0) v = 0.0;  // one zero
+    std::sort(pool.x.begin(), pool.x.end());
+    pool.x.erase(std::unique(pool.x.begin(), pool.x.end()), pool.x.end());
+    if (!distinct || pool.x.size() >= n + extra.size() + 5) break;
+    for (std::size_t i = pool.x.size(); i < n + extra.size() + 5; ++i) pool.x.push_back(g.value(p, true));
+  }
 }
 
 /// Fills dn/up with the MPFI enclosure of f({x}) (NaN marks a point outside the domain).
-void enclose_pool(Pool& pool, int (*f)(mpfi_ptr, mpfi_srcptr), double dlo, double dhi) {
-  Mi a(kPoolPrec), r(kPoolPrec);
+void enclose_pool(Pool& pool, int (*f)(mpfi_ptr, mpfi_srcptr), double dlo, double dhi, mpfr_prec_t prec = kPoolPrec) {
+  Mi a(prec), r(prec);
   for (double v : pool.x) {
     if (v < dlo || v > dhi) {
       pool.dn.push_back(std::nan(""));
@@ -419,9 +430,49 @@ Oracle pool_oracle(const Pool& p, std::size_t i, std::size_t j, Shape s, double 
   return Oracle::none();
 }
 
+/// Every point of the pool as a point interval, then as the lower end of an ulp-thin
+/// interval (up to 3 pool points wide) and of one to a random pool point.
+long check_each_point(const Pool& pool, const UnK& k, Shape s, double dlo, double dhi, Gen& g, Stats& st,
+                      std::uint64_t fresh) {
+  const std::size_t m = pool.x.size();
+  long n = 0;
+  for (std::size_t i = 0; i < m && st.failures() <= 50; ++i)
+    for (std::size_t j : {i, std::min(m - 1, i + static_cast<std::size_t>(g.irange(1, 3))),
+                          static_cast<std::size_t>(g.irange(0, static_cast<int>(m) - 1))}) {
+      const std::size_t lo = std::min(i, j), hi = std::max(i, j);
+      const Interval a(pool.x[lo], pool.x[hi]);
+      if (a.is_empty()) continue;  // [inf, inf] or [-inf, -inf]
+      ++n;
+      st.check(k(a), pool_oracle(pool, lo, hi, s, dlo, dhi),
+               [&] { return str(a) + " (fresh points, BOUNDLOC_PROPERTY_SEED=" + std::to_string(fresh) + ")"; });
+    }
+  return n;
+}
+
 void run_pool(const char* name, const UnK& k, int (*f)(mpfi_ptr, mpfi_srcptr), Shape s, Profile prof, double dlo,
               double dhi, const UnO& direct) {
   Gen g(seed() ^ std::hash<std::string>{}(name));
+  {
+    // Fresh points every run (seeded, printed): at least 100,000 MPFI-enclosed points
+    // (1/20 under ASan), each checked as a point, a thin and a wide interval end. MPFI at
+    // 53 bits: its bounds are then the correctly rounded doubles, as Oracle needs.
+    const std::uint64_t fresh = fresh_seed();
+    Gen gf(fresh ^ std::hash<std::string>{}(std::string(name) + "fresh"));
+    Pool fp;
+    const std::size_t n_fresh = static_cast<std::size_t>(count(100000));
+    build_pool(fp, gf, prof, n_fresh, {dlo, dhi}, /*distinct=*/true);
+    enclose_pool(fp, f, dlo, dhi, 53);
+    if (s == Shape::Sin || s == Shape::Tan) periods(fp, 1);
+    if (s == Shape::Cos) periods(fp, 0);
+    Stats sf(std::string(name) + "/fresh");
+    const long n_iv = check_each_point(fp, k, s, dlo, dhi, gf, sf, fresh);
+    std::printf("[fresh] %-5s %zu fresh points (seed %llu: replay with BOUNDLOC_PROPERTY_SEED=%llu), %ld intervals, "
+                "fail %ld\n",
+                name, fp.x.size(), static_cast<unsigned long long>(fresh), static_cast<unsigned long long>(fresh), n_iv,
+                sf.failures());
+    EXPECT_GE(fp.x.size(), n_fresh);
+    EXPECT_EQ(sf.failures(), 0) << "replay with BOUNDLOC_PROPERTY_SEED=" << fresh;
+  }
   Pool pool;
   build_pool(pool, g, prof, 6000, {dlo, dhi});
   enclose_pool(pool, f, dlo, dhi);
@@ -528,16 +579,16 @@ Oracle atan2_direct(const Interval& y, const Interval& x) {
   return Oracle::of(r);
 }
 
-TEST(KERNEL_SUITE, Atan2) {
-  NO_PRODUCTS();
-  Gen g(seed() ^ 0xa7a2u);
+/// Points for y and x with atan2 at every grid corner (correctly rounded MPFR, zero
+/// taken as +0): the range over a box with ends on the grid, from its corners.
+struct Atan2Grid {
   Pool py, px;
-  build_pool(py, g, Profile::General, 220, {});
-  build_pool(px, g, Profile::General, 220, {});
-  const std::size_t ny = py.x.size(), nx = px.x.size();
-  std::vector<double> dn(ny * nx), up(ny * nx);
-  {
-    // Corner values: correctly rounded MPFR atan2 at the points (zero is +0).
+  std::vector<double> dn, up;
+  double pi_up = 0.0;
+  void corners() {
+    const std::size_t ny = py.x.size(), nx = px.x.size();
+    dn.assign(ny * nx, 0.0);
+    up.assign(ny * nx, 0.0);
     mpfr_t a, b, r;
     mpfr_inits2(53, a, b, r, static_cast<mpfr_ptr>(nullptr));
     for (std::size_t i = 0; i < ny; ++i)
@@ -550,10 +601,75 @@ TEST(KERNEL_SUITE, Atan2) {
         up[i * nx + j] = mpfr_get_d(r, MPFR_RNDU);
       }
     mpfr_clears(a, b, r, static_cast<mpfr_ptr>(nullptr));
+    Mi pi(kPoolPrec);
+    mpfi_const_pi(pi.v);
+    pi_up = mpfr_get_d(pi.hi(), MPFR_RNDU);
   }
-  Mi pi(kPoolPrec);
-  mpfi_const_pi(pi.v);
-  const double pi_up = mpfr_get_d(pi.hi(), MPFR_RNDU);
+  /// Range over [y_i0, y_i1] x [x_j0, x_j1] (i0 <= i1, j0 <= j1).
+  Oracle oracle(std::size_t i0, std::size_t i1, std::size_t j0, std::size_t j1) const {
+    const Interval y(py.x[i0], py.x[i1]), x(px.x[j0], px.x[j1]);
+    if (y.lb() == 0.0 && y.ub() == 0.0 && x.lb() == 0.0 && x.ub() == 0.0) return Oracle::none();
+    if (x.lb() < 0.0 && y.lb() < 0.0 && y.ub() >= 0.0)
+      return Oracle::of(-pi_up, pi_up);  // points (x<0, 0) give pi, (x<0, 0-) approach -pi
+    Oracle o = Oracle::of(kInf, -kInf);
+    const std::size_t nx = px.x.size();
+    for (std::size_t i : {i0, i1})
+      for (std::size_t j : {j0, j1}) {
+        if (py.x[i] == 0.0 && px.x[j] == 0.0) continue;  // the origin has no angle
+        o.lo = std::min(o.lo, dn[i * nx + j]);
+        o.hi = std::max(o.hi, up[i * nx + j]);
+      }
+    return o;
+  }
+};
+
+TEST(KERNEL_SUITE, Atan2) {
+  NO_PRODUCTS();
+  {
+    // Fresh points every run (seeded, printed): a grid of at least 100,000 (y, x) points
+    // (1/20 under ASan), each checked as a point box, a thin box and a wide box corner.
+    const std::uint64_t fresh = fresh_seed();
+    Gen gf(fresh ^ 0xf7e5a7a2u);
+    Atan2Grid fg;
+    const long n_fresh = count(100000);
+    const auto side = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n_fresh))));
+    build_pool(fg.py, gf, Profile::General, side, {}, /*distinct=*/true);
+    build_pool(fg.px, gf, Profile::General, side, {}, /*distinct=*/true);
+    fg.corners();
+    Stats sf("atan2/fresh");
+    const std::size_t ny = fg.py.x.size(), nx = fg.px.x.size();
+    long n_box = 0;
+    for (std::size_t i = 0; i < ny && sf.failures() <= 50; ++i)
+      for (std::size_t j = 0; j < nx; ++j) {
+        const std::size_t ir = static_cast<std::size_t>(gf.irange(0, static_cast<int>(ny) - 1));
+        const std::size_t jr = static_cast<std::size_t>(gf.irange(0, static_cast<int>(nx) - 1));
+        const std::size_t boxes[3][4] = {
+            {i, i, j, j},
+            {i, std::min(ny - 1, i + static_cast<std::size_t>(gf.irange(0, 2))), j,
+             std::min(nx - 1, j + static_cast<std::size_t>(gf.irange(0, 2)))},
+            {std::min(i, ir), std::max(i, ir), std::min(j, jr), std::max(j, jr)}};
+        for (const auto& b : boxes) {
+          const Interval y(fg.py.x[b[0]], fg.py.x[b[1]]), x(fg.px.x[b[2]], fg.px.x[b[3]]);
+          if (y.is_empty() || x.is_empty()) continue;
+          ++n_box;
+          sf.check(atan2(y, x), fg.oracle(b[0], b[1], b[2], b[3]), [&] {
+            return str(y) + " , " + str(x) + " (fresh points, BOUNDLOC_PROPERTY_SEED=" + std::to_string(fresh) + ")";
+          });
+        }
+      }
+    std::printf("[fresh] atan2 %zu fresh (y, x) points (seed %llu: replay with BOUNDLOC_PROPERTY_SEED=%llu), %ld boxes, "
+                "fail %ld\n",
+                ny * nx, static_cast<unsigned long long>(fresh), static_cast<unsigned long long>(fresh), n_box,
+                sf.failures());
+    EXPECT_GE(static_cast<long>(ny * nx), n_fresh);
+    EXPECT_EQ(sf.failures(), 0) << "replay with BOUNDLOC_PROPERTY_SEED=" << fresh;
+  }
+  Gen g(seed() ^ 0xa7a2u);
+  Atan2Grid grid;
+  build_pool(grid.py, g, Profile::General, 220, {});
+  build_pool(grid.px, g, Profile::General, 220, {});
+  grid.corners();
+  const std::size_t ny = grid.py.x.size(), nx = grid.px.x.size();
   Stats st("atan2");
   const long n = count(1000000);
   for (long t = 0; t < n; ++t) {
@@ -563,23 +679,11 @@ TEST(KERNEL_SUITE, Atan2) {
     std::size_t j1 = g.coin(0.1) ? j0 : static_cast<std::size_t>(g.irange(0, static_cast<int>(nx) - 1));
     if (i1 < i0) std::swap(i0, i1);
     if (j1 < j0) std::swap(j0, j1);
-    const Interval y(py.x[i0], py.x[i1]), x(px.x[j0], px.x[j1]);
+    const Interval y(grid.py.x[i0], grid.py.x[i1]), x(grid.px.x[j0], grid.px.x[j1]);
     if (y.is_empty() || x.is_empty()) continue;
-    Oracle o;
-    if (y.lb() == 0.0 && y.ub() == 0.0 && x.lb() == 0.0 && x.ub() == 0.0) {
-      o = Oracle::none();
-    } else if (x.lb() < 0.0 && y.lb() < 0.0 && y.ub() >= 0.0) {
-      o = Oracle::of(-pi_up, pi_up);  // points (x<0, 0) give pi, (x<0, 0-) approach -pi
-    } else {
-      o = Oracle::of(kInf, -kInf);
-      for (std::size_t i : {i0, i1})
-        for (std::size_t j : {j0, j1}) {
-          if (py.x[i] == 0.0 && px.x[j] == 0.0) continue;  // the origin has no angle
-          o.lo = std::min(o.lo, dn[i * nx + j]);
-          o.hi = std::max(o.hi, up[i * nx + j]);
-        }
-    }
-    if (!st.check(atan2(y, x), o, [&] { return std::string(str(y) + " , " + str(x)); }) && st.failures() > 50) break;
+    if (!st.check(atan2(y, x), grid.oracle(i0, i1, j0, j1), [&] { return std::string(str(y) + " , " + str(x)); }) &&
+        st.failures() > 50)
+      break;
   }
   // Random boxes and edge boxes through mpfi_atan2 itself.
   for (long t = 0; t < count(40000); ++t) {
