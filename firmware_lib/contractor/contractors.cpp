@@ -76,20 +76,40 @@ void point_sincos(double x, Interval& s, Interval& c) noexcept {
 
 }  // namespace
 
+bool enclose_inverse(const std::array<double, 9>& a, std::array<Interval, 9>& inv) noexcept {
+  inv.fill(Interval::entire());
+  for (double v : a)
+    if (!std::isfinite(v)) return false;
+  // Cofactor C_ij = a_(i+1)(j+1) a_(i+2)(j+2) - a_(i+1)(j+2) a_(i+2)(j+1) (indices mod 3).
+  auto at = [&](std::size_t i, std::size_t j) noexcept { return Interval(a[3 * (i % 3) + j % 3]); };
+  Interval cof[9];
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j)
+      cof[3 * i + j] = at(i + 1, j + 1) * at(i + 2, j + 2) - at(i + 1, j + 2) * at(i + 2, j + 1);
+  const Interval det = at(0, 0) * cof[0] + at(0, 1) * cof[1] + at(0, 2) * cof[2];
+  if (!(det.lb() > 0.0 || det.ub() < 0.0)) return false;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) inv[3 * i + j] = cof[3 * j + i] / det;  // adj = C^T
+  return true;
+}
+
 void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noexcept {
   const RobotInput& ro = problem.robots[r];
   const Camera& cam = problem.camera;
   for (std::size_t i = 0; i < 9; ++i) m.rc[i] = Interval(cam.R_cam_robot[i]);
   for (std::size_t i = 0; i < 3; ++i) m.tc[i] = Interval(cam.t_cam_robot[i]);
+  // validate() bounds det(Rc) near 1; an unvalidated singular Rc leaves ray and centre entire.
+  (void)enclose_inverse(cam.R_cam_robot, m.rc_inv);
+  const std::array<Interval, 9>& ri = m.rc_inv;
   // M = Ry(pitch) Rx(roll) over the prior: maps robot-frame vectors to the yaw-only frame.
   const Interval ph = ro.prior[pose::kRoll], th = ro.prior[pose::kPitch];
   const Interval cf = cos(ph), sf = sin(ph), ct = cos(th), st = sin(th);
   const Interval M[9] = {ct, st * sf, st * cf, Interval(0.0), cf, -sf, -st, ct * sf, ct * cf};
-  // Camera centre in the robot frame: c0 = -Rc^T t.
+  // Camera centre in the robot frame: c0 = -Rc^-1 t.
   Interval c0[3];
   bool offset = false;
   for (std::size_t j = 0; j < 3; ++j) {
-    c0[j] = -(m.rc[j] * m.tc[0] + m.rc[3 + j] * m.tc[1] + m.rc[6 + j] * m.tc[2]);
+    c0[j] = -(ri[3 * j] * m.tc[0] + ri[3 * j + 1] * m.tc[1] + ri[3 * j + 2] * m.tc[2]);
     offset = offset || !(c0[j].lb() == 0.0 && c0[j].ub() == 0.0);
   }
   m.n_obs = 0;
@@ -106,8 +126,8 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
     ob.mu = (ip.u_px - Interval(cam.cx)) / Interval(cam.fx);
     ob.nu = (ip.v_px - Interval(cam.cy)) / Interval(cam.fy);
     const Interval mc[3] = {ob.mu, ob.nu, Interval(1.0)};
-    Interval dir[3];  // D = Rc^T (mu, nu, 1): the ray in the robot frame
-    for (std::size_t j = 0; j < 3; ++j) dir[j] = m.rc[j] * mc[0] + m.rc[3 + j] * mc[1] + m.rc[6 + j] * mc[2];
+    Interval dir[3];  // D = Rc^-1 (mu, nu, 1): the ray in the robot frame
+    for (std::size_t j = 0; j < 3; ++j) dir[j] = ri[3 * j] * mc[0] + ri[3 * j + 1] * mc[1] + ri[3 * j + 2] * mc[2];
     Interval e[3];
     for (std::size_t i = 0; i < 3; ++i) {
       e[i] = M[3 * i] * dir[0] + M[3 * i + 1] * dir[1] + M[3 * i + 2] * dir[2];

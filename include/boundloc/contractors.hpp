@@ -8,6 +8,14 @@
 /// that satisfy its constraint (it never removes a solution) and returns false
 /// when it proved the box empty. All arithmetic on uncertain quantities goes
 /// through the interval kernel, so rounding is outward.
+///
+/// The camera model is X_c = Rc X_r + t with Rc as given, which validate() accepts
+/// when it is orthonormal to 1e-6 only. Where a constraint needs X_r from X_c (the ray
+/// and the camera centre of the polar form), it uses an interval enclosure of the exact
+/// inverse of that double matrix, adj(Rc) / det(Rc) (enclose_inverse()), never Rc^T:
+/// each cofactor, the determinant and the quotient are kernel operations on the exact
+/// double entries, each rounded outward, so the enclosure holds the real inverse (a few
+/// ulps wide) whatever the orthonormality defect.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -27,14 +35,14 @@ struct ObservationModel {
   Interval v_px;              ///< measured row, pixels
   Interval mu;  ///< normalised image coordinate (u - cx) / fx
   Interval nu;  ///< normalised image coordinate (v - cy) / fy
-  /// Polar form: the bearing direction e = Ry(pitch) Rx(roll) Rc^T (mu, nu, 1) in the
+  /// Polar form: the bearing direction e = Ry(pitch) Rx(roll) Rc^-1 (mu, nu, 1) in the
   /// yaw-only frame, over the prior roll and pitch; alpha = atan2(e_y, e_x) is the
   /// bearing relative to yaw, gamma = e_z / |e_xy| the elevation slope.
   Interval alpha;
   Interval gamma;  ///< elevation slope e_z / |e_xy| (see alpha)
   bool has_bearing = false;   ///< false when |e_xy| may be 0 or alpha is wider than pi/2
   bool has_elevation = false; ///< false when gamma is unbounded
-  /// Camera centre in the yaw-only frame, f = Ry Rx (-Rc^T t); zero when the camera is at the origin.
+  /// Camera centre in the yaw-only frame, f = Ry Rx (-Rc^-1 t); zero when the camera is at the origin.
   std::array<Interval, 3> f{};
   bool camera_offset = false;  ///< true when f is not exactly zero
 };
@@ -56,9 +64,14 @@ struct RobotModel {
   /// Extrinsics as intervals: Rc (row-major) and t.
   std::array<Interval, 9> rc{};
   std::array<Interval, 3> tc{};  ///< t_cam_robot as intervals (see rc)
+  std::array<Interval, 9> rc_inv{};  ///< enclosure of Rc^-1 (row-major), see enclose_inverse()
   /// Whether yaw enters any constraint (no image point: bisecting yaw removes nothing).
   [[nodiscard]] bool yaw_constrained() const noexcept { return n_obs > 0; }
 };
+
+/// Encloses the exact inverse of the 3x3 matrix a (row-major) as adj(a) / det(a), outward
+/// rounded. False (inv entire) when the determinant's enclosure contains 0 or a is not finite.
+[[nodiscard]] bool enclose_inverse(const std::array<double, 9>& a, std::array<Interval, 9>& inv) noexcept;
 
 /// Fills model for robot index r of a validated problem. Bounded: O(observations).
 void build_robot_model(const Problem& problem, std::size_t r, RobotModel& model) noexcept;

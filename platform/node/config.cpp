@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "boundloc/camera/image_point.hpp"
+#include "boundloc/contractors.hpp"
 #include "boundloc/node/node.hpp"
 
 namespace boundloc::node {
@@ -248,9 +249,14 @@ pipeline::ImageRateInput image_rate_inputs(const NodeConfig& c, const camera::Ca
   in.x_max = cam.domain_half_width > 0.0 ? cam.domain_half_width : kInf;
   in.y_max = in.x_max;
   in.angular_rate_rps = c.max_angular_rate_rps;
-  // The optical centre also moves by the rotation of its lever arm.
-  const Interval t2 = sqr(Interval(c.camera_translation[0])) + sqr(Interval(c.camera_translation[1])) +
-                      sqr(Interval(c.camera_translation[2]));
+  // The optical centre -Rc^-1 t also moves by the rotation of its lever arm (Rc is
+  // orthonormal only to the validate() tolerance: its exact inverse, enclosed).
+  std::array<Interval, 9> ri;
+  (void)enclose_inverse(c.camera_rotation, ri);
+  Interval t2(0.0);
+  for (std::size_t i = 0; i < 3; ++i)
+    t2 += sqr(ri[3 * i] * Interval(c.camera_translation[0]) + ri[3 * i + 1] * Interval(c.camera_translation[1]) +
+              ri[3 * i + 2] * Interval(c.camera_translation[2]));
   in.speed_mps = (Interval(c.max_speed_mps) + Interval(c.max_angular_rate_rps) * sqrt(t2)).ub();
   in.min_depth_m = c.min_landmark_depth_m;
   // The assembler uses points up to max_age_us (the truncated value below).

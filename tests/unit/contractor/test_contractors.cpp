@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "boundloc/contractors.hpp"
@@ -137,6 +141,204 @@ TEST(ProjectionChain, FrontConstraintRejectsALandmarkBehind) {
   PoseBox b2 = prior;
   Box3 l2 = m.obs[0].l_w;
   EXPECT_FALSE(ctc_projection_polar(b2, l2, m.obs[0]));
+}
+// Camera rotations that validate() accepts but that are not exactly orthonormal. The
+// model is X_c = Rc X_r + t as given, so the ray and the camera centre need the true
+// inverse of Rc, not its transpose.
+namespace near_rotation {
+
+/// Draws scaled by BOUNDLOC_PROPERTY_SCALE, 1/20 under ASan.
+long draws(long base) {
+  double s = 1.0;
+#if defined(__SANITIZE_ADDRESS__)
+  s = 0.05;
+#endif
+  if (const char* e = std::getenv("BOUNDLOC_PROPERTY_SCALE"); e != nullptr && std::atof(e) > 0.0) s *= std::atof(e);
+  return std::max(1L, static_cast<long>(static_cast<double>(base) * s));
+}
+
+using Mat = std::array<double, 9>;
+
+Mat mul(const Mat& a, const Mat& b) {
+  Mat c{};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j)
+      for (std::size_t k = 0; k < 3; ++k) c[3 * i + j] += a[3 * i + k] * b[3 * k + j];
+  return c;
+}
+
+/// Largest |Rc Rc^T - I| entry and |det - 1|, as validate() measures them.
+double defect(const Mat& m) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) {
+      double dot = 0.0;
+      for (std::size_t k = 0; k < 3; ++k) dot += m[3 * i + k] * m[3 * j + k];
+      d = std::max(d, std::fabs(dot - (i == j ? 1.0 : 0.0)));
+    }
+  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+                     m[2] * (m[3] * m[7] - m[4] * m[6]);
+  return std::max(d, std::fabs(det - 1.0));
+}
+
+enum class Perturb { Exact, RowsScaled, AtTolerance };
+
+/// A camera looking along the robot's x axis (aligned: exactly; else times a rotation of
+/// up to 0.4 rad), perturbed as asked; AtTolerance puts the defect in [0.5e-6, 1e-6].
+Mat camera_rotation(std::mt19937_64& rng, Perturb p, bool aligned) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const Mat fwd{0, -1, 0, 0, 0, -1, 1, 0, 0};
+  const double w = aligned ? 0.0 : 0.4;
+  const double a = w * U(rng), b = w * U(rng), c = w * U(rng);
+  const Mat rx{1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)};
+  const Mat ry{std::cos(b), 0, std::sin(b), 0, 1, 0, -std::sin(b), 0, std::cos(b)};
+  const Mat rz{std::cos(c), -std::sin(c), 0, std::sin(c), std::cos(c), 0, 0, 0, 1};
+  Mat r = mul(mul(mul(rz, ry), rx), fwd);
+  if (p == Perturb::RowsScaled)
+    for (double& v : r) v *= 1.0 + 1e-7;
+  if (p == Perturb::AtTolerance) {
+    Mat e{};
+    for (double& v : e) v = U(rng);
+    const double target = 1e-6 * (0.5 + 0.5 * std::fabs(U(rng)));
+    double s = 1e-7;
+    Mat q = r;
+    for (int it = 0; it < 60; ++it) {  // secant-free: rescale, then back off into the tolerance
+      for (std::size_t k = 0; k < 9; ++k) q[k] = r[k] + s * e[k];
+      const double d = defect(q);
+      if (d <= 1e-6 && d >= 0.5 * target) break;
+      s *= d > 1e-6 ? 0.9 * 1e-6 / d : target / std::max(d, 1e-12);
+    }
+    r = q;
+  }
+  return r;
+}
+
+/// The true pixel of landmark l seen from pose t, enclosed by the interval kernel.
+void true_pixel(const Camera& cam, const Pose& t, const std::array<double, 3>& l, Interval& u, Interval& v) {
+  const Interval cr = cos(Interval(t[3])), sr = sin(Interval(t[3])), cp = cos(Interval(t[4])),
+                 sp = sin(Interval(t[4])), cy = cos(Interval(t[5])), sy = sin(Interval(t[5]));
+  // R_W_R = Rz Ry Rx (an exact rotation: its transpose is its inverse).
+  const Interval R[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+                         sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+                         -sp,     cp * sr,                cp * cr};
+  const Interval d[3] = {Interval(l[0]) - Interval(t[0]), Interval(l[1]) - Interval(t[1]),
+                         Interval(l[2]) - Interval(t[2])};
+  Interval xr[3], xc[3];
+  for (std::size_t i = 0; i < 3; ++i) xr[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
+  for (std::size_t i = 0; i < 3; ++i)
+    xc[i] = Interval(cam.R_cam_robot[3 * i]) * xr[0] + Interval(cam.R_cam_robot[3 * i + 1]) * xr[1] +
+            Interval(cam.R_cam_robot[3 * i + 2]) * xr[2] + Interval(cam.t_cam_robot[i]);
+  u = Interval(cam.fx) * xc[0] / xc[2] + Interval(cam.cx);
+  v = Interval(cam.fy) * xc[1] / xc[2] + Interval(cam.cy);
+}
+
+struct Counts {
+  long draws = 0, lost_point = 0, lost_box = 0, lost_chain = 0;
+};
+
+/// Point pose box and point landmark at the truth, pixels with the truth on a bound
+/// (+-0.5 px), roll and pitch prior exactly the truth; also a box around the truth.
+/// Every other draw is level with an aligned camera, where the bearing wedge is tight.
+Counts run(Perturb p, long n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  Counts c;
+  for (long i = 0; i < n; ++i) {
+    Problem pr;
+    const bool aligned = i % 2 == 0;
+    pr.camera.R_cam_robot = camera_rotation(rng, p, aligned);
+    pr.camera.t_cam_robot = {0.1 * U(rng), 0.1 * U(rng), 0.1 * U(rng)};
+    const double tilt = aligned ? 0.0 : 0.3;
+    const Pose t{2.0 * U(rng), 3.0 + U(rng), 1.5 + 0.2 * U(rng), tilt * U(rng), tilt * U(rng), 1.57 + 0.4 * U(rng)};
+    const std::array<double, 3> l{1.5 * U(rng), 8.0, 1.2 + 0.5 * U(rng)};
+    Interval ut, vt;
+    true_pixel(pr.camera, t, l, ut, vt);
+    if (!(std::isfinite(ut.diam()) && std::isfinite(vt.diam()) && ut.diam() < 1e-6 && vt.diam() < 1e-6)) continue;
+    const bool u_low = U(rng) < 0.0, v_low = U(rng) < 0.0;  // which bound the truth is on
+    const Interval um = u_low ? Interval(ut.lb(), ut.lb() + 1.0) : Interval(ut.ub() - 1.0, ut.ub());
+    const Interval vm = v_low ? Interval(vt.lb(), vt.lb() + 1.0) : Interval(vt.ub() - 1.0, vt.ub());
+    (void)pr.add_landmark(1, Box3(std::array<Interval, 3>{Interval(l[0]), Interval(l[1]), Interval(l[2])}));
+    PoseBox prior;
+    prior[pose::kX] = Interval(-4, 4);
+    prior[pose::kY] = Interval(0, 8);
+    prior[pose::kZ] = Interval(0, 3);
+    prior[pose::kRoll] = Interval(t[3]);
+    prior[pose::kPitch] = Interval(t[4]);
+    prior[pose::kYaw] = Interval(t[5] - 0.5, t[5] + 0.5);
+    (void)pr.add_robot(1, prior);
+    (void)pr.robots[0].add_image_point(1, um, vm);
+    EXPECT_TRUE(pr.validate().ok()) << "draw " << i << ": defect " << defect(pr.camera.R_cam_robot);
+    RobotModel m;
+    build_robot_model(pr, 0, m);
+    if (m.n_obs != 1) continue;
+    ++c.draws;
+    PoseBox pt;
+    for (std::size_t k = 0; k < 6; ++k) pt[k] = Interval(t[k]);
+    Box3 l1 = m.obs[0].l_w;
+    PoseBox pt2 = pt;
+    Box3 l2 = m.obs[0].l_w;
+    if (!ctc_projection_polar(pt, l1, m.obs[0])) ++c.lost_point;
+    if (!ctc_projection_chain(pt2, l2, m.obs[0], m.rc, m.tc)) ++c.lost_chain;
+    PoseBox b = prior;
+    b[pose::kX] = Interval(t[0] - 0.3, t[0] + 0.3);
+    b[pose::kY] = Interval(t[1] - 0.3, t[1] + 0.3);
+    b[pose::kZ] = Interval(t[2] - 0.3, t[2] + 0.3);
+    Box3 l3 = m.obs[0].l_w;
+    for (int rep = 0; rep < 3; ++rep) (void)ctc_projection_polar(b, l3, m.obs[0]);
+    if (!b.contains(t)) ++c.lost_box;
+  }
+  return c;
+}
+
+}  // namespace near_rotation
+
+TEST(EncloseInverse, HoldsTheExactInverse) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const near_rotation::Mat a = i % 2 == 0 ? near_rotation::camera_rotation(rng, near_rotation::Perturb::AtTolerance, false)
+                                            : near_rotation::Mat{U(rng), U(rng), U(rng), U(rng), U(rng), U(rng),
+                                                                 U(rng), U(rng), U(rng)};
+    std::array<Interval, 9> inv;
+    if (!enclose_inverse(a, inv)) continue;
+    // a * inv contains the identity (it holds a * a^-1 = I exactly).
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t c = 0; c < 3; ++c) {
+        Interval s(0.0);
+        for (std::size_t k = 0; k < 3; ++k) s += Interval(a[3 * r + k]) * inv[3 * k + c];
+        ASSERT_TRUE(s.contains(r == c ? 1.0 : 0.0)) << i;
+      }
+    if (i % 2 == 0) {
+      for (const Interval& v : inv) EXPECT_LT(v.diam(), 1e-14) << i;
+    }
+  }
+  std::array<Interval, 9> inv;
+  EXPECT_FALSE(enclose_inverse({1, 2, 3, 2, 4, 6, 0, 0, 1}, inv));  // singular
+  EXPECT_TRUE(inv[0].is_unbounded());
+  EXPECT_FALSE(enclose_inverse({kInf, 0, 0, 0, 1, 0, 0, 0, 1}, inv));
+  // A rotation matrix with exact entries: the inverse is its transpose, to a few ulps.
+  ASSERT_TRUE(enclose_inverse({0, -1, 0, 0, 0, -1, 1, 0, 0}, inv));
+  EXPECT_TRUE(inv[2].contains(1.0) && inv[3].contains(-1.0) && inv[7].contains(-1.0) && inv[0].contains(0.0));
+}
+
+TEST(ProjectionPolar, NearOrthonormalRotationsKeepTruthsOnPixelBounds) {
+  using namespace near_rotation;
+  const long n = draws(20000);
+  const Counts exact = run(Perturb::Exact, n, 21), scaled = run(Perturb::RowsScaled, n, 22),
+               tol = run(Perturb::AtTolerance, n, 23);
+  std::printf("polar, truth on pixel bounds, %ld draws each: lost point box / box / chain point box\n", n);
+  std::printf("  exact rotation        %ld / %ld / %ld of %ld\n", exact.lost_point, exact.lost_box, exact.lost_chain,
+              exact.draws);
+  std::printf("  rows scaled 1+1e-7    %ld / %ld / %ld of %ld\n", scaled.lost_point, scaled.lost_box, scaled.lost_chain,
+              scaled.draws);
+  std::printf("  defect 0.5e-6..1e-6   %ld / %ld / %ld of %ld\n", tol.lost_point, tol.lost_box, tol.lost_chain,
+              tol.draws);
+  for (const Counts* k : {&exact, &scaled, &tol}) {
+    EXPECT_GT(k->draws, n * 9 / 10);
+    EXPECT_EQ(k->lost_point, 0);
+    EXPECT_EQ(k->lost_box, 0);
+    EXPECT_EQ(k->lost_chain, 0);
+  }
 }
 
 }  // namespace

@@ -159,5 +159,18 @@ TEST(NodeCameraLatency, FrameEpochsAreAgedOverTheExposureWindowOthersAreExact) {
   EXPECT_NEAR(roll_width("", false), none, 1e-12);
 }
 
+TEST(NodeImageRate, LeverArmUsesTheInverseOfANearOrthonormalRotation) {
+  // The optical centre is -Rc^-1 t; with rows scaled by 1 - 3e-7 (validate() accepts
+  // that) it is 3e-7 farther out than |t|, and moves that much faster.
+  const auto l = load("");
+  NodeConfig c = l->cfg;
+  c.camera_rotation = {0, -1, 0, 0, 0, -1, 1, 0, 0};
+  for (double& v : c.camera_rotation) v *= 1.0 - 3e-7;
+  c.camera_translation = {0.1, 0.0, 0.0};
+  c.max_speed_mps = 0.0;
+  c.max_angular_rate_rps = 1.0;
+  EXPECT_GE(image_rate_inputs(c, l->cam).speed_mps, 0.1 / (1.0 - 3e-7));
+}
+
 }  // namespace
 }  // namespace boundloc::node
