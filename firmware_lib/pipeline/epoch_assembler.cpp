@@ -20,6 +20,35 @@ Interval widen(const Interval& i, double w) noexcept {
   return Interval(rnd::next_down(i.lb() - wu), rnd::next_up(i.ub() + wu));
 }
 
+/// How far the Euler angles can move over age_s when the body rate norm is at most w_rps.
+/// Euler kinematics (R = Rz Ry Rx, body rate (p, q, r)):
+///   roll'  = p + (q sin roll + r cos roll) tan pitch,
+///   pitch' = q cos roll - r sin roll,
+///   yaw'   = (q sin roll + r cos roll) / cos pitch.
+/// With s = q sin roll + r cos roll, s^2 + pitch'^2 = q^2 + r^2, so |pitch'| <= w,
+/// |yaw'| <= w / cos pitch and (Cauchy-Schwarz on (1, tan pitch) . (p, s))
+/// |roll'| <= w sqrt(1 + tan^2 pitch) = w / cos pitch: tight, both are reached.
+/// Over the age the pitch stays in the sample's interval widened by w * age, so roll and
+/// yaw move at most w * age / min cos over that interval; none when it may reach +-90 deg.
+/// Rounding: w * age is rounded up (next_up of the product), the cosine's lower bound and
+/// the quotient come from the interval kernel, so each drift is an upper bound.
+struct EulerDrift {
+  double pitch = 0.0;      ///< bound on |pitch(t) - pitch(capture)|, rad
+  double roll_yaw = kInf;  ///< bound on the roll and yaw changes, rad (inf: none)
+  [[nodiscard]] bool bounded() const noexcept { return roll_yaw < kInf; }
+};
+
+EulerDrift euler_drift(const Interval& pitch, double w_rps, double age_s) noexcept {
+  EulerDrift d;
+  d.pitch = rnd::next_up(w_rps * age_s);
+  const Interval over_age = widen(pitch, d.pitch);
+  const double c = cos(over_age).lb();
+  if (!(over_age.lb() > -kHalfPi.lb() && over_age.ub() < kHalfPi.lb() && c > 0.0)) return d;
+  const double q = (Interval(d.pitch) / Interval(c)).ub();
+  if (std::isfinite(q)) d.roll_yaw = q;
+  return d;
+}
+
 }  // namespace
 
 EpochAssembler::EpochAssembler(const AssemblerConfig& cfg, const Problem& scene) noexcept : cfg_(cfg), scene_(scene) {
@@ -57,21 +86,27 @@ void EpochAssembler::on_altitude(const hal::AltitudeSample& s) noexcept {
   if (s.kind != rc.altitude_kind) return;
   Alt& a = state_[cfg_.self_index].alt;
   const Interval d = around(s.altitude_m, s.quant_m + rc.altitude_bound_m);
-  Interval z;
-  if (s.kind == hal::AltitudeKind::RangeDown) {
-    // Vertical height from a slant range: h = d cos(roll) cos(pitch) (PROTOCOLS.md §4).
-    if (!has_last_att_) return;
+  // Tilt factor cos(roll) cos(pitch) at the capture: the vertical of a unit vector on the
+  // robot's z axis. Without an attitude, roll and pitch lie in (-90, 90) deg: [0, 1].
+  Interval tilt(0.0, 1.0);
+  const bool needs_tilt = s.kind == hal::AltitudeKind::RangeDown || rc.altitude_offset_m != 0.0;
+  if (needs_tilt && has_last_att_) {
     const Att& at = state_[cfg_.self_index].att;
-    // The attitude is from another instant: widen it by the rate bound over the gap.
+    // The attitude is from another instant: move it by the Euler-rate bounds over the gap.
     const std::uint64_t a_lo = at.t_us > at.slack_us ? at.t_us - at.slack_us : 0;
     const std::uint64_t s_lo = s.t_sample_us > cfg_.max_latency_us ? s.t_sample_us - cfg_.max_latency_us : 0;
     const std::uint64_t gap = std::max(s.t_sample_us > a_lo ? s.t_sample_us - a_lo : 0,
                                        at.t_us > s_lo ? at.t_us - s_lo : 0);
-    const double w = rnd::next_up(cfg_.max_angular_rate_rps * rnd::next_up(static_cast<double>(gap) * 1e-6));
-    z = d * cos(widen(at.roll, w)) * cos(widen(at.pitch, w)) - Interval(rc.altitude_offset_m);
-  } else {
-    z = d - Interval(rc.altitude_offset_m);
+    const EulerDrift dr = euler_drift(at.pitch, cfg_.max_angular_rate_rps, rnd::next_up(static_cast<double>(gap) * 1e-6));
+    const Interval roll = dr.bounded() ? widen(at.roll, dr.roll_yaw) : Interval(-kHalfPi.ub(), kHalfPi.ub());
+    tilt = intersect(cos(roll) * cos(widen(at.pitch, dr.pitch)), Interval(0.0, 1.0));
+  } else if (s.kind == hal::AltitudeKind::RangeDown) {
+    return;
   }
+  // Vertical height from a slant range: h = d cos(roll) cos(pitch) (PROTOCOLS.md §4). The
+  // sensor at altitude_offset_m on the robot's z axis is offset * tilt above the origin.
+  const Interval h = s.kind == hal::AltitudeKind::RangeDown ? d * tilt : d;
+  const Interval z = h - Interval(rc.altitude_offset_m) * tilt;
   a.valid = true;
   a.t_us = s.t_sample_us;
   a.slack_us = cfg_.max_latency_us;
@@ -211,10 +246,13 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
     PoseBox prior = rc.prior;
     double dt = 0.0;
     if (age(st.att, ep, dt)) {
-      const double w = rnd::next_up(cfg_.max_angular_rate_rps * dt);
-      consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
-      consistent &= prior[pose::kPitch].narrow(widen(st.att.pitch, w));
-      if (rc.use_yaw) consistent &= prior[pose::kYaw].narrow(widen(st.att.yaw, w));
+      const EulerDrift dr = euler_drift(st.att.pitch, cfg_.max_angular_rate_rps, dt);
+      consistent &= prior[pose::kPitch].narrow(widen(st.att.pitch, dr.pitch));
+      if (dr.bounded()) {  // else roll and yaw keep the prior (pitch may reach 90 deg)
+        const double w = dr.roll_yaw;
+        consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
+        if (rc.use_yaw) consistent &= prior[pose::kYaw].narrow(widen(st.att.yaw, w));
+      }
     }
     if (age(st.alt, ep, dt))
       consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));

@@ -8,7 +8,9 @@
 /// Every measurement becomes an interval that contains the true value *at the epoch
 /// time* when the configured bounds hold: value ± (wire rounding + sensor bound +
 /// drift), where drift = max rate × the largest possible |t_epoch − t_capture|
-/// (the capture happened in [t_rx − max_latency, t_rx]). Bounds are rounded outward.
+/// (the capture happened in [t_rx − max_latency, t_rx]); for roll and yaw the max rate
+/// is the Euler rate that the body-rate bound allows (see max_angular_rate_rps).
+/// Bounds are rounded outward.
 /// Image points are widened by image_rate_px_per_s × their age (image_rate.hpp derives
 /// that rate); without a rate they are used only at their own frame time.
 ///
@@ -53,7 +55,11 @@ struct RobotSensorConfig {
   double yaw_bound_rad = 0.2;        ///< |yaw error| of the autopilot estimate, rad
   hal::AltitudeKind altitude_kind = hal::AltitudeKind::RangeDown;  ///< which altitude samples are used
   double altitude_bound_m = 0.05;   ///< altimeter error bound
-  double altitude_offset_m = 0.0;   ///< z of R = altitude - offset (sensor below the origin: > 0)
+  /// Height of the altimeter above the robot origin along the robot's z axis, m (sensor
+  /// below the origin: < 0). It is rotated with the tilt: z of R = altitude -
+  /// offset cos(roll) cos(pitch), over the attitude interval at the sample's capture
+  /// (over all tilts in (-90, 90) deg before the first attitude sample).
+  double altitude_offset_m = 0.0;
   double range_bound_m = 0.10;      ///< UWB range error bound
 };
 
@@ -73,7 +79,12 @@ struct AssemblerConfig {
   std::uint64_t camera_latency_us = 0;
   double max_speed_mps = 2.0;       ///< horizontal + vertical speed bound of any robot
   double max_vertical_speed_mps = 1.0;  ///< vertical speed bound (widens altitude), m/s
-  double max_angular_rate_rps = 1.0;    ///< angular rate bound (widens attitude), rad/s
+  /// Bound W on the norm of the body angular velocity |(p, q, r)|, rad/s (the same W bounds
+  /// the camera's rotation in image_rate_bound()). Attitude samples are moved over their age
+  /// a by the Euler rates it allows: pitch by W a, roll and yaw by W a / cos(pitch) with the
+  /// pitch interval widened by W a (|roll'|, |yaw'| <= W / cos pitch, both reached); roll
+  /// and yaw are not narrowed when that pitch interval may reach +-90 deg.
+  double max_angular_rate_rps = 1.0;
   double image_bound_px = 0.0;      ///< extra widening of image intervals (the camera path sizes them)
   /// Bound on |du/dt| and |dv/dt| of the undistorted pixel coordinates of any landmark in
   /// view of any robot's camera whose points this assembler uses (own and teammates'),

@@ -56,6 +56,10 @@ Problem scene() {
   return p;
 }
 
+/// Roll drift over age_s for a level attitude sample (pitch within +-kAttB): the Euler
+/// rate bound W / cos(pitch) over the pitch interval widened by W x age.
+double roll_drift(double age_s) { return kW * age_s / std::cos(kAttB + kW * age_s); }
+
 /// A true quantity moving at exactly +-rate: q(t) = q_c + rate (t - c). at(t) encloses the
 /// real value (the conversion us -> s is not exact in binary).
 struct Truth {
@@ -286,9 +290,9 @@ TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
   const std::uint64_t t_after = t_rx + 40'000;
   ASSERT_EQ(a.assemble(t_after, p), AssembleStatus::Ok);
   const double w_after = p.robots[1].prior[pose::kRoll].diam();
-  EXPECT_NEAR(w_after, 2 * (kAttB + kW * 0.070), 1e-7);  // 40 ms + the 30 ms window (float32 on the wire)
+  EXPECT_NEAR(w_after, 2 * (kAttB + roll_drift(0.070)), 1e-7);  // 40 ms + the 30 ms window (float32 on the wire)
   ASSERT_EQ(a.assemble(t_rx - kLat / 2, p), AssembleStatus::Ok);  // inside it: the farther end, 15 ms
-  EXPECT_NEAR(p.robots[1].prior[pose::kRoll].diam(), 2 * (kAttB + kW * 0.015), 1e-7);
+  EXPECT_NEAR(p.robots[1].prior[pose::kRoll].diam(), 2 * (kAttB + roll_drift(0.015)), 1e-7);
 }
 
 TEST(EpochTiming, FrameEpochAgesOtherSamplesAgainstTheWholeExposureWindow) {
@@ -334,7 +338,7 @@ TEST(EpochTiming, FrameEpochAgesOtherSamplesAgainstTheWholeExposureWindow) {
   a0.on_image_point(ip);
   ASSERT_EQ(a0.assemble(t_f, p), AssembleStatus::Ok);
   ASSERT_EQ(p.robots[0].n_image_points, 1u);
-  EXPECT_NEAR(p.robots[0].prior[pose::kRoll].diam(), 2 * (kAttB + kW * 0.005), 1e-9);
+  EXPECT_NEAR(p.robots[0].prior[pose::kRoll].diam(), 2 * (kAttB + roll_drift(0.005)), 1e-9);
 }
 
 TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {

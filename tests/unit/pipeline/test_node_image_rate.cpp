@@ -146,14 +146,16 @@ double roll_width(const std::string& extra, bool with_frame) {
 }
 
 TEST(NodeCameraLatency, FrameEpochsAreAgedOverTheExposureWindowOthersAreExact) {
-  // max_latency_ms 30 and max_angular_rate_rps 0.5 in the bundled config.
-  const double w_lat = 2 * 0.5 * 0.030;
+  // max_latency_ms 30, max_angular_rate_rps 0.5 and attitude_bound_rad 0.01 in the bundled
+  // config: roll moves at most 0.5 / cos(pitch) over the level pitch interval widened for the age.
+  auto drift = [](double age_s) { return 0.5 * age_s / std::cos(0.01 + 0.5 * age_s); };
+  const double w_lat = 2 * drift(0.030);
   // GIVEN camera_latency_ms = 80: a frame's epoch is anywhere in [t_f - 80 ms, t_f]
   const double frame = roll_width("camera_latency_ms = 80\n", true);
   const double none = roll_width("camera_latency_ms = 80\n", false);
   // THEN the attitude received at t_f is widened for 80 ms at the frame's epoch, for the
   // 30 ms transport window at an exact epoch without a frame
-  EXPECT_NEAR(frame - none, 2 * 0.5 * 0.080 - w_lat, 1e-9);
+  EXPECT_NEAR(frame - none, 2 * drift(0.080) - w_lat, 1e-9);
   // and with 0 (the bundled flight) both are as before: the 30 ms window only
   EXPECT_NEAR(roll_width("", true), none, 1e-12);
   EXPECT_NEAR(roll_width("", false), none, 1e-12);

@@ -32,6 +32,8 @@
 ///     altitude = local_up | relative | ground_clearance | range_down  [local_up]
 ///     prior = xlo xhi ylo yhi zlo zhi rolllo rollhi pitchlo pitchhi yawlo yawhi  (all robots)
 ///     max_speed_mps = 1   max_vertical_speed_mps = 0.5   max_angular_rate_rps = 0.5
+///                                  # max_angular_rate_rps bounds the body rate's norm; roll
+///                                  # and yaw are widened by it / cos(pitch) (Euler rates)
 ///     max_age_ms = 150   max_latency_ms = 30
 ///     camera_latency_ms = 0        # the exposure of a frame stamped t lies in [t - this, t]:
 ///                                  # > 0 for a live camera (V4L2 stamps at grab time, after
