@@ -135,6 +135,31 @@ TEST(GuaranteeCameras, OffsetTiltedCameraAndWideYawPrior) {
   }
 }
 
+TEST(GuaranteeCameras, RotationOrthonormalOnlyToTheValidateTolerance) {
+  // validate() accepts R_cam_robot orthonormal to 1e-6: rows scaled by 1 +- 3e-7 (the model
+  // X_c = R X_r + t holds with R as given; the polar form must use its exact inverse).
+  test::ScenarioGen gen(321);
+  const std::array<double, 9> tilted{0, -1, 0, 0.09983341664682815, 0, -0.9950041652780258, 0.9950041652780258, 0,
+                                     0.09983341664682815};
+  Problem p;
+  test::Truth truth;
+  const Scenario scs[4] = {Scenario::OneRobot, Scenario::TwoFull, Scenario::TwoOneLandmark, Scenario::ThreeOneBlind};
+  for (int i = 0; i < 6 * kScale; ++i) {
+    for (std::size_t r = 0; r < 3; ++r) {
+      const double k = 1.0 + (gen.uni(0.0, 1.0) < 0.5 ? -3e-7 : 3e-7);
+      for (std::size_t c = 0; c < 3; ++c) gen.camera.R_cam_robot[3 * r + c] = tilted[3 * r + c] * k;
+    }
+    gen.camera.t_cam_robot = {gen.uni(-0.1, 0.1), gen.uni(-0.1, 0.1), gen.uni(-0.1, 0.1)};
+    ASSERT_TRUE(gen.make(scs[i % 4], ErrorMode::OnBounds, 0.03, p, truth));
+    ASSERT_TRUE(p.validate().ok());
+    p.solver.projection = i % 3 == 0 ? ProjectionContractor::Both : ProjectionContractor::Polar;
+    Solver s;
+    s.solve(p, g_ws.view(), nullptr, g_res);
+    expect_contains(g_res, truth, "near-rotation", i);
+    if (HasFailure()) return;
+  }
+}
+
 class Infeasible : public ::testing::TestWithParam<ErrorMode> {};
 
 TEST_P(Infeasible, GrossViolationGivesEmpty) {
