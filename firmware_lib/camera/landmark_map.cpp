@@ -219,12 +219,25 @@ std::array<double, 3> tag_point_t(double size_m, std::int32_t k) noexcept {
 }
 
 void tag_landmarks(const TagSurvey& tag, std::array<LandmarkBox, kLandmarksPerTag>& out) noexcept {
+  // R_w_tag is orthonormal only to add()'s tolerance; the surveyed orientation is the
+  // rotation Q nearest to it, and |R o - Q o| <= max |s_i - 1| |o| <= |R^T R - I|_F |o|
+  // (singular values s_i > 0: |s - 1| <= |s^2 - 1|), enclosed in interval arithmetic.
+  const auto& R = tag.R_w_tag;
+  Interval f2(0.0);
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) {
+      Interval d(i == j ? -1.0 : 0.0);
+      for (std::size_t k = 0; k < 3; ++k) d += Interval(R[k][i]) * Interval(R[k][j]);
+      f2 += sqr(d);
+    }
+  const Interval defect = sqrt(f2);
   for (std::int32_t k = 0; k < kLandmarksPerTag; ++k) {
     const std::array<double, 3> o = tag_point_t(tag.size_m, k);
     // A rotation by at most theta moves a point at distance |o| by the chord
     // 2 |o| sin(theta / 2) <= |o| theta.
     const Interval arm = sqrt(sqr(Interval(o[0])) + sqr(Interval(o[1])) + sqr(Interval(o[2])));
-    const Interval slack = Interval(tag.pos_bound_m) + arm * Interval(tag.rot_bound_rad) + Interval(kRotationSlackM);
+    const Interval slack =
+        Interval(tag.pos_bound_m) + arm * (Interval(tag.rot_bound_rad) + defect) + Interval(kRotationSlackM);
     const Interval pm(-slack.ub(), slack.ub());
     LandmarkBox& b = out[static_cast<std::size_t>(k)];
     b.id = landmark_id(tag.id, k);

@@ -154,6 +154,25 @@ TEST(LandmarkMap, AddChecksRotation) {
   EXPECT_EQ(map.add(t), bc::MapError::BadValue);
 }
 
+// add() accepts a rotation orthonormal to 1e-9; the tag's orientation is then the rotation
+// nearest to it, here the identity, and its corners lie on the unscaled tag.
+TEST(LandmarkMap, NearOrthonormalRotationKeepsTheCorners) {
+  bc::TagSurvey t;
+  t.id = 3;
+  t.size_m = 1.0;
+  const double k = 1.0 + 4e-10;  // |row|^2 - 1 = 8e-10: accepted
+  t.R_w_tag = {{{k, 0, 0}, {0, k, 0}, {0, 0, k}}};
+  static bc::LandmarkMap map;
+  ASSERT_EQ(map.add(t), bc::MapError::Ok);
+  std::array<bc::LandmarkBox, bc::kLandmarksPerTag> lm;
+  bc::tag_landmarks(t, lm);
+  for (std::int32_t c = 0; c < bc::kLandmarksPerTag; ++c) {
+    const Vec3 o = bc::tag_point_t(t.size_m, c);
+    EXPECT_TRUE(lm[static_cast<std::size_t>(c)].p_w.contains(o)) << "corner " << c;
+    EXPECT_LT(lm[static_cast<std::size_t>(c)].p_w[0].diam(), 1e-8);
+  }
+}
+
 // Property: truth drawn inside the survey bounds (and on them) is inside every landmark box.
 TEST(LandmarkMap, BoxesContainPerturbedTruth) {
   std::mt19937_64 rng(42);
