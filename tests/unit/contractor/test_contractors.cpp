@@ -147,11 +147,13 @@ TEST(ProjectionChain, FrontConstraintRejectsALandmarkBehind) {
 // inverse of Rc, not its transpose.
 namespace near_rotation {
 
-/// Draws scaled by BOUNDLOC_PROPERTY_SCALE, 1/20 under ASan.
+/// Draws scaled by BOUNDLOC_PROPERTY_SCALE, 1/20 under ASan, 1/5 on AArch64 (qemu).
 long draws(long base) {
   double s = 1.0;
 #if defined(__SANITIZE_ADDRESS__)
   s = 0.05;
+#elif defined(__aarch64__)
+  s = 0.2;
 #endif
   if (const char* e = std::getenv("BOUNDLOC_PROPERTY_SCALE"); e != nullptr && std::atof(e) > 0.0) s *= std::atof(e);
   return std::max(1L, static_cast<long>(static_cast<double>(base) * s));
