@@ -154,7 +154,7 @@ TEST(GuaranteeCameras, RotationOrthonormalOnlyToTheValidateTolerance) {
     ASSERT_TRUE(p.validate().ok());
     p.solver.projection = i % 3 == 0 ? ProjectionContractor::Both : ProjectionContractor::Polar;
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     expect_contains(g_res, truth, "near-rotation", i);
     if (HasFailure()) return;
   }
