@@ -5,12 +5,16 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "boundloc/interval_elem.hpp"
+
 namespace boundloc {
 
 namespace {
 
 constexpr std::size_t kMaxResiduals = 2 * kMaxObservationsPerRobot + 1 + kMaxRobots + 6;
 using Residuals = std::array<double, kMaxResiduals>;
+
+constexpr double kTwoPiD = 6.283185307179586;
 
 double half_width(const Interval& a) noexcept { return std::max(0.5 * (a.ub() - a.lb()), 1e-6); }
 
@@ -50,7 +54,12 @@ std::size_t residuals(const Problem& pb, std::size_t r, const std::array<Pose, k
     const double qp[3] = {q[0], q[1], q[2]};
     range_res(qp, ir.range_m);
   }
-  for (std::size_t k = 0; k < 6; ++k) res[n++] = (p[k] - ro.prior[k].mid()) / half_width(ro.prior[k]);
+  for (std::size_t k = 0; k < pose::kYaw; ++k) res[n++] = (p[k] - ro.prior[k].mid()) / half_width(ro.prior[k]);
+  // Yaw is periodic: the prior pulls along the shorter way round the circle, and a prior
+  // of (nearly) the whole circle says nothing.
+  const Interval& yaw = ro.prior[pose::kYaw];
+  const double hw = half_width(yaw);
+  res[n++] = hw < kHalfPi.lb() ? std::remainder(p[pose::kYaw] - yaw.mid(), kTwoPiD) / hw : 0.0;
   return n;
 }
 

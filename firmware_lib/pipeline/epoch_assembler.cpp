@@ -214,7 +214,8 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
       const double w = rnd::next_up(cfg_.max_angular_rate_rps * dt);
       consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
       consistent &= prior[pose::kPitch].narrow(widen(st.att.pitch, w));
-      if (rc.use_yaw) consistent &= prior[pose::kYaw].narrow(widen(st.att.yaw, w));
+      // Yaw is periodic: the prior and the autopilot's yaw meet modulo 2 pi.
+      if (rc.use_yaw) consistent &= narrow_yaw(prior[pose::kYaw], widen(st.att.yaw, w));
     }
     if (age(st.alt, ep, dt))
       consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));

@@ -105,6 +105,64 @@ void push_merge(std::array<Box<N>, kMaxSubpavingBoxes>& arr, std::size_t& n, con
   merged = true;
 }
 
+/// Whole-turn shifts that put the yaw of a robot's boxes on the smallest arc of the
+/// circle holding them all (the circle minus the largest gap between them), in the
+/// representation whose midpoint is nearest 0. The gap is found on a map of kBins bins,
+/// so the arc is the smallest to within two bins; the shifts themselves are rounded
+/// outward by the caller (shift_turns), so every box keeps every yaw it held.
+class YawArc {
+ public:
+  static constexpr int kBins = 256;
+  /// Marks the bins that the arc a touches (plain double: only the choice of arc).
+  void add(const Interval& a) noexcept {
+    if (a.is_empty()) return;
+    if (!(a.diam() < kTau - 2.0 * kBin)) {
+      full_ = true;
+      return;
+    }
+    const double t = a.lb() / kTau - std::floor(a.lb() / kTau);  // in [0, 1]
+    const int first = std::clamp(static_cast<int>(t * kBins), 0, kBins - 1);
+    const int n = static_cast<int>(std::ceil(a.diam() / kBin)) + 1;  // one bin more: generous
+    for (int i = 0; i <= n && i < kBins; ++i) mark((first + i) % kBins);
+  }
+  /// Chooses the cut in the middle of the longest run of empty bins; false when every
+  /// bin is marked (the boxes then keep their representation).
+  bool choose() noexcept {
+    if (full_) return false;
+    int best_len = 0, best_start = 0;
+    for (int s = 0; s < kBins; ++s) {  // each run is walked once: at most 2 kBins steps
+      if (is_marked(s) || !is_marked((s + kBins - 1) % kBins)) continue;
+      int len = 0;
+      while (len < kBins && !is_marked((s + len) % kBins)) ++len;
+      if (len > best_len) {
+        best_len = len;
+        best_start = s;
+      }
+    }
+    if (best_len == 0) return false;
+    cut_ = (best_start + 0.5 * best_len) * kBin;
+    has_cut_ = true;
+    return true;
+  }
+  /// Turns k (an integer-valued double) that move a to begin in [cut, cut + 2 pi).
+  [[nodiscard]] double turns(const Interval& a) const noexcept {
+    if (!has_cut_ || a.is_empty()) return 0.0;
+    return -std::floor((a.lb() - cut_) / kTau);
+  }
+
+ private:
+  static constexpr double kTau = 6.283185307179586;
+  static constexpr double kBin = kTau / kBins;
+  void mark(int i) noexcept { bits_[static_cast<std::size_t>(i / 64)] |= std::uint64_t{1} << (i % 64); }
+  [[nodiscard]] bool is_marked(int i) const noexcept {
+    return (bits_[static_cast<std::size_t>(i / 64)] >> (i % 64)) & 1u;
+  }
+  std::array<std::uint64_t, kBins / 64> bits_{};
+  bool full_ = false;
+  bool has_cut_ = false;
+  double cut_ = 0.0;
+};
+
 }  // namespace
 
 ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::Clock* clock) noexcept {
@@ -138,6 +196,8 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
     w.merged = false;
     w.kept_whole = false;
     w.enclosure = problem.robots[r].prior;
+    // The same arc of yaw, stated near [-pi, pi] (a prior may lie anywhere on the line).
+    w.enclosure[pose::kYaw] = canonical_yaw(w.enclosure[pose::kYaw]);
   }
   // Contract the priors together (cheap global propagation) before any bisection.
   for (int round = 0; round < kMaxCouplingRounds; ++round) {
@@ -519,16 +579,29 @@ void Solver::current_enclosure(Result& out) const noexcept {
     h.set_empty();
     if (!infeasible) {
       const std::size_t n_pending = s.mode == SearchMode::Joint ? joint_n_stack_ : w.n_stack;
-      for (std::size_t i = 0; i < w.n_accepted; ++i) {
-        h.unite(w.accepted[i]);
-        push_merge(rr.boxes, rr.n_boxes, xy_yaw_of(w.accepted[i]), rr.boxes_merged, scale);
+      auto box = [&](std::size_t i) -> const PoseBox& { return i < w.n_accepted ? w.accepted[i] : w.stack[i - w.n_accepted]; };
+      const std::size_t n = w.n_accepted + n_pending;
+      // Yaw on the circle: every box's yaw shifted by whole turns onto one short arc.
+      YawArc arc;
+      for (std::size_t i = 0; i < n; ++i) arc.add(box(i)[pose::kYaw]);
+      arc.choose();
+      double lo = kInf, hi = -kInf;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Interval& y = box(i)[pose::kYaw];
+        const double k = arc.turns(y);
+        lo = std::min(lo, y.lb() + k * 6.283185307179586);
+        hi = std::max(hi, y.ub() + k * 6.283185307179586);
       }
-      for (std::size_t i = 0; i < n_pending; ++i) {
-        h.unite(w.stack[i]);
-        push_merge(rr.boxes, rr.n_boxes, xy_yaw_of(w.stack[i]), rr.boxes_merged, scale);
+      const double centre_turns = n == 0 ? 0.0 : turns_to_centre(0.5 * lo + 0.5 * hi);
+      for (std::size_t i = 0; i < n; ++i) {
+        PoseBox b = box(i);
+        b[pose::kYaw] = shift_turns(b[pose::kYaw], arc.turns(b[pose::kYaw]) + centre_turns);
+        h.unite(b);
+        push_merge(rr.boxes, rr.n_boxes, xy_yaw_of(b), rr.boxes_merged, scale);
       }
     }
     rr.hull = h;
+    rr.yaw_ambiguous = !h.is_empty() && !(h[pose::kYaw].diam() <= kYawAmbiguousRad);
     for (std::size_t k = 0; k < 6; ++k) rr.center[k] = h.is_empty() ? 0.0 : h[k].mid();
     rr.refined = rr.center;
   }
@@ -546,7 +619,8 @@ void Solver::finish(Result& out) const noexcept {
     for (std::size_t r = 0; r < n_robots_; ++r) {
       RobotResult& rr = out.robots[r];
       Pose p = others[r];
-      rr.refined_valid = refine_pose(*problem_, r, others, rr.hull, p);
+      // A heading from a yaw domain wider than half the circle may be 180 degrees off.
+      rr.refined_valid = refine_pose(*problem_, r, others, rr.hull, p) && !rr.yaw_ambiguous;
       rr.refined = p;
       others[r] = p;
     }

@@ -13,6 +13,7 @@
 #include "boundloc/box.hpp"
 #include "boundloc/capacities.hpp"
 #include "boundloc/interval.hpp"
+#include "boundloc/interval_angle.hpp"
 
 namespace boundloc {
 
@@ -27,9 +28,18 @@ inline constexpr std::size_t kYaw = 5;    ///< yaw, radians (Rz)
 }  // namespace pose
 
 /// x, y, z (m) and roll, pitch, yaw (rad) of one robot in W, indexed by pose::k*.
+/// The yaw interval is an arc of the circle: it may lie anywhere on the real line and
+/// cross +-pi (interval_angle.hpp); compare poses with contains_pose(), not Box::contains().
 using PoseBox = Box<6>;
 /// A point pose, same indices as PoseBox.
 using Pose = std::array<double, 6>;
+
+/// True when p lies in b, its yaw modulo 2 pi (contains_yaw()), the other components as they are.
+[[nodiscard]] inline bool contains_pose(const PoseBox& b, const Pose& p) noexcept {
+  for (std::size_t k = 0; k < pose::kYaw; ++k)
+    if (!b[k].contains(p[k])) return false;
+  return contains_yaw(b[pose::kYaw], p[pose::kYaw]);
+}
 /// A box of R^3 (a surveyed position in W, metres).
 using Box3 = Box<3>;
 
@@ -64,6 +74,8 @@ struct ImagePoint {
 struct RobotInput {
   std::int32_t id = 0;  ///< identifier named by inter-robot ranges
   /// Prior on all six components (z, roll, pitch from altimeter and IMU; x, y, yaw wide).
+  /// Its yaw may be stated anywhere on the real line (see PoseBox); the solver works on the
+  /// same arc shifted by whole turns (canonical_yaw()).
   PoseBox prior;
   std::array<ImagePoint, kMaxObservationsPerRobot> image_points{};  ///< the first n_image_points are used
   std::size_t n_image_points = 0;                                   ///< image points in use

@@ -30,21 +30,48 @@ enum class SolveStatus : std::uint8_t {
 /// A box of the outer subpaving projected on (x, y, yaw): index 0 x, 1 y, 2 yaw.
 using XyYawBox = Box<3>;
 
+/// True when (x, y, yaw) of p lies in b, the yaw modulo 2 pi (contains_yaw()).
+[[nodiscard]] inline bool contains_pose(const XyYawBox& b, const Pose& p) noexcept {
+  return b[0].contains(p[pose::kX]) && b[1].contains(p[pose::kY]) && contains_yaw(b[2], p[pose::kYaw]);
+}
+
+/// Width of the smallest arc holding a robot's yaw domain (pi/2) above which its yaw is
+/// ambiguous (RobotResult::yaw_ambiguous): a heading anywhere on a narrower arc, as the
+/// refinement's is, is within 90 degrees of the truth, the centre within 45; on a wider
+/// one a point estimate can point the wrong way (and past pi no heading is within 90
+/// degrees of every yaw of the domain).
+inline constexpr double kYawAmbiguousRad = 1.5707963267948966;
+
 /// The enclosure of one robot.
 struct RobotResult {
   std::int32_t id = 0;  ///< the robot's id in the Problem
   /// Bounding box of the outer subpaving, all six components (empty when infeasible).
+  /// Its yaw is the smallest arc found to hold every box's yaw (to within 2 pi/128), in
+  /// the representation whose midpoint is nearest 0; the boxes' yaw are given in it too.
   PoseBox hull;
   /// The outer subpaving projected on (x, y, yaw); the true pose lies in one of them.
   std::array<XyYawBox, kMaxSubpavingBoxes> boxes{};
   std::size_t n_boxes = 0;  ///< boxes in use
   /// True when boxes were merged because kMaxSubpavingBoxes was reached.
   bool boxes_merged = false;
-  /// Centre of the hull (CoB estimate, paper section V-B).
+  /// Centre of the hull (CoB estimate, paper section V-B); its yaw is the midpoint of the
+  /// hull's yaw arc (a centre on the circle), meaningless when yaw_ambiguous.
   Pose center{};
   /// Levenberg-Marquardt estimate started at center (equals center when not refined).
   Pose refined{};
-  bool refined_valid = false;  ///< true when the refinement made a step
+  /// True when the refinement made a step and the yaw is not ambiguous.
+  bool refined_valid = false;
+  /// True when the hull's yaw arc is wider than kYawAmbiguousRad (the heading of the
+  /// centre or refinement could then be far off, up to 180 degrees): use the domain.
+  bool yaw_ambiguous = false;
+
+  /// True when p lies in the hull and in one box of the subpaving, yaw modulo 2 pi.
+  [[nodiscard]] bool contains(const Pose& p) const noexcept {
+    if (!contains_pose(hull, p)) return false;
+    for (std::size_t i = 0; i < n_boxes && i < kMaxSubpavingBoxes; ++i)
+      if (contains_pose(boxes[i], p)) return true;
+    return false;
+  }
 };
 
 /// Counters of one solve.

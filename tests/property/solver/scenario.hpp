@@ -10,9 +10,11 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <utility>
 
+#include "boundloc/interval_angle.hpp"
 #include "boundloc/problem.hpp"
 
 namespace boundloc::test {
@@ -36,6 +38,15 @@ class ScenarioGen {
   Camera camera;
   /// Yaw prior half-width used by make() (default +-20 deg, the paper's).
   double yaw_err = kYawErr;
+  /// The room turned by this many quarter turns about z (exact): 1 puts the wall at
+  /// x = -8 and the true headings near +-pi; truths' yaw are then given in (-pi, pi].
+  int quarter_turns = 0;
+  /// When finite, every robot's true yaw (in W, after the turn) instead of a random one.
+  double truth_yaw = std::numeric_limits<double>::quiet_NaN();
+  /// When not empty, every robot's yaw prior (the caller makes it hold the truth mod 2 pi).
+  Interval yaw_prior = Interval::empty();
+  /// The measured yaw prior is stated this many whole turns away (shifted outward).
+  int yaw_prior_turns = 0;
 
   double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
@@ -71,7 +82,9 @@ class ScenarioGen {
     p = Problem{};
     p.camera = camera;
     truth = Truth{};
-    const std::array<std::array<double, 3>, 3> lms{{{-1.5, 8.0, 1.2}, {0.0, 8.0, 1.8}, {1.5, 8.0, 1.2}}};
+    std::array<std::array<double, 3>, 3> lms{{{-1.5, 8.0, 1.2}, {0.0, 8.0, 1.8}, {1.5, 8.0, 1.2}}};
+    const int q = ((quarter_turns % 4) + 4) % 4;
+    for (auto& l : lms) turn(q, l[0], l[1]);
     for (int i = 0; i < 3; ++i) {
       const auto& l = lms[static_cast<std::size_t>(i)];
       const double lerr = 0.001;
@@ -86,6 +99,12 @@ class ScenarioGen {
       for (int attempt = 0; attempt < 200 && !found; ++attempt) {
         t = {uni(-3.0, 3.0), uni(1.0, 6.0), uni(1.3, 1.7), uni(-0.05, 0.05), uni(-0.05, 0.05),
              1.5707963267948966 + uni(-0.3, 0.3)};
+        turn(q, t[0], t[1]);
+        if (q != 0) {
+          t[5] += 1.5707963267948966 * q;
+          if (t[5] > 3.141592653589793) t[5] -= 6.283185307179586;
+        }
+        if (std::isfinite(truth_yaw)) t[5] = truth_yaw;
         found = true;
         for (const auto& l : lms) {
           double u = 0, v = 0;
@@ -101,10 +120,14 @@ class ScenarioGen {
       PoseBox prior;
       prior[pose::kX] = Interval(-4.0, 4.0);
       prior[pose::kY] = Interval(0.0, 8.0);
+      if (q % 2 == 1) std::swap(prior[pose::kX], prior[pose::kY]);
+      if (q == 1) prior[pose::kX] = Interval(-8.0, 0.0);
+      if (q == 2) prior[pose::kY] = Interval(-8.0, 0.0);
       prior[pose::kZ] = meas(mode, t[2], kZErr);
       prior[pose::kRoll] = meas(mode, t[3], kAttErr);
       prior[pose::kPitch] = meas(mode, t[4], kAttErr);
-      prior[pose::kYaw] = meas(mode, t[5], yaw_err);
+      prior[pose::kYaw] = shift_turns(meas(mode, t[5], yaw_err), yaw_prior_turns);
+      if (!yaw_prior.is_empty()) prior[pose::kYaw] = yaw_prior;
       const std::int32_t ri = p.add_robot(static_cast<std::int32_t>(r + 1), prior);
       RobotInput& ro = p.robots[static_cast<std::size_t>(ri)];
       std::size_t n_obs = 3;
@@ -148,6 +171,14 @@ class ScenarioGen {
   }
 
  private:
+  /// (x, y) turned by q quarter turns about z, exactly.
+  static void turn(int q, double& x, double& y) {
+    for (int i = 0; i < q; ++i) {
+      const double x0 = x;
+      x = -y;
+      y = x0;
+    }
+  }
   std::mt19937_64 rng_;
 };
 

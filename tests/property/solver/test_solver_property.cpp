@@ -24,19 +24,73 @@ constexpr int kScale = 8;
 SolverWorkspace<kMaxRobots> g_ws;
 Result g_res;
 
-bool in_some_box(const RobotResult& rr, const Pose& t) {
-  for (std::size_t i = 0; i < rr.n_boxes; ++i)
-    if (rr.boxes[i].contains({t[pose::kX], t[pose::kY], t[pose::kYaw]})) return true;
-  return false;
-}
-
+// Yaw is compared modulo 2 pi (the public contains_pose / RobotResult::contains).
 void expect_contains(const Result& res, const test::Truth& truth, const char* what, int i) {
   ASSERT_NE(res.status, SolveStatus::Infeasible) << what << " problem " << i;
   ASSERT_EQ(res.n_robots, truth.n);
   for (std::size_t r = 0; r < truth.n; ++r) {
-    EXPECT_TRUE(res.robots[r].hull.contains(truth.pose[r])) << what << " problem " << i << " robot " << r;
-    EXPECT_TRUE(in_some_box(res.robots[r], truth.pose[r])) << what << " problem " << i << " robot " << r;
+    EXPECT_TRUE(contains_pose(res.robots[r].hull, truth.pose[r])) << what << " problem " << i << " robot " << r;
+    EXPECT_TRUE(res.robots[r].contains(truth.pose[r])) << what << " problem " << i << " robot " << r;
   }
+}
+
+/// The estimates of a final result: a valid refinement only on a yaw arc of at most
+/// kYawAmbiguousRad (so within 90 degrees of the truth), a non-ambiguous centre within
+/// half the arc of the truth (so within 45 degrees).
+void expect_estimates_on_the_circle(const Result& res, const test::Truth& truth, const char* what, int i) {
+  for (std::size_t r = 0; r < truth.n; ++r) {
+    const RobotResult& rr = res.robots[r];
+    const double w = rr.hull[pose::kYaw].diam(), ty = truth.pose[r][pose::kYaw];
+    if (rr.refined_valid) {
+      EXPECT_LE(w, kYawAmbiguousRad) << what << " problem " << i << " robot " << r << ": valid with yaw hull " << w;
+      EXPECT_LE(yaw_distance(rr.refined[pose::kYaw], ty), w + 1e-9)
+          << what << " problem " << i << " robot " << r << ": refined yaw " << rr.refined[pose::kYaw] << " truth " << ty;
+    }
+    EXPECT_EQ(rr.yaw_ambiguous, !(w <= kYawAmbiguousRad)) << what << " problem " << i << " robot " << r;
+    if (!rr.yaw_ambiguous) {
+      EXPECT_LE(yaw_distance(rr.center[pose::kYaw], ty), 0.5 * w + 1e-9)
+          << what << " problem " << i << " robot " << r << ": centre yaw " << rr.center[pose::kYaw] << " truth " << ty;
+    }
+  }
+}
+
+// Issue 12, point 2: true headings near +-pi (the room turned a quarter turn), yaw priors
+// stated in any representation: crossing +-pi, whole turns away, the whole circle.
+struct YawCase {
+  ErrorMode mode;
+  int prior_kind;  // 0 measured +-20 deg, 1 the same 1 turn up, 2 the same 2 turns down, 3 whole circle
+  const char* name;
+};
+
+Interval whole_circle(int i) {
+  switch (i % 3) {
+    case 0: return Interval(-3.1416, 3.1416);
+    case 1: return Interval(-3.141592653589793, 3.141592653589793);  // [-pi, pi] as doubles, truths in it
+    default: return Interval(-1.0, 6.0);
+  }
+}
+
+void yaw_gen(test::ScenarioGen& gen, int kind, int i) {
+  gen.quarter_turns = 1;
+  gen.yaw_prior = kind == 3 ? whole_circle(i) : Interval::empty();
+  gen.yaw_prior_turns = kind == 1 ? 1 : kind == 2 ? -2 : 0;
+}
+
+/// Stops the solver after k single steps (current_enclosure()) and through a box budget
+/// of k (the final result, estimates included): both must hold the truth.
+void expect_contains_when_stopped(Problem& p, const test::Truth& truth, std::uint64_t k, const char* what, int i) {
+  Solver s;
+  ASSERT_TRUE(s.start(p, g_ws.view(), nullptr).ok());
+  for (std::uint64_t j = 0; j < k; ++j) s.step(1);
+  s.current_enclosure(g_res);
+  expect_contains(g_res, truth, what, i);
+  p.solver.max_boxes = k;
+  Solver s2;
+  const SolveStatus st = s2.solve(p, g_ws.view(), nullptr, g_res);
+  p.solver.max_boxes = 0;
+  EXPECT_TRUE(st == SolveStatus::BudgetExhausted || st == SolveStatus::Complete || st == SolveStatus::CapacityReached);
+  expect_contains(g_res, truth, what, i);
+  expect_estimates_on_the_circle(g_res, truth, what, i);
 }
 
 struct Case {
@@ -76,42 +130,42 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& pi) { return std::string(pi.param.name); });
 
 TEST(GuaranteeAnyTime, StoppedAfterKStepsStillEncloses) {
-  test::ScenarioGen gen(77);
-  Problem p;
-  test::Truth truth;
+  // The paper's room (errors on the bounds), then the room turned so that headings are
+  // near +-pi, with yaw priors in each representation of yaw_gen() (errors inside, on bounds).
   const Scenario scs[4] = {Scenario::OneRobot, Scenario::TwoFull, Scenario::TwoOneLandmark, Scenario::ThreeOneBlind};
-  for (int i = 0; i < 6 * kScale; ++i) {
-    ASSERT_TRUE(gen.make(scs[i % 4], ErrorMode::OnBounds, 0.03, p, truth));
-    for (std::uint64_t k : {1u, 2u, 3u, 5u, 8u, 13u, 40u, 150u}) {
-      Solver s;
-      ASSERT_TRUE(s.start(p, g_ws.view(), nullptr).ok());
-      for (std::uint64_t j = 0; j < k; ++j) s.step(1);
-      s.current_enclosure(g_res);
-      expect_contains(g_res, truth, "anytime", i);
-      // The same through the box budget, with the final result.
-      p.solver.max_boxes = k;
-      Solver s2;
-      const SolveStatus st = s2.solve(p, g_ws.view(), nullptr, g_res);
-      EXPECT_TRUE(st == SolveStatus::BudgetExhausted || st == SolveStatus::Complete ||
-                  st == SolveStatus::CapacityReached);
-      expect_contains(g_res, truth, "budget", i);
-      p.solver.max_boxes = 0;
-      if (HasFailure()) return;
+  for (const bool turned : {false, true}) {
+    test::ScenarioGen gen(turned ? 78 : 77);
+    Problem p;
+    test::Truth truth;
+    for (int i = 0; i < (turned ? 4 : 6) * kScale; ++i) {
+      if (turned) yaw_gen(gen, i % 4, i);
+      const ErrorMode mode = turned && i % 2 == 0 ? ErrorMode::Inside : ErrorMode::OnBounds;
+      ASSERT_TRUE(gen.make(scs[i % 4], mode, 0.03, p, truth));
+      for (std::uint64_t k : {1u, 2u, 3u, 5u, 8u, 13u, 40u, 150u, 233u}) {
+        expect_contains_when_stopped(p, truth, k, turned ? "anytime_turned" : "anytime", i);
+        if (HasFailure()) return;
+      }
     }
   }
 }
 
 TEST(GuaranteeJoint, JointModeEncloses) {
-  test::ScenarioGen gen(99);
-  Problem p;
-  test::Truth truth;
-  for (int i = 0; i < 2 * kScale; ++i) {
-    ASSERT_TRUE(gen.make(i % 2 ? Scenario::TwoFull : Scenario::OneRobot, ErrorMode::OnBounds, 0.06, p, truth));
-    p.solver.mode = SearchMode::Joint;
-    p.solver.projection = i % 4 < 2 ? ProjectionContractor::Polar : ProjectionContractor::Both;
-    Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
-    expect_contains(g_res, truth, "joint", i);
+  // The paper's room, then the room turned so that headings are near +-pi (yaw priors
+  // measured, a turn up, two turns down: see yaw_gen()).
+  for (const bool turned : {false, true}) {
+    test::ScenarioGen gen(turned ? 100 : 99);
+    Problem p;
+    test::Truth truth;
+    for (int i = 0; i < 2 * kScale; ++i) {
+      if (turned) yaw_gen(gen, i % 3, i);
+      ASSERT_TRUE(gen.make(i % 2 ? Scenario::TwoFull : Scenario::OneRobot, ErrorMode::OnBounds, 0.06, p, truth));
+      p.solver.mode = SearchMode::Joint;
+      p.solver.projection = i % 4 < 2 ? ProjectionContractor::Polar : ProjectionContractor::Both;
+      Solver s;
+      s.solve(p, g_ws.view(), nullptr, g_res);
+      expect_contains(g_res, truth, turned ? "joint_turned" : "joint", i);
+      expect_estimates_on_the_circle(g_res, truth, turned ? "joint_turned" : "joint", i);
+    }
   }
 }
 
@@ -134,6 +188,44 @@ TEST(GuaranteeCameras, OffsetTiltedCameraAndWideYawPrior) {
     EXPECT_LT(g_res.robots[0].hull[pose::kX].diam(), 3.0);
   }
 }
+
+class GuaranteeYaw : public ::testing::TestWithParam<YawCase> {};
+
+TEST_P(GuaranteeYaw, TruthNearPiInsideHullAndOneBox) {
+  const YawCase c = GetParam();
+  test::ScenarioGen gen(2000u + static_cast<unsigned>(c.prior_kind) * 7u + static_cast<unsigned>(c.mode));
+  yaw_gen(gen, c.prior_kind, 0);
+  Problem p;
+  test::Truth truth;
+  const Scenario scs[4] = {Scenario::OneRobot, Scenario::TwoFull, Scenario::TwoOneLandmark, Scenario::ThreeOneBlind};
+  const int n = (c.prior_kind == 3 ? 4 : 8) * kScale;
+  int crossing = 0;
+  for (int i = 0; i < n; ++i) {
+    if (c.prior_kind == 3) gen.yaw_prior = whole_circle(i);
+    ASSERT_TRUE(gen.make(scs[i % 4], c.mode, i % 4 == 0 ? 0.03 : 0.06, p, truth));
+    ASSERT_TRUE(p.validate().ok());
+    for (std::size_t r = 0; r < p.n_robots; ++r) {
+      const Interval y = p.robots[r].prior[pose::kYaw];
+      crossing += y.contains(kPi.mid()) || y.contains(-kPi.mid()) ? 1 : 0;
+    }
+    Solver s;
+    s.solve(p, g_ws.view(), nullptr, g_res);
+    expect_contains(g_res, truth, c.name, i);
+    expect_estimates_on_the_circle(g_res, truth, c.name, i);
+    if (HasFailure()) return;
+  }
+  std::printf("%s: %d problems, %d yaw priors crossing +-pi as stated, all true headings within 0.3 rad of +-pi\n",
+              c.name, n, crossing);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    NearPi, GuaranteeYaw,
+    ::testing::Values(YawCase{ErrorMode::Inside, 0, "measured_inside"}, YawCase{ErrorMode::OnBounds, 0, "measured_bounds"},
+                      YawCase{ErrorMode::Inside, 1, "turn_up_inside"}, YawCase{ErrorMode::OnBounds, 1, "turn_up_bounds"},
+                      YawCase{ErrorMode::Inside, 2, "turns_down_inside"},
+                      YawCase{ErrorMode::OnBounds, 2, "turns_down_bounds"},
+                      YawCase{ErrorMode::Inside, 3, "circle_inside"}, YawCase{ErrorMode::OnBounds, 3, "circle_bounds"}),
+    [](const ::testing::TestParamInfo<YawCase>& pi) { return std::string(pi.param.name); });
 
 class Infeasible : public ::testing::TestWithParam<ErrorMode> {};
 

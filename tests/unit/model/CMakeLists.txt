@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: Apache-2.0
-boundloc_add_gtest(test_model_unit SOURCES test_problem.cpp LIBS boundloc::core)
+boundloc_add_gtest(test_model_unit SOURCES test_problem.cpp test_interval_angle.cpp LIBS boundloc::core)

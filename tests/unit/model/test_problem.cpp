@@ -36,6 +36,19 @@ TEST(Problem, ValidProblemIsOk) {
   EXPECT_EQ(p.find_robot(3), -1);
 }
 
+TEST(Problem, YawPriorsAnywhereOnTheRealLineAreValid) {
+  // formats/problem-v1.md, conventions: angles. Crossing +-pi, beyond it, wider than a turn.
+  for (const Interval yaw : {Interval(2.8, 3.6), Interval(-3.48, -2.68), Interval(100.0, 101.0),
+                             Interval(-10.0, 10.0), Interval(-3.1416, 3.1416), Interval(6.0, 6.0)}) {
+    Problem p = valid();
+    p.robots[0].prior[pose::kYaw] = yaw;
+    EXPECT_TRUE(p.validate().ok()) << yaw.lb() << " " << yaw.ub();
+  }
+  Problem p = valid();
+  p.robots[0].prior[pose::kYaw] = Interval(0.0, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(p.validate().error, ProblemError::UnboundedPrior);
+}
+
 TEST(Problem, EachErrorNamesItsField) {
   struct C {
     void (*mutate)(Problem&);

@@ -60,9 +60,10 @@ TEST(Solver, CompleteSolveMeetsEpsilonAndReportsCounters) {
       EXPECT_LT(rr.boxes[i][2].diam(), 0.03);
       EXPECT_TRUE(rr.boxes[i][0].is_subset(rr.hull[pose::kX]));
     }
-    EXPECT_TRUE(rr.hull.contains(t.pose[r]));
-    EXPECT_TRUE(rr.hull.contains(rr.center));
-    EXPECT_TRUE(rr.hull.contains(rr.refined));
+    EXPECT_TRUE(contains_pose(rr.hull, t.pose[r]));
+    EXPECT_TRUE(contains_pose(rr.hull, rr.center));
+    EXPECT_TRUE(contains_pose(rr.hull, rr.refined));
+    EXPECT_FALSE(rr.yaw_ambiguous);
     EXPECT_TRUE(rr.refined_valid);
     // The hull is much smaller than the 8 m room.
     EXPECT_LT(rr.hull[pose::kX].diam(), 2.0);
@@ -98,7 +99,7 @@ TEST(Solver, BoxBudgetStopsAndSaysSo) {
   EXPECT_EQ(s.solve(p, g_ws.view(), nullptr, g_res), SolveStatus::BudgetExhausted);
   EXPECT_TRUE(g_res.stats.budget_exhausted);
   EXPECT_EQ(g_res.stats.boxes_processed, 5u);
-  EXPECT_TRUE(g_res.robots[0].hull.contains(t.pose[0]));
+  EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
 }
 
 TEST(Solver, DeadlineFromTheInjectedClock) {
@@ -113,7 +114,7 @@ TEST(Solver, DeadlineFromTheInjectedClock) {
   EXPECT_TRUE(g_res.stats.deadline_reached);
   EXPECT_LE(g_res.stats.boxes_processed, 20u);
   EXPECT_GE(g_res.stats.solve_us, 2000u);
-  for (std::size_t r = 0; r < 2; ++r) EXPECT_TRUE(g_res.robots[r].hull.contains(t.pose[r]));
+  for (std::size_t r = 0; r < 2; ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r]));
 }
 
 TEST(Solver, TinyEpsilonMergesBoxesInsteadOfDropping) {
@@ -126,11 +127,7 @@ TEST(Solver, TinyEpsilonMergesBoxesInsteadOfDropping) {
   EXPECT_TRUE(g_res.stats.capacity_reached);
   EXPECT_TRUE(g_res.robots[0].boxes_merged);
   EXPECT_EQ(g_res.robots[0].n_boxes, kMaxSubpavingBoxes);
-  bool found = false;
-  const Pose& tp = t.pose[0];
-  for (std::size_t i = 0; i < g_res.robots[0].n_boxes; ++i)
-    found = found || g_res.robots[0].boxes[i].contains({tp[0], tp[1], tp[5]});
-  EXPECT_TRUE(found);
+  EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
 }
 
 TEST(Solver, BlindRobotYawIsNotBisected) {
@@ -144,7 +141,7 @@ TEST(Solver, BlindRobotYawIsNotBisected) {
   ASSERT_GT(blind.n_boxes, 0u);
   for (std::size_t i = 0; i < blind.n_boxes; ++i)
     EXPECT_EQ(blind.boxes[i][2], p.robots[2].prior[pose::kYaw]);
-  EXPECT_TRUE(blind.hull.contains(t.pose[2]));
+  EXPECT_TRUE(blind.contains(t.pose[2]));
 }
 
 TEST(Solver, JointAndDecoupledAgreeOnAnEasyProblem) {
@@ -159,10 +156,98 @@ TEST(Solver, JointAndDecoupledAgreeOnAnEasyProblem) {
   Solver b;
   b.solve(p, g_ws.view(), nullptr, g_res);
   const PoseBox j0 = g_res.robots[0].hull;
-  EXPECT_TRUE(j0.contains(t.pose[0]));
-  EXPECT_TRUE(d0.contains(t.pose[0]));
+  EXPECT_TRUE(contains_pose(j0, t.pose[0]));
+  EXPECT_TRUE(contains_pose(d0, t.pose[0]));
   // Same epsilon, same contractor: widths of the same order.
   EXPECT_LT(d0[pose::kX].diam(), 2.0 * j0[pose::kX].diam() + 0.06);
+}
+
+// Yaw is periodic (issue 12, point 2): the room turned so that the robots face -x.
+
+/// One robot facing yaw `truth_yaw` (near +-pi), exact measurements, the given yaw prior.
+void facing_minus_x(std::uint64_t seed, double truth_yaw, const Interval& yaw_prior, Problem& p, test::Truth& t,
+                    test::Scenario sc = test::Scenario::OneRobot) {
+  test::ScenarioGen gen(seed);
+  gen.quarter_turns = 1;
+  gen.truth_yaw = truth_yaw;
+  gen.yaw_prior = yaw_prior;
+  ASSERT_TRUE(gen.make(sc, test::ErrorMode::Inside, 0.03, p, t));
+  ASSERT_TRUE(p.validate().ok());
+}
+
+TEST(SolverYaw, HeadingNearPiWithAWholeCirclePriorIsNotAValid180DegreeError) {
+  // GIVEN the issue's case: true heading 3.13 rad, prior [-pi, pi]
+  Problem p;
+  test::Truth t;
+  facing_minus_x(41, 3.13, Interval(-3.141592653589793, 3.141592653589793), p, t);
+  // WHEN solved
+  Solver s;
+  s.solve(p, g_ws.view(), nullptr, g_res);
+  const RobotResult& rr = g_res.robots[0];
+  // THEN the domain holds the truth, its hull is the short arc round pi, not [-pi, pi]
+  ASSERT_TRUE(rr.contains(t.pose[0]));
+  const Interval yaw = rr.hull[pose::kYaw];
+  EXPECT_LT(yaw.diam(), 0.2) << "yaw hull [" << yaw.lb() << ", " << yaw.ub() << "]";
+  // AND the centre and refinement point at the truth, not 180 degrees away
+  EXPECT_LT(yaw_distance(rr.center[pose::kYaw], 3.13), 0.1) << "centre yaw " << rr.center[pose::kYaw];
+  EXPECT_FALSE(rr.yaw_ambiguous);
+  EXPECT_LT(yaw_distance(rr.refined[pose::kYaw], 3.13), 0.02) << "refined yaw " << rr.refined[pose::kYaw];
+  EXPECT_TRUE(rr.refined_valid);
+  EXPECT_TRUE(contains_pose(rr.hull, rr.refined));
+}
+
+TEST(SolverYaw, PriorsCrossingPiGiveTheSameDomainUpToTwoPi) {
+  // [2.8, 3.6] and [-3.48, -2.68] say the same (formats/problem-v1.md, angles); truth -3.0.
+  const Interval priors[4] = {Interval(2.8, 3.6), Interval(-3.48, -2.68), Interval(2.8 + 4 * 6.283185307179586, 3.6 + 4 * 6.283185307179586),
+                              Interval(-3.48 - 6.283185307179586, -2.68 - 6.283185307179586)};
+  PoseBox hull[4];
+  for (int i = 0; i < 4; ++i) {
+    Problem p;
+    test::Truth t;
+    facing_minus_x(42, -3.0, priors[i], p, t);
+    Solver s;
+    s.solve(p, g_ws.view(), nullptr, g_res);
+    ASSERT_NE(g_res.status, SolveStatus::Infeasible) << i;
+    EXPECT_TRUE(g_res.robots[0].contains(t.pose[0])) << i;
+    hull[i] = g_res.robots[0].hull;
+  }
+  for (int i = 1; i < 4; ++i) {
+    for (std::size_t k = 0; k < 5; ++k) {
+      EXPECT_NEAR(hull[i][k].lb(), hull[0][k].lb(), 1e-6) << i << " " << k;
+      EXPECT_NEAR(hull[i][k].ub(), hull[0][k].ub(), 1e-6) << i << " " << k;
+    }
+    EXPECT_NEAR(yaw_distance(hull[i][pose::kYaw].lb(), hull[0][pose::kYaw].lb()), 0.0, 1e-6) << i;
+    EXPECT_NEAR(hull[i][pose::kYaw].diam(), hull[0][pose::kYaw].diam(), 1e-6) << i;
+  }
+}
+
+TEST(SolverYaw, WidePriorsStatedBeyondPi) {
+  for (const Interval prior : {Interval(-10.0, 10.0), Interval(0.0, 6.3), Interval(-3.1416, 3.1416)}) {
+    Problem p;
+    test::Truth t;
+    facing_minus_x(43, -3.12, prior, p, t);
+    Solver s;
+    s.solve(p, g_ws.view(), nullptr, g_res);
+    const RobotResult& rr = g_res.robots[0];
+    ASSERT_TRUE(rr.contains(t.pose[0])) << prior.lb();
+    EXPECT_LT(rr.hull[pose::kYaw].diam(), 0.2) << prior.lb();
+    EXPECT_LT(yaw_distance(rr.center[pose::kYaw], -3.12), 0.1) << prior.lb();
+  }
+}
+
+TEST(SolverYaw, UnconstrainedYawIsFlaggedAmbiguousAndNotValid) {
+  // A robot without image points and a prior of the whole circle: x, y from ranges,
+  // heading unknown.
+  Problem p;
+  test::Truth t;
+  facing_minus_x(44, 3.0, Interval(-3.1416, 3.1416), p, t, test::Scenario::ThreeOneBlind);
+  Solver s;
+  s.solve(p, g_ws.view(), nullptr, g_res);
+  const RobotResult& blind = g_res.robots[2];
+  EXPECT_TRUE(blind.contains(t.pose[2]));
+  EXPECT_TRUE(blind.yaw_ambiguous);
+  EXPECT_FALSE(blind.refined_valid);
+  EXPECT_FALSE(g_res.robots[0].yaw_ambiguous);
 }
 
 }  // namespace
