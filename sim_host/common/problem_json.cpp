@@ -324,6 +324,8 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
       o["boxes_merged"] = rr.boxes_merged;
       o["center"] = pose_json(rr.center);
       o["refined"] = pose_json(rr.refined);
+      // Extra field: the yaw arc is wider than kYawAmbiguousRad, the estimates' yaw mean nothing.
+      o["yaw_ambiguous"] = rr.yaw_ambiguous;
     } else {
       o["hull"] = nullptr;
       o["boxes"] = json::array();

@@ -36,14 +36,6 @@ struct EpochRecord {
   std::vector<R> robots;
 };
 
-bool contains_angle(double lo, double hi, double a) {
-  for (int k = -2; k <= 2; ++k) {
-    const double v = a + 2.0 * M_PI * k;
-    if (lo <= v && v <= hi) return true;
-  }
-  return false;
-}
-
 class FlightObserver final : public replay::ReplayObserver {
  public:
   FlightObserver(pipeline::EpochAssembler& a, node::FramePipeline& p, const node::NodeConfig& c, bool deadline,
@@ -113,7 +105,7 @@ class FlightObserver final : public replay::ReplayObserver {
           x.inside = false;
         } else {
           for (int k = 0; k < 5; ++k) x.inside &= x.h[k][0] <= x.truth[k] && x.truth[k] <= x.h[k][1];
-          x.inside &= contains_angle(x.h[5][0], x.h[5][1], x.truth[5]);
+          x.inside &= contains_yaw(Interval(x.h[5][0], x.h[5][1]), x.truth[5]);
         }
         if (!x.inside) any_out = true;
         if (!x.inside && !x.empty) any_out_nonempty = true;

@@ -58,9 +58,6 @@ std::vector<Pose> lm_team(const Problem& p, const std::vector<Pose>& start, cons
   return est;
 }
 
-bool box_contains_xy_yaw(const XyYawBox& b, const Pose& t) {
-  return b[0].contains(t[pose::kX]) && b[1].contains(t[pose::kY]) && b[2].contains(t[pose::kYaw]);
-}
 }  // namespace
 
 bool Outcome::guarantee_violated() const noexcept {
@@ -181,9 +178,7 @@ Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& tr, 
       ro.n_boxes = rr.n_boxes;
       ro.center = rr.center;
       std::vector<XyYawBox> boxes(rr.boxes.begin(), rr.boxes.begin() + static_cast<std::ptrdiff_t>(rr.n_boxes));
-      bool in_box = false;
-      for (const auto& b : boxes) in_box = in_box || box_contains_xy_yaw(b, ro.truth);
-      ro.contained = !rr.hull.is_empty() && rr.hull.contains(ro.truth) && in_box;
+      ro.contained = !rr.hull.is_empty() && rr.contains(ro.truth);  // yaw modulo 2 pi
       ro.components = count_components(boxes);
       if (keep_boxes) ro.boxes = std::move(boxes);
     } else {

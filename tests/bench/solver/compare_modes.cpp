@@ -33,7 +33,7 @@ static void run(const Problem& p, const test::Truth& t, SearchMode mode, Project
   a.boxes += static_cast<double>(g_res.stats.boxes_processed);
   for (std::size_t r = 0; r < t.n; ++r) {
     const PoseBox& h = g_res.robots[r].hull;
-    if (!h.contains(t.pose[r])) ++a.missed;
+    if (!contains_pose(h, t.pose[r])) ++a.missed;
     a.wx += h[pose::kX].diam();
     a.wy += h[pose::kY].diam();
     a.wyaw += h[pose::kYaw].diam();

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "boundloc/sim/problem_json.hpp"
+#include "property/solver/scenario.hpp"
 
 namespace fs = std::filesystem;
 using namespace boundloc;
@@ -63,10 +64,12 @@ TEST(SolveTool, SolvesOneFileAndTheTruthIsInside) {
   for (std::size_t i = 0; i < 2; ++i) {
     const auto& h = res["robots"][i]["hull"];
     const auto& t = prob["robots"][i]["truth"];
-    for (const char* k : {"x", "y", "z", "roll", "pitch", "yaw"}) {
+    for (const char* k : {"x", "y", "z", "roll", "pitch"}) {
       EXPECT_LE(h[k][0].get<double>(), t[k].get<double>()) << k;
       EXPECT_GE(h[k][1].get<double>(), t[k].get<double>()) << k;
     }
+    EXPECT_TRUE(contains_yaw(Interval(h["yaw"][0].get<double>(), h["yaw"][1].get<double>()), t["yaw"].get<double>()));
+    EXPECT_FALSE(res["robots"][i]["yaw_ambiguous"].get<bool>());
     EXPECT_GT(res["robots"][i]["boxes"].size(), 0u);
     EXPECT_TRUE(res["robots"][i].contains("refined"));
   }
@@ -170,6 +173,45 @@ TEST(ProblemJson, RejectsMeaninglessValues) {
     EXPECT_FALSE(sim::parse_problem(doc.dump(), p, err)) << c.ptr;
     EXPECT_EQ(err.field, c.field) << err.text();
   }
+}
+
+TEST(SolveTool, YawPriorsCrossingPiAndTheWholeCircle) {
+  // Headings near +-pi (the room turned a quarter turn); yaw priors [2.8, 3.6] (crossing
+  // pi), [-3.48, -2.68] + 2 pi (beyond it) and [-pi, pi]; the third robot sees no landmark.
+  const fs::path d = tmpdir("yaw");
+  const Interval priors[3] = {Interval(2.8, 3.6), Interval(-3.48 + 6.283185307179586, -2.68 + 6.283185307179586),
+                              Interval(-3.141592653589793, 3.141592653589793)};
+  for (int k = 0; k < 3; ++k) {
+    test::ScenarioGen gen(50 + static_cast<unsigned>(k));
+    gen.quarter_turns = 1;
+    gen.truth_yaw = k == 2 ? 3.13 : -3.0;
+    gen.yaw_prior = priors[k];
+    Problem p;
+    test::Truth truth;
+    ASSERT_TRUE(gen.make(test::Scenario::ThreeOneBlind, test::ErrorMode::Inside, 0.06, p, truth));
+    const char* names[3][2] = {{"p0.json", "r0.json"}, {"p1.json", "r1.json"}, {"p2.json", "r2.json"}};
+    const fs::path in = d / names[k][0], out = d / names[k][1];
+    {
+      std::ofstream f(in);
+      f << sim::problem_to_json(p, std::span<const Pose>(truth.pose.data(), truth.n)).dump(1);
+    }
+    const ToolRun r = run(in.string() + " -o " + out.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto res = load(out);
+    ASSERT_EQ(res["status"], "ok");
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& ro = res["robots"][i];
+      const Interval yaw(ro["hull"]["yaw"][0].get<double>(), ro["hull"]["yaw"][1].get<double>());
+      const double ty = truth.pose[i][pose::kYaw];
+      EXPECT_TRUE(contains_yaw(yaw, ty)) << k << " " << i;
+      const bool blind_circle = i == 2 && k == 2;  // no landmark, heading unknown
+      EXPECT_EQ(ro["yaw_ambiguous"].get<bool>(), blind_circle) << k << " " << i;
+      if (!blind_circle) {
+        EXPECT_LT(yaw_distance(ro["center"]["yaw"].get<double>(), ty), 0.5 * yaw.diam() + 1e-9) << k << " " << i;
+      }
+    }
+  }
+  fs::remove_all(d);
 }
 
 }  // namespace

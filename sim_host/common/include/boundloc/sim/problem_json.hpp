@@ -48,6 +48,11 @@ bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, 
 [[nodiscard]] nlohmann::json problem_to_json(const Problem& p, std::span<const Pose> truth = {});
 
 /// The result document: status ok / empty / error, robots, stats (solve_ms given).
+/// Extra fields beside the format's: `solver_status`, per robot `boxes_merged` and
+/// `yaw_ambiguous` (the hull's yaw arc is wider than pi/2: the yaw of `center` and
+/// `refined` is then no heading to steer by). Yaw intervals are arcs: the hull's is the
+/// smallest one found to hold every box, stated with its midpoint nearest 0, and may
+/// lie beyond +-pi; compare a truth with it modulo 2 pi.
 [[nodiscard]] nlohmann::json result_to_json(const Problem& p, const Result& r, double solve_ms);
 
 /// An error result document with a message.
