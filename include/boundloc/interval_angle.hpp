@@ -74,12 +74,15 @@ inline bool narrow_yaw(Interval& a, const Interval& b) noexcept {
 }
 
 /// The same arc, shifted by whole turns so that its midpoint is within about pi of 0;
-/// an interval that covers the circle becomes [-pi, pi] (outward). Unbounded or empty
-/// intervals are returned unchanged.
+/// an interval that covers the circle (or would, once shifted) becomes [-pi, pi]
+/// (outward). Unbounded or empty intervals are returned unchanged.
 [[nodiscard]] inline Interval canonical_yaw(const Interval& a) noexcept {
   if (a.is_empty() || a.is_unbounded()) return a;
-  if (covers_circle(a)) return Interval::raw(-kPi.ub(), kPi.ub());
-  return shift_turns(a, turns_to_centre(a.mid()));
+  const Interval whole = Interval::raw(-kPi.ub(), kPi.ub());
+  if (covers_circle(a)) return whole;
+  // Far from 0 the shift's own rounding can widen the arc past a turn: then say so.
+  const Interval r = shift_turns(a, turns_to_centre(a.mid()));
+  return covers_circle(r) ? whole : r;
 }
 
 /// True when yaw + 2 pi k lies in a for some integer k. Decided with the enclosure

@@ -120,6 +120,7 @@ TEST(CanonicalYaw, ShiftsByWholeTurnsOutward) {
   EXPECT_TRUE(c.contains(2.8 - kTau));
   EXPECT_EQ(canonical_yaw(Interval(-1.0, 1.0)), Interval(-1.0, 1.0));
   EXPECT_EQ(canonical_yaw(Interval(-10.0, 10.0)), Interval::raw(-kPi.ub(), kPi.ub()));
+  EXPECT_EQ(canonical_yaw(Interval(1e300, 1e300)), Interval::raw(-kPi.ub(), kPi.ub()));
   const Interval far = canonical_yaw(Interval(100.0, 100.5));
   EXPECT_LE(std::fabs(far.mid()), 3.2);
   EXPECT_TRUE(contains_yaw(far, 100.25));

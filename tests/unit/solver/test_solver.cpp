@@ -222,7 +222,8 @@ TEST(SolverYaw, PriorsCrossingPiGiveTheSameDomainUpToTwoPi) {
 }
 
 TEST(SolverYaw, WidePriorsStatedBeyondPi) {
-  for (const Interval prior : {Interval(-10.0, 10.0), Interval(0.0, 6.3), Interval(-3.1416, 3.1416)}) {
+  for (const Interval prior : {Interval(-10.0, 10.0), Interval(0.0, 6.3), Interval(-3.1416, 3.1416),
+                               Interval(1e6, 1e6 + 7.0), shift_turns(Interval(-3.3, -2.9), 1000.0)}) {
     Problem p;
     test::Truth t;
     facing_minus_x(43, -3.12, prior, p, t);
