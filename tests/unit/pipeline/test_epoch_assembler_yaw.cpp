@@ -65,6 +65,7 @@ TEST(EpochAssemblerYaw, PriorOfTheWholeCircleMetWithAYawNearPi) {
     const Interval y = p.robots[r].prior[pose::kYaw];
     EXPECT_TRUE(contains_yaw(y, -3.10)) << "robot " << r << " [" << y.lb() << ", " << y.ub() << "]";
     EXPECT_LT(y.diam(), 0.41);
+    std::printf("robot %zu: prior yaw [%.17g, %.17g]\n", r + 1, y.lb(), y.ub());
   }
 }
 

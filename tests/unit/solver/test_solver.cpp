@@ -194,6 +194,8 @@ TEST(SolverYaw, HeadingNearPiWithAWholeCirclePriorIsNotAValid180DegreeError) {
   EXPECT_LT(yaw_distance(rr.refined[pose::kYaw], 3.13), 0.02) << "refined yaw " << rr.refined[pose::kYaw];
   EXPECT_TRUE(rr.refined_valid);
   EXPECT_TRUE(contains_pose(rr.hull, rr.refined));
+  std::printf("heading 3.13, prior [-pi, pi]: yaw hull [%.4f, %.4f], centre %.4f, refined %.4f (valid %d)\n", yaw.lb(),
+              yaw.ub(), rr.center[pose::kYaw], rr.refined[pose::kYaw], rr.refined_valid ? 1 : 0);
 }
 
 TEST(SolverYaw, PriorsCrossingPiGiveTheSameDomainUpToTwoPi) {
