@@ -251,7 +251,8 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
       if (dr.bounded()) {  // else roll and yaw keep the prior (pitch may reach 90 deg)
         const double w = dr.roll_yaw;
         consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
-        if (rc.use_yaw) consistent &= prior[pose::kYaw].narrow(widen(st.att.yaw, w));
+        // Yaw is periodic: the prior and the autopilot's yaw meet modulo 2 pi.
+        if (rc.use_yaw) consistent &= narrow_yaw(prior[pose::kYaw], widen(st.att.yaw, w));
       }
     }
     if (age(st.alt, ep, dt))
