@@ -8,8 +8,10 @@
 /// need more bytes, a complete frame of some length, or bad. A bad buffer loses one
 /// byte (its sync byte) and is rescanned from the next sync byte, so a corrupt length
 /// never makes the decoder skip good data. Decisions depend on buffer contents only,
-/// hence any chunking of the input gives the same frames. Work per fed byte is
-/// bounded by the buffer capacity; there is no heap.
+/// hence any chunking of the input gives the same frames. Each held byte keeps the
+/// time of the read that delivered it, so a frame is stamped with the arrival of its
+/// last byte even when a false header held it back. Work per fed byte is bounded by
+/// the buffer capacity; there is no heap.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -70,11 +72,13 @@ inline void count_drop(DecoderCounters& c, DropReason r) noexcept {
 ///   `bool is_sync(std::uint8_t) const noexcept`,
 ///   `Verdict check(std::span<const std::uint8_t>) noexcept` (never answers NeedMore
 ///   for a buffer of kCapacity bytes), and
-///   `void on_frame(std::span<const std::uint8_t>, std::uint64_t t_rx_us, Sink&) noexcept`.
+///   `void on_frame(std::span<const std::uint8_t>, std::uint64_t t_rx_us, Sink&) noexcept`,
+///   t_rx_us being the receive time of the frame's last byte.
 template <std::size_t kCapacity>
 class FrameScanner {
  public:
-  /// Feeds bytes received at t_rx_us; frames found are passed to proto.on_frame().
+  /// Feeds bytes received at t_rx_us; frames found are passed to proto.on_frame() with the
+  /// receive time of their last byte (this or an earlier read).
   template <class Protocol, class Sink>
   void feed(Protocol& proto, std::span<const std::uint8_t> bytes, std::uint64_t t_rx_us, Sink& sink,
             DecoderCounters& c) noexcept {
@@ -84,8 +88,10 @@ class FrameScanner {
         ++c.bytes_skipped;
         continue;
       }
-      buf_[n_++] = b;
-      process(proto, t_rx_us, sink, c);
+      buf_[n_] = b;
+      t_rx_us_[n_] = t_rx_us;
+      ++n_;
+      process(proto, sink, c);
     }
   }
 
@@ -100,7 +106,7 @@ class FrameScanner {
 
  private:
   template <class Protocol, class Sink>
-  void process(Protocol& proto, std::uint64_t t_rx_us, Sink& sink, DecoderCounters& c) noexcept {
+  void process(Protocol& proto, Sink& sink, DecoderCounters& c) noexcept {
     // Each pass removes at least one byte or stops: at most n_ passes.
     while (n_ > 0) {
       if (!proto.is_sync(buf_[0])) {
@@ -123,17 +129,19 @@ class FrameScanner {
         count_drop(c, v.kind == Verdict::Kind::Bad ? v.reason : DropReason::BadLength);
         continue;
       }
-      proto.on_frame(std::span<const std::uint8_t>(buf_, v.length), t_rx_us, sink);
+      proto.on_frame(std::span<const std::uint8_t>(buf_, v.length), t_rx_us_[v.length - 1], sink);
       drop(v.length);
     }
   }
 
   void drop(std::size_t k) noexcept {
     std::memmove(buf_, buf_ + k, n_ - k);
+    std::memmove(t_rx_us_, t_rx_us_ + k, (n_ - k) * sizeof(std::uint64_t));
     n_ -= k;
   }
 
   std::uint8_t buf_[kCapacity] = {};
+  std::uint64_t t_rx_us_[kCapacity] = {};  // receive time of each held byte, µs
   std::size_t n_ = 0;
 };
 
