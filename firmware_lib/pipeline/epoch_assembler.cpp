@@ -80,6 +80,11 @@ void EpochAssembler::on_altitude(const hal::AltitudeSample& s) noexcept {
 
 void EpochAssembler::on_range(const hal::RangeSample& s) noexcept {
   const RobotSensorConfig& rc = cfg_.robots[cfg_.self_index];
+  // A module in distributed ranging reports other tags' ranges too: only its own are ours.
+  if (s.from_node != rc.uwb_node) {
+    ++counters_.other_node;
+    return;
+  }
   RobotState& st = state_[cfg_.self_index];
   const Interval r = around(s.range_m, s.quant_m + rc.range_bound_m);
   Rng* slot = nullptr;

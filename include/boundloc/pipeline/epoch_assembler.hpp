@@ -87,6 +87,7 @@ struct AssemblerConfig {
 struct AssemblerCounters {
   std::uint32_t stale = 0;             ///< samples older than max_age at an epoch
   std::uint32_t unknown_node = 0;      ///< UWB ranges to an unconfigured node
+  std::uint32_t other_node = 0;        ///< UWB ranges measured by a node other than the own robot's
   std::uint32_t unknown_robot = 0;     ///< cooperative messages from an unconfigured robot
   std::uint32_t unknown_landmark = 0;  ///< image points of landmarks not in the scene
   std::uint32_t full = 0;              ///< items dropped because a capacity was reached
@@ -115,7 +116,8 @@ class EpochAssembler {
   void on_attitude(const hal::AttitudeSample& s) noexcept;
   /// Keeps the own altitude sample s as the latest (if of the configured kind).
   void on_altitude(const hal::AltitudeSample& s) noexcept;
-  /// Keeps the UWB range s as the latest base or teammate range (unknown nodes counted, dropped).
+  /// Keeps the UWB range s as the latest base or teammate range; ranges measured by another
+  /// node than the own robot's (s.from_node != uwb_node) or to an unknown node are counted, dropped.
   void on_range(const hal::RangeSample& s) noexcept;
   /// Adds the own image point s, exposed in [s.t_sample_us − camera_latency_us, s.t_sample_us]
   /// (a newer frame time replaces older points; unknown landmarks are dropped).

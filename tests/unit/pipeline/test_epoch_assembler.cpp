@@ -121,11 +121,51 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   EXPECT_EQ(a.counters().unknown_landmark, 1u);
 }
 
+TEST(EpochAssembler, RangesMeasuredByAnotherNodeAreDropped) {
+  // GIVEN robot 1 (UWB node 1) whose LinkTrack also reports the ranges of other tags:
+  // node 2 (its teammate) and node 5 (not in the team) to the base and to each other
+  const AssemblerConfig cfg = two_robots();
+  EpochAssembler a(cfg, scene());
+  const std::uint64_t t = 5'000'000;
+  hal::RangeSample s;
+  s.t_sample_us = s.t_rx_us = t;
+  s.range_m = 7.0;
+  for (const auto& [from, to] : {std::pair<std::uint32_t, std::uint32_t>{2, 0}, {5, 0}, {5, 2}, {2, 1}}) {
+    s.from_node = from;
+    s.to_node = to;
+    a.on_range(s);
+  }
+
+  // WHEN the epoch is assembled
+  Problem p;
+  ASSERT_EQ(a.assemble(t, p), AssembleStatus::Ok);
+
+  // THEN none of them is given to robot 1, and each is counted
+  EXPECT_FALSE(p.robots[0].has_range_to_base) << "base range of node 2 or 5 given to robot 1";
+  EXPECT_EQ(p.n_inter_ranges, 0u) << "range 5-2 given to robot 1 as its range to robot 2";
+  EXPECT_EQ(a.own_message(t, 1).n_ranges, 0u);
+  EXPECT_EQ(a.counters().other_node, 4u);
+
+  // AND the own node's ranges are still used
+  s.from_node = 1;
+  s.to_node = 0;
+  s.range_m = 3.0;
+  a.on_range(s);
+  s.to_node = 2;
+  a.on_range(s);
+  ASSERT_EQ(a.assemble(t, p), AssembleStatus::Ok);
+  ASSERT_TRUE(p.robots[0].has_range_to_base);
+  EXPECT_TRUE(p.robots[0].range_to_base_m.contains(3.0));
+  EXPECT_EQ(p.n_inter_ranges, 1u);
+  EXPECT_EQ(a.counters().other_node, 4u);
+}
+
 TEST(EpochAssembler, StaleSamplesAreDropped) {
   const AssemblerConfig cfg = two_robots();
   EpochAssembler a(cfg, scene());
   hal::RangeSample rb;
   rb.t_sample_us = 1'000'000;
+  rb.from_node = 1;
   rb.to_node = 0;
   rb.range_m = 3.0;
   a.on_range(rb);
@@ -156,6 +196,7 @@ TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   EpochAssembler a(cfg, scene());
   hal::RangeSample rr;
   rr.t_sample_us = 2'000'000;
+  rr.from_node = 1;
   rr.to_node = 2;
   rr.range_m = 2.0;
   a.on_range(rr);

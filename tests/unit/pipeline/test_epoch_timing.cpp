@@ -139,6 +139,7 @@ RobotTruth feed_own(EpochAssembler& a, Draw& d, std::uint64_t t_base, std::uint6
     t.base = {d.uni(3.0, 5.0), d.sign() * kV, c};
     hal::RangeSample s;
     s.t_sample_us = s.t_rx_us = t_rx;
+    s.from_node = a.config().robots[a.config().self_index].uwb_node;
     s.to_node = 0;
     s.range_m = t.base.q_c + d.err(kRngB);
     a.on_range(s);
@@ -206,11 +207,13 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
     const Truth dist{d.uni(2.0, 4.0), d.sign() * 2.0 * kV, c_a};
     hal::RangeSample ra;
     ra.t_sample_us = ra.t_rx_us = t_ra;
+    ra.from_node = 1;
     ra.to_node = 2;
     ra.range_m = dist.q_c + d.err(kRngB);
     a.on_range(ra);
     hal::RangeSample rb = ra;
     rb.t_sample_us = rb.t_rx_us = t_rb;
+    rb.from_node = 2;
     rb.to_node = 1;
     rb.range_m = dist.at(c_b).mid() + d.err(kRngB * 0.999);  // mid(): ~1 ulp off the real value
     b.on_range(rb);
@@ -353,6 +356,7 @@ TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
   b.on_altitude(al);
   hal::RangeSample rg;
   rg.t_sample_us = rg.t_rx_us = hi;
+  rg.from_node = 2;
   rg.range_m = 3.0;
   b.on_range(rg);
   rg.to_node = 1;
