@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <thread>
 
 #include "boundloc/codec/benewake.hpp"
@@ -70,6 +71,20 @@ bool Replayer::load(const mcap::Reader& rec, std::string& err) {
     } catch (...) {
       err = "channel " + ch.topic + ": bad baud '" + get("baud") + "'";
       return false;
+    }
+    if (d->report.protocol == "dwm1001" && !get("self_node").empty()) {
+      // The TLV API does not say which tag measured: the recording does.
+      codec::DwmConfig dc;
+      try {
+        std::size_t used = 0;
+        const unsigned long v = std::stoul(get("self_node"), &used);
+        if (used != get("self_node").size() || v > 0xFFFFFFFFul) throw std::out_of_range("self_node");
+        dc.self_node = static_cast<std::uint32_t>(v);
+      } catch (...) {
+        err = "channel " + ch.topic + ": bad self_node '" + get("self_node") + "'";
+        return false;
+      }
+      d->dwm = codec::Dwm1001Decoder(dc);
     }
     devices_.push_back(std::move(d));
   }
@@ -154,6 +169,7 @@ bool Replayer::run(const ReplayOptions& opt, ReplayObserver& obs, std::string& e
     }
   }
   if (opt.epoch_period_us > 0 && !order.empty()) obs.on_epoch(next_epoch);
+  obs.on_end();
   reports_.clear();
   for (auto& d : devices_) {
     d->report.counters = d->counters();

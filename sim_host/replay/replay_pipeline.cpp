@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "replay_pipeline.hpp"
 
+#include <algorithm>
 #include <cinttypes>
+#include <cmath>
 #include <fstream>
+#include <iterator>
+#include <numbers>
 
 #include "boundloc/sim/problem_json.hpp"
 
@@ -19,6 +23,16 @@ const char* kind_name(hal::AltitudeKind k) {
     case hal::AltitudeKind::RangeDown: return "range_down";
   }
   return "?";
+}
+
+const char* const kPoseNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+
+/// The entry of robot id in a truth document, or null.
+const nlohmann::json* truth_robot(const nlohmann::json& doc, int id) {
+  if (!doc.is_object() || !doc.contains("robots") || !doc["robots"].is_array()) return nullptr;
+  for (const auto& t : doc["robots"])
+    if (t.is_object() && t.contains("id") && t["id"].is_number_integer() && t["id"].get<int>() == id) return &t;
+  return nullptr;
 }
 
 nlohmann::json source_json(const hal::SourceId& s) {
@@ -95,19 +109,56 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
   return true;
 }
 
+namespace {
+/// Adds to each robot of the problem document j the truth entry with its id.
+void add_truth(nlohmann::json& j, const nlohmann::json& truth) {
+  for (auto& rj : j["robots"])
+    if (const nlohmann::json* t = truth_robot(truth, rj["id"].get<int>())) {
+      nlohmann::json tj;  // the recorded values as they are (by robot id, present components only)
+      for (const char* n : kPoseNames)
+        if (t->contains(n)) tj[n] = (*t)[n];
+      rj["truth"] = tj;
+    }
+}
+}  // namespace
+
 nlohmann::json problem_to_json(const Problem& p, const nlohmann::json* truth) {
   nlohmann::json j = sim::problem_to_json(p);
-  if (truth == nullptr || !truth->contains("robots")) return j;
-  static const char* const names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  for (auto& rj : j["robots"])
-    for (const auto& t : (*truth)["robots"])
-      if (t.value("id", -1) == rj["id"].get<int>()) {
-        nlohmann::json tj;  // the recorded values as they are (by robot id, present components only)
-        for (const char* n : names)
-          if (t.contains(n)) tj[n] = t[n];
-        rj["truth"] = tj;
-      }
+  if (truth != nullptr) add_truth(j, *truth);
   return j;
+}
+
+std::optional<nlohmann::json> truth_at(const std::deque<std::pair<std::uint64_t, nlohmann::json>>& samples,
+                                       std::uint64_t t_us) {
+  const auto b = std::lower_bound(samples.begin(), samples.end(), t_us,
+                                  [](const auto& s, std::uint64_t t) { return s.first < t; });
+  if (b == samples.end()) return std::nullopt;
+  if (b->first == t_us) return b->second;
+  if (b == samples.begin()) return std::nullopt;
+  const auto a = std::prev(b);
+  const double f = static_cast<double>(t_us - a->first) / static_cast<double>(b->first - a->first);
+  constexpr double k2Pi = 2.0 * std::numbers::pi;
+  nlohmann::json out = {{"robots", nlohmann::json::array()}};
+  if (!a->second.is_object() || !a->second.contains("robots") || !a->second["robots"].is_array()) return out;
+  for (const auto& ra : a->second["robots"]) {
+    if (!ra.is_object() || !ra.contains("id") || !ra["id"].is_number_integer()) continue;
+    const nlohmann::json* rb = truth_robot(b->second, ra["id"].get<int>());
+    if (rb == nullptr) continue;
+    nlohmann::json r = {{"id", ra["id"]}};
+    for (int k = 0; k < 6; ++k) {
+      const char* n = kPoseNames[k];
+      if (!ra.contains(n) || !rb->contains(n) || !ra[n].is_number() || !(*rb)[n].is_number()) continue;
+      const double va = ra[n].get<double>(), vb = (*rb)[n].get<double>();
+      if (k < 3) {
+        r[n] = va + f * (vb - va);
+      } else {  // along the shorter arc
+        const double v = va + f * std::remainder(vb - va, k2Pi);
+        r[n] = k == 5 ? std::remainder(v, k2Pi) : v;
+      }
+    }
+    out["robots"].push_back(r);
+  }
+  return out;
 }
 
 nlohmann::json sample_json(const hal::AttitudeSample& s) {
@@ -166,12 +217,21 @@ void PipelineObserver::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_u
   line({{"type", "coop"}, {"t_rx_us", t_rx_us}, {"robot", m.robot_id}, {"seq", m.seq}, {"t_epoch_us", m.t_epoch_us}});
   if (assembler_) assembler_->on_coop(m, t_rx_us);
 }
-void PipelineObserver::on_truth(std::uint64_t, const std::string& json) {
+void PipelineObserver::on_truth(std::uint64_t t_us, const std::string& json) {
+  if (dir_.empty()) return;
+  nlohmann::json j;
   try {
-    truth_ = nlohmann::json::parse(json);
+    j = nlohmann::json::parse(json);
   } catch (...) {
-    truth_.reset();
+    return;  // an unreadable truth message: interpolate across it
   }
+  if (!truths_.empty() && truths_.back().first >= t_us) {
+    if (truths_.back().first > t_us) return;  // the replay delivers in time order
+    truths_.back().second = std::move(j);     // the later of two at one time
+  } else {
+    truths_.emplace_back(t_us, std::move(j));
+  }
+  flush(false);
 }
 void PipelineObserver::on_epoch(std::uint64_t t_epoch_us) {
   ++n_epochs_;
@@ -179,15 +239,32 @@ void PipelineObserver::on_epoch(std::uint64_t t_epoch_us) {
   const pipeline::AssembleStatus st = assembler_->assemble(t_epoch_us, *work_);
   on_problem(t_epoch_us, *work_, st);
 }
+void PipelineObserver::on_end() { flush(true); }
 void PipelineObserver::on_problem(std::uint64_t t_epoch_us, const Problem& p, pipeline::AssembleStatus st) {
   if (dir_.empty()) return;
-  nlohmann::json j = problem_to_json(p, truth_ ? &*truth_ : nullptr);
+  nlohmann::json j = problem_to_json(p);
   j["epoch"] = {{"t_us", t_epoch_us}, {"status", st == pipeline::AssembleStatus::Ok ? "ok" : "inconsistent"}};
-  char name[64];
-  std::snprintf(name, sizeof name, "/problem-%06" PRIu64 ".json", n_problems_);
-  std::ofstream f(dir_ + name);
-  f << j.dump(2) << "\n";
-  if (f) ++n_problems_;
+  pending_.emplace_back(t_epoch_us, std::move(j));
+  flush(false);
+}
+void PipelineObserver::flush(bool at_end) {
+  while (!pending_.empty()) {
+    const std::uint64_t t = pending_.front().first;
+    const bool known = !truths_.empty() && truths_.back().first >= t;
+    if (!known && !at_end && pending_.size() <= kMaxPendingEpochs) break;
+    nlohmann::json& j = pending_.front().second;
+    if (const auto truth = truth_at(truths_, t)) add_truth(j, *truth);
+    char name[64];
+    std::snprintf(name, sizeof name, "/problem-%06" PRIu64 ".json", n_problems_);
+    std::ofstream f(dir_ + name);
+    f << j.dump(2) << "\n";
+    if (f) ++n_problems_;
+    last_written_us_ = t;
+    pending_.pop_front();
+  }
+  // Keep the last sample at or before the next epoch to come, and every later one.
+  const std::uint64_t t_ref = pending_.empty() ? last_written_us_ : pending_.front().first;
+  while (truths_.size() >= 2 && truths_[1].first <= t_ref) truths_.pop_front();
 }
 
 }  // namespace boundloc::replay

@@ -17,7 +17,15 @@
 ///              "range_bound_m": 0.1}]}
 /// ```
 /// Robot priors come from the scene's robots (same ids).
+///
+/// Truth. A problem file carries the recorded truth at its epoch time: the truth sample
+/// recorded at that time if there is one, else the linear interpolation of the two
+/// samples around it (roll, pitch and yaw along the shorter arc, yaw wrapped to
+/// [-pi, pi]), per robot and component present in both. An epoch before the first or
+/// after the last truth sample carries none. A file is written once the truth stream has
+/// passed its epoch (or at the end of the replay, or when kMaxPendingEpochs are waiting).
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +47,14 @@ bool parse_assembler_config(const std::string& json_text, const Problem& scene, 
 /// each robot gets the truth entry with its id, its pose components copied as recorded.
 nlohmann::json problem_to_json(const Problem& p, const nlohmann::json* truth = nullptr);
 
+/// The truth document at t_us from recorded truth documents (times strictly increasing),
+/// as described in the file comment; nullopt outside the recorded span.
+std::optional<nlohmann::json> truth_at(const std::deque<std::pair<std::uint64_t, nlohmann::json>>& samples,
+                                       std::uint64_t t_us);
+
+/// Problem files that may wait for the truth after their epoch (beyond: written without).
+inline constexpr std::size_t kMaxPendingEpochs = 1000;
+
 /// One decoded sample as a JSON object (for the line output).
 nlohmann::json sample_json(const hal::AttitudeSample& s);
 nlohmann::json sample_json(const hal::AltitudeSample& s);
@@ -59,7 +75,10 @@ class PipelineObserver : public ReplayObserver {
   void on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us) noexcept override;
   void on_truth(std::uint64_t t_us, const std::string& json) override;
   void on_epoch(std::uint64_t t_epoch_us) override;
-  /// Called with every assembled problem; the default writes problem-NNNNNN.json.
+  /// Writes the problem files still waiting for the truth.
+  void on_end() override;
+  /// Called with every assembled problem at its epoch; the default queues problem-NNNNNN.json,
+  /// written with the truth at t_epoch_us once it is known (see the file comment).
   virtual void on_problem(std::uint64_t t_epoch_us, const Problem& p, pipeline::AssembleStatus st);
 
   [[nodiscard]] std::uint64_t samples() const noexcept { return n_samples_; }
@@ -69,12 +88,16 @@ class PipelineObserver : public ReplayObserver {
 
  private:
   void line(const nlohmann::json& j) noexcept;
+  /// Writes the waiting files whose truth is known (all of them when at_end).
+  void flush(bool at_end);
   std::FILE* out_;
   std::string dir_;
   std::unique_ptr<pipeline::EpochAssembler> assembler_;
   std::unique_ptr<Problem> work_;
-  std::optional<nlohmann::json> truth_;
+  std::deque<std::pair<std::uint64_t, nlohmann::json>> truths_;  ///< recorded truth, by time
+  std::deque<std::pair<std::uint64_t, nlohmann::json>> pending_;  ///< epoch time, problem without truth
   std::uint64_t n_samples_ = 0, n_problems_ = 0, n_epochs_ = 0;
+  std::uint64_t last_written_us_ = 0;  ///< epoch time of the last file written
 };
 
 }  // namespace boundloc::replay
