@@ -329,22 +329,37 @@ cv::Mat read_pnm(const std::string& path, std::string& error) {
   return img;
 }
 
-std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, std::string& error) {
-  std::string kind, target = spec;
+namespace {
+/// Splits a source specification into its kind (v4l2, video, folder) and target path.
+void source_kind(const std::string& spec, std::string& kind, std::string& target) {
+  kind.clear();
+  target = spec;
   for (const char* k : {"v4l2:", "video:", "folder:"}) {
     if (starts_with(spec, k)) {
       kind = std::string(k, std::strlen(k) - 1);
       target = spec.substr(std::strlen(k));
     }
   }
-  if (target.empty()) {
-    error = "camera source '" + spec + "': empty path";
-    return nullptr;
-  }
-  if (kind.empty()) {
+  if (kind.empty() && !target.empty()) {
     if (is_dir(target)) kind = "folder";
     else if (starts_with(target, "/dev/")) kind = "v4l2";
     else kind = "video";
+  }
+}
+}  // namespace
+
+bool is_live_source(const std::string& spec) {
+  std::string kind, target;
+  source_kind(spec, kind, target);
+  return kind == "v4l2";
+}
+
+std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, std::string& error) {
+  std::string kind, target;
+  source_kind(spec, kind, target);
+  if (target.empty()) {
+    error = "camera source '" + spec + "': empty path";
+    return nullptr;
   }
   if (kind == "folder") return open_folder(target, error);
 #if BOUNDLOC_CAMERA_HAVE_VIDEOIO

@@ -8,6 +8,7 @@
 
 #include "boundloc/camera/image_point.hpp"
 #include "boundloc/node/node.hpp"
+#include "boundloc/platform/camera/frame_source.hpp"
 
 namespace boundloc::node {
 namespace {
@@ -198,6 +199,13 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
   else if (!c.prior_set) missing = "prior";
   if (missing != nullptr) {
     error = std::string("missing key '") + missing + "'";
+    return false;
+  }
+  if (!c.camera.empty() && platform::camera::is_live_source(c.camera) && !(c.camera_latency_ms > 0.0)) {
+    // OpenCV gives neither the exposure time nor the driver's timestamp flags.
+    error = "camera_latency_ms: required (> 0) with a live camera (camera = " + c.camera +
+            "): its frames are stamped when read, after the exposure; give a bound in ms on the "
+            "read time minus the start of exposure (exposure, readout, transfer and the driver's queue)";
     return false;
   }
   if (!c.uwb_node_set) c.uwb_node = static_cast<std::uint32_t>(c.robot_id);

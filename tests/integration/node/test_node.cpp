@@ -135,6 +135,22 @@ struct NodeSetup {
   bool missing_camera = false;
 };
 
+/// Starts the node on dir/node.conf, its stderr going to dir/stderr.txt.
+pid_t spawn_node(const fs::path& dir) {
+  const std::vector<std::string> args = node_argv((dir / "node.conf").string());
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 2);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
 /// Runs the node on the first `seconds` of the flight, then SIGTERM.
 Outcome run_node(const NodeSetup& su, double seconds) {
   Outcome o;
@@ -205,17 +221,7 @@ Outcome run_node(const NodeSetup& su, double seconds) {
   }
   std::ofstream(dir / "node.conf") << conf;
 
-  const std::vector<std::string> args = node_argv((dir / "node.conf").string());
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fd = ::open((dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(fd, 2);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
+  const pid_t pid = spawn_node(dir);
   // Wait until the node has opened its ports (opening a port flushes what was written before).
   for (int i = 0; i < static_cast<int>(300 * slow); ++i) {
     if (slurp((dir / "stderr.txt").string()).find("boundloc-node: running") != std::string::npos) break;
@@ -450,6 +456,81 @@ TEST(NodeIntegration, MissingCameraKeepsRetryingOnOtherSensors) {
   EXPECT_EQ(o.status, 0) << o.err;
   EXPECT_NE(o.err.find("retrying"), std::string::npos) << o.err;
   EXPECT_GE(guaranteed(lines(o.log)), 4u) << o.log << o.err;
+}
+
+/// The bundled configuration with the camera line replaced by `camera_lines`, its files
+/// absolute and its ports on ptys; the node's exit status (-1: it started running, then
+/// was stopped) and its stderr.
+std::pair<int, std::string> run_node_config(const std::string& camera_lines) {
+  const fs::path dir = fs::temp_directory_path() / ("boundloc-node-cam-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  boundloc::platform::PtyPair uwb, ap;
+  EXPECT_TRUE(uwb.open() && ap.open());
+  std::istringstream in(slurp(kData + "/node.conf"));
+  std::ostringstream conf;
+  for (std::string l; std::getline(in, l);) {
+    if (l.rfind("camera =", 0) == 0) l = camera_lines;
+    else if (l.rfind("calibration =", 0) == 0) l = "calibration = " + kData + "/calibration.yaml";
+    else if (l.rfind("landmarks =", 0) == 0) l = "landmarks = " + kData + "/landmarks.txt";
+    else if (l.rfind("uwb_port =", 0) == 0) l = "uwb_port = " + uwb.slave_path() + " 921600";
+    else if (l.rfind("autopilot_port =", 0) == 0) l = "autopilot_port = " + ap.slave_path() + " 921600";
+    else if (l.rfind("coop_port =", 0) == 0 || l.rfind("log =", 0) == 0) continue;
+    conf << l << "\n";
+  }
+  conf << "log = " << (dir / "epochs.jsonl").string() << "\n";
+  std::ofstream(dir / "node.conf") << conf.str();
+  const pid_t pid = spawn_node(dir);
+  int st = 0, status = -1;
+  for (int i = 0; i < 600; ++i) {
+    if (waitpid(pid, &st, WNOHANG) == pid) {
+      status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      break;
+    }
+    if (slurp((dir / "stderr.txt").string()).find("boundloc-node: running") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (status == -1) {
+    kill(pid, SIGTERM);
+    waitpid(pid, &st, 0);
+  }
+  std::string err = slurp((dir / "stderr.txt").string());
+  fs::remove_all(dir);
+  return {status, err};
+}
+
+TEST(NodeIntegration, LiveCameraWithoutLatencyRefusesToStart) {
+  // GIVEN a V4L2 camera (the check comes before the device is opened: none is needed)
+  // WHEN camera_latency_ms is not given, THEN the node refuses to start (exit 2) and says why
+  const auto [status, err] = run_node_config("camera = v4l2:/dev/video_boundloc_none");
+  EXPECT_EQ(status, 2) << err;
+  EXPECT_NE(err.find("camera_latency_ms"), std::string::npos) << err;
+  EXPECT_NE(err.find("live camera"), std::string::npos) << err;
+  // AND with a latency given it starts (and retries the missing device)
+  const auto [st2, err2] = run_node_config("camera = v4l2:/dev/video_boundloc_none\ncamera_latency_ms = 40");
+  EXPECT_EQ(st2, -1) << err2;
+  EXPECT_NE(err2.find("boundloc-node: running"), std::string::npos) << err2;
+}
+
+TEST(NodeConfig, LiveCameraNeedsAnExplicitPositiveLatency) {
+  const std::string base = slurp(kData + "/node.conf");
+  auto parse = [&](const std::string& camera_lines, std::string& err) {
+    std::string t = base;
+    const auto p = t.find("\ncamera = ");
+    t.replace(p + 1, t.find('\n', p + 1) - p - 1, camera_lines);
+    boundloc::node::NodeConfig c;
+    return boundloc::node::parse_node_config(t, kData, c, err);
+  };
+  std::string err;
+  for (const char* live : {"camera = v4l2:/dev/video0", "camera = v4l2:0", "camera = /dev/video2",
+                           "camera = v4l2:/dev/video0\ncamera_latency_ms = 0"}) {
+    EXPECT_FALSE(parse(live, err)) << live;
+    EXPECT_NE(err.find("camera_latency_ms"), std::string::npos) << live << ": " << err;
+  }
+  EXPECT_TRUE(parse("camera = v4l2:/dev/video0\ncamera_latency_ms = 45", err)) << err;
+  // File-based sources keep their default (frame times are exposure times)
+  for (const char* file : {"camera = folder:frames", "camera = video:flight.mp4", "camera = frames"})
+    EXPECT_TRUE(parse(file, err)) << file << ": " << err;
 }
 
 TEST(NodeConfig, ErrorsNameTheLine) {

@@ -39,7 +39,10 @@ class FrameSource {
 
 /// Opens a source from a specification:
 ///  - `v4l2:/dev/videoN` or `v4l2:N`: a V4L2 device (needs OpenCV videoio);
-///    t_sample_us is CLOCK_MONOTONIC when the frame was grabbed.
+///    t_sample_us is CLOCK_MONOTONIC when read() got the frame, after its exposure by an
+///    unknown time (OpenCV does not give the driver's V4L2_BUF_FLAG_TSTAMP_SRC_* flags
+///    saying whether its buffer time is the start of exposure or the end of the frame,
+///    and frames may wait in the driver's queue): a live source, see is_live_source().
 ///  - `video:PATH`: a video file (needs OpenCV videoio); t_sample_us from the
 ///    container's timestamps (CAP_PROP_POS_MSEC).
 ///  - `folder:PATH`: images named `<t_us>.<ext>` or `<anything>_<t_us>.<ext>`
@@ -48,6 +51,11 @@ class FrameSource {
 ///  - a plain path: a folder if it is a directory, a V4L2 device under /dev/, else a video file.
 /// nullptr with `error` set if the source cannot be opened (missing, unreadable, empty, unsupported).
 std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, std::string& error);
+
+/// True when spec names a live V4L2 device (by the rules of open_frame_source(), without
+/// opening it): its frame times come after the exposure, so a user must state a bound on
+/// the delay (boundloc-node's camera_latency_ms).
+[[nodiscard]] bool is_live_source(const std::string& spec);
 
 /// Reads a binary PGM (P5) or PPM (P6) image with maxval 255, without imgcodecs.
 /// Empty Mat with `error` set if the file is missing, truncated or malformed.

@@ -34,8 +34,9 @@
 ///     max_speed_mps = 1   max_vertical_speed_mps = 0.5   max_angular_rate_rps = 0.5
 ///     max_age_ms = 150   max_latency_ms = 30
 ///     camera_latency_ms = 0        # the exposure of a frame stamped t lies in [t - this, t]:
-///                                  # > 0 for a live camera (V4L2 stamps at grab time, after
-///                                  # the exposure); 0 for replayed/aligned frames [0]. Like
+///                                  # required (> 0) for a live camera (V4L2 frames are stamped
+///                                  # when read, after the exposure: the node refuses to start
+///                                  # without it); 0 for replayed/aligned frames [0]. Like
 ///                                  # max_latency_ms it must be the same on every robot of the
 ///                                  # team (it also sizes the windows of teammates' samples)
 ///     min_landmark_depth_m = 0.3   # camera depth of any landmark in view at a frame time [0.3]
