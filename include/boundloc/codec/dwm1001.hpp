@@ -38,7 +38,8 @@ enum class DwmRequest : std::uint8_t {
 /// Decoder configuration.
 struct DwmConfig {
   hal::SourceId source{hal::SourceKind::Uwb, 1};  ///< source written into every sample
-  /// Node id reported as RangeSample::from_node (the tag's own address, if known).
+  /// Node id reported as RangeSample::from_node: the tag's own node id (the TLVs do not carry
+  /// it; the epoch assembler keeps only ranges measured by the robot's own uwb_node).
   std::uint32_t self_node = 0;
   double max_range_m = 500.0;          ///< longer distances are dropped as bad values, metres
   std::uint64_t timeout_us = 100'000;  ///< silence after which poll() drops a partial response, µs

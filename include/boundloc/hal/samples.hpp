@@ -84,7 +84,7 @@ struct RangeSample {
   std::uint64_t t_rx_us = 0;         ///< arrival time of the frame, µs of the host clock
   std::uint64_t device_time_us = 0;  ///< the device's own time stamp, µs (0 when the protocol has none)
   SourceId source{};                 ///< the device that produced it
-  std::uint32_t from_node = 0;  ///< id of the measuring module (0 when unknown: "self")
+  std::uint32_t from_node = 0;  ///< id of the measuring module (from the wire, else the decoder's configured own id)
   std::uint32_t to_node = 0;    ///< id of the other module
   double range_m = 0.0;  ///< antenna-to-antenna distance, metres
   double quant_m = 0.0;  ///< half-width of the wire rounding of range_m, metres
