@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # boundloc::core: the flight library. Links Eigen only; no exceptions, no RTTI.
-add_library(boundloc_core ${BOUNDLOC_LIBRARY_TYPE} core/assert.cpp)
+add_library(boundloc_core ${BOUNDLOC_LIBRARY_TYPE} core/assert.cpp core/decimal.cpp)
 add_library(boundloc::core ALIAS boundloc_core)
 set_target_properties(boundloc_core PROPERTIES OUTPUT_NAME boundloc_core EXPORT_NAME core)
 target_compile_features(boundloc_core PUBLIC cxx_std_20)
