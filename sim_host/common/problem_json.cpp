@@ -5,6 +5,10 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
+#include <vector>
+
+#include "boundloc/decimal.hpp"
 
 namespace boundloc::sim {
 
@@ -32,6 +36,104 @@ const json& need(const json& obj, const char* key, const std::string& path) {
   return *it;
 }
 
+/// Outward enclosures of the numbers of the document being read, by field path in the
+/// reader's spelling ("robots[0].prior.x[1]"), taken from the numbers' text.
+using Enclosures = std::unordered_map<std::string, Interval>;
+thread_local const Enclosures* g_enclosures = nullptr;  // set by parse_problem() for the duration of parse()
+
+/// Builds the DOM through nlohmann's SAX interface and keeps each number's enclosure.
+/// Errors (syntax, 1e999, invalid UTF-8, nesting deeper than kMaxDepth) end the parse.
+class EnclosingSax {
+ public:
+  static constexpr std::size_t kMaxDepth = 64;
+  explicit EnclosingSax(json& root) : dom_(root, false) {}
+  std::string error;
+  Enclosures numbers;
+
+  bool null() { return scalar() && dom_.null(); }
+  bool boolean(bool v) { return scalar() && dom_.boolean(v); }
+  bool number_integer(json::number_integer_t v) { return number(integer_enclosure(static_cast<long long>(v))) && dom_.number_integer(v); }
+  bool number_unsigned(json::number_unsigned_t v) {
+    return number(integer_enclosure(static_cast<unsigned long long>(v))) && dom_.number_unsigned(v);
+  }
+  bool number_float(json::number_float_t v, const std::string& text) {
+    Interval e;
+    const DecimalError de = decimal_enclosure(text, e);
+    if (de != DecimalError::Ok) {
+      error = child_path() + ": " + decimal_error_text(de);
+      return false;
+    }
+    return number(e) && dom_.number_float(v, text);
+  }
+  bool string(std::string& v) { return scalar() && dom_.string(v); }
+  bool binary(json::binary_t& v) { return scalar() && dom_.binary(v); }
+  bool start_object(std::size_t n) { return open(false) && dom_.start_object(n); }
+  bool key(std::string& k) {
+    frames_.back().key = k;
+    return dom_.key(k);
+  }
+  bool end_object() { return close() && dom_.end_object(); }
+  bool start_array(std::size_t n) { return open(true) && dom_.start_array(n); }
+  bool end_array() { return close() && dom_.end_array(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    error = std::string("JSON syntax error: ") + e.what();
+    return false;
+  }
+
+ private:
+  struct Frame {
+    std::string path;
+    bool array = false;
+    std::size_t index = 0;
+    std::string key;
+  };
+  std::string child_path() const {
+    if (frames_.empty()) return {};
+    const Frame& f = frames_.back();
+    if (f.array) return f.path + "[" + std::to_string(f.index) + "]";
+    return f.path.empty() ? f.key : f.path + "." + f.key;
+  }
+  bool scalar() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  bool number(const Interval& e) {
+    numbers[child_path()] = e;
+    return scalar();
+  }
+  bool open(bool array) {
+    if (frames_.size() >= kMaxDepth) {
+      error = child_path() + ": nested deeper than " + std::to_string(kMaxDepth) + " levels";
+      return false;
+    }
+    frames_.push_back(Frame{child_path(), array, 0, {}});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return scalar();
+  }
+  nlohmann::detail::json_sax_dom_parser<json> dom_;
+  std::vector<Frame> frames_;
+};
+
+/// Printable ASCII only: other bytes (invalid UTF-8 echoed by a parser) as \xNN.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out += ch;
+    } else {
+      static const char* kHex = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
 const json* opt(const json& obj, const char* key) {
   const auto it = obj.find(key);
   return it == obj.end() || it->is_null() ? nullptr : &*it;
@@ -52,11 +154,22 @@ std::int32_t integer(const json& v, const std::string& path) {
   return static_cast<std::int32_t>(i);
 }
 
+/// The outward enclosure of the number at path (a point when the DOM did not come from text).
+Interval enclosure(const json& v, const std::string& path) {
+  const double d = number(v, path);
+  if (g_enclosures != nullptr) {
+    const auto it = g_enclosures->find(path);
+    if (it != g_enclosures->end()) return it->second;
+  }
+  return Interval(d);
+}
+
+/// [lo, hi] read outward: lo rounded down, hi rounded up (formats/problem-v1.md, decimals).
 Interval interval(const json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2) throw Bad{path, "expected an interval [lo, hi]"};
   const double lo = number(v[0], path + "[0]"), hi = number(v[1], path + "[1]");
   if (!(lo <= hi)) throw Bad{path, "reversed interval [" + num(lo) + ", " + num(hi) + "]"};
-  return Interval(lo, hi);
+  return Interval(enclosure(v[0], path + "[0]").lb(), enclosure(v[1], path + "[1]").ub());
 }
 
 Box3 box3(const json& v, const std::string& path) {
@@ -254,20 +367,23 @@ json problem_to_json(const Problem& p, std::span<const Pose> truth) {
 }
 
 bool parse_problem(const std::string& text, Problem& p, ReadError& err) {
-  json doc;
   try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    err = ReadError{"", std::string("JSON syntax error: ") + e.what()};
-    return false;
-  }
-  try {
+    json doc;
+    EnclosingSax sax(doc);
+    if (!json::sax_parse(text, &sax) || !sax.error.empty()) {
+      err = ReadError{"", printable(sax.error.empty() ? std::string("JSON syntax error") : sax.error)};
+      return false;
+    }
+    struct Scope {  // the enclosures are valid for this parse only
+      explicit Scope(const Enclosures& e) { g_enclosures = &e; }
+      ~Scope() { g_enclosures = nullptr; }
+    } scope(sax.numbers);
     parse(doc, p);
   } catch (const Bad& b) {
-    err = ReadError{b.field, b.message};
+    err = ReadError{printable(b.field), printable(b.message)};
     return false;
-  } catch (const json::exception& e) {
-    err = ReadError{"", e.what()};
+  } catch (const std::exception& e) {
+    err = ReadError{"", printable(e.what())};
     return false;
   }
   return true;

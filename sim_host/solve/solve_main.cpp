@@ -30,9 +30,15 @@ int usage() {
 }
 
 bool write_json(const std::string& path, const nlohmann::json& doc) {
+  std::string text;
+  try {  // invalid UTF-8 in a string becomes U+FFFD instead of an exception
+    text = doc.dump(1, ' ', false, nlohmann::json::error_handler_t::replace);
+  } catch (const std::exception&) {
+    return false;
+  }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) return false;
-  out << doc.dump(1) << '\n';
+  out << text << '\n';
   return static_cast<bool>(out);
 }
 

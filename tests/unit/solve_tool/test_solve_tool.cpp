@@ -182,9 +182,11 @@ namespace {
 void same_bits(double a, double b, const std::string& what) {
   EXPECT_EQ(std::bit_cast<std::uint64_t>(a), std::bit_cast<std::uint64_t>(b)) << what << ": " << a << " vs " << b;
 }
+// Bounds are read outward (formats/problem-v1.md, decimals): a written bound whose shortest
+// decimal lies inside its interval comes back one ulp outward, never inward.
 void same_iv(const Interval& a, const Interval& b, const std::string& what) {
-  same_bits(a.lb(), b.lb(), what + ".lo");
-  same_bits(a.ub(), b.ub(), what + ".hi");
+  EXPECT_TRUE(b.lb() == a.lb() || b.lb() == rnd::next_down(a.lb())) << what << ".lo: " << a.lb() << " vs " << b.lb();
+  EXPECT_TRUE(b.ub() == a.ub() || b.ub() == rnd::next_up(a.ub())) << what << ".hi: " << a.ub() << " vs " << b.ub();
 }
 
 // Every field of the problem-v1 format, compared exactly.
@@ -280,9 +282,8 @@ TEST(ProblemJson, WriterRoundTripGivesTheIdenticalProblem) {
   Problem q;
   sim::ReadError err;
   ASSERT_TRUE(sim::parse_problem(text, q, err)) << err.text() << "\n" << text;
-  // THEN every field is the same to the bit, and writing it again gives the same text
+  // THEN every field is the same to the bit, each interval bound possibly one ulp outward
   expect_same_problem(p, q);
-  EXPECT_EQ(sim::problem_to_json(q).dump(1), text);
   // and the robot without a base range or image points has none in the file
   const auto doc = nlohmann::json::parse(text);
   EXPECT_FALSE(doc["robots"][2].contains("range_to_base"));
@@ -332,4 +333,50 @@ TEST(ProblemJson, EveryBundledProblemFileRoundTrips) {
     ++n;
   }
   EXPECT_GE(n, 5u);
+}
+
+TEST(ProblemJson, DecimalBoundsAreReadOutward) {
+  // GIVEN bounds that are not doubles: 0.1 (its double is above 1/10), 0.3 (below 3/10)
+  auto doc = load(kData + "/minimal_defaults.json");
+  doc["robots"][0]["range_to_base"] = nlohmann::json::array({0.1, 0.1});
+  doc["robots"][0]["image_points"][0]["u"] = nlohmann::json::array({0.3, 0.3});
+  doc["robots"][0]["image_points"][0]["v"] = nlohmann::json::array({0.5, 0.5});
+  doc["base_station"]["position"][0] = nlohmann::json::array({0.1, 0.3});
+  Problem p;
+  sim::ReadError err;
+  // WHEN read (dump() prints each as its shortest decimal, "0.1", "0.3")
+  ASSERT_TRUE(sim::parse_problem(doc.dump(), p, err)) << err.text();
+  // THEN each interval contains the decimal's real value and is one ulp wide; 0.5 stays a point
+  const RobotInput& r = p.robots[0];
+  EXPECT_EQ(r.range_to_base_m.lb(), rnd::next_down(0.1));
+  EXPECT_EQ(r.range_to_base_m.ub(), 0.1);
+  EXPECT_EQ(r.image_points[0].u_px.lb(), 0.3);
+  EXPECT_EQ(r.image_points[0].u_px.ub(), rnd::next_up(0.3));
+  EXPECT_EQ(r.image_points[0].v_px.lb(), 0.5);
+  EXPECT_EQ(r.image_points[0].v_px.ub(), 0.5);
+  EXPECT_EQ(p.base_p_w[0].lb(), rnd::next_down(0.1));
+  EXPECT_EQ(p.base_p_w[0].ub(), rnd::next_up(0.3));
+}
+
+TEST(ProblemJson, DamagedTextGivesAPrintableErrorNeverAnException) {
+  const std::string good = load(kData + "/minimal_defaults.json").dump();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{\"format\": \"boundloc-problem/1\xff\"}", "JSON syntax error"},
+      {"{\"fo\xc3rmat\": 1}", "JSON syntax error"},
+      {"[1e999]", "JSON syntax error"},
+      {"{\"a\": -1e999}", "JSON syntax error"},
+      {std::string(100000, '['), "nested deeper than 64 levels"},
+      {good.substr(0, good.size() / 2), "JSON syntax error"},
+      {"", "JSON syntax error"},
+      {std::string("{\"x\": 1}\0", 9), ""},
+  };
+  for (const auto& [text, what] : cases) {
+    Problem p;
+    sim::ReadError err;
+    EXPECT_FALSE(sim::parse_problem(text, p, err));
+    const std::string msg = err.text();
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+    for (const char c : msg) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << msg;
+    EXPECT_NO_THROW((void)sim::error_result_json(msg).dump());
+  }
 }

@@ -27,6 +27,9 @@ struct ReadError {
 };
 
 /// Parses problem JSON text into p; false (and err) when malformed or meaningless.
+/// Interval bounds are read outward from their decimal text (lo down, hi up; a point
+/// such as [0.1, 0.1] becomes the one-ulp interval around 0.1); other numbers to nearest.
+/// Never throws; err is printable ASCII (other bytes of the input appear as \xNN).
 /// Solver defaults: epsilon_yaw = epsilon (as radians), max_boxes 0, deadline_ms 0.
 [[nodiscard]] bool parse_problem(const std::string& text, Problem& p, ReadError& err);
 
@@ -42,7 +45,9 @@ bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, 
 /// `solver.deadline_ms` as a floating-point number of milliseconds (deadline_us / 1000,
 /// exact for every deadline below 2^53 µs). Numbers are JSON numbers that nlohmann's
 /// dump() prints in the shortest form that reads back to the same double, so
-/// parse_problem() of the dump gives back the same Problem. `truth[k]`, when present,
+/// parse_problem() of the dump gives back the same Problem, except that the reader takes
+/// interval bounds outward: a bound whose shortest decimal lies strictly inside its
+/// interval comes back one ulp outward (never inward). `truth[k]`, when present,
 /// is written as `robots[k].truth` (robot index order, all six components); robots
 /// beyond truth.size() get no truth.
 [[nodiscard]] nlohmann::json problem_to_json(const Problem& p, std::span<const Pose> truth = {});
