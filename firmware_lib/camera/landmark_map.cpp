@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "boundloc/decimal.hpp"
+
 namespace boundloc::camera {
 namespace {
 
@@ -39,10 +41,14 @@ Tokens split(std::string_view line) noexcept {
   return out;
 }
 
-bool to_double(std::string_view s, double& v) noexcept {
+/// A decimal: v to nearest, enc its outward enclosure (boundloc/decimal.hpp).
+bool to_double(std::string_view s, double& v, Interval& enc) noexcept {
+  if (decimal_enclosure(s, enc) != DecimalError::Ok) return false;
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc{} && r.ptr == s.data() + s.size() && std::isfinite(v);
+  if (r.ec == std::errc::result_out_of_range && enc.lb() <= 0.0 && enc.ub() >= 0.0) v = 0.0;  // underflow
+  else if (r.ec != std::errc{}) return false;
+  return r.ptr == s.data() + s.size() && std::isfinite(v);
 }
 
 bool to_u32(std::string_view s, std::uint32_t& v) noexcept {
@@ -190,13 +196,21 @@ bool parse_landmark_map(std::string_view text, LandmarkMap& out, MapParseError& 
     TagSurvey tag;
     if (!to_u32(tk.t[1], tag.id)) return fail(MapError::BadNumber);
     std::array<double, 12> v{};
+    std::array<Interval, 12> enc{};
     for (std::size_t i = 0; i < 12; ++i)
-      if (!to_double(tk.t[i + 2], v[i])) return fail(MapError::BadNumber);
+      if (!to_double(tk.t[i + 2], v[i], enc[i])) return fail(MapError::BadNumber);
     tag.size_m = v[0];
     tag.p_w = {v[1], v[2], v[3]};
     if (!rotation_from_facing_up({v[4], v[5], v[6]}, {v[7], v[8], v[9]}, tag.R_w_tag)) return fail(MapError::BadValue);
-    tag.pos_bound_m = v[10];
-    tag.rot_bound_rad = v[11];
+    // Decimals read outward: the bounds rounded up, and the centre's and the size's
+    // distance from their decimals (at most the width of their enclosures; a corner
+    // moves by at most sqrt(2)/2 of the size's) added to the position bound. The
+    // facing/up decimals' rounding is within kRotationSlackM.
+    if (!(v[10] >= 0.0)) return fail(MapError::BadValue);
+    Interval slack = Interval(enc[10].ub()) + Interval(enc[0].ub() - enc[0].lb());
+    for (std::size_t i = 1; i <= 3; ++i) slack += Interval(enc[i].ub() - enc[i].lb());
+    tag.pos_bound_m = slack.ub();
+    tag.rot_bound_rad = enc[11].ub();
     const MapError e = out.add(tag);
     if (e != MapError::Ok) return fail(e);
   }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "boundloc/camera/image_point.hpp"
+#include "boundloc/decimal.hpp"
 #include "boundloc/node/node.hpp"
 
 namespace boundloc::node {
@@ -19,19 +20,27 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-bool numbers(const std::string& v, std::vector<double>& out) {
+/// Decimal numbers: out to nearest, enc each one's outward enclosure (boundloc/decimal.hpp).
+bool numbers(const std::string& v, std::vector<double>& out, std::vector<Interval>& enc) {
   out.clear();
+  enc.clear();
   std::istringstream in(v);
   std::string tok;
   while (in >> tok) {
+    Interval e;
+    if (decimal_enclosure(tok, e) != DecimalError::Ok) return false;
     char* end = nullptr;
-    errno = 0;
     const double d = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0' || errno != 0 || !std::isfinite(d)) return false;
+    if (end == tok.c_str() || *end != '\0' || !std::isfinite(d)) return false;
     out.push_back(d);
+    enc.push_back(e);
   }
   return true;
 }
+
+/// How a scalar is taken from its decimal: a bound the guarantee rests on is rounded
+/// to its safe side (an upper bound up, a lower bound down); settings to nearest.
+enum class Round { Nearest, Up, Down };
 
 std::string resolve(const std::string& base, const std::string& p) {
   if (p.empty() || p[0] == '/' || base.empty() || p == "-") return p;
@@ -57,6 +66,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     return false;
   };
   std::vector<double> v;
+  std::vector<Interval> enc;
   while (std::getline(in, line)) {
     ++no;
     const auto hash = line.find('#');
@@ -72,7 +82,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     if (eq == std::string::npos) return fail("expected key = value");
     const std::string key = trim(line.substr(0, eq)), val = trim(line.substr(eq + 1));
     auto num = [&](std::size_t n, const char* what) {
-      if (!numbers(val, v) || v.size() != n) {
+      if (!numbers(val, v, enc) || v.size() != n) {
         error = "line " + std::to_string(no) + ": " + key + ": expected " + what;
         return false;
       }
@@ -92,16 +102,17 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       }
       return !path.empty() || fail(key + ": expected a device path");
     };
-    auto positive = [&](double& dst) {
+    auto rounded = [&](Round r) { return r == Round::Up ? enc[0].ub() : r == Round::Down ? enc[0].lb() : v[0]; };
+    auto positive = [&](double& dst, Round r) {
       if (!num(1, "one number")) return false;
       if (!(v[0] > 0)) return fail(key + ": must be > 0");
-      dst = v[0];
+      dst = rounded(r);
       return true;
     };
-    auto nonneg = [&](double& dst) {
+    auto nonneg = [&](double& dst, Round r) {
       if (!num(1, "one number")) return false;
       if (!(v[0] >= 0)) return fail(key + ": must be >= 0");
-      dst = v[0];
+      dst = rounded(r);
       return true;
     };
     bool ok = true;
@@ -120,8 +131,8 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       if (ok) c.base_node = static_cast<std::uint32_t>(v[0]);
     } else if (key == "base_position") {
       ok = num(3, "x y z");
-      if (ok) c.base_position = {v[0], v[1], v[2]}, c.base_set = true;
-    } else if (key == "base_bound_m") ok = nonneg(c.base_bound_m);
+      if (ok) c.base_position = {v[0], v[1], v[2]}, c.base_position_box = {enc[0], enc[1], enc[2]}, c.base_set = true;
+    } else if (key == "base_bound_m") ok = nonneg(c.base_bound_m, Round::Up);
     else if (key == "uwb_port") ok = port(c.uwb_port);
     else if (key == "autopilot_port") ok = port(c.autopilot_port);
     else if (key == "coop_port") ok = port(c.coop_port);
@@ -139,14 +150,14 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     } else if (key == "camera_translation") {
       ok = num(3, "x y z");
       if (ok) c.camera_translation = {v[0], v[1], v[2]};
-    } else if (key == "pixel_bound_px") ok = positive(c.pixel_bound_px);
+    } else if (key == "pixel_bound_px") ok = positive(c.pixel_bound_px, Round::Up);
     else if (key == "refine_edges") {
       ok = num(1, "0 or 1") && (v[0] == 0 || v[0] == 1);
       if (!ok) return fail("refine_edges: expected 0 or 1");
       c.refine_edges = v[0] == 1;
-    } else if (key == "range_bound_m") ok = nonneg(c.range_bound_m);
-    else if (key == "attitude_bound_rad") ok = nonneg(c.attitude_bound_rad);
-    else if (key == "altitude_bound_m") ok = nonneg(c.altitude_bound_m);
+    } else if (key == "range_bound_m") ok = nonneg(c.range_bound_m, Round::Up);
+    else if (key == "attitude_bound_rad") ok = nonneg(c.attitude_bound_rad, Round::Up);
+    else if (key == "altitude_bound_m") ok = nonneg(c.altitude_bound_m, Round::Up);
     else if (key == "altitude") {
       if (val == "local_up") c.altitude = hal::AltitudeKind::LocalUp;
       else if (val == "relative") c.altitude = hal::AltitudeKind::Relative;
@@ -156,28 +167,28 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     } else if (key == "prior") {
       ok = num(12, "12 numbers (lo hi of x y z roll pitch yaw)");
       if (ok) {
-        for (std::size_t i = 0; i < 12; ++i) c.prior[i] = v[i];
+        for (std::size_t i = 0; i < 12; ++i) c.prior[i] = i % 2 == 0 ? enc[i].lb() : enc[i].ub();  // outward
         for (std::size_t i = 0; i < 6; ++i)
           if (!(c.prior[2 * i] <= c.prior[2 * i + 1])) return fail("prior: reversed interval");
         c.prior_set = true;
       }
-    } else if (key == "max_speed_mps") ok = nonneg(c.max_speed_mps);
-    else if (key == "max_vertical_speed_mps") ok = nonneg(c.max_vertical_speed_mps);
-    else if (key == "max_angular_rate_rps") ok = nonneg(c.max_angular_rate_rps);
-    else if (key == "max_age_ms") ok = positive(c.max_age_ms);
-    else if (key == "max_latency_ms") ok = nonneg(c.max_latency_ms);
-    else if (key == "camera_latency_ms") ok = nonneg(c.camera_latency_ms);
-    else if (key == "min_landmark_depth_m") ok = positive(c.min_landmark_depth_m);
+    } else if (key == "max_speed_mps") ok = nonneg(c.max_speed_mps, Round::Up);
+    else if (key == "max_vertical_speed_mps") ok = nonneg(c.max_vertical_speed_mps, Round::Up);
+    else if (key == "max_angular_rate_rps") ok = nonneg(c.max_angular_rate_rps, Round::Up);
+    else if (key == "max_age_ms") ok = positive(c.max_age_ms, Round::Nearest);
+    else if (key == "max_latency_ms") ok = nonneg(c.max_latency_ms, Round::Up);
+    else if (key == "camera_latency_ms") ok = nonneg(c.camera_latency_ms, Round::Up);
+    else if (key == "min_landmark_depth_m") ok = positive(c.min_landmark_depth_m, Round::Down);
     else if (key == "image_rate_px_s") {
-      ok = nonneg(c.image_rate_px_s);
+      ok = nonneg(c.image_rate_px_s, Round::Up);
       c.image_rate_set = ok;
     }
-    else if (key == "frame_period_ms") ok = positive(c.frame_period_ms);
+    else if (key == "frame_period_ms") ok = positive(c.frame_period_ms, Round::Nearest);
     else if (key == "budget_fraction") {
-      ok = positive(c.budget_fraction);
+      ok = positive(c.budget_fraction, Round::Nearest);
       if (ok && c.budget_fraction > 1.0) return fail("budget_fraction: must be in (0, 1]");
-    } else if (key == "epsilon_m") ok = positive(c.epsilon_m);
-    else if (key == "epsilon_yaw_rad") ok = positive(c.epsilon_yaw_rad);
+    } else if (key == "epsilon_m") ok = positive(c.epsilon_m, Round::Nearest);
+    else if (key == "epsilon_yaw_rad") ok = positive(c.epsilon_yaw_rad, Round::Nearest);
     else if (key == "heading_offset_rad") {
       ok = num(1, "one number");
       if (ok) c.heading_offset_rad = v[0];
@@ -270,7 +281,7 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   scene.camera.R_cam_robot = c.camera_rotation;
   scene.camera.t_cam_robot = c.camera_translation;
   for (std::size_t i = 0; i < 3; ++i)
-    scene.base_p_w[i] = Interval(c.base_position[i] - c.base_bound_m, c.base_position[i] + c.base_bound_m);
+    scene.base_p_w[i] = c.base_position_box[i] + Interval(-c.base_bound_m, c.base_bound_m);  // rounded outward
   if (!scene_landmarks(map, scene, error)) return false;
   PoseBox prior;
   for (std::size_t i = 0; i < 6; ++i) prior[i] = Interval(c.prior[2 * i], c.prior[2 * i + 1]);

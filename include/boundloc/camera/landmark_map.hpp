@@ -22,6 +22,9 @@
 ///   each axis of W. `rot_bound_rad`: the true orientation differs from the
 ///   surveyed one by a rotation of angle at most rot_bound_rad (< pi/2).
 /// - ids must be valid for the family (tag36h11: 0..586) and unique.
+/// - Decimals are read outward (formats/problem-v1.md, decimals): the parsed
+///   pos_bound_m and rot_bound_rad are the file's rounded up, and pos_bound_m
+///   also covers the rounding of the centre and of size_m to doubles.
 
 #include <array>
 #include <cstddef>

@@ -66,7 +66,9 @@ TEST(LandmarkMap, ParsesGoodFile) {
   EXPECT_EQ(map.find(8), nullptr);
   EXPECT_DOUBLE_EQ(t->size_m, 0.16);
   EXPECT_DOUBLE_EQ(t->p_w[1], 3.0);
-  EXPECT_DOUBLE_EQ(t->pos_bound_m, 0.002);
+  // 0.002 rounded up, plus the rounding of the centre and the size to doubles
+  EXPECT_GE(t->pos_bound_m, 0.002);
+  EXPECT_LE(t->pos_bound_m, 0.002 + 1e-15);
   // Tag frame: x right (+x_w as seen from y < 3 looking at +y), y down (-z_w), z into the wall (+y_w).
   const Mat3 expect{{{1, 0, 0}, {0, 0, 1}, {0, -1, 0}}};
   for (std::size_t i = 0; i < 3; ++i)

@@ -85,6 +85,7 @@ struct NodeConfig {
   std::vector<Teammate> teammates;
   std::uint32_t base_node = 0;
   std::array<double, 3> base_position{};
+  std::array<Interval, 3> base_position_box{};  ///< base_position's decimals read outward
   bool base_set = false;
   double base_bound_m = 0.0;
   PortSpec uwb_port, autopilot_port, coop_port;

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: Apache-2.0
+// Node configuration: decimals read outward (formats/problem-v1.md, decimals) and the
+// base box computed in interval arithmetic.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "boundloc/node/node.hpp"
+
+using namespace boundloc;
+namespace rnd = boundloc::rnd;
+
+namespace {
+
+std::string config(const std::string& extra) {
+  return "boundloc-node 1\nrobot_id = 1\nuwb_port = /dev/null\nautopilot_port = /dev/null\n"
+         "calibration = c.yaml\nlandmarks = m.txt\n" +
+         extra;
+}
+
+}  // namespace
+
+TEST(NodeConfig, PriorBoundsAreReadOutward) {
+  // GIVEN a prior whose bounds are decimals without a double (0.1 is above 1/10, 0.3 below 3/10)
+  node::NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(node::parse_node_config(
+      config("base_position = 0 0 0\nprior = 0.1 0.3 0.1 0.1 -0.3 0.5 0 0 0 0 -0.1 0.1\n"), "", c, err))
+      << err;
+  // THEN each lower bound is rounded down and each upper bound up; 0.5 and 0 stay
+  EXPECT_EQ(c.prior[0], rnd::next_down(0.1));
+  EXPECT_EQ(c.prior[1], rnd::next_up(0.3));
+  EXPECT_EQ(c.prior[2], rnd::next_down(0.1));  // [0.1, 0.1]: the one-ulp interval around 1/10
+  EXPECT_EQ(c.prior[3], 0.1);
+  EXPECT_EQ(c.prior[4], -rnd::next_up(0.3));
+  EXPECT_EQ(c.prior[5], 0.5);
+  EXPECT_EQ(c.prior[6], 0.0);
+  EXPECT_EQ(c.prior[10], -0.1);
+  EXPECT_EQ(c.prior[11], 0.1);
+}
+
+TEST(NodeConfig, BaseBoxAndBoundsAreOutward) {
+  // GIVEN the base at (0.1, 0.3, 0.5) with a zero survey bound, and bounds that are decimals
+  node::NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(node::parse_node_config(config("base_position = 0.1 0.3 0.5\nbase_bound_m = 0\n"
+                                             "prior = -1 1 -1 1 0 1 0 0 0 0 -1 1\nrange_bound_m = 0.3\n"
+                                             "attitude_bound_rad = 0.3\nmin_landmark_depth_m = 0.1\n"),
+                                      "", c, err))
+      << err;
+  // THEN the base box holds the real base position: one ulp where the decimal has no double
+  EXPECT_EQ(c.base_position_box[0].lb(), rnd::next_down(0.1));
+  EXPECT_EQ(c.base_position_box[0].ub(), 0.1);
+  EXPECT_EQ(c.base_position_box[1].lb(), 0.3);
+  EXPECT_EQ(c.base_position_box[1].ub(), rnd::next_up(0.3));
+  EXPECT_EQ(c.base_position_box[2].lb(), 0.5);
+  EXPECT_EQ(c.base_position_box[2].ub(), 0.5);
+  // and bounds are rounded to their safe side: upper bounds up, the minimum depth down
+  EXPECT_EQ(c.range_bound_m, rnd::next_up(0.3));
+  EXPECT_EQ(c.attitude_bound_rad, rnd::next_up(0.3));
+  EXPECT_EQ(c.min_landmark_depth_m, rnd::next_down(0.1));
+  // WHEN the scene is built, the base box is base +- bound in interval arithmetic
+  camera::CameraModel cam;
+  cam.fx = cam.fy = 500.0;
+  cam.cx = 320.0;
+  cam.cy = 240.0;
+  cam.width = 640;
+  cam.height = 480;
+  static camera::LandmarkMap map;
+  Problem scene;
+  pipeline::AssemblerConfig a;
+  c.base_bound_m = 0.1;
+  ASSERT_TRUE(node::build_scene(c, cam, map, scene, a, err)) << err;
+  // 0.1 - 0.1 and 0.5 + 0.1 are not doubles either way: the box is rounded outward
+  EXPECT_LE(scene.base_p_w[0].lb(), rnd::next_down(0.1) - 0.1);
+  EXPECT_GE(scene.base_p_w[0].ub(), 0.2);
+  EXPECT_LT(scene.base_p_w[2].lb(), 0.4);
+  EXPECT_GT(scene.base_p_w[2].ub(), 0.5 + 0.1);
+}
+
+TEST(NodeConfig, NumbersThatAreNotDecimalsAreRefused) {
+  for (const char* bad : {"range_bound_m = 1e999\n", "range_bound_m = inf\n", "range_bound_m = 0x10\n",
+                          "range_bound_m = nan\n", "range_bound_m = 1.5.5\n", "range_bound_m = \xff\n"}) {
+    node::NodeConfig c;
+    std::string err;
+    EXPECT_FALSE(node::parse_node_config(config(std::string("base_position = 0 0 0\n") + bad), "", c, err)) << bad;
+    EXPECT_NE(err.find("range_bound_m"), std::string::npos) << err;
+  }
+}
