@@ -2,6 +2,7 @@
 #include "boundloc/platform/camera/camera_files.hpp"
 
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -112,6 +113,9 @@ bool load_calibration(const std::string& path, bc::CameraModel& out, std::string
   } catch (const cv::Exception& ex) {
     error = where + "does not parse (" + ex.msg + ")";
     return false;
+  } catch (const std::exception& ex) {  // OpenCV's parsers also throw std::length_error and the like
+    error = where + "does not parse (" + ex.what() + ")";
+    return false;
   }
 }
 
@@ -129,6 +133,9 @@ bool save_calibration(const std::string& path, const bc::CameraModel& cam, std::
     return true;
   } catch (const cv::Exception& ex) {
     error = "cannot write calibration file '" + path + "': " + ex.msg;
+    return false;
+  } catch (const std::exception& ex) {
+    error = "cannot write calibration file '" + path + "': " + ex.what();
     return false;
   }
 }

@@ -18,7 +18,8 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 out=build/fuzz
 run_one() {
-  local t=$1 work="$out/work/$t" log="$out/fuzz_$t.log" extra=()
+  local t=$1
+  local work="$out/work/$t" log="$out/fuzz_$t.log" extra=()
   mkdir -p "$work"
   [ "$t" = problem ] && extra=(tests/data/problems)
   if ! "$out/tests/fuzz/fuzz_$t" "$work" "tests/fuzz/corpus/$t" "${extra[@]}" -max_total_time="$secs" -seed=1 \
@@ -29,8 +30,8 @@ run_one() {
     return 1
   fi
   local execs cov
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 || true)
+  execs=$(grep -ao 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  cov=$(grep -ao 'cov: [0-9]*' "$log" | tail -1 || true)
   echo "fuzz_$t: ok, $execs executions in ${secs}s, $cov"
 }
 export -f run_one
