@@ -198,12 +198,17 @@ DecimalError decimal_enclosure(std::string_view text, Interval& out) noexcept {
     }
   }
   if (!(d - d == 0.0)) return DecimalError::OutOfRange;
-  // Bracket the decimal between doubles; one step each way when from_chars rounds
-  // correctly, a few more otherwise (bounded).
+  // Bracket the decimal between doubles: one step beyond d when from_chars rounds
+  // correctly (checked, two expansions in all), a few more otherwise (bounded).
+  const int c = compare(dec, negative, d);
   double lo = d, hi = d;
-  for (int k = 0; k < 8 && compare(dec, negative, lo) < 0; ++k) lo = rnd::next_down(lo);
-  for (int k = 0; k < 8 && compare(dec, negative, hi) > 0; ++k) hi = rnd::next_up(hi);
-  if (compare(dec, negative, lo) < 0 || compare(dec, negative, hi) > 0) return DecimalError::OutOfRange;
+  bool bracketed = c == 0;
+  for (int k = 0; k < 8 && !bracketed; ++k) {
+    if (c < 0) lo = rnd::next_down(lo);
+    else hi = rnd::next_up(hi);
+    bracketed = c < 0 ? compare(dec, negative, lo) >= 0 : compare(dec, negative, hi) <= 0;
+  }
+  if (!bracketed) return DecimalError::OutOfRange;
   if (!(lo - lo == 0.0) || !(hi - hi == 0.0)) return DecimalError::OutOfRange;
   out = Interval(lo, hi);
   return DecimalError::Ok;

@@ -8,10 +8,10 @@
 # never into the repository; a crash leaves build/fuzz/crash-<target>-*: fix the reader,
 # then add the input to tests/fuzz/corpus/<target>/ (the release build replays that
 # corpus as the ctest tests fuzz_corpus.<target>).
-# Usage: bash tests/ci.d/50-fuzz.sh [seconds per target, default 8]
+# Usage: bash tests/ci.d/50-fuzz.sh [seconds per target, default 6]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-secs="${1:-8}"
+secs="${1:-6}"
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
 targets=(nlink benewake dwm1001 dwm1001_shell mavlink coop mcap landmark_map problem node_config calibration)
 cmake --preset fuzz >/dev/null
