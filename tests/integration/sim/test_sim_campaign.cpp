@@ -132,9 +132,11 @@ TEST(SimCampaign, CommandLine) {
 }
 
 #if BOUNDLOC_SIM_HAVE_COMMON
+// a read back, b written: the reader takes decimal bounds outward (problem-v1.md, decimals),
+// so a bound comes back identical or one ulp outward, never inward.
 void expect_same(const Interval& a, const Interval& b, const std::string& what) {
-  EXPECT_EQ(a.lb(), b.lb()) << what;
-  EXPECT_EQ(a.ub(), b.ub()) << what;
+  EXPECT_TRUE(a.lb() == b.lb() || a.lb() == rnd::next_down(b.lb())) << what << ": " << a.lb() << " vs " << b.lb();
+  EXPECT_TRUE(a.ub() == b.ub() || a.ub() == rnd::next_up(b.ub())) << what << ": " << a.ub() << " vs " << b.ub();
 }
 
 TEST(SimCampaign, ExportedProblemsReadBackExactlyWithTheirTruth) {
