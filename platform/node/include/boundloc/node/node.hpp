@@ -7,7 +7,10 @@
 /// assembler -> solver with a deadline -> domain and point estimate).
 ///
 /// Configuration file (`boundloc-node 1`): text, one `key = value` per line, `#`
-/// starts a comment, numbers separated by blanks. Keys (defaults in brackets):
+/// starts a comment, numbers separated by blanks. Numbers are decimals read outward
+/// (formats/problem-v1.md, decimals): prior bounds lo down / hi up, base_position as
+/// its enclosure, error bounds, speeds, rates and latencies up, min_landmark_depth_m
+/// down; the other settings to nearest. Keys (defaults in brackets):
 ///
 ///     boundloc-node 1
 ///     robot_id = 1                 # this robot's id
