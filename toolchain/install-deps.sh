@@ -16,6 +16,7 @@ host_pkgs=(
   libmpfi-dev libmpfr-dev libgmp-dev  # multiprecision oracle for the kernel
   libboost-dev                        # Boost.Interval, benchmark baseline only
   nlohmann-json3-dev                  # problem/result files in sim_host
+  libcli11-dev                        # command lines of the node and the host tools
   libopencv-dev libapriltag-dev       # camera path (platform/)
   clang libclang-rt-14-dev            # libFuzzer targets
   doxygen                             # API reference

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // boundloc-node: the onboard localisation node of the companion computer.
-//   boundloc-node CONFIG [--max-epochs N]
+//   boundloc-node CONFIG [--max-epochs N]   (--help: the options)
 // Reads the configuration (format: include/boundloc/node/node.hpp), opens the serial
 // ports (LinkTrack UWB, MAVLink autopilot, cooperative link) and the camera, and per
 // camera frame: detects the tags, assembles the epoch, solves with a deadline derived
@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/mavlink.hpp"
 #include "boundloc/codec/nlink.hpp"
@@ -71,20 +72,18 @@ void err(const std::string& s) {
 
 int main(int argc, char** argv) {
   std::string cfg_path;
-  long max_epochs = -1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--max-epochs" && i + 1 < argc) max_epochs = std::atol(argv[++i]);
-    else if (a[0] != '-' && cfg_path.empty()) cfg_path = a;
-    else {
-      std::fprintf(stderr, "usage: boundloc-node CONFIG [--max-epochs N]\n");
-      return 2;
-    }
-  }
-  if (cfg_path.empty()) {
-    std::fprintf(stderr, "usage: boundloc-node CONFIG [--max-epochs N]\n");
-    return 2;
-  }
+  long max_epochs = -1;  // -1: until SIGINT/SIGTERM
+  CLI::App app{"The onboard localisation node: reads CONFIG, then per camera frame logs the pose domain (JSON "
+               "line), sends it to the autopilot and this robot's message to the teammates.",
+               "boundloc-node"};
+  app.add_option("CONFIG", cfg_path, "node configuration (format: include/boundloc/node/node.hpp)")
+      ->type_name("FILE")
+      ->required();
+  app.add_option("--max-epochs", max_epochs, "stop after N epochs; without it the node runs until SIGINT/SIGTERM")
+      ->type_name("N")
+      ->transform(cli::integer(1L));
+  app.footer("Exit status: 0 after SIGINT/SIGTERM or --max-epochs; 2 bad arguments or configuration.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   node::NodeConfig cfg;
   std::string e;
   if (!node::load_node_config(cfg_path, cfg, e)) {

@@ -5,8 +5,14 @@
 #include <cstdio>
 
 #include "boundloc/box.hpp"
+#include "boundloc/cli/cli.hpp"
 
-int main() {
+int main(int argc, char** argv) {
+  CLI::App app{"A first look at the kernel: contracts a robot's position box with one UWB range to the base "
+               "station by forward-backward propagation. No options.",
+               "boundloc-demo"};
+  app.footer("Exit status: 0 contracted; 1 the range is inconsistent with the prior; 2 bad arguments.");
+  if (const auto rc = boundloc::cli::parse(app, argc, argv)) return *rc;
   using boundloc::Interval;
   boundloc::Box<3> p;  // x, y, z of the robot, metres
   p[0] = Interval(-4.0, 4.0);

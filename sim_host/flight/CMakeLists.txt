@@ -13,8 +13,8 @@ target_include_directories(boundloc_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(boundloc_flight PUBLIC boundloc_node boundloc_replay boundloc_render boundloc_arena boundloc_mcap
   boundloc_sim_common PRIVATE boundloc_report boundloc_flags)
 add_executable(boundloc-flight-gen gen_main.cpp)
-target_link_libraries(boundloc-flight-gen PRIVATE boundloc_flight boundloc_flags)
+target_link_libraries(boundloc-flight-gen PRIVATE boundloc_flight boundloc_cli boundloc_flags)
 target_compile_definitions(boundloc-flight-gen PRIVATE
   BOUNDLOC_DEFAULT_ARENA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/miluv-config")
 add_executable(boundloc-flight-replay replay_main.cpp)
-target_link_libraries(boundloc-flight-replay PRIVATE boundloc_flight boundloc_flags)
+target_link_libraries(boundloc-flight-replay PRIVATE boundloc_flight boundloc_cli boundloc_flags)

@@ -1,37 +1,34 @@
 // SPDX-License-Identifier: Apache-2.0
 // boundloc-flight-gen: writes the bundled two-UAV flight recording deterministically from a seed.
 //   boundloc-flight-gen OUT.mcap [--data-dir DIR] [--seed S] [--seconds T] [--frame-period S]
-//                       [--jpeg-quality Q] [--arena DIR]
+//                       [--jpeg-quality Q] [--arena DIR]   (--help: the options)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include "boundloc/cli/cli.hpp"
 #include "flight.hpp"
 
 int main(int argc, char** argv) {
+  namespace cli = boundloc::cli;
   boundloc::flight::FlightOptions o;
   o.arena_dir = BOUNDLOC_DEFAULT_ARENA_DIR;
   std::string out, data_dir;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() { return i + 1 < argc ? argv[++i] : (std::fprintf(stderr, "missing value for %s\n", a.c_str()), std::exit(2), ""); };
-    if (a == "--data-dir") data_dir = next();
-    else if (a == "--seed") o.seed = static_cast<std::uint32_t>(std::strtoul(next(), nullptr, 10));
-    else if (a == "--seconds") o.seconds = std::atof(next());
-    else if (a == "--frame-period") o.frame_period_s = std::atof(next());
-    else if (a == "--jpeg-quality") o.jpeg_quality = std::atoi(next());
-    else if (a == "--arena") o.arena_dir = next();
-    else if (a[0] != '-' && out.empty()) out = a;
-    else {
-      std::fprintf(stderr, "usage: boundloc-flight-gen OUT.mcap [--data-dir DIR] [--seed S] [--seconds T] "
-                           "[--frame-period S] [--jpeg-quality Q] [--arena DIR]\n");
-      return 2;
-    }
-  }
-  if (out.empty() || !(o.seconds > 0) || !(o.frame_period_s >= 0.02)) {
-    std::fprintf(stderr, "boundloc-flight-gen: need OUT.mcap, seconds > 0, frame period >= 0.02 s\n");
-    return 2;
-  }
+  CLI::App app{"Writes the bundled two-UAV flight recording deterministically from a seed.", "boundloc-flight-gen"};
+  app.add_option("OUT.mcap", out, "the recording to write")->type_name("FILE")->required();
+  app.add_option("--data-dir", data_dir, "also write the recording's files (node configuration, calibration, ...) here")
+      ->type_name("DIR");
+  app.add_option("--seed", o.seed, "random seed")->type_name("S")->transform(cli::integer<std::uint32_t>(0))
+      ->capture_default_str();
+  app.add_option("--seconds", o.seconds, "flight duration, s")->type_name("T")->check(cli::positive())
+      ->capture_default_str();
+  app.add_option("--frame-period", o.frame_period_s, "camera frame period, s")->type_name("S")
+      ->check(cli::real(0.02))->capture_default_str();
+  app.add_option("--jpeg-quality", o.jpeg_quality, "JPEG quality of the frames")->type_name("Q")
+      ->transform(cli::integer(1, 100))->capture_default_str();
+  app.add_option("--arena", o.arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
+  app.footer("Exit status: 0 written; 2 bad arguments; 1 failure.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   std::string err;
   if (!boundloc::flight::write_flight(out, data_dir, o, err)) {
     std::fprintf(stderr, "boundloc-flight-gen: %s\n", err.c_str());

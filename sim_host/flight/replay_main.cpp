@@ -4,6 +4,7 @@
 // with the configured deadline; prints one JSON line per epoch (domains, estimates,
 // timing, truth check), a summary, and writes the SVG figure.
 //   boundloc-flight-replay REC.mcap [--svg OUT.svg] [--epochs FILE] [--quiet] [--no-deadline]
+// (--help: the options). stdout is line-buffered, so `> log 2>&1` keeps lines whole.
 // Exit: 0 ok and the truth inside every epoch's domain; 3 truth outside somewhere;
 // 2 bad input; 1 failure.
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "boundloc/cli/cli.hpp"
 #include "flight.hpp"
 
 namespace {
@@ -30,22 +32,22 @@ double mean(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   boundloc::flight::ReplayOptions o;
   std::string path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--svg" && i + 1 < argc) o.svg_path = argv[++i];
-    else if (a == "--epochs" && i + 1 < argc) o.epochs_path = argv[++i];
-    else if (a == "--quiet") o.quiet = true;
-    else if (a == "--no-deadline") o.use_deadline = false;
-    else if (a[0] != '-' && path.empty()) path = a;
-    else {
-      std::fprintf(stderr, "usage: boundloc-flight-replay REC.mcap [--svg OUT.svg] [--epochs FILE] [--quiet] [--no-deadline]\n");
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    std::fprintf(stderr, "boundloc-flight-replay: no recording given\n");
-    return 2;
-  }
+  CLI::App app{"The main job on a flight recording: frames -> AprilTag -> image-point intervals, serial bytes -> "
+               "ptys -> drivers -> epoch assembler -> solver. Prints one JSON line per epoch on stdout, then a "
+               "summary (on stderr, or on stdout with --quiet or --epochs).",
+               "boundloc-flight-replay"};
+  app.add_option("REC.mcap", path, "the flight recording (e.g. tests/data/flight/flight.mcap)")
+      ->type_name("FILE")
+      ->required();
+  app.add_option("--svg", o.svg_path, "write the figure of the domains here")->type_name("OUT.svg");
+  app.add_option("--epochs", o.epochs_path, "write the JSON lines to FILE instead of stdout")->type_name("FILE");
+  app.add_flag("--quiet", o.quiet, "no JSON lines");
+  bool no_deadline = false;
+  app.add_flag("--no-deadline", no_deadline, "solve without the per-frame deadline");
+  app.footer("Exit status: 0 the truth inside every epoch's domain; 3 truth outside somewhere; 2 bad input; 1 failure.");
+  if (const auto rc = boundloc::cli::parse(app, argc, argv)) return *rc;
+  o.use_deadline = !no_deadline;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // whole JSON lines, also with 2>&1 into one file
   boundloc::flight::ReplaySummary s;
   std::string err;
   if (!boundloc::flight::replay_flight(path, o, s, err)) {
@@ -66,7 +68,10 @@ int main(int argc, char** argv) {
                mean(s.detect_ms), pct(s.detect_ms, 50), pct(s.detect_ms, 95), pct(s.detect_ms, 100), mean(s.solve_ms),
                pct(s.solve_ms, 50), pct(s.solve_ms, 95), pct(s.solve_ms, 100), mean(s.total_ms), pct(s.total_ms, 95),
                pct(s.total_ms, 100));
-  std::fprintf(f, "TRUTH OUTSIDE THE DOMAIN: %zu of %zu epochs\n", s.truth_outside, s.epochs);
+  if (s.truth_outside == 0)
+    std::fprintf(f, "truth inside the domain: all %zu epochs\n", s.epochs);
+  else
+    std::fprintf(f, "TRUTH OUTSIDE THE DOMAIN: %zu of %zu epochs\n", s.truth_outside, s.epochs);
   if (!o.svg_path.empty()) std::fprintf(f, "figure: %s\n", o.svg_path.c_str());
   return s.truth_outside == 0 ? 0 : 3;
 }

@@ -3,7 +3,7 @@
 // channel per device, receive timestamps from the monotonic clock). Ports that
 // disappear are reopened automatically; recording stops after --duration or on SIGINT.
 //   boundloc-record -o OUT.mcap --device NAME=PATH:BAUD:PROTOCOL [...]
-//                   [--duration S] [--scene FILE.json] [--assembler FILE.json]
+//                   [--duration S] [--scene FILE.json] [--assembler FILE.json]   (--help: the options)
 // Exit status: 0 ok, 2 bad arguments, 1 I/O failure.
 #include <csignal>
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/platform/posix_clock.hpp"
 #include "boundloc/platform/serial_port.hpp"
 #include "mcap.hpp"
@@ -44,39 +45,49 @@ struct Dev {
 
 int main(int argc, char** argv) {
   using namespace boundloc;
+  namespace cli = boundloc::cli;
   std::string out, scene, assembler;
   double duration = 0;
   std::vector<Dev> devs;
-  auto usage = [] {
-    std::fprintf(stderr,
-                 "usage: boundloc-record -o OUT.mcap --device NAME=PATH:BAUD:PROTOCOL [...] [--duration S]"
-                 " [--scene FILE] [--assembler FILE]\n");
-    return 2;
-  };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc) out = argv[++i];
-    else if (a == "--duration" && i + 1 < argc) duration = std::atof(argv[++i]);
-    else if (a == "--scene" && i + 1 < argc) {
-      if (!read_file(argv[++i], scene)) return std::fprintf(stderr, "boundloc-record: cannot read %s\n", argv[i]), 2;
-    } else if (a == "--assembler" && i + 1 < argc) {
-      if (!read_file(argv[++i], assembler)) return std::fprintf(stderr, "boundloc-record: cannot read %s\n", argv[i]), 2;
-    } else if (a == "--device" && i + 1 < argc) {
-      const std::string s = argv[++i];
-      const auto eq = s.find('='), c2 = s.rfind(':'), c1 = s.rfind(':', c2 == std::string::npos ? 0 : c2 - 1);
-      if (eq == std::string::npos || c1 == std::string::npos || c2 == std::string::npos || c1 <= eq)
-        return std::fprintf(stderr, "boundloc-record: bad --device '%s' (NAME=PATH:BAUD:PROTOCOL)\n", s.c_str()), 2;
-      Dev d;
-      d.name = s.substr(0, eq);
-      d.path = s.substr(eq + 1, c1 - eq - 1);
-      d.baud = static_cast<std::uint32_t>(std::strtoul(s.substr(c1 + 1, c2 - c1 - 1).c_str(), nullptr, 10));
-      d.protocol = s.substr(c2 + 1);
-      devs.push_back(std::move(d));
-    } else {
-      return usage();
-    }
+  std::vector<std::string> specs;
+  std::string scene_path, assembler_path;
+  CLI::App app{"Captures raw bytes from serial ports into an MCAP recording (one channel per device, receive "
+               "timestamps from the monotonic clock). Ports that disappear are reopened.",
+               "boundloc-record"};
+  app.add_option("-o", out, "the recording to write")->type_name("OUT.mcap")->required();
+  app.add_option("--device", specs, "a port to record (repeat for several; required), e.g. uwb=/dev/ttyUSB0:921600:nlink")
+      ->option_text("NAME=PATH:BAUD:PROTOCOL ...")
+      ->required()
+      ->check(CLI::Validator(
+          [](const std::string& s) -> std::string {
+            const auto eq = s.find('='), c2 = s.rfind(':');
+            const auto c1 = c2 == std::string::npos || c2 == 0 ? std::string::npos : s.rfind(':', c2 - 1);
+            if (eq == std::string::npos || eq == 0 || c1 == std::string::npos || c1 <= eq + 1 || c2 + 1 == s.size())
+              return "'" + s + "' is not NAME=PATH:BAUD:PROTOCOL";
+            std::string baud = s.substr(c1 + 1, c2 - c1 - 1);
+            const std::string e = cli::integer<std::uint32_t>(1)(baud);
+            return e.empty() ? e : "'" + s + "': baud " + e;
+          },
+          ""));
+  app.add_option("--duration", duration, "stop after S seconds; 0 or without it: on SIGINT/SIGTERM")->type_name("S")
+      ->check(cli::real(0));
+  app.add_option("--scene", scene_path, "scene problem file stored in the recording's boundloc.config metadata")
+      ->type_name("FILE");
+  app.add_option("--assembler", assembler_path, "assembler configuration stored beside the scene")->type_name("FILE");
+  app.footer("Exit status: 0 ok; 2 bad arguments; 1 I/O failure.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  if (!scene_path.empty() && !read_file(scene_path, scene)) return cli::usage_error(app, "--scene: cannot read " + scene_path);
+  if (!assembler_path.empty() && !read_file(assembler_path, assembler))
+    return cli::usage_error(app, "--assembler: cannot read " + assembler_path);
+  for (const std::string& s : specs) {
+    const auto eq = s.find('='), c2 = s.rfind(':'), c1 = s.rfind(':', c2 - 1);
+    Dev d;
+    d.name = s.substr(0, eq);
+    d.path = s.substr(eq + 1, c1 - eq - 1);
+    d.baud = static_cast<std::uint32_t>(std::strtoul(s.substr(c1 + 1, c2 - c1 - 1).c_str(), nullptr, 10));
+    d.protocol = s.substr(c2 + 1);
+    devs.push_back(std::move(d));
   }
-  if (out.empty() || devs.empty()) return usage();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   platform::PosixClock clock;

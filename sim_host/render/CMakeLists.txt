@@ -10,6 +10,6 @@ target_link_libraries(boundloc_render PUBLIC boundloc::core boundloc_camera open
   PRIVATE ${BOUNDLOC_APRILTAG_TARGET} boundloc_flags)
 
 add_executable(boundloc-camera-eval camera_eval_main.cpp)
-target_link_libraries(boundloc-camera-eval PRIVATE boundloc_render boundloc_arena boundloc_flags)
+target_link_libraries(boundloc-camera-eval PRIVATE boundloc_render boundloc_arena boundloc_cli boundloc_flags)
 target_compile_definitions(boundloc-camera-eval PRIVATE
   BOUNDLOC_DEFAULT_ARENA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/miluv-config")

@@ -8,11 +8,13 @@
 // points and per-frame detection time. Exit status 2 on bad arguments or files.
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/sim/arena.hpp"
 #include "boundloc/sim/camera_eval.hpp"
@@ -26,34 +28,40 @@ int main(int argc, char** argv) {
   boundloc::platform::camera::DetectorConfig cfg;
   bool bound_set = false;
   std::string map_out, calib_out, frames_out;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "missing value after %s\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--arena") arena_dir = next();
-    else if (a == "--frames") s.frames = std::atoi(next());
-    else if (a == "--seed") s.seed = std::strtoull(next(), nullptr, 10);
-    else if (a == "--refine") cfg.refine_edges = std::atoi(next()) != 0;
-    else if (a == "--bound") { cfg.pixel_bound_px = std::atof(next()); bound_set = true; }
-    else if (a == "--lens") lens = next();
-    else if (a == "--blur") s.blur_max_px = std::atof(next());
-    else if (a == "--noise") s.noise_max = std::atof(next());
-    else if (a == "--min-side") cfg.min_side_px = std::atof(next());
-    else if (a == "--dump") s.dump_dir = next();
-    else if (a == "--d-max") s.d_max_m = std::atof(next());
-    else if (a == "--write-map") map_out = next();
-    else if (a == "--write-calibration") calib_out = next();
-    else if (a == "--write-frames") frames_out = next();
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
-      return 2;
-    }
-  }
+  namespace cli = boundloc::cli;
+  int refine = cfg.refine_edges ? 1 : 0;
+  CLI::App app{"Detection and bound coverage on rendered frames of the MILUV arena: detection rate, corner error "
+               "percentiles, coverage of the bounded image points, detection time per frame. With --write-map / "
+               "--write-calibration: the scenario files only; with --write-frames: frames and truth.txt only.",
+               "boundloc-camera-eval"};
+  app.add_option("--arena", arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
+  app.add_option("--frames", s.frames, "rendered frames")->type_name("N")->transform(cli::integer(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--seed", s.seed, "random seed")->type_name("S")->transform(cli::integer<std::uint64_t>(0))
+      ->capture_default_str();
+  app.add_option("--refine", refine, "edge refinement of the detector")->type_name("0|1")
+      ->transform(cli::integer(0, 1))->capture_default_str();
+  app.add_option("--bound", cfg.pixel_bound_px, "image-point bound, px; default: the validated minimum for --refine")
+      ->type_name("PX")->check(cli::positive());
+  app.add_option("--lens", lens, "lens model")->type_name("miluv|barrel")->check(CLI::IsMember({"miluv", "barrel"}))
+      ->capture_default_str();
+  app.add_option("--blur", s.blur_max_px, "largest blur sigma, px")->type_name("PX")->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--noise", s.noise_max, "largest noise sigma, grey levels")->type_name("SIGMA")->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--min-side", cfg.min_side_px, "detector's shortest accepted tag side, px")->type_name("PX")
+      ->check(cli::real(0))->capture_default_str();
+  app.add_option("--d-max", s.d_max_m, "largest camera-to-tag distance, m")->type_name("M")
+      ->check(cli::real(s.d_min_m, std::numeric_limits<double>::infinity(), true))->capture_default_str();
+  app.add_option("--dump", s.dump_dir, "write the failing frames here")->type_name("DIR");
+  app.add_option("--write-map", map_out, "write the landmark map (scenario files only)")->type_name("FILE");
+  app.add_option("--write-calibration", calib_out, "write the camera calibration (scenario files only)")
+      ->type_name("FILE");
+  app.add_option("--write-frames", frames_out, "write timestamped frames and truth.txt into DIR")->type_name("DIR");
+  app.footer("Exit status: 0 ok; 2 bad arguments or files.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  cfg.refine_edges = refine != 0;
+  bound_set = app.count("--bound") > 0;
   if (!bound_set)
     cfg.pixel_bound_px = cfg.refine_edges ? cfg.kMinBoundRefinePx : cfg.kMinBoundNoRefinePx;
   bs::ArenaConfig arena;
@@ -66,9 +74,6 @@ int main(int argc, char** argv) {
   if (lens == "barrel") {
     cam.dist = {-0.28, 0.07, 0.0012, -0.0009, 0.0};
     if (cam.check_injective() != bc::CameraError::Ok) return 2;
-  } else if (lens != "miluv") {
-    std::fprintf(stderr, "--lens must be miluv or barrel\n");
-    return 2;
   }
   bc::LandmarkMap map;
   if (!bs::arena_landmark_map(arena, "0", 0.16, 0.0, 0.0, map, err)) {

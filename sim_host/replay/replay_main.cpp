@@ -2,12 +2,14 @@
 // boundloc-replay: plays a recording back through pseudo-terminals into the real
 // serial drivers and prints the decoded samples and/or writes one problem file per epoch.
 //   boundloc-replay REC.mcap [--realtime] [--speed X] [--samples FILE|-] [--problems DIR]
+// (--help: the options). stdout is line-buffered, so `> log 2>&1` keeps lines whole.
 // Exit status: 0 ok, 2 bad input (unreadable recording, bad configuration), 1 failure.
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/sim/problem_json.hpp"
 #include "mcap.hpp"
 #include "recording.hpp"
@@ -18,22 +20,21 @@ int main(int argc, char** argv) {
   using namespace boundloc;
   std::string path, samples_path, problem_dir;
   replay::ReplayOptions opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--realtime") opt.realtime = true;
-    else if (a == "--speed" && i + 1 < argc) opt.speed = std::atof(argv[++i]), opt.realtime = true;
-    else if (a == "--samples" && i + 1 < argc) samples_path = argv[++i];
-    else if (a == "--problems" && i + 1 < argc) problem_dir = argv[++i];
-    else if (a[0] != '-' && path.empty()) path = a;
-    else {
-      std::fprintf(stderr, "usage: boundloc-replay REC.mcap [--realtime] [--speed X] [--samples FILE|-] [--problems DIR]\n");
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    std::fprintf(stderr, "boundloc-replay: no recording given\n");
-    return 2;
-  }
+  CLI::App app{"Plays a recording back through pseudo-terminals into the real serial drivers; prints the decoded "
+               "samples (JSON lines) and/or writes one problem file per epoch. Summary on stderr.",
+               "boundloc-replay"};
+  app.add_option("REC.mcap", path, "the recording")->type_name("FILE")->required();
+  app.add_flag("--realtime", opt.realtime, "feed the bytes at their recorded pace");
+  app.add_option("--speed", opt.speed, "pace factor (implies --realtime)")->type_name("X")->check(cli::positive());
+  app.add_option("--samples", samples_path, "write the samples here, - for stdout (the default without --problems)")
+      ->type_name("FILE|-");
+  app.add_option("--problems", problem_dir, "write one problem file per epoch into DIR (needs the recording's "
+                                            "boundloc.config metadata)")
+      ->type_name("DIR");
+  app.footer("Exit status: 0 ok; 2 bad arguments or input (unreadable recording, bad configuration); 1 failure.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  if (app.count("--speed") > 0) opt.realtime = true;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // whole JSON lines, also with 2>&1 into one file
   mcap::Reader rec;
   if (!rec.open(path)) {
     std::fprintf(stderr, "boundloc-replay: %s: %s\n", path.c_str(), rec.error().c_str());

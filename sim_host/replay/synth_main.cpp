@@ -5,26 +5,21 @@
 #include <cstdlib>
 #include <string>
 
+#include "boundloc/cli/cli.hpp"
 #include "synth.hpp"
 
 int main(int argc, char** argv) {
   std::string out;
   double seconds = 3.0;
   unsigned seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
-    else if (a[0] != '-' && out.empty()) out = a;
-    else {
-      std::fprintf(stderr, "usage: boundloc-synth-recording OUT.mcap [--seconds S] [--seed N]\n");
-      return 2;
-    }
-  }
-  if (out.empty() || !(seconds > 0 && seconds < 3600)) {
-    std::fprintf(stderr, "boundloc-synth-recording: need OUT.mcap and 0 < seconds < 3600\n");
-    return 2;
-  }
+  namespace cli = boundloc::cli;
+  CLI::App app{"Writes a synthetic multi-device recording (sim_host/replay/synth.hpp).", "boundloc-synth-recording"};
+  app.add_option("OUT.mcap", out, "the recording to write")->type_name("FILE")->required();
+  app.add_option("--seconds", seconds, "duration, s")->type_name("S")->check(cli::real(0, 3600, true, true))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "random seed")->type_name("N")->transform(cli::integer(0u))->capture_default_str();
+  app.footer("Exit status: 0 written; 2 bad arguments; 1 failure.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   std::string err;
   if (!boundloc::replay::write_synthetic_recording(out, seconds, seed, err)) {
     std::fprintf(stderr, "boundloc-synth-recording: %s\n", err.c_str());

@@ -12,4 +12,6 @@ if(TARGET boundloc_sim_common)
 endif()
 
 add_executable(boundloc-sim main.cpp)
-target_link_libraries(boundloc-sim PRIVATE boundloc_sim boundloc_flags)
+target_link_libraries(boundloc-sim PRIVATE boundloc_sim boundloc_cli boundloc_flags)
+# Without --out the report goes to the build folder, never over the committed docs/report.
+target_compile_definitions(boundloc-sim PRIVATE BOUNDLOC_SIM_DEFAULT_OUT="${PROJECT_BINARY_DIR}/report")

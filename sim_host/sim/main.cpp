@@ -1,124 +1,91 @@
 // SPDX-License-Identifier: Apache-2.0
 // boundloc-sim: the simulation study of the paper (section V), one command per campaign.
-// Run: build/<dir>/sim_host/sim/boundloc-sim all --threads 2
-//      (writes docs/report/README.md and the SVG figures; see --help)
+// Run: build/<dir>/sim_host/sim/boundloc-sim all --threads 2 --out docs/report
+//      (writes docs/report/README.md and the SVG figures; without --out: the build
+//      folder's report/, so a run does not overwrite the committed report; see --help)
 #include <chrono>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <unistd.h>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/sim/export.hpp"
 #include "boundloc/sim/study.hpp"
 
 namespace {
 
-void usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: boundloc-sim <command> [options]\n"
-               "commands:\n"
-               "  single       campaign 1: one robot, three landmarks (table I left, fig. 3)\n"
-               "  coop         campaign 2: two robots, full visibility (table I right, fig. 4)\n"
-               "  reduced      campaign 3: robot 2 sees one landmark (table II, fig. 5)\n"
-               "  estimates    campaign 4: point estimates (tables III, IV, fig. 6; runs 2 and 3)\n"
-               "  timing       campaign 5: solver time at epsilon 30 mm and 60 mm\n"
-               "  trajectory   campaign 6: two robots along x, EKF comparison (table V, fig. 8)\n"
-               "  joint        campaigns 2 and 3 with the paper's joint SIVIA, beside the decoupled search\n"
-               "  all          every campaign (and joint); writes <out>/README.md\n"
-               "  export <single|coop|reduced|trajectory> --dir D   problem files with truth\n"
-               "options:\n"
-               "  --positions N   test positions used, evenly picked from the 50 (default 50)\n"
-               "  --threads T     worker threads, 0 = all cores (default 0)\n"
-               "  --seed S        campaign seed (default 1)\n"
-               "  --epochs N      trajectory epochs at 10 Hz (default 301)\n"
-               "  --out D         report directory (default docs/report)\n"
-               "  --dir D         export directory\n"
-               "  --joint         the paper's joint SIVIA instead of the default decoupled search\n"
-               "  --no-progress   no progress bar\n"
-               "exit status: 0 no guarantee violation, 1 a violation, 2 bad usage or I/O error\n");
-}
-
-bool parse_u64(const char* s, unsigned long long& v) {
-  char* end = nullptr;
-  v = std::strtoull(s, &end, 10);
-  return end && *end == 0 && s[0] != '-' && s[0] != 0;
+/// Empty when dir exists (or is created) and a file can be created in it, else why not.
+std::string check_writable(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) return dir + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : "");
+  const fs::path probe = fs::path(dir) / (".boundloc-sim-write-test-" + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (f == nullptr) return dir + ": not writable (" + std::strerror(errno) + ")";
+  std::fclose(f);
+  fs::remove(probe, ec);
+  return {};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace boundloc::sim;
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    usage(argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
-  }
-  std::string cmd = argv[1];
-  std::string what, out_dir = "docs/report", dir;
+  namespace cli = boundloc::cli;
+  std::string what, out_dir = BOUNDLOC_SIM_DEFAULT_OUT, dir;
   CampaignOptions opt;
-  int i = 2;
-  if (cmd == "export") {
-    if (argc < 3) {
-      usage(stderr);
-      return 2;
-    }
-    what = argv[2];
-    i = 3;
+  bool joint = false, no_progress = false;
+  CLI::App app{"The simulation study of the paper (section V), one command per campaign.", "boundloc-sim"};
+  const std::pair<const char*, const char*> commands[] = {
+      {"single", "campaign 1: one robot, three landmarks (table I left, fig. 3)"},
+      {"coop", "campaign 2: two robots, full visibility (table I right, fig. 4)"},
+      {"reduced", "campaign 3: robot 2 sees one landmark (table II, fig. 5)"},
+      {"estimates", "campaign 4: point estimates (tables III, IV, fig. 6; runs 2 and 3)"},
+      {"timing", "campaign 5: solver time at epsilon 30 mm and 60 mm"},
+      {"trajectory", "campaign 6: two robots along x, EKF comparison (table V, fig. 8)"},
+      {"joint", "campaigns 2 and 3 with the paper's joint SIVIA, beside the decoupled search"},
+      {"all", "every campaign (and joint); writes <out>/README.md"}};
+  app.fallthrough();  // the commands (set up next) pass the options below to the tool
+  for (const auto& [name, help] : commands) app.add_subcommand(name, help)->footer("Options: see boundloc-sim --help.");
+  app.add_subcommand("export", "CAMPAIGN (single, coop, reduced or trajectory) as problem files with truth, into --dir")
+      ->footer("Options: see boundloc-sim --help.")
+      ->add_option("CAMPAIGN", what, "the campaign to export")
+      ->check(CLI::IsMember({"single", "coop", "reduced", "trajectory"}))
+      ->required();
+  app.require_subcommand(1);
+  app.add_option("--positions", opt.n_positions, "test positions used, evenly picked from the 50")->type_name("N")
+      ->transform(cli::integer<std::size_t>(1, 50))->capture_default_str();
+  app.add_option("--threads", opt.threads, "worker threads, 0 = all cores")->type_name("T")
+      ->transform(cli::integer(0u, 1024u))->capture_default_str();
+  app.add_option("--seed", opt.seed, "campaign seed")->type_name("S")->transform(cli::integer<std::uint64_t>(0))
+      ->capture_default_str();
+  app.add_option("--epochs", opt.trajectory_epochs, "trajectory epochs at 10 Hz")->type_name("N")
+      ->transform(cli::integer<std::size_t>(2, 100000))->capture_default_str();
+  app.add_option("--out", out_dir, "report folder; the committed report is --out docs/report")->type_name("D")
+      ->capture_default_str();
+  app.add_option("--dir", dir, "export folder (export only)")->type_name("D");
+  app.add_flag("--joint", joint, "the paper's joint SIVIA instead of the default decoupled search");
+  app.add_flag("--no-progress", no_progress, "no progress bar");
+  app.footer("Exit status: 0 no guarantee violation; 1 a violation; 2 bad usage or I/O error.");
+  if (argc > 1 && argv[1][0] != '-') {  // CLI11 would only say that a command is required
+    bool known = std::string(argv[1]) == "export";
+    for (const auto& c : commands) known |= std::string(argv[1]) == c.first;
+    if (!known) return cli::usage_error(app, std::string("unknown command '") + argv[1] + "'");
   }
-  for (; i < argc; ++i) {
-    const std::string a = argv[i];
-    unsigned long long v = 0;
-    auto need = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "boundloc-sim: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--positions") {
-      if (!parse_u64(need("--positions"), v) || v < 1 || v > 50) {
-        std::fprintf(stderr, "boundloc-sim: --positions must be 1..50\n");
-        return 2;
-      }
-      opt.n_positions = v;
-    } else if (a == "--threads") {
-      if (!parse_u64(need("--threads"), v) || v > 1024) {
-        std::fprintf(stderr, "boundloc-sim: --threads must be 0..1024\n");
-        return 2;
-      }
-      opt.threads = static_cast<unsigned>(v);
-    } else if (a == "--seed") {
-      if (!parse_u64(need("--seed"), v)) {
-        std::fprintf(stderr, "boundloc-sim: --seed must be a non-negative integer\n");
-        return 2;
-      }
-      opt.seed = v;
-    } else if (a == "--epochs") {
-      if (!parse_u64(need("--epochs"), v) || v < 2 || v > 100000) {
-        std::fprintf(stderr, "boundloc-sim: --epochs must be 2..100000\n");
-        return 2;
-      }
-      opt.trajectory_epochs = v;
-    } else if (a == "--out") {
-      out_dir = need("--out");
-    } else if (a == "--dir") {
-      dir = need("--dir");
-    } else if (a == "--joint") {
-      opt.mode = boundloc::SearchMode::Joint;
-    } else if (a == "--no-progress") {
-      opt.progress = false;
-    } else {
-      std::fprintf(stderr, "boundloc-sim: unknown option '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
-    }
-  }
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  if (joint) opt.mode = boundloc::SearchMode::Joint;
+  if (no_progress) opt.progress = false;
 
   if (cmd == "export") {
-    if (dir.empty()) {
-      std::fprintf(stderr, "boundloc-sim: export needs --dir\n");
-      return 2;
-    }
+    if (dir.empty()) return cli::usage_error(app, "export needs --dir");
+    if (const std::string e = check_writable(dir); !e.empty()) return cli::usage_error(app, "--dir " + e);
     std::string err;
     std::size_t n = 0;
     if (!export_campaign(what, opt, dir, n, err)) {
@@ -129,6 +96,8 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  // Before the computation: an unwritable report folder is found now, not minutes later.
+  if (const std::string e = check_writable(out_dir); !e.empty()) return cli::usage_error(app, "--out " + e);
   const auto t0 = std::chrono::steady_clock::now();
   Study study(opt, out_dir);
   if (cmd == "single") study.single();
@@ -138,7 +107,7 @@ int main(int argc, char** argv) {
   else if (cmd == "timing") study.timing();
   else if (cmd == "trajectory") study.trajectory();
   else if (cmd == "joint") study.joint();
-  else if (cmd == "all") {
+  else {  // all
     study.single();
     study.coop();
     study.reduced();
@@ -146,14 +115,10 @@ int main(int argc, char** argv) {
     study.timing();
     study.trajectory();
     study.joint();
-  } else {
-    std::fprintf(stderr, "boundloc-sim: unknown command '%s'\n", cmd.c_str());
-    usage(stderr);
-    return 2;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::string line = "boundloc-sim " + cmd;
-  for (int k = 2; k < argc; ++k) line += std::string(" ") + argv[k];
+  std::string line = "boundloc-sim";
+  for (int k = 1; k < argc; ++k) line += std::string(" ") + argv[k];
   const std::string file = (std::filesystem::path(out_dir) / (cmd == "all" ? "README.md" : cmd + ".md")).string();
   if (!study.report(line, wall).write(file)) {
     std::fprintf(stderr, "boundloc-sim: cannot write %s\n", file.c_str());

@@ -2,9 +2,9 @@
 // boundloc-solve: solves problem files (formats/problem-v1.md) and writes result files.
 //   boundloc-solve PROBLEM.json -o RESULT.json
 //   boundloc-solve DIR_OR_FILES... --out-dir DIR     (DIR/<name>.result.json each)
-// Options: --mode decoupled|joint, --projection polar|chain|both, --quiet.
-// Exit status: 0 all solved, 2 some input malformed (message names file and field;
-// the other files are still solved), 1 usage or I/O error.
+// Options: --mode decoupled|joint, --projection polar|chain|both, --quiet (--help: all).
+// Exit status: 0 all solved, 2 bad arguments or some input malformed (message names
+// file and field; the other files are still solved), 1 I/O error.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -13,21 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/sim/problem_json.hpp"
 #include "boundloc/solver.hpp"
 
 namespace fs = std::filesystem;
 using namespace boundloc;
+namespace cli = boundloc::cli;
 
 namespace {
-
-int usage() {
-  std::fprintf(stderr,
-               "usage: boundloc-solve PROBLEM.json -o RESULT.json [options]\n"
-               "       boundloc-solve DIR_OR_FILES... --out-dir DIR [options]\n"
-               "options: --mode decoupled|joint  --projection polar|chain|both  --quiet\n");
-  return 1;
-}
 
 bool write_json(const std::string& path, const nlohmann::json& doc) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -74,45 +68,33 @@ int solve_one(const std::string& in, const std::string& out, const Options& opt,
 
 int main(int argc, char** argv) {
   std::vector<std::string> inputs;
-  std::string out_file, out_dir;
+  std::string out_file, out_dir, mode = "decoupled", projection = "polar";
   Options opt;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& v) {
-      if (i + 1 >= argc) return false;
-      v = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "-o") {
-      if (!value(out_file)) return usage();
-    } else if (a == "--out-dir") {
-      if (!value(out_dir)) return usage();
-    } else if (a == "--mode") {
-      if (!value(v) || (v != "joint" && v != "decoupled")) return usage();
-      opt.joint = v == "joint";
-    } else if (a == "--projection") {
-      if (!value(v)) return usage();
-      if (v == "polar") opt.projection = ProjectionContractor::Polar;
-      else if (v == "chain") opt.projection = ProjectionContractor::Chain;
-      else if (v == "both") opt.projection = ProjectionContractor::Both;
-      else return usage();
-    } else if (a == "--quiet") {
-      opt.quiet = true;
-    } else if (a == "-h" || a == "--help") {
-      usage();
-      return 0;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage();
-    } else {
-      inputs.push_back(a);
-    }
-  }
-  if (inputs.empty() || (out_file.empty() == out_dir.empty())) return usage();
+  CLI::App app{"Solves problem files (formats/problem-v1.md) and writes result files: PROBLEM.json -o RESULT.json, "
+               "or DIR_OR_FILES... --out-dir DIR (DIR/<name>.result.json each).",
+               "boundloc-solve"};
+  app.add_option("DIR_OR_FILES", inputs, "problem files, or folders of them (their *.json)")->type_name("PATH")
+      ->required();
+  auto* o = app.add_option("-o", out_file, "the result file of the one problem file")->type_name("RESULT.json");
+  auto* d = app.add_option("--out-dir", out_dir, "the folder of the result files")->type_name("DIR");
+  o->excludes(d);
+  app.add_option("--mode", mode, "search mode")->type_name("decoupled|joint")
+      ->check(CLI::IsMember({"decoupled", "joint"}))->capture_default_str();
+  app.add_option("--projection", projection, "projection contractor")->type_name("polar|chain|both")
+      ->check(CLI::IsMember({"polar", "chain", "both"}))->capture_default_str();
+  app.add_flag("--quiet", opt.quiet, "no line per solved file");
+  app.footer("Exit status: 0 all solved; 2 bad arguments, or some input malformed (message names file and field; "
+             "the other files are still solved); 1 I/O error.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  if (out_file.empty() && out_dir.empty()) return cli::usage_error(app, "give -o RESULT.json or --out-dir DIR");
+  opt.joint = mode == "joint";
+  opt.projection = projection == "chain" ? ProjectionContractor::Chain
+                   : projection == "both" ? ProjectionContractor::Both
+                                          : ProjectionContractor::Polar;
   auto ws = std::make_unique<SolverWorkspace<kMaxRobots>>();
   auto res = std::make_unique<Result>();
   if (!out_file.empty()) {
-    if (inputs.size() != 1 || fs::is_directory(inputs[0])) return usage();
+    if (inputs.size() != 1 || fs::is_directory(inputs[0])) return cli::usage_error(app, "-o takes one problem file");
     return solve_one(inputs[0], out_file, opt, *ws, *res);
   }
   std::error_code ec;

@@ -116,10 +116,20 @@ TEST(SolveTool, DirectoryBatchSolvesAll) {
   fs::remove_all(d);
 }
 
-TEST(SolveTool, UsageErrors) {
-  EXPECT_EQ(run("").status, 1);
-  EXPECT_EQ(run(kData + "/one_robot.json").status, 1);
-  EXPECT_EQ(run(kData + "/one_robot.json -o a.json --out-dir b").status, 1);
+TEST(SolveTool, UsageErrorsExitTwoAndNameTheOption) {
+  const ToolRun none = run("");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("DIR_OR_FILES is required"), std::string::npos) << none.err;
+  const ToolRun no_out = run(kData + "/one_robot.json");
+  EXPECT_EQ(no_out.status, 2);
+  EXPECT_NE(no_out.err.find("-o RESULT.json or --out-dir DIR"), std::string::npos) << no_out.err;
+  const ToolRun both = run(kData + "/one_robot.json -o a.json --out-dir b");
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("-o excludes --out-dir"), std::string::npos) << both.err;
+  const ToolRun mode = run(kData + "/one_robot.json -o a.json --mode fast");
+  EXPECT_EQ(mode.status, 2);
+  EXPECT_NE(mode.err.find("--mode: fast"), std::string::npos) << mode.err;
+  EXPECT_FALSE(fs::exists("a.json"));
 }
 
 TEST(ProblemJson, DefaultsAndUnknownFields) {
