@@ -714,9 +714,10 @@ Markdown Study::report(const std::string& command, double wall_s) const {
   m.heading(2, "How to run");
   m.code("cmake -S . -B build/sim -G Ninja -DCMAKE_BUILD_TYPE=Release\n"
          "cmake --build build/sim -j2 --target boundloc-sim\n"
-         "build/sim/sim_host/sim/boundloc-sim all --threads 2     # this report (docs/report/README.md + SVGs)\n"
+         "build/sim/sim_host/sim/boundloc-sim all --threads 2 --out docs/report   # this report (README.md + SVGs)\n"
          "build/sim/sim_host/sim/boundloc-sim coop --threads 2    # one campaign: single coop reduced estimates\n"
-         "                                                        #   timing trajectory (writes <out>/<name>.md)\n"
+         "                                                        #   timing trajectory (writes <out>/<name>.md;\n"
+         "                                                        #   without --out: build/sim/report)\n"
          "build/sim/sim_host/sim/boundloc-sim export reduced --dir /tmp/reduced   # problem files with truth\n",
          "sh");
   m.heading(2, "Why our numbers differ from the paper's");
