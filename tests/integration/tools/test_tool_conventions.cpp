@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,6 +67,8 @@ struct Tool {
   std::string prefix;                // arguments that make the rest of a command line valid
   std::vector<BadArgs> bad;          // bad numbers (or a bad choice where the tool takes no number)
 };
+
+void PrintTo(const Tool& t, std::ostream* os) { *os << t.name; }  // test names without a byte dump
 
 std::vector<Tool> tools() {
   std::vector<Tool> t;
