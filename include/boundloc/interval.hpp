@@ -20,7 +20,7 @@
 /// are not widened. Measured in tests/bench/kernel (CPU time, x86-64): one
 /// interval add with the bit-pattern step 2.4 ns, with std::nextafter 11.5 ns,
 /// with fesetround switching 34 ns (Boost.Interval 39 ns); see
-/// /work/notes/issue-2.md.
+/// docs/decisions/rounding.md in the source tree.
 ///
 /// Elementary functions (exp, log, sin, cos, tan, asin, acos, atan, atan2) come
 /// from the C library, which does not promise correct rounding. glibc's manual

@@ -148,7 +148,7 @@ namespace {
 
 TEST(FlightReplay, BrokenTagTrackGivesEmptyOrGuaranteedEpochs) {
   // 1 m off: detected. Smaller survey faults (0.1, 0.3 m) can be absorbed by a shifted pose:
-  // then non-empty domains miss the truth (measured: 46 resp. 16 of 60 epochs, notes/issue-6-node.md).
+  // then non-empty domains miss the truth (measured: 46 resp. 16 of 60 epochs).
   const double kShift = 1.0;
   // Tag 7 (seen in most frames) surveyed 1 m off along the wall: its corners' boxes no
   // longer contain the true corners. Epochs using it must come out empty (the

@@ -182,7 +182,7 @@ TEST(SolverYaw, HeadingNearPiWithAWholeCirclePriorIsNotAValid180DegreeError) {
   facing_minus_x(41, 3.13, Interval(-3.141592653589793, 3.141592653589793), p, t);
   // WHEN solved
   Solver s;
-  s.solve(p, g_ws.view(), nullptr, g_res);
+  (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const RobotResult& rr = g_res.robots[0];
   // THEN the domain holds the truth, its hull is the short arc round pi, not [-pi, pi]
   ASSERT_TRUE(rr.contains(t.pose[0]));
@@ -208,7 +208,7 @@ TEST(SolverYaw, PriorsCrossingPiGiveTheSameDomainUpToTwoPi) {
     test::Truth t;
     facing_minus_x(42, -3.0, priors[i], p, t);
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     ASSERT_NE(g_res.status, SolveStatus::Infeasible) << i;
     EXPECT_TRUE(g_res.robots[0].contains(t.pose[0])) << i;
     hull[i] = g_res.robots[0].hull;
@@ -230,7 +230,7 @@ TEST(SolverYaw, WidePriorsStatedBeyondPi) {
     test::Truth t;
     facing_minus_x(43, -3.12, prior, p, t);
     Solver s;
-    s.solve(p, g_ws.view(), nullptr, g_res);
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     const RobotResult& rr = g_res.robots[0];
     ASSERT_TRUE(rr.contains(t.pose[0])) << prior.lb();
     EXPECT_LT(rr.hull[pose::kYaw].diam(), 0.2) << prior.lb();
@@ -245,7 +245,7 @@ TEST(SolverYaw, UnconstrainedYawIsFlaggedAmbiguousAndNotValid) {
   test::Truth t;
   facing_minus_x(44, 3.0, Interval(-3.1416, 3.1416), p, t, test::Scenario::ThreeOneBlind);
   Solver s;
-  s.solve(p, g_ws.view(), nullptr, g_res);
+  (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const RobotResult& blind = g_res.robots[2];
   EXPECT_TRUE(blind.contains(t.pose[2]));
   EXPECT_TRUE(blind.yaw_ambiguous);

@@ -39,7 +39,7 @@ struct DetectorConfig {
   /// while it holds. Measured: on rendered frames with exact truth (the flight
   /// defaults above, blur <= 2 px, noise <= 8 grey levels, tags >= 20 px) p99
   /// 0.58 px, worst 2.6 px at an oblique corner, all inside the half-widths of
-  /// corner_half_widths() (docs/notes/issue-6.md); on the three real photos of
+  /// corner_half_widths() (tests/integration/camera/test_rendered.cpp); on the three real photos of
   /// ../shared/data/apriltag-test-images (47 tags) against the library's own
   /// reference detections, with the references' settings (decimate 1, sigma 0,
   /// no refinement, hamming <= 2, no size/margin/border filter), worst 0.139 px

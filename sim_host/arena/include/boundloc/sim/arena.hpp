@@ -6,8 +6,7 @@
 /// constellation, the robots' UWB tag moment arms, and the RealSense camera's
 /// intrinsics (kalibr radtan = OpenCV k1 k2 p1 p2).
 ///
-/// The files give tag centres only. Assumptions, stated here and in
-/// notes/issue-6.md: a tag below kFloorHeightM is on the floor facing up
+/// The files give tag centres only. Assumptions: a tag below kFloorHeightM is on the floor facing up
 /// (its top edge towards +x); any other tag is on a wall, upright (top edge
 /// +z), facing the arena's vertical axis through the origin. The tag size is
 /// a parameter (MILUV does not give it in these files).
