@@ -1,22 +1,40 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Installs every Debian package boundloc needs on a fresh machine. Idempotent.
-# Usage: bash toolchain/install-deps.sh [--no-cross]
+# Installs the Debian packages boundloc needs on a fresh machine. Idempotent.
+# Usage: bash toolchain/install-deps.sh [--main | --full] [--no-cross]
+#   --main       what the main job (sim_host/run_main.sh) builds and runs: the host tools'
+#                packages only (host_pkgs); no test suite, no cross toolchain, no arm64.
+#   --full       the default, for tests/run_all.sh: host_pkgs, the test suite's packages
+#                (test_pkgs), the AArch64 cross toolchain and the arm64 multiarch libraries.
+#   --no-cross   --full without the cross toolchain and arm64.
 set -euo pipefail
+profile=full
 cross=1
-[ "${1:-}" = "--no-cross" ] && cross=0
+for a in "$@"; do
+  case "$a" in
+    --main) profile=main; cross=0 ;;
+    --full) profile=full ;;
+    --no-cross) cross=0 ;;
+    *) echo "usage: bash toolchain/install-deps.sh [--main | --full] [--no-cross]" >&2; exit 2 ;;
+  esac
+done
 SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 export DEBIAN_FRONTEND=noninteractive
 
+# The host tools (--main and --full): compiler, build tools and the libraries of the
+# core, platform/ and sim_host/.
 host_pkgs=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev                       # the core's only dependency
+  nlohmann-json3-dev                  # problem/result files in sim_host
+  libopencv-dev libapriltag-dev       # camera path (platform/)
+)
+# The test suite (--full only).
+test_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   libmpfi-dev libmpfr-dev libgmp-dev  # multiprecision oracle for the kernel
   libboost-dev                        # Boost.Interval, benchmark baseline only
-  nlohmann-json3-dev                  # problem/result files in sim_host
-  libopencv-dev libapriltag-dev       # camera path (platform/)
   clang libclang-rt-14-dev            # libFuzzer targets
   doxygen                             # API reference
   nodejs npm                          # independent decoders for interop tests
@@ -29,13 +47,12 @@ cross_pkgs=(g++-aarch64-linux-gnu)
 # needs libgdal32, which is not Multi-Arch, and libapriltag-dev:arm64 shares a
 # CMake file with the amd64 one (the amd64 headers serve both).
 cross_arch_pkgs=(libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libapriltag3:arm64)
-if [ $cross = 1 ] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
-  echo "install-deps: adding the arm64 architecture (multiarch)"
-  $SUDO dpkg --add-architecture arm64
-fi
 
+wanted=("${host_pkgs[@]}")
+[ $profile = full ] && wanted+=("${test_pkgs[@]}")
+[ $profile = full ] && [ $cross = 1 ] && wanted+=("${cross_pkgs[@]}" "${cross_arch_pkgs[@]}")
 missing=()
-for p in "${host_pkgs[@]}" $([ $cross = 1 ] && echo "${cross_pkgs[@]}" "${cross_arch_pkgs[@]}"); do
+for p in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
 # node/npm may come from outside Debian on some images; accept what is on PATH.
@@ -45,9 +62,13 @@ fi
 pkgs=()
 for p in "${missing[@]}"; do [ -n "$p" ] && pkgs+=("$p"); done
 
-$SUDO apt-get update -qq
 if [ ${#pkgs[@]} -gt 0 ]; then
-  echo "install-deps: installing ${pkgs[*]}"
+  if [ $profile = full ] && [ $cross = 1 ] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    echo "install-deps: adding the arm64 architecture (multiarch)"
+    $SUDO dpkg --add-architecture arm64
+  fi
+  $SUDO apt-get update -qq
+  echo "install-deps ($profile): installing ${pkgs[*]}"
   $SUDO apt-get install -y -qq --no-install-recommends "${pkgs[@]}"
 fi
-echo "install-deps: ok"
+echo "install-deps ($profile): ok"
