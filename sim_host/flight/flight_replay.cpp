@@ -13,28 +13,16 @@
 
 #include "boundloc/node/frame_pipeline.hpp"
 #include "boundloc/node/node.hpp"
-#include "boundloc/report/svg.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/platform/posix_clock.hpp"
 #include "flight.hpp"
+#include "flight_figure.hpp"
 #include "mcap.hpp"
 #include "recording.hpp"
 #include "replay.hpp"
 
 namespace boundloc::flight {
 namespace {
-
-struct EpochRecord {
-  std::uint64_t t_us = 0;
-  struct R {
-    std::int32_t id = 0;
-    bool empty = true, have_truth = false, inside = true;
-    double h[6][2]{};
-    double est[6]{};
-    double truth[6]{};
-  };
-  std::vector<R> robots;
-};
 
 bool contains_angle(double lo, double hi, double a) {
   for (int k = -2; k <= 2; ++k) {
@@ -147,118 +135,6 @@ class FlightObserver final : public replay::ReplayObserver {
   std::uint64_t truth_t_ = ~0ull;
 };
 
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
-
-// The figure: top view of the arena (tags, UWB base, per-epoch (x, y) hulls of both
-// robots, truth, estimates), then robot 1's x(t) and y(t) (domain band, truth, estimate).
-// Legends sit below the axes, so nothing hides the data.
-bool write_svg(const std::string& path, const std::vector<EpochRecord>& ep, const camera::LandmarkMap& map,
-               const Problem& scene, bool use_deadline) {
-  const char* col[2] = {"#1f5fbf", "#d46a00"};
-  const double fig_w = 720;
-  std::size_t outside = 0;
-  for (const auto& e : ep)
-    for (const auto& r : e.robots) outside += r.have_truth && !r.inside ? 1 : 0;
-  const double t0 = ep.empty() ? 0.0 : static_cast<double>(ep.front().t_us) * 1e-6;
-  const double t1 = ep.empty() ? 1.0 : static_cast<double>(ep.back().t_us) * 1e-6;
-  report::SvgFigure fig(1, 3, fig_w, 300);
-  fig.row_heights({800, 300, 300});
-  fig.title("Bundled flight: guaranteed pose domains of two UAVs along the trajectory",
-            std::to_string(ep.size()) + " epochs over " + fmt("%.1f", t1 - t0) + " s (one per camera frame), " +
-                (use_deadline ? "solver deadline from the node configuration" : "no solver deadline (deterministic)") +
-                "; truth outside its domain: " + std::to_string(outside) + " robot-epochs");
-
-  report::SvgPanel& top = fig.add(report::SvgPanel(-3.7, 3.9, -4.1, 4.6, "Top view of the arena: (x, y) domains per epoch",
-                                                   "x (m)", "y (m)", /*equal_aspect=*/true));
-  top.compact_ticks(true);
-  top.tick_steps(1.0, 1.0);
-  top.legend_below(true);
-  for (int ri = 1; ri >= 0; --ri)  // robot 2's wide hulls underneath
-    for (const auto& e : ep) {
-      if (static_cast<std::size_t>(ri) >= e.robots.size()) continue;
-      const auto& r = e.robots[static_cast<std::size_t>(ri)];
-      if (!r.empty)
-        top.rect(r.h[0][0], r.h[0][1], r.h[1][0], r.h[1][1], col[ri], col[ri], ri == 0 ? 0.08 : 0.02,
-                 ri == 0 ? 0.6 : 0.2);
-    }
-  for (const auto& t : map.tags()) {
-    top.marker(t.p_w[0], t.p_w[1], "s", "#000", 3.5);
-    const bool right = t.p_w[0] > 0;  // label towards the room's centre
-    top.text(t.p_w[0] + (right ? -0.12 : 0.12), t.p_w[1] - 0.05, "tag " + std::to_string(t.id), "#000", 10,
-             right ? "end" : "start");
-  }
-  const double bx = scene.base_p_w[0].mid(), by = scene.base_p_w[1].mid();
-  top.marker(bx, by, "^", "#1a8a1a", 6);
-  top.text(bx - 0.12, by - 0.32, "UWB base", "#1a8a1a", 10, bx > 0 ? "end" : "start");
-  for (int ri = 1; ri >= 0; --ri) {
-    std::vector<double> xs, ys;
-    for (const auto& e : ep)
-      if (static_cast<std::size_t>(ri) < e.robots.size() && e.robots[static_cast<std::size_t>(ri)].have_truth) {
-        xs.push_back(e.robots[static_cast<std::size_t>(ri)].truth[0]);
-        ys.push_back(e.robots[static_cast<std::size_t>(ri)].truth[1]);
-      }
-    top.line(xs, ys, "#000", 1.2);
-    for (const auto& e : ep) {
-      if (static_cast<std::size_t>(ri) >= e.robots.size()) continue;
-      const auto& r = e.robots[static_cast<std::size_t>(ri)];
-      if (!r.empty) top.marker(r.est[0], r.est[1], ".", col[ri], 1.8);
-      if (r.have_truth && !r.inside) top.marker(r.truth[0], r.truth[1], "o", "#e00", 5);
-    }
-  }
-  top.legend("robot 1 domain, (x, y) hull per epoch (camera + UWB + autopilot)", col[0], "rect");
-  top.legend("robot 2 domain (UWB + autopilot via coop, no camera)", col[1], "rect");
-  top.legend("truth", "#000");
-  top.legend("robot 1 estimate", col[0], ".");
-  top.legend("robot 2 estimate", col[1], ".");
-  top.legend("truth outside its domain (circled)", "#e00", "o");
-  top.legend("AprilTag on a wall", "#000", "s");
-  top.legend("UWB base anchor", "#1a8a1a", "^");
-
-  static const char* names[2] = {"x", "y"};
-  for (int comp = 0; comp < 2; ++comp) {
-    double lo = 1e9, hi = -1e9;
-    for (const auto& e : ep)
-      if (!e.robots.empty() && e.robots[0].have_truth) {
-        lo = std::min(lo, e.robots[0].truth[comp]);
-        hi = std::max(hi, e.robots[0].truth[comp]);
-      }
-    if (lo > hi) lo = -1.0, hi = 1.0;
-    lo -= 0.5, hi += 0.5;
-    std::vector<double> ts, blo, bhi, tt, tv, et, ev;
-    std::size_t clipped = 0;
-    for (const auto& e : ep) {
-      if (e.robots.empty()) continue;
-      const auto& r = e.robots[0];
-      const double t = static_cast<double>(e.t_us) * 1e-6 - t0;
-      if (r.have_truth) tt.push_back(t), tv.push_back(r.truth[comp]);
-      if (r.empty) {  // a gap in the band and the estimate
-        ts.push_back(t), blo.push_back(NAN), bhi.push_back(NAN), et.push_back(t), ev.push_back(NAN);
-        continue;
-      }
-      ts.push_back(t), blo.push_back(r.h[comp][0]), bhi.push_back(r.h[comp][1]);
-      et.push_back(t), ev.push_back(r.est[comp]);
-      clipped += r.h[comp][0] < lo || r.h[comp][1] > hi ? 1 : 0;
-    }
-    std::string title = std::string("Robot 1 ") + names[comp] + "(t): domain, truth and estimate";
-    if (clipped > 0) title += " (band clipped at the panel edge in " + std::to_string(clipped) + " epochs)";
-    report::SvgPanel& p = fig.add(report::SvgPanel(0.0, std::max(t1 - t0, 1e-3), lo, hi, title,
-                                                   "time since the first frame (s)", std::string(names[comp]) + " (m)"));
-    p.compact_ticks(true);
-    p.legend_below(true);
-    p.band(ts, blo, bhi, col[0], 0.3);
-    p.line(tt, tv, "#000", 1.2);
-    p.line(et, ev, col[0], 1.2, "3,2");
-    p.legend("domain (hull of " + std::string(names[comp]) + " per epoch)", col[0], "rect");
-    p.legend("truth", "#000");
-    p.legend("estimate", col[0], "dash");
-  }
-  return fig.write(path);
-}
-
 }  // namespace
 
 bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, ReplaySummary& out, std::string& err) {
@@ -351,9 +227,23 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     }
     out.robots.push_back(rs);
   }
-  if (!opt.svg_path.empty() && !write_svg(opt.svg_path, obs.epochs, *map, *scene, opt.use_deadline)) {
-    err = "cannot write " + opt.svg_path;
-    return false;
+  if (!opt.svg_path.empty()) {
+    FigureScene fs;
+    for (const auto& t : map->tags()) fs.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
+    fs.base_x = scene->base_p_w[0].mid(), fs.base_y = scene->base_p_w[1].mid();
+    for (std::size_t i = 0; i < scene->n_robots; ++i)
+      for (std::size_t k = 0; k < 2; ++k) {
+        const Interval& p = scene->robots[i].prior[k];
+        fs.arena[k][0] = i == 0 ? p.lb() : std::min(fs.arena[k][0], p.lb());
+        fs.arena[k][1] = i == 0 ? p.ub() : std::max(fs.arena[k][1], p.ub());
+      }
+    fs.use_deadline = opt.use_deadline;
+    std::ofstream svg(opt.svg_path);
+    svg << flight_figure_svg(obs.epochs, fs);
+    if (!svg) {
+      err = "cannot write " + opt.svg_path;
+      return false;
+    }
   }
   return true;
 }

@@ -98,9 +98,12 @@ void legend_key(std::ostringstream& o, double lx, double ly, const std::string& 
     o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='2.5' fill='" << color << "'/>";
   else if (kind == "s")
     o << "<rect x='" << num(cx - 4) << "' y='" << num(cy - 4) << "' width='8' height='8' fill='" << color << "'/>";
-  else if (kind == "^")
+  else if (kind == "^" || kind == "^o")
     o << "<path d='M" << num(cx) << "," << num(cy - 5) << " L" << num(cx + 5) << "," << num(cy + 4) << " L"
-      << num(cx - 5) << "," << num(cy + 4) << " Z' fill='" << color << "'/>";
+      << num(cx - 5) << "," << num(cy + 4) << " Z' "
+      << (kind == "^" ? "fill='" + color + "'" : "fill='none' stroke='" + color + "' stroke-width='1.5'") << "/>";
+  else if (kind == "note")
+    ;  // text only
   else if (kind == "x")
     o << "<path d='M" << num(cx - 4) << "," << num(cy - 4) << " L" << num(cx + 4) << "," << num(cy + 4) << " M"
       << num(cx - 4) << "," << num(cy + 4) << " L" << num(cx + 4) << "," << num(cy - 4) << "' stroke='" << color
@@ -131,7 +134,8 @@ std::string SvgPanel::render_legend(double x_left, double x_right, double y_top)
       ly += kLegendRow;
     }
     legend_key(o, lx, ly, ck.first, ck.second);
-    o << "<text x='" << num(lx + 18) << "' y='" << num(ly) << "' font-size='10'>" << esc(label) << "</text>\n";
+    o << "<text x='" << num(ck.second == "note" ? lx : lx + 18) << "' y='" << num(ly) << "' font-size='10'>"
+      << esc(label) << "</text>\n";
     lx += ew;
   }
   return o.str();
@@ -245,9 +249,11 @@ std::string SvgPanel::render(double ox, double oy, double w, double h) const {
             << it.b << "' stroke-width='1.2'/>\n";
         else if (it.a == ".")
           o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='" << num(s) << "' fill='" << it.b << "'/>\n";
-        else if (it.a == "^")
+        else if (it.a == "^" || it.a == "^o")
           o << "<path d='M" << num(cx) << "," << num(cy - s) << " L" << num(cx + s) << "," << num(cy + 0.8 * s) << " L"
-            << num(cx - s) << "," << num(cy + 0.8 * s) << " Z' fill='" << it.b << "'/>\n";
+            << num(cx - s) << "," << num(cy + 0.8 * s) << " Z' "
+            << (it.a == "^" ? "fill='" + it.b + "'" : "fill='none' stroke='" + it.b + "' stroke-width='1.5'")
+            << "/>\n";
         else if (it.a == "s")
           o << "<rect x='" << num(cx - s) << "' y='" << num(cy - s) << "' width='" << num(2 * s) << "' height='"
             << num(2 * s) << "' fill='" << it.b << "'/>\n";
@@ -285,7 +291,8 @@ std::string SvgPanel::render(double ox, double oy, double w, double h) const {
       << "' fill='#fff' fill-opacity='0.85' stroke='#ccc'/>";
   for (const auto& [label, ck] : legend_) {
     legend_key(o, lx, ly, ck.first, ck.second);
-    o << "<text x='" << num(lx + 18) << "' y='" << num(ly) << "' font-size='10'>" << esc(label) << "</text>\n";
+    o << "<text x='" << num(ck.second == "note" ? lx : lx + 18) << "' y='" << num(ly) << "' font-size='10'>"
+      << esc(label) << "</text>\n";
     ly += 14;
   }
   o << "</g>\n";
@@ -304,9 +311,20 @@ double SvgFigure::row_h(int r) const {
   return r >= 0 && static_cast<std::size_t>(r) < row_h_.size() ? row_h_[static_cast<std::size_t>(r)] : ph_;
 }
 
+std::vector<std::string> SvgFigure::subtitle_lines() const {
+  std::vector<std::string> out;
+  for (std::size_t at = 0; !subtitle_.empty() && at <= subtitle_.size();) {
+    const std::size_t nl = std::min(subtitle_.find('\n', at), subtitle_.size());
+    out.push_back(subtitle_.substr(at, nl - at));
+    at = nl + 1;
+  }
+  return out;
+}
+
 double SvgFigure::header_h() const {
   if (title_.empty() && subtitle_.empty()) return 0.0;
-  return subtitle_.empty() ? 30.0 : 48.0;
+  const std::size_t n = subtitle_lines().size();
+  return n == 0 ? 30.0 : 48.0 + 14.0 * static_cast<double>(n - 1);
 }
 
 SvgPanel& SvgFigure::add(SvgPanel p) {
@@ -323,9 +341,12 @@ std::string SvgFigure::str() const {
   if (!title_.empty())
     o << "<text x='" << num(cols_ * pw_ / 2) << "' y='20' text-anchor='middle' font-size='15' font-weight='bold'>"
       << esc(title_) << "</text>\n";
-  if (!subtitle_.empty())
-    o << "<text x='" << num(cols_ * pw_ / 2) << "' y='" << (title_.empty() ? 20 : 38)
-      << "' text-anchor='middle' font-size='11' fill='#444'>" << esc(subtitle_) << "</text>\n";
+  double sy = title_.empty() ? 20 : 38;
+  for (const std::string& line : subtitle_lines()) {
+    o << "<text x='" << num(cols_ * pw_ / 2) << "' y='" << num(sy)
+      << "' text-anchor='middle' font-size='11' fill='#444'>" << esc(line) << "</text>\n";
+    sy += 14;
+  }
   for (std::size_t i = 0; i < panels_.size(); ++i) {
     const int c = static_cast<int>(i) % cols_, r = static_cast<int>(i) / cols_;
     double y = header_h();

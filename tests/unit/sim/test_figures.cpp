@@ -15,67 +15,13 @@
 #include <vector>
 
 #include "boundloc/sim/study.hpp"
+#include "svg_text.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace boundloc::sim;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-struct Text {
-  std::string attrs, body;
-  double y = -1;  // -1: no y attribute (the rotated y-axis label)
-};
-
-/// Every <text ATTRS>BODY</text> of an SVG (no std::regex: GCC 12's <regex> trips
-/// -Wmaybe-uninitialized under the ASan build's -O2).
-std::vector<Text> texts(const std::string& s) {
-  std::vector<Text> out;
-  for (std::size_t p = s.find("<text"); p != std::string::npos; p = s.find("<text", p + 1)) {
-    const std::size_t gt = s.find('>', p);
-    const std::size_t end = gt == std::string::npos ? gt : s.find("</text>", gt);
-    if (end == std::string::npos) break;
-    Text t{s.substr(p + 5, gt - p - 5), s.substr(gt + 1, end - gt - 1)};
-    if (t.body.find('<') != std::string::npos) continue;  // not a plain text element
-    const std::size_t y = t.attrs.find(" y='");
-    if (y != std::string::npos) t.y = std::stod(t.attrs.substr(y + 4));
-    out.push_back(t);
-  }
-  return out;
-}
-
-double attr(const std::string& s, std::size_t from, const std::string& name) {
-  const auto at = s.find(" " + name + "='", from);
-  return at == std::string::npos ? -1 : std::stod(s.substr(at + name.size() + 3));
-}
-
-/// One panel: the plot frame and the SVG text of its group.
-struct Panel {
-  double frame_bottom;
-  std::string plot, after;  // inside the clipped plot area / after it (legend below)
-  std::string axes;         // before the plot area (title, ticks, axis labels)
-};
-
-std::vector<Panel> panels(const std::string& s) {
-  std::vector<Panel> out;
-  const std::string start = "<g>\n<rect x='";
-  for (auto at = s.find(start); at != std::string::npos;) {
-    const auto next = s.find(start, at + 1);
-    const std::string seg = s.substr(at, next == std::string::npos ? std::string::npos : next - at);
-    const double y = attr(seg, 0, "y"), h = attr(seg, 0, "height");
-    const auto plot0 = seg.find("overflow='hidden'>"), plot1 = seg.find("</g></svg>");
-    if (plot0 != std::string::npos && plot1 != std::string::npos)
-      out.push_back({y + h, seg.substr(plot0, plot1 - plot0), seg.substr(plot1), seg.substr(0, plot0)});
-    at = next;
-  }
-  return out;
-}
+using namespace boundloc::test::svg;
 
 class StudyFigures : public ::testing::Test {
  protected:

@@ -21,13 +21,15 @@ class SvgPanel {
   /// Polyline through the points (NaN breaks the line).
   void line(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& stroke,
             double width = 1.5, const std::string& dash = "");
-  /// Marker: "o" circle, "." filled dot, "x" cross, "+" plus, "s" square, "^" triangle.
+  /// Marker: "o" circle, "." filled dot, "x" cross, "+" plus, "s" square, "^" triangle,
+  /// "^o" triangle outline (what it surrounds stays visible).
   void marker(double x, double y, const std::string& shape, const std::string& color, double size = 4.0);
   /// Text at (x, y); `anchor` "start" (default), "middle" or "end".
   void text(double x, double y, const std::string& s, const std::string& color = "#000", double size = 11.0,
             const std::string& anchor = "");
   /// Legend entry; kind "line", "dash", "line:<dasharray>" (a line with the dash pattern the curve
-  /// uses, e.g. "line:6,3"), "rect", or a marker shape ("o", ".", "s", "^", "x", "+").
+  /// uses, e.g. "line:6,3"), "rect", a marker shape ("o", ".", "s", "^", "^o", "x", "+"), or
+  /// "note" (the label alone, no key).
   void legend(const std::string& label, const std::string& color, const std::string& kind = "line");
   /// Where the legend goes: top right (default) or bottom right of the plot area.
   void legend_bottom(bool bottom) { legend_bottom_ = bottom; }
@@ -69,8 +71,9 @@ class SvgFigure {
  public:
   SvgFigure(int cols, int rows, double panel_w = 420, double panel_h = 360);
   SvgPanel& add(SvgPanel p);
-  /// A figure title (bold) and an optional subtitle line above the panels; the figure
-  /// grows by their height. Keep each line within the figure width (about 7 px a character).
+  /// A figure title (bold) and an optional subtitle above the panels ('\n' starts another
+  /// subtitle line); the figure grows by their height. Keep each line within the figure
+  /// width (about 9 px a character of the title, 6.6 of the subtitle).
   void title(std::string title, std::string subtitle = "");
   /// Heights of the rows in pixels (one per row; missing rows keep panel_h).
   void row_heights(std::vector<double> h) { row_h_ = std::move(h); }
@@ -81,6 +84,7 @@ class SvgFigure {
  private:
   [[nodiscard]] double row_h(int r) const;
   [[nodiscard]] double header_h() const;
+  [[nodiscard]] std::vector<std::string> subtitle_lines() const;
   int cols_, rows_;
   double pw_, ph_;
   std::string title_, subtitle_;
