@@ -83,7 +83,7 @@ std::string flight_figure_svg(const std::vector<EpochRecord>& ep, const FigureSc
                                       (whole == 1 ? " at t = " + fmt("%.1f", first_t) + " s"
                                                   : " in " + count(whole, "epoch") + " from t = " +
                                                         fmt("%.1f", first_t) + " s") +
-                                      ": domain = the whole arena (prior not narrowed yet), not drawn, no estimate");
+                                      ": domain = the whole arena (the prior, not narrowed), not drawn, no estimate");
   }
   // The base anchor shares a mast with a tag: an outline under the tags keeps both visible.
   top.marker(scene.base_x, scene.base_y, "^o", "#1a8a1a", 7);
