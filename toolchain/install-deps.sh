@@ -28,10 +28,12 @@ host_pkgs=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev                       # the core's only dependency
   nlohmann-json3-dev                  # problem/result files in sim_host
-  libopencv-dev libapriltag-dev       # camera path (platform/)
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # camera path (platform/)
+  libapriltag-dev
 )
 # The test suite (--full only).
 test_pkgs=(
+  libopencv-dev                       # every module, with OpenCV's CMake files (camera tests)
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   libmpfi-dev libmpfr-dev libgmp-dev  # multiprecision oracle for the kernel
   libboost-dev                        # Boost.Interval, benchmark baseline only

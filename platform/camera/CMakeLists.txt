@@ -5,11 +5,20 @@
 # absent). Needs OpenCV core + imgproc and AprilTag; imgcodecs (PNG/JPEG frames)
 # and videoio (V4L2, video files) are used when present.
 set(_apriltag_target "")
-if(CMAKE_CROSSCOMPILING)
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(OpenCV QUIET COMPONENTS core imgproc)
+  find_package(apriltag QUIET)
+  if(TARGET apriltag::apriltag)
+    set(_apriltag_target apriltag::apriltag)
+  endif()
+endif()
+if(NOT OpenCV_FOUND)
   # Debian's OpenCV CMake files come with libopencv-dev, which cannot be
   # co-installed for a second architecture (imgcodecs pulls in libgdal, not
-  # Multi-Arch). libopencv-{core,imgproc}-dev:<arch> give the libraries and
-  # headers: import those two modules directly.
+  # Multi-Arch) and which the main job does not install (it pulls in all 19
+  # modules: toolchain/install-deps.sh --main). libopencv-{core,imgproc}-dev
+  # (and imgcodecs-dev, when present) give the libraries and headers: import
+  # those modules directly.
   find_library(BOUNDLOC_OPENCV_CORE_LIBRARY NAMES opencv_core
     PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
   find_library(BOUNDLOC_OPENCV_IMGPROC_LIBRARY NAMES opencv_imgproc
@@ -26,7 +35,16 @@ if(CMAKE_CROSSCOMPILING)
     set_target_properties(opencv_imgproc PROPERTIES IMPORTED_LOCATION ${BOUNDLOC_OPENCV_IMGPROC_LIBRARY}
       INTERFACE_LINK_LIBRARIES opencv_core)
     set(OpenCV_FOUND TRUE)
+    find_library(BOUNDLOC_OPENCV_IMGCODECS_LIBRARY NAMES opencv_imgcodecs
+      PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH)
+    if(BOUNDLOC_OPENCV_IMGCODECS_LIBRARY AND NOT TARGET opencv_imgcodecs)
+      add_library(opencv_imgcodecs SHARED IMPORTED)
+      set_target_properties(opencv_imgcodecs PROPERTIES IMPORTED_LOCATION ${BOUNDLOC_OPENCV_IMGCODECS_LIBRARY}
+        INTERFACE_LINK_LIBRARIES opencv_core)
+    endif()
   endif()
+endif()
+if(CMAKE_CROSSCOMPILING)
   # Debian's apriltag CMake files live in /usr/share and name the host's
   # library: on a cross build look for the target's runtime library directly.
   find_library(BOUNDLOC_APRILTAG_LIBRARY NAMES apriltag libapriltag.so.3
@@ -37,12 +55,6 @@ if(CMAKE_CROSSCOMPILING)
     set_target_properties(boundloc_apriltag_imported PROPERTIES IMPORTED_LOCATION ${BOUNDLOC_APRILTAG_LIBRARY}
       INTERFACE_INCLUDE_DIRECTORIES ${BOUNDLOC_APRILTAG_INCLUDE_DIR})
     set(_apriltag_target boundloc_apriltag_imported)
-  endif()
-else()
-  find_package(OpenCV QUIET COMPONENTS core imgproc)
-  find_package(apriltag QUIET)
-  if(TARGET apriltag::apriltag)
-    set(_apriltag_target apriltag::apriltag)
   endif()
 endif()
 
