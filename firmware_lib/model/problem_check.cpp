@@ -44,6 +44,8 @@ std::size_t describe(const ProblemCheck& check, std::span<char> out) noexcept {
       w.put(field.substr(slot + 2));
     } else {
       w.put(field);
+      // "inter_ranges": the item index follows (the base station has one item only).
+      if (check.index >= 0 && check.field == ProblemField::InterRange) w.put_index(check.index);
     }
     if (check.sub_index >= 0) {
       static constexpr std::string_view kPoseNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
