@@ -321,12 +321,11 @@ bool Solver::check_budget() noexcept {
   const SolverSettings& s = problem_->solver;
   if (s.max_boxes != 0 && stats_.boxes_processed >= s.max_boxes) {
     status_ = SolveStatus::BudgetExhausted;
-    stats_.budget_exhausted = true;
+    stats_.box_budget_reached = true;
     return false;
   }
   if (clock_ != nullptr && s.deadline_us != 0 && clock_->now_us() - t_start_us_ >= s.deadline_us) {
     status_ = SolveStatus::DeadlineReached;
-    stats_.budget_exhausted = true;
     stats_.deadline_reached = true;
     return false;
   }
@@ -604,6 +603,7 @@ void Solver::current_enclosure(Result& out) const noexcept {
     rr.yaw_ambiguous = !h.is_empty() && !(h[pose::kYaw].diam() <= kYawAmbiguousRad);
     for (std::size_t k = 0; k < 6; ++k) rr.center[k] = h.is_empty() ? 0.0 : h[k].mid();
     rr.refined = rr.center;
+    out.stats.capacity_reached = out.stats.capacity_reached || rr.boxes_merged || w.kept_whole;
   }
 }
 

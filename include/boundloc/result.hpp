@@ -81,9 +81,15 @@ struct SolveStats {
   std::uint64_t propagation_rounds = 0;///< rounds of the propagation loop, all boxes
   std::uint32_t coupling_rounds = 0;   ///< fixpoint rounds over the inter-robot ranges
   std::uint64_t solve_us = 0;          ///< clock time of the solve (0 without a clock)
-  bool budget_exhausted = false;       ///< max_boxes or deadline hit
-  bool deadline_reached = false;       ///< deadline_us hit
-  bool capacity_reached = false;       ///< a box was kept whole or boxes merged
+  /// Set by max_boxes alone: the box budget stopped the search.
+  bool box_budget_reached = false;
+  /// Set by deadline_us alone: the injected clock stopped the search.
+  bool deadline_reached = false;
+  /// Set whenever a capacity made the enclosure coarser, at any stop: a box kept whole
+  /// because a stack was full, or boxes merged in the workspace or in a RobotResult's
+  /// subpaving (then that robot's boxes_merged is set too). A deadline stop with many
+  /// pending boxes may set it beside deadline_reached; the status names one reason only.
+  bool capacity_reached = false;
 };
 
 /// The solver's answer for one epoch, in the robots' order of the Problem.

@@ -452,7 +452,8 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
   (void)p;
   doc["stats"] = {{"boxes_processed", r.stats.boxes_processed},
                   {"solve_ms", solve_ms},
-                  {"budget_exhausted", r.stats.budget_exhausted},
+                  {"budget_exhausted", r.stats.box_budget_reached || r.stats.deadline_reached},
+                  {"box_budget_reached", r.stats.box_budget_reached},
                   {"deadline_reached", r.stats.deadline_reached},
                   {"capacity_reached", r.stats.capacity_reached},
                   {"contractor_calls", r.stats.contractor_calls},

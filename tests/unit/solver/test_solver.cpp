@@ -97,7 +97,8 @@ TEST(Solver, BoxBudgetStopsAndSaysSo) {
   p.solver.max_boxes = 5;
   Solver s;
   EXPECT_EQ(s.solve(p, g_ws.view(), nullptr, g_res), SolveStatus::BudgetExhausted);
-  EXPECT_TRUE(g_res.stats.budget_exhausted);
+  EXPECT_TRUE(g_res.stats.box_budget_reached);
+  EXPECT_FALSE(g_res.stats.deadline_reached);
   EXPECT_EQ(g_res.stats.boxes_processed, 5u);
   EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
 }
@@ -112,6 +113,7 @@ TEST(Solver, DeadlineFromTheInjectedClock) {
   Solver s;
   EXPECT_EQ(s.solve(p, g_ws.view(), &clock, g_res), SolveStatus::DeadlineReached);
   EXPECT_TRUE(g_res.stats.deadline_reached);
+  EXPECT_FALSE(g_res.stats.box_budget_reached);  // a deadline is not the box budget
   EXPECT_LE(g_res.stats.boxes_processed, 20u);
   EXPECT_GE(g_res.stats.solve_us, 2000u);
   for (std::size_t r = 0; r < 2; ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r]));
@@ -251,6 +253,35 @@ TEST(SolverYaw, UnconstrainedYawIsFlaggedAmbiguousAndNotValid) {
   EXPECT_TRUE(blind.yaw_ambiguous);
   EXPECT_FALSE(blind.refined_valid);
   EXPECT_FALSE(g_res.robots[0].yaw_ambiguous);
+}
+
+}  // namespace
+}  // namespace boundloc
+
+namespace boundloc {
+namespace {
+
+// Status and statistics agree at every kind of stop: a merged result subpaving is a
+// capacity reached, whatever stopped the search.
+TEST(Solver, CapacityFlagAgreesWithMergedBoxesAtEveryStop) {
+  test::ScenarioGen gen(17);
+  Problem p;
+  test::Truth t;
+  ASSERT_TRUE(gen.make(test::Scenario::ThreeOneBlind, test::ErrorMode::Inside, 0.004, p, t));
+  int merged_stops = 0;
+  for (std::uint64_t budget : {50u, 400u, 1500u, 4000u, 12000u, 0u}) {
+    p.solver.max_boxes = budget;
+    Solver s;
+    const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
+    bool any_merged = false;
+    for (std::size_t r = 0; r < g_res.n_robots; ++r) any_merged = any_merged || g_res.robots[r].boxes_merged;
+    if (any_merged) ++merged_stops;
+    EXPECT_TRUE(!any_merged || g_res.stats.capacity_reached) << "budget " << budget;
+    EXPECT_EQ(g_res.stats.box_budget_reached, st == SolveStatus::BudgetExhausted) << "budget " << budget;
+    EXPECT_FALSE(g_res.stats.deadline_reached);
+    for (std::size_t r = 0; r < g_res.n_robots; ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r])) << budget;
+  }
+  EXPECT_GT(merged_stops, 0) << "no stop merged boxes: the test checks nothing";
 }
 
 }  // namespace
