@@ -41,6 +41,14 @@ bool read_matrix(const cv::FileNode& n, cv::Mat& m) {
     m = cv::Mat(v, true).reshape(1, 1);
     return true;
   }
+  // An !!opencv-matrix map: a calibration matrix is small. OpenCV would allocate
+  // rows x cols from a damaged file without asking, so the sizes are checked first.
+  if (!n.isMap()) return false;
+  const cv::FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+  if (!rows.isInt() || !cols.isInt() || !data.isSeq()) return false;
+  const int r = static_cast<int>(rows), c = static_cast<int>(cols);
+  if (r < 1 || r > 16 || c < 1 || c > 16 || data.size() != static_cast<std::size_t>(r) * static_cast<std::size_t>(c))
+    return false;
   n >> m;
   return !m.empty();
 }

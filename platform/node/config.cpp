@@ -117,19 +117,28 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       dst = rounded(r);
       return true;
     };
+    // A whole number in [lo, hi] (ids and node addresses), checked before any cast.
+    auto whole = [&](double x, double lo, double hi) { return x >= lo && x <= hi && x == std::floor(x); };
+    auto ids = [&](std::size_t n, const char* what, double hi) {
+      if (!num(n, what)) return false;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!whole(v[i], 0.0, hi)) return fail(key + ": expected " + what + " as whole numbers 0.." + std::to_string(static_cast<long long>(hi)));
+      return true;
+    };
     bool ok = true;
     if (key == "robot_id") {
       ok = num(1, "an integer") && v[0] >= 0 && v[0] < 256 && v[0] == std::floor(v[0]);
       if (!ok && error.empty()) return fail("robot_id: expected an integer 0..255");
       if (ok) c.robot_id = static_cast<std::int32_t>(v[0]);
     } else if (key == "uwb_node") {
-      ok = num(1, "an integer");
+      ok = ids(1, "a node address", 4294967295.0);
       if (ok) c.uwb_node = static_cast<std::uint32_t>(v[0]), c.uwb_node_set = true;
     } else if (key == "teammate") {
-      ok = num(2, "id uwb_node");
+      ok = num(2, "id uwb_node") && (whole(v[0], 0.0, 255.0) || fail(key + ": id: expected an integer 0..255")) &&
+           (whole(v[1], 0.0, 4294967295.0) || fail(key + ": uwb_node: expected a node address 0..4294967295"));
       if (ok) c.teammates.push_back({static_cast<std::int32_t>(v[0]), static_cast<std::uint32_t>(v[1])});
     } else if (key == "base_node") {
-      ok = num(1, "an integer");
+      ok = ids(1, "a node address", 4294967295.0);
       if (ok) c.base_node = static_cast<std::uint32_t>(v[0]);
     } else if (key == "base_position") {
       ok = num(3, "x y z");
@@ -196,6 +205,9 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       if (ok) c.heading_offset_rad = v[0];
     } else return fail("unknown key '" + key + "'");
     if (!ok) return error.empty() ? fail(key + ": bad value") : false;
+    // Times are held in whole microseconds: at most a day.
+    if (key.size() > 3 && key.compare(key.size() - 3, 3, "_ms") == 0 && !(v[0] <= 86400000.0))
+      return fail(key + ": at most 86400000 (a day)");
   }
   if (!header) {
     no = 0;
