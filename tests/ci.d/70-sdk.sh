@@ -99,9 +99,9 @@ run_consumer "$B/consumer-pc-host"
 if command -v clang++ >/dev/null; then
   step "host: consumer via pkg-config and clang++, same flags"
   # clang warns that -fno-fast-math overrides the -ffp-contract=fast of -ffast-math
-  # (-Woverriding-t-option): that is the intended effect.
+  # (-Woverriding-t-option): that is the intended effect, so that warning alone is off.
   # shellcheck disable=SC2086
-  quiet clang++ $aggr_host $strict $consumer_src "${pc_flags[@]}" -o "$B/consumer-pc-clang"
+  quiet clang++ $aggr_host $strict -Wno-overriding-t-option $consumer_src "${pc_flags[@]}" -o "$B/consumer-pc-clang"
   run_consumer "$B/consumer-pc-clang"
 fi
 
