@@ -101,7 +101,9 @@ if command -v clang++ >/dev/null; then
   # clang warns that -fno-fast-math overrides the -ffp-contract=fast of -ffast-math
   # (-Woverriding-t-option): that is the intended effect, so that warning alone is off.
   # shellcheck disable=SC2086
-  quiet clang++ $aggr_host $strict -Wno-overriding-t-option $consumer_src "${pc_flags[@]}" -o "$B/consumer-pc-clang"
+  # clang 14 spells C++23 as c++2b.
+  quiet clang++ $aggr_host ${strict/-std=c++23/-std=c++2b} -Wno-overriding-t-option $consumer_src "${pc_flags[@]}" \
+    -o "$B/consumer-pc-clang"
   run_consumer "$B/consumer-pc-clang"
 fi
 
