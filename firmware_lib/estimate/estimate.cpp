@@ -14,7 +14,6 @@ namespace {
 constexpr std::size_t kMaxResiduals = 2 * kMaxObservationsPerRobot + 1 + kMaxRobots + 6;
 using Residuals = std::array<double, kMaxResiduals>;
 
-constexpr double kTwoPiD = 6.283185307179586;
 
 double half_width(const Interval& a) noexcept { return std::max(0.5 * (a.ub() - a.lb()), 1e-6); }
 
@@ -59,7 +58,7 @@ std::size_t residuals(const Problem& pb, std::size_t r, const std::array<Pose, k
   // of (nearly) the whole circle says nothing.
   const Interval& yaw = ro.prior[pose::kYaw];
   const double hw = half_width(yaw);
-  res[n++] = hw < kHalfPi.lb() ? std::remainder(p[pose::kYaw] - yaw.mid(), kTwoPiD) / hw : 0.0;
+  res[n++] = hw < kHalfPi.lb() ? std::remainder(p[pose::kYaw] - yaw.mid(), kTwoPi.lb()) / hw : 0.0;
   return n;
 }
 

@@ -23,6 +23,7 @@
 
 #include "boundloc/assert.hpp"
 #include "boundloc/estimate.hpp"
+#include "boundloc/interval_elem.hpp"
 
 namespace boundloc {
 
@@ -151,7 +152,7 @@ class YawArc {
   }
 
  private:
-  static constexpr double kTau = 6.283185307179586;
+  static constexpr double kTau = kTwoPi.lb();  // the double nearest 2 pi
   static constexpr double kBin = kTau / kBins;
   void mark(int i) noexcept { bits_[static_cast<std::size_t>(i / 64)] |= std::uint64_t{1} << (i % 64); }
   [[nodiscard]] bool is_marked(int i) const noexcept {
@@ -588,8 +589,9 @@ void Solver::current_enclosure(Result& out) const noexcept {
       for (std::size_t i = 0; i < n; ++i) {
         const Interval& y = box(i)[pose::kYaw];
         const double k = arc.turns(y);
-        lo = std::min(lo, y.lb() + k * 6.283185307179586);
-        hi = std::max(hi, y.ub() + k * 6.283185307179586);
+        // Only picks the representation; the hull itself is built from shift_turns below.
+        lo = std::min(lo, y.lb() + k * kTwoPi.lb());
+        hi = std::max(hi, y.ub() + k * kTwoPi.lb());
       }
       const double centre_turns = n == 0 ? 0.0 : turns_to_centre(0.5 * lo + 0.5 * hi);
       for (std::size_t i = 0; i < n; ++i) {
