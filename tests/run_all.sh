@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # The whole test suite, as CI runs it: installs the Debian packages, then builds
-# and tests the host release, the ASan+UBSan build and the AArch64 cross build
-# (tests under qemu), then runs the extra stages in tests/ci.d/ in order.
+# and tests the host release (everything), the ASan+UBSan build (library, platform
+# and their tests at -O1; sim_host's readers are fuzzed under the same sanitizers in
+# tests/ci.d/50-fuzz.sh) and the AArch64 cross build (tests under qemu), then runs
+# the extra stages in tests/ci.d/ in order.
 # Usage: bash tests/run_all.sh [host-release|asan|aarch64|extras ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."

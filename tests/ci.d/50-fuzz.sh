@@ -23,7 +23,7 @@ targets=(nlink benewake dwm1001 dwm1001_shell mavlink coop mcap landmark_map pro
 # 15 s runs, which found nothing beyond the corpus).
 declare -A runs=([nlink]=95000 [benewake]=120000 [dwm1001]=130000 [dwm1001_shell]=170000 [mavlink]=85000
                  [coop]=90000 [mcap]=350000 [landmark_map]=330000 [problem]=15000 [node_config]=120000
-                 [calibration]=25000)
+                 [calibration]=30000)
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 out=build/fuzz
