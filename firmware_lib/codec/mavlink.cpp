@@ -29,7 +29,6 @@ constexpr MavMessageInfo kInfo[] = {
 
 constexpr std::size_t kV2Header = 10;
 constexpr std::size_t kV1Header = 6;
-constexpr double kPi = std::numbers::pi;
 // One float ulp at pi (2^-22): bounds the wire rounding of any angle in [-pi, pi].
 constexpr double kFloatAngleQuant = 2.384185791015625e-07;
 constexpr double kAngleTol = 1e-6;
@@ -51,8 +50,8 @@ std::array<std::uint8_t, 6> signature_of(const std::array<std::uint8_t, 32>& key
 
 double wrap_pi(double a) noexcept {
   // Inputs are bounded (|a| <= 2 pi + |h0|), so one or two steps suffice.
-  for (int i = 0; i < 4 && a > kPi; ++i) a -= 2.0 * kPi;
-  for (int i = 0; i < 4 && a < -kPi; ++i) a += 2.0 * kPi;
+  for (int i = 0; i < 4 && a > std::numbers::pi; ++i) a -= 2.0 * std::numbers::pi;
+  for (int i = 0; i < 4 && a < -std::numbers::pi; ++i) a += 2.0 * std::numbers::pi;
   return a;
 }
 
@@ -184,8 +183,8 @@ void MavlinkDecoder::emit(const MavFrame& f, std::uint64_t t_rx_us, MavlinkSink&
   if (f.msgid == mavmsg::kAttitude) {
     const MavAttitude a = unpack_attitude(f);
     const double r = a.roll, p = a.pitch, y = a.yaw;
-    if (!std::isfinite(r) || !std::isfinite(p) || !std::isfinite(y) || std::fabs(r) > kPi + kAngleTol ||
-        std::fabs(p) > kPi / 2 + kAngleTol || std::fabs(y) > kPi + kAngleTol) {
+    if (!std::isfinite(r) || !std::isfinite(p) || !std::isfinite(y) || std::fabs(r) > std::numbers::pi + kAngleTol ||
+        std::fabs(p) > std::numbers::pi / 2 + kAngleTol || std::fabs(y) > std::numbers::pi + kAngleTol) {
       ++counters_.bad_value;
       return;
     }

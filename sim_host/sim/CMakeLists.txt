@@ -5,7 +5,7 @@ add_library(boundloc_sim STATIC scenario.cpp campaign.cpp ekf.cpp markdown.cpp s
 add_library(boundloc::sim ALIAS boundloc_sim)
 target_include_directories(boundloc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(boundloc_sim PUBLIC cxx_std_20)
-target_link_libraries(boundloc_sim PUBLIC boundloc::core boundloc_report PRIVATE boundloc_flags)
+target_link_libraries(boundloc_sim PUBLIC boundloc::core boundloc_report PRIVATE boundloc::platform boundloc_flags)
 if(TARGET boundloc_sim_common)
   target_link_libraries(boundloc_sim PUBLIC boundloc_sim_common)
   target_compile_definitions(boundloc_sim PUBLIC BOUNDLOC_SIM_HAVE_COMMON=1)

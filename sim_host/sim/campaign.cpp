@@ -6,8 +6,10 @@
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <numbers>
 
 #include "boundloc/estimate.hpp"
+#include "boundloc/platform/posix_clock.hpp"
 #include "boundloc/report/parallel.hpp"
 #include "boundloc/sim/ekf.hpp"
 #include "boundloc/solver.hpp"
@@ -15,17 +17,7 @@
 namespace boundloc::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
-
-/// Monotonic host clock for the solver's solve_us.
-class SteadyClock final : public hal::Clock {
- public:
-  [[nodiscard]] std::uint64_t now_us() const noexcept override {
-    using namespace std::chrono;
-    return static_cast<std::uint64_t>(duration_cast<microseconds>(steady_clock::now().time_since_epoch()).count());
-  }
-};
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct ThreadState {
   SolverWorkspace<kMaxRobots> ws;
@@ -130,9 +122,9 @@ double horizontal_error(const Pose& a, const Pose& b) noexcept {
 }
 
 double heading_error(const Pose& a, const Pose& b) noexcept {
-  double d = std::fmod(a[pose::kYaw] - b[pose::kYaw], 2 * kPi);
-  if (d > kPi) d -= 2 * kPi;
-  if (d < -kPi) d += 2 * kPi;
+  double d = std::fmod(a[pose::kYaw] - b[pose::kYaw], 2 * std::numbers::pi);
+  if (d > std::numbers::pi) d -= 2 * std::numbers::pi;
+  if (d < -std::numbers::pi) d += 2 * std::numbers::pi;
   return std::fabs(d);
 }
 
@@ -159,7 +151,7 @@ int count_components(const std::vector<XyYawBox>& boxes) {
 
 Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& tr, bool keep_boxes, bool estimates) {
   ThreadState& ts = thread_state();
-  static const SteadyClock clock;
+  static const platform::PosixClock clock;
   Solver solver;
   Outcome o;
   o.bound_violations = count_bound_violations(problem, tr);
@@ -245,14 +237,14 @@ void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& probl
     const double s = t / duration;
     const double y0 = k == 0 ? 2.0 : 3.2;
     const double x = -2.4 + 4.8 * s + (k == 0 ? 0.0 : -0.3);
-    const double y = y0 + 0.15 * std::sin(2 * kPi * t / 9.0 + k);
+    const double y = y0 + 0.15 * std::sin(2 * std::numbers::pi * t / 9.0 + k);
     Pose p{};
     p[pose::kX] = x;
     p[pose::kY] = y;
-    p[pose::kZ] = room.flight_z_m + (k == 0 ? 0.0 : 0.3) + 0.05 * std::sin(2 * kPi * t / 7.0);
-    p[pose::kRoll] = 1.5 * kDeg * std::sin(2 * kPi * t / 3.0 + k);
-    p[pose::kPitch] = 1.5 * kDeg * std::cos(2 * kPi * t / 4.0 + k);
-    p[pose::kYaw] = std::atan2(8.0 - y, 0.0 - x) + 4.0 * kDeg * std::sin(2 * kPi * t / 11.0 + k);
+    p[pose::kZ] = room.flight_z_m + (k == 0 ? 0.0 : 0.3) + 0.05 * std::sin(2 * std::numbers::pi * t / 7.0);
+    p[pose::kRoll] = 1.5 * kDeg * std::sin(2 * std::numbers::pi * t / 3.0 + k);
+    p[pose::kPitch] = 1.5 * kDeg * std::cos(2 * std::numbers::pi * t / 4.0 + k);
+    p[pose::kYaw] = std::atan2(8.0 - y, 0.0 - x) + 4.0 * kDeg * std::sin(2 * std::numbers::pi * t / 11.0 + k);
     return p;
   };
 

@@ -4,16 +4,16 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
+#include <numbers>
 
 namespace boundloc::sim {
 
 namespace {
 constexpr int kS = 5;  // x, y, yaw, vx, vy
-constexpr double kPi = 3.14159265358979323846;
 double half(const Interval& a) { return 0.5 * (a.ub() - a.lb()); }
 double wrap(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
+  while (a > std::numbers::pi) a -= 2 * std::numbers::pi;
+  while (a < -std::numbers::pi) a += 2 * std::numbers::pi;
   return a;
 }
 }  // namespace

@@ -2,14 +2,14 @@
 #include "boundloc/sim/scenario.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <limits>
 
 namespace boundloc::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kInside = 0.999;  // errors are drawn strictly inside their bounds
 
 Interval outward(double centre, double half) {
@@ -34,7 +34,7 @@ double Rng::uniform() noexcept { return static_cast<double>(next() >> 11) * 0x1.
 double Rng::normal() noexcept {
   const double u1 = 1.0 - uniform();  // (0, 1]
   const double u2 = uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
 std::uint64_t job_seed(std::uint64_t seed, std::uint64_t index) noexcept {

@@ -6,6 +6,7 @@
 #pragma GCC diagnostic ignored "-Wrestrict"
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -17,8 +18,7 @@
 namespace boundloc::sim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRad2Deg = 180.0 / kPi;
+constexpr double kRad2Deg = 180.0 / std::numbers::pi;
 using report::summarize;
 using report::Summary;
 
@@ -595,7 +595,7 @@ void Study::trajectory() {
         hi.push_back(r ? sc * (r->hull[idx[c]].ub() - tv) : nan);
         cb.push_back(r ? sc * (r->center[idx[c]] - tv) : nan);
         double d = e.ekf[k][idx[c]] - tv;
-        if (c == 2) d = std::remainder(d, 2 * kPi);
+        if (c == 2) d = std::remainder(d, 2 * std::numbers::pi);
         ek.push_back(sc * d);
         if (r) ymax = std::max({ymax, std::fabs(lo.back()), std::fabs(hi.back())});
       }

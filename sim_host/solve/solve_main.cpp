@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "boundloc/cli/cli.hpp"
+#include "boundloc/platform/posix_clock.hpp"
 #include "boundloc/sim/problem_json.hpp"
 #include "boundloc/solver.hpp"
 
@@ -55,7 +56,7 @@ int solve_one(const std::string& in, const std::string& out, const Options& opt,
   }
   if (opt.joint) problem->solver.mode = SearchMode::Joint;
   problem->solver.projection = opt.projection;
-  sim::SteadyClock clock;
+  platform::PosixClock clock;
   Solver solver;
   const std::uint64_t t0 = clock.now_us();
   const SolveStatus st = solver.solve(*problem, ws.view(), &clock, res);

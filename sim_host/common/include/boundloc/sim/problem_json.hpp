@@ -63,14 +63,4 @@ bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, 
 /// An error result document with a message.
 [[nodiscard]] nlohmann::json error_result_json(const std::string& message);
 
-/// Monotonic clock from std::chrono::steady_clock, for host tools.
-class SteadyClock final : public hal::Clock {
- public:
-  [[nodiscard]] std::uint64_t now_us() const noexcept override {
-    return static_cast<std::uint64_t>(
-        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
-            .count());
-  }
-};
-
 }  // namespace boundloc::sim
