@@ -40,29 +40,6 @@ if(BOUNDLOC_SANITIZE)
   target_link_options(boundloc_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
-# boundloc_add_subfolders([PATTERNS glob...] [EXCEPT name...]): adds, in name
-# order, every folder matching the globs (default "*") below the current source
-# folder that has a CMakeLists.txt. Areas and test groups are found this way.
-function(boundloc_add_subfolders)
-  cmake_parse_arguments(A "" "" "PATTERNS;EXCEPT" ${ARGN})
-  if(NOT A_PATTERNS)
-    set(A_PATTERNS "*")
-  endif()
-  set(_globs)
-  foreach(p ${A_PATTERNS})
-    list(APPEND _globs ${CMAKE_CURRENT_SOURCE_DIR}/${p})
-  endforeach()
-  file(GLOB _children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${_globs})
-  list(SORT _children)
-  foreach(child ${_children})
-    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child}
-       AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt
-       AND NOT child IN_LIST A_EXCEPT)
-      add_subdirectory(${child})
-    endif()
-  endforeach()
-endfunction()
-
 add_subdirectory(firmware_lib)
 if(BOUNDLOC_BUILD_PLATFORM)
   add_subdirectory(platform)

@@ -14,4 +14,11 @@ target_compile_options(boundloc_core
 
 # Each folder with a CMakeLists.txt is an area; it adds its sources with
 # target_sources(boundloc_core PRIVATE ...).
-boundloc_add_subfolders()
+# Subfolders, listed (tests/rules/check_cmake_folders.py fails on one left out).
+add_subdirectory(camera)
+add_subdirectory(codec)
+add_subdirectory(contractor)
+add_subdirectory(estimate)
+add_subdirectory(model)
+add_subdirectory(pipeline)
+add_subdirectory(solver)

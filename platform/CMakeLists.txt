@@ -9,4 +9,8 @@ target_link_libraries(boundloc_platform PUBLIC boundloc::core PRIVATE $<BUILD_IN
 
 # Each folder with a CMakeLists.txt is an area; it adds its sources with
 # target_sources(boundloc_platform PRIVATE ...) or defines its executables.
-boundloc_add_subfolders()
+# Subfolders, listed (tests/rules/check_cmake_folders.py fails on one left out).
+add_subdirectory(camera)
+add_subdirectory(cli)
+add_subdirectory(node)
+add_subdirectory(serial)

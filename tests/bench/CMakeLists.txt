@@ -8,4 +8,7 @@ if(NOT benchmark_FOUND)
   message(STATUS "boundloc: Google Benchmark not found, benchmarks skipped")
   return()
 endif()
-boundloc_add_subfolders()
+# Subfolders, listed (tests/rules/check_cmake_folders.py fails on one left out).
+add_subdirectory(kernel)
+add_subdirectory(node)
+add_subdirectory(solver)

@@ -5,4 +5,9 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_replay)
     LIBS boundloc_replay LABELS "integration;host-only" TIMEOUT 120)
 endif()
 # Subfolders with their own CMakeLists.txt (sim/: the simulation campaign end to end, issue 4).
-boundloc_add_subfolders()
+# Subfolders, listed (tests/rules/check_cmake_folders.py fails on one left out).
+add_subdirectory(camera)
+add_subdirectory(flight)
+add_subdirectory(node)
+add_subdirectory(sim)
+add_subdirectory(tools)

@@ -11,3 +11,10 @@ add_test(NAME Layering.CatchesViolations
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_check_layering.py
           ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py)
 set_tests_properties(Layering.Tree Layering.CatchesViolations PROPERTIES LABELS "host-only")
+# Subfolders are listed, not globbed, and none is left out.
+add_test(NAME CMakeFolders.Tree
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_cmake_folders.py ${PROJECT_SOURCE_DIR})
+add_test(NAME CMakeFolders.CatchesOmissions
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_check_cmake_folders.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/check_cmake_folders.py)
+set_tests_properties(CMakeFolders.Tree CMakeFolders.CatchesOmissions PROPERTIES LABELS "host-only")
