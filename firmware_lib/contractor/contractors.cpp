@@ -9,8 +9,6 @@ namespace {
 
 constexpr Interval kNonNeg = Interval::raw(0.0, kInf);
 
-/// Direction of the vector (x, y) as an interval not cut at -pi when the box lies
-/// left of the origin (then in (0, 2 pi)); [-pi, pi] when the box meets the origin.
 }  // namespace
 
 Interval atan2_corners(const Interval& y, const Interval& x) noexcept {
@@ -40,6 +38,8 @@ Interval atan2_corners(const Interval& y, const Interval& x) noexcept {
 
 namespace {
 
+/// Direction of the vector (x, y) as an interval not cut at -pi when the box lies
+/// left of the origin (then in (0, 2 pi)); [-pi, pi] when the box meets the origin.
 Interval bearing(const Interval& y, const Interval& x) noexcept {
   if (x.ub() < 0.0 && y.lb() < 0.0 && y.ub() > 0.0) return atan2_corners(-y, -x) + kPi;
   return atan2_corners(y, x);
@@ -294,6 +294,45 @@ bool ctc_projection_chain(PoseBox& b, Box3& l, const ObservationModel& o, const 
   ok = ok && bwd_sub(dx, l[0], b[0]) && bwd_sub(dy, l[1], b[1]) && bwd_sub(dz, l[2], b[2]);
   if (!ok) b.set_empty();
   return ok;
+}
+
+bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
+               const SolverSettings& s, SolveStats& stats) noexcept {
+  const bool polar = s.projection != ProjectionContractor::Chain;
+  const bool chain = s.projection != ProjectionContractor::Polar;
+  for (int round = 0; round < kMaxPropagationRounds; ++round) {
+    const NormalisedWidths before = NormalisedWidths::of(b, s);
+    ++stats.propagation_rounds;
+    if (m.has_base) {
+      Box3 q = base_p_w;
+      ++stats.contractor_calls;
+      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
+    }
+    for (std::size_t k = 0; k < m.n_links; ++k) {
+      Box3 q = teammates[m.links[k].other];
+      ++stats.contractor_calls;
+      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
+    }
+    if (b.is_empty()) break;
+    for (std::size_t o = 0; o < m.n_obs; ++o) {
+      Box3 l = m.obs[o].l_w;
+      if (polar) {
+        ++stats.contractor_calls;
+        if (!ctc_projection_polar(b, l, m.obs[o], chain)) break;
+      }
+      if (chain) {
+        ++stats.contractor_calls;
+        if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
+      }
+    }
+    if (b.is_empty()) break;
+    if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
+  }
+  if (b.is_empty()) {
+    b.set_empty();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace boundloc

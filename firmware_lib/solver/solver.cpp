@@ -1,21 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// The any-time SIVIA of paper algorithm 1, decoupled per robot (default) or joint.
-//
-// Decoupled search. Each robot gets its own depth-first SIVIA over (x, y, yaw);
-// z, roll and pitch are contracted but never bisected (they are measured). While
-// robot r is searched, each inter-robot range is contracted against the other
-// robot's current enclosure (hull of its accepted and pending boxes), which holds
-// that robot's true position, so no solution of the joint CSP is lost. Robots
-// with more image points are searched first, so their tight enclosures help the
-// others. After all searches, a coupling pass re-contracts every accepted box
-// against the others' new enclosures, repeated until no enclosure shrinks by more
-// than the stopping ratio (at most kMaxCouplingRounds rounds).
-//
-// Bisection direction: the widest of x, y, yaw measured in units of their epsilon
-// (width / epsilon_m, width / epsilon_yaw_rad), split at the midpoint. Yaw is not
-// bisected for a robot without image points, and nothing is bisected for a robot
-// without any constraint: no constraint depends on those variables, so splitting
-// them cannot remove anything, only multiply boxes.
+// The Solver: the any-time frame around a search strategy (DecoupledSearch by default,
+// JointSearch for the paper's joint reference). start() contracts the priors together,
+// step() hands out bounded units of work and checks the budgets between them,
+// current_enclosure() and finish() turn the workspace into a Result. The strategies
+// are in decoupled_search.cpp and joint_search.cpp.
 #include "boundloc/solver.hpp"
 
 #include <algorithm>
@@ -42,37 +30,24 @@ const char* to_string(SolveStatus s) noexcept {
 
 namespace {
 
-Box3 position_of(const PoseBox& b) noexcept {
-  return Box3(std::array<Interval, 3>{b[pose::kX], b[pose::kY], b[pose::kZ]});
-}
+/// Added to each normalised side before the volume is taken, so that flat boxes (a side
+/// of width 0) still compare by their other sides.
+constexpr double kMergeSideFloor = 1e-9;
+/// Boxes per step() call in solve().
+constexpr std::uint64_t kSolveStepBoxes = 1024;
+/// Refinement sweeps when robots are linked by ranges (each sees the others' estimates).
+constexpr int kLinkedRefineSweeps = 2;
 
 XyYawBox xy_yaw_of(const PoseBox& b) noexcept {
   return XyYawBox(std::array<Interval, 3>{b[pose::kX], b[pose::kY], b[pose::kYaw]});
-}
-
-/// Normalised widths of x, y, yaw.
-struct Widths {
-  double w[3];
-};
-
-Widths widths(const PoseBox& b, double eps, double eps_yaw) noexcept {
-  return Widths{{b[pose::kX].diam() / eps, b[pose::kY].diam() / eps, b[pose::kYaw].diam() / eps_yaw}};
-}
-
-/// Largest relative shrink from before to after.
-double shrink(const Widths& before, const Widths& after) noexcept {
-  double s = 0.0;
-  for (int i = 0; i < 3; ++i)
-    if (before.w[i] > 0.0) s = std::max(s, (before.w[i] - after.w[i]) / before.w[i]);
-  return s;
 }
 
 /// Hull volume growth (normalised units) of merging b into a.
 double merge_cost(const XyYawBox& a, const XyYawBox& b, const double scale[3]) noexcept {
   double va = 1.0, vh = 1.0;
   for (std::size_t i = 0; i < 3; ++i) {
-    va *= a[i].diam() / scale[i] + 1e-9;
-    vh *= hull(a[i], b[i]).diam() / scale[i] + 1e-9;
+    va *= a[i].diam() / scale[i] + kMergeSideFloor;
+    vh *= hull(a[i], b[i]).diam() / scale[i] + kMergeSideFloor;
   }
   return vh - va;
 }
@@ -166,16 +141,57 @@ class YawArc {
 
 }  // namespace
 
+bool SearchContext::contract(std::size_t r, PoseBox& b, std::span<const Box3> teammates) const noexcept {
+  return ctc_robot(b, ws.robots[r].model, problem->base_p_w, teammates, problem->solver, *stats);
+}
+
+bool SearchContext::contract_in_team(std::size_t r, PoseBox& b) const noexcept {
+  std::array<Box3, kMaxRobots> q;
+  for (std::size_t k = 0; k < n_robots; ++k) q[k] = position_of(ws.robots[k].enclosure);
+  return contract(r, b, std::span<const Box3>(q.data(), n_robots));
+}
+
+bool SearchContext::is_small(std::size_t r, const PoseBox& b) const noexcept {
+  const RobotModel& m = ws.robots[r].model;
+  const SolverSettings& s = problem->solver;
+  const bool xy_free = m.n_obs == 0 && !m.has_base && m.n_links == 0;
+  if (xy_free) return true;
+  const bool xy = b[pose::kX].diam() < s.epsilon_m && b[pose::kY].diam() < s.epsilon_m;
+  return xy && (!m.yaw_constrained() || b[pose::kYaw].diam() < s.epsilon_yaw_rad);
+}
+
+std::size_t SearchContext::choose_bisection(std::size_t r, const PoseBox& b) const noexcept {
+  const NormalisedWidths w = NormalisedWidths::of(b, problem->solver);
+  std::size_t k = w.w[0] >= w.w[1] ? pose::kX : pose::kY;
+  const double wk = k == pose::kX ? w.w[0] : w.w[1];
+  if (ws.robots[r].model.yaw_constrained() && w.w[2] > wk) k = pose::kYaw;
+  return k;
+}
+
+void SearchContext::accept(std::size_t r, const PoseBox& b) const noexcept {
+  const SolverSettings& s = problem->solver;
+  const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
+  RobotWork& w = ws.robots[r];
+  push_merge(w.accepted, w.n_accepted, b, w.merged, scale);
+}
+
+void SearchContext::update_enclosure(std::size_t r) const noexcept {
+  RobotWork& w = ws.robots[r];
+  PoseBox h;
+  h.set_empty();
+  for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
+  for (std::size_t i = 0; i < w.n_stack; ++i) h.unite(w.stack[i]);
+  w.enclosure = h;
+}
+
 ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::Clock* clock) noexcept {
   problem_ = &problem;
-  ws_ = ws;
   clock_ = clock;
   stats_ = SolveStats{};
   status_ = SolveStatus::Running;
   phase_ = Phase::Idle;
-  order_pos_ = 0;
-  couple_round_ = 0;
-  joint_n_stack_ = 0;
+  ctx_ = SearchContext{&problem, ws, 0, &stats_};
+  search_ = problem.solver.mode == SearchMode::Joint ? static_cast<SearchStrategy*>(&joint_) : &decoupled_;
   t_start_us_ = clock_ != nullptr ? clock_->now_us() : 0;
   ProblemCheck check = problem.validate();
   if (check.ok() && problem.n_robots > ws.robots.size()) {
@@ -185,12 +201,11 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
   if (!check.ok()) {
     status_ = SolveStatus::InvalidProblem;
     phase_ = Phase::Done;
-    n_robots_ = 0;
     return check;
   }
-  n_robots_ = problem.n_robots;
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    RobotWork& w = ws_.robots[r];
+  ctx_.n_robots = problem.n_robots;
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+    RobotWork& w = ws.robots[r];
     build_robot_model(problem, r, w.model);
     w.n_stack = 0;
     w.n_accepted = 0;
@@ -200,362 +215,92 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
     // The same arc of yaw, stated near [-pi, pi] (a prior may lie anywhere on the line).
     w.enclosure[pose::kYaw] = canonical_yaw(w.enclosure[pose::kYaw]);
   }
-  // Contract the priors together (cheap global propagation) before any bisection.
-  for (int round = 0; round < kMaxCouplingRounds; ++round) {
-    double s = 0.0;
-    for (std::size_t r = 0; r < n_robots_; ++r) {
-      RobotWork& w = ws_.robots[r];
-      const Widths before = widths(w.enclosure, problem.solver.epsilon_m, problem.solver.epsilon_yaw_rad);
-      PoseBox b = w.enclosure;
-      if (!contract_robot(r, b)) {
-        status_ = SolveStatus::Infeasible;
-        phase_ = Phase::Done;
-        for (std::size_t k = 0; k < n_robots_; ++k) ws_.robots[k].enclosure.set_empty();
-        return check;
-      }
-      w.enclosure = b;
-      s = std::max(s, shrink(before, widths(b, problem.solver.epsilon_m, problem.solver.epsilon_yaw_rad)));
-    }
-    if (s < problem.solver.stop_ratio) break;
+  if (!contract_priors()) {
+    for (std::size_t k = 0; k < ctx_.n_robots; ++k) ws.robots[k].enclosure.set_empty();
+    end_search(End::Infeasible);
+    return check;
   }
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    order_[r] = static_cast<std::uint8_t>(r);
-    ws_.robots[r].stack[0] = ws_.robots[r].enclosure;
-  }
-  if (problem.solver.mode == SearchMode::Joint) {
-    for (std::size_t r = 0; r < n_robots_; ++r) ws_.robots[r].n_stack = 1;  // tuple 0
-    joint_n_stack_ = 1;
-    phase_ = Phase::Joint;
-  } else {
-    for (std::size_t r = 0; r < n_robots_; ++r) ws_.robots[r].n_stack = 1;
-    // More image points first, then robots with a base range. Insertion sort: stable,
-    // no temporary buffer (std::stable_sort allocates).
-    auto before = [this](std::uint8_t a, std::uint8_t b) {
-      const RobotModel& ma = ws_.robots[a].model;
-      const RobotModel& mb = ws_.robots[b].model;
-      if (ma.n_obs != mb.n_obs) return ma.n_obs > mb.n_obs;
-      return ma.has_base && !mb.has_base;
-    };
-    for (std::size_t i = 1; i < n_robots_; ++i)
-      for (std::size_t j = i; j > 0 && before(order_[j], order_[j - 1]); --j) std::swap(order_[j], order_[j - 1]);
-    phase_ = Phase::Search;
-  }
+  search_->start(ctx_);
+  phase_ = Phase::Search;
   return check;
 }
 
-bool Solver::contract_robot(std::size_t r, PoseBox& b) noexcept {
-  const RobotWork& w = ws_.robots[r];
-  const RobotModel& m = w.model;
+bool Solver::contract_priors() noexcept {
+  // Cheap global propagation before any bisection: each robot against the others' enclosures.
   const SolverSettings& s = problem_->solver;
-  const bool polar = s.projection != ProjectionContractor::Chain;
-  const bool chain = s.projection != ProjectionContractor::Polar;
-  for (int round = 0; round < kMaxPropagationRounds; ++round) {
-    const Widths before = widths(b, s.epsilon_m, s.epsilon_yaw_rad);
-    ++stats_.propagation_rounds;
-    if (m.has_base) {
-      Box3 q = problem_->base_p_w;
-      ++stats_.contractor_calls;
-      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
-    }
-    for (std::size_t k = 0; k < m.n_links; ++k) {
-      Box3 q = position_of(ws_.robots[m.links[k].other].enclosure);
-      ++stats_.contractor_calls;
-      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
-    }
-    if (b.is_empty()) break;
-    for (std::size_t o = 0; o < m.n_obs; ++o) {
-      Box3 l = m.obs[o].l_w;
-      if (polar) {
-        ++stats_.contractor_calls;
-        if (!ctc_projection_polar(b, l, m.obs[o], chain)) break;
-      }
-      if (chain) {
-        ++stats_.contractor_calls;
-        if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
-      }
-    }
-    if (b.is_empty()) break;
-    if (shrink(before, widths(b, s.epsilon_m, s.epsilon_yaw_rad)) < s.stop_ratio) break;
-  }
-  if (b.is_empty()) {
-    b.set_empty();
-    return false;
-  }
-  return true;
-}
-
-bool Solver::is_small(std::size_t r, const PoseBox& b) const noexcept {
-  const RobotModel& m = ws_.robots[r].model;
-  const SolverSettings& s = problem_->solver;
-  const bool xy_free = m.n_obs == 0 && !m.has_base && m.n_links == 0;
-  if (xy_free) return true;
-  const bool xy = b[pose::kX].diam() < s.epsilon_m && b[pose::kY].diam() < s.epsilon_m;
-  return xy && (!m.yaw_constrained() || b[pose::kYaw].diam() < s.epsilon_yaw_rad);
-}
-
-std::size_t Solver::choose_bisection(std::size_t r, const PoseBox& b) const noexcept {
-  const SolverSettings& s = problem_->solver;
-  const Widths w = widths(b, s.epsilon_m, s.epsilon_yaw_rad);
-  std::size_t k = w.w[0] >= w.w[1] ? pose::kX : pose::kY;
-  const double wk = k == pose::kX ? w.w[0] : w.w[1];
-  if (ws_.robots[r].model.yaw_constrained() && w.w[2] > wk) k = pose::kYaw;
-  return k;
-}
-
-void Solver::push_accepted(RobotWork& w, const PoseBox& b) noexcept {
-  const SolverSettings& s = problem_->solver;
-  const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
-  push_merge(w.accepted, w.n_accepted, b, w.merged, scale);
-}
-
-void Solver::update_enclosure(std::size_t r) noexcept {
-  RobotWork& w = ws_.robots[r];
-  PoseBox h;
-  h.set_empty();
-  for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
-  const std::size_t n_pending = problem_->solver.mode == SearchMode::Joint ? joint_n_stack_ : w.n_stack;
-  for (std::size_t i = 0; i < n_pending; ++i) h.unite(w.stack[i]);
-  w.enclosure = h;
-}
-
-bool Solver::check_budget() noexcept {
-  const SolverSettings& s = problem_->solver;
-  if (s.max_boxes != 0 && stats_.boxes_processed >= s.max_boxes) {
-    status_ = SolveStatus::BudgetExhausted;
-    stats_.box_budget_reached = true;
-    return false;
-  }
-  if (clock_ != nullptr && s.deadline_us != 0 && clock_->now_us() - t_start_us_ >= s.deadline_us) {
-    status_ = SolveStatus::DeadlineReached;
-    stats_.deadline_reached = true;
-    return false;
-  }
-  return true;
-}
-
-bool Solver::step_decoupled_box(std::size_t r) noexcept {
-  RobotWork& w = ws_.robots[r];
-  PoseBox b = w.stack[--w.n_stack];
-  ++stats_.boxes_processed;
-  if (!contract_robot(r, b)) return true;
-  if (is_small(r, b)) {
-    if (problem_->solver.polish_accepted && problem_->solver.projection == ProjectionContractor::Polar) {
-      const RobotModel& m = w.model;
-      bool ok = true;
-      for (std::size_t o = 0; ok && o < m.n_obs; ++o) {
-        Box3 l = m.obs[o].l_w;
-        ++stats_.contractor_calls;
-        ok = ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc);
-      }
-      if (!ok) return true;
-    }
-    push_accepted(w, b);
-    return true;
-  }
-  if (w.n_stack + 2 > kStackCapacity) {  // keep the box whole rather than lose it
-    w.kept_whole = true;
-    push_accepted(w, b);
-    return true;
-  }
-  const std::size_t k = choose_bisection(r, b);
-  b.bisect(k, w.stack[w.n_stack], w.stack[w.n_stack + 1]);
-  w.n_stack += 2;
-  return true;
-}
-
-bool Solver::polish_small_sets() noexcept {
-  // A solution set of a few boxes is the usual sign of a violated bound: the polar
-  // contractor relaxes roll and pitch per image point, the chain contractor couples
-  // them through all image points and can prove such boxes empty. Cheap: at most
-  // kPolishMaxBoxes boxes per robot.
-  if (problem_->solver.polish_accepted || problem_->solver.projection != ProjectionContractor::Polar) return true;
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    RobotWork& w = ws_.robots[r];
-    if (w.n_accepted > kPolishMaxBoxes || w.n_stack != 0) continue;
-    const RobotModel& m = w.model;
-    std::size_t i = 0;
-    while (i < w.n_accepted) {  // each iteration removes a box or advances
-      PoseBox b = w.accepted[i];
-      bool ok = true;
-      for (int round = 0; ok && round < 2; ++round)
-        for (std::size_t o = 0; ok && o < m.n_obs; ++o) {
-          Box3 l = m.obs[o].l_w;
-          ++stats_.contractor_calls;
-          ok = ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc);
-        }
-      if (ok) {
-        w.accepted[i++] = b;
-      } else {
-        w.accepted[i] = w.accepted[--w.n_accepted];
-      }
-    }
-    update_enclosure(r);
-    if (w.enclosure.is_empty()) return false;
-  }
-  return true;
-}
-
-bool Solver::couple_pass() noexcept {
-  const SolverSettings& s = problem_->solver;
-  double max_shrink = 0.0;
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    RobotWork& w = ws_.robots[r];
-    if (w.model.n_links == 0) continue;
-    const Widths before = widths(w.enclosure, s.epsilon_m, s.epsilon_yaw_rad);
-    std::size_t i = 0;
-    while (i < w.n_accepted) {  // at most n_accepted iterations: each removes or advances
-      PoseBox b = w.accepted[i];
-      ++stats_.boxes_processed;
-      // The box is already a fixpoint of the robot's own constraints: contract with the
-      // range links first and run the full propagation only when they changed it.
-      bool ok = true;
-      for (std::size_t k = 0; ok && k < w.model.n_links; ++k) {
-        Box3 q = position_of(ws_.robots[w.model.links[k].other].enclosure);
-        ++stats_.contractor_calls;
-        ok = ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, w.model.links[k].range_m);
-      }
-      if (ok && !(b == w.accepted[i])) ok = contract_robot(r, b);
-      if (ok) {
-        w.accepted[i++] = b;
-      } else {
-        w.accepted[i] = w.accepted[--w.n_accepted];
-      }
-    }
-    update_enclosure(r);
-    if (w.enclosure.is_empty()) return false;
-    max_shrink = std::max(max_shrink, shrink(before, widths(w.enclosure, s.epsilon_m, s.epsilon_yaw_rad)));
-  }
-  ++stats_.coupling_rounds;
-  return max_shrink >= s.stop_ratio && stats_.coupling_rounds < static_cast<std::uint32_t>(kMaxCouplingRounds);
-}
-
-bool Solver::step_joint_box() noexcept {
-  const SolverSettings& s = problem_->solver;
-  const std::size_t idx = --joint_n_stack_;
-  std::array<PoseBox, kMaxRobots> t;
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    t[r] = ws_.robots[r].stack[idx];
-    ws_.robots[r].n_stack = joint_n_stack_;
-  }
-  ++stats_.boxes_processed;
-  // HC4-style propagation over all constraints of all robots on the tuple.
-  for (int round = 0; round < kMaxPropagationRounds; ++round) {
+  for (int round = 0; round < kMaxCouplingRounds; ++round) {
     double sh = 0.0;
-    for (std::size_t r = 0; r < n_robots_; ++r) {
-      const Widths before = widths(t[r], s.epsilon_m, s.epsilon_yaw_rad);
-      // contract_robot reads the other ends of the links from the enclosures: the tuple's boxes.
-      for (std::size_t r2 = 0; r2 < n_robots_; ++r2) ws_.robots[r2].enclosure = t[r2];
-      if (!contract_robot(r, t[r])) return true;
-      // Range links act on both ends of the tuple: contract the other side too.
-      const RobotModel& m = ws_.robots[r].model;
-      for (std::size_t k = 0; k < m.n_links; ++k) {
-        PoseBox& o = t[m.links[k].other];
-        Box3 q = position_of(o);
-        ++stats_.contractor_calls;
-        if (!ctc_range(t[r][pose::kX], t[r][pose::kY], t[r][pose::kZ], q, m.links[k].range_m)) return true;
-        o[pose::kX] = q[0];
-        o[pose::kY] = q[1];
-        o[pose::kZ] = q[2];
-      }
-      sh = std::max(sh, shrink(before, widths(t[r], s.epsilon_m, s.epsilon_yaw_rad)));
+    for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+      RobotWork& w = ctx_.ws.robots[r];
+      const NormalisedWidths before = NormalisedWidths::of(w.enclosure, s);
+      PoseBox b = w.enclosure;
+      if (!ctx_.contract_in_team(r, b)) return false;
+      w.enclosure = b;
+      sh = std::max(sh, before.shrink_to(NormalisedWidths::of(b, s)));
     }
     if (sh < s.stop_ratio) break;
   }
-  bool all_small = true;
-  std::size_t br = 0, bk = pose::kX;
-  double bw = -1.0;
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    if (is_small(r, t[r])) continue;
-    all_small = false;
-    const std::size_t k = choose_bisection(r, t[r]);
-    const double w = k == pose::kYaw ? t[r][k].diam() / s.epsilon_yaw_rad : t[r][k].diam() / s.epsilon_m;
-    if (w > bw) {
-      bw = w;
-      br = r;
-      bk = k;
-    }
-  }
-  if (all_small || joint_n_stack_ + 2 > kStackCapacity) {
-    if (!all_small)
-      for (std::size_t r = 0; r < n_robots_; ++r) ws_.robots[r].kept_whole = true;
-    for (std::size_t r = 0; r < n_robots_; ++r) push_accepted(ws_.robots[r], t[r]);
-    return true;
-  }
-  PoseBox left, right;
-  t[br].bisect(bk, left, right);
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    ws_.robots[r].stack[joint_n_stack_] = r == br ? left : t[r];
-    ws_.robots[r].stack[joint_n_stack_ + 1] = r == br ? right : t[r];
-    ws_.robots[r].n_stack = joint_n_stack_ + 2;
-  }
-  joint_n_stack_ += 2;
   return true;
 }
 
+bool Solver::out_of_budget(End& why) const noexcept {
+  const SolverSettings& s = problem_->solver;
+  if (s.max_boxes != 0 && stats_.boxes_processed >= s.max_boxes) {
+    why = End::BoxBudget;
+    return true;
+  }
+  if (clock_ != nullptr && s.deadline_us != 0 && clock_->now_us() - t_start_us_ >= s.deadline_us) {
+    why = End::Deadline;
+    return true;
+  }
+  return false;
+}
+
+void Solver::end_search(End why) noexcept {
+  phase_ = Phase::Done;
+  switch (why) {
+    case End::BoxBudget:
+      stats_.box_budget_reached = true;
+      status_ = SolveStatus::BudgetExhausted;
+      return;
+    case End::Deadline:
+      stats_.deadline_reached = true;
+      status_ = SolveStatus::DeadlineReached;
+      return;
+    case End::Infeasible:
+      status_ = SolveStatus::Infeasible;
+      return;
+    case End::Searched: {
+      bool capacity = false;
+      for (std::size_t r = 0; r < ctx_.n_robots; ++r)
+        capacity = capacity || ctx_.ws.robots[r].merged || ctx_.ws.robots[r].kept_whole;
+      stats_.capacity_reached = capacity;
+      status_ = capacity ? SolveStatus::CapacityReached : SolveStatus::Complete;
+      return;
+    }
+  }
+}
+
 bool Solver::step(std::uint64_t n) noexcept {
-  std::uint64_t done_boxes = 0;
-  // Each iteration processes one box or advances the phase (at most n_robots + coupling rounds times).
-  while (phase_ != Phase::Done && done_boxes < n) {
-    if (!check_budget()) {
-      phase_ = Phase::Done;
+  using Progress = SearchStrategy::Progress;
+  std::uint64_t n_boxes = 0;
+  // Each iteration does one unit of the strategy's work; the strategies bound the moves
+  // between two boxes (a robot switch, the end of a stage).
+  while (phase_ == Phase::Search && n_boxes < n) {
+    End why = End::Searched;
+    if (out_of_budget(why)) {
+      end_search(why);
       break;
     }
-    if (phase_ == Phase::Joint) {
-      if (joint_n_stack_ == 0) {
-        phase_ = Phase::Done;
-        break;
-      }
-      step_joint_box();
-      ++done_boxes;
-      continue;
+    switch (search_->advance(ctx_)) {
+      case Progress::Box: ++n_boxes; break;
+      case Progress::Moved: break;
+      case Progress::Searched: end_search(End::Searched); break;
+      case Progress::Infeasible: end_search(End::Infeasible); break;
     }
-    if (phase_ == Phase::Search) {
-      const std::size_t r = order_[order_pos_];
-      RobotWork& w = ws_.robots[r];
-      if (w.n_stack == 0) {
-        update_enclosure(r);
-        if (w.enclosure.is_empty()) {
-          status_ = SolveStatus::Infeasible;
-          phase_ = Phase::Done;
-          break;
-        }
-        if (++order_pos_ == n_robots_) phase_ = Phase::Couple;
-        continue;
-      }
-      step_decoupled_box(r);
-      ++done_boxes;
-      continue;
-    }
-    if (phase_ == Phase::Couple) {
-      bool any_link = false;
-      for (std::size_t r = 0; r < n_robots_; ++r) any_link = any_link || ws_.robots[r].model.n_links > 0;
-      const bool again = any_link && couple_pass();
-      bool empty = false;
-      for (std::size_t r = 0; r < n_robots_; ++r) empty = empty || ws_.robots[r].enclosure.is_empty();
-      if (empty) {
-        status_ = SolveStatus::Infeasible;
-        phase_ = Phase::Done;
-        break;
-      }
-      ++done_boxes;
-      if (!again) {
-        phase_ = Phase::Done;
-        if (!polish_small_sets()) status_ = SolveStatus::Infeasible;
-      }
-    }
-  }
-  if (phase_ == Phase::Done && status_ == SolveStatus::Running) {
-    bool capacity = false;
-    bool empty = false;
-    for (std::size_t r = 0; r < n_robots_; ++r) {
-      capacity = capacity || ws_.robots[r].merged || ws_.robots[r].kept_whole;
-      if (problem_->solver.mode == SearchMode::Joint) empty = empty || ws_.robots[r].n_accepted == 0;
-    }
-    stats_.capacity_reached = capacity;
-    status_ = empty ? SolveStatus::Infeasible : capacity ? SolveStatus::CapacityReached : SolveStatus::Complete;
   }
   if (clock_ != nullptr) stats_.solve_us = clock_->now_us() - t_start_us_;
-  return phase_ != Phase::Done;
+  return phase_ == Phase::Search;
 }
 
 bool Solver::done() const noexcept { return phase_ == Phase::Done; }
@@ -563,13 +308,13 @@ bool Solver::done() const noexcept { return phase_ == Phase::Done; }
 void Solver::current_enclosure(Result& out) const noexcept {
   out.status = status_;
   out.stats = stats_;
-  out.n_robots = n_robots_;
+  out.n_robots = ctx_.n_robots;
   if (problem_ == nullptr) return;
   const SolverSettings& s = problem_->solver;
   const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
   const bool infeasible = status_ == SolveStatus::Infeasible;
-  for (std::size_t r = 0; r < n_robots_; ++r) {
-    const RobotWork& w = ws_.robots[r];
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+    const RobotWork& w = ctx_.ws.robots[r];
     RobotResult& rr = out.robots[r];
     rr.id = problem_->robots[r].id;
     rr.n_boxes = 0;
@@ -578,7 +323,7 @@ void Solver::current_enclosure(Result& out) const noexcept {
     PoseBox h;
     h.set_empty();
     if (!infeasible) {
-      const std::size_t n_pending = s.mode == SearchMode::Joint ? joint_n_stack_ : w.n_stack;
+      const std::size_t n_pending = w.n_stack;
       auto box = [&](std::size_t i) -> const PoseBox& { return i < w.n_accepted ? w.accepted[i] : w.stack[i - w.n_accepted]; };
       const std::size_t n = w.n_accepted + n_pending;
       // Yaw on the circle: every box's yaw shifted by whole turns onto one short arc.
@@ -614,11 +359,11 @@ void Solver::finish(Result& out) const noexcept {
   if (problem_ == nullptr || status_ == SolveStatus::Infeasible || status_ == SolveStatus::InvalidProblem) return;
   if (!problem_->solver.refine) return;
   std::array<Pose, kMaxRobots> others{};
-  for (std::size_t r = 0; r < n_robots_; ++r) others[r] = out.robots[r].center;
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) others[r] = out.robots[r].center;
   // A second sweep only matters when robots see each other's estimates (range links).
-  const int sweeps = problem_->n_inter_ranges > 0 ? 2 : 1;
+  const int sweeps = problem_->n_inter_ranges > 0 ? kLinkedRefineSweeps : 1;
   for (int sweep = 0; sweep < sweeps; ++sweep)
-    for (std::size_t r = 0; r < n_robots_; ++r) {
+    for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
       RobotResult& rr = out.robots[r];
       Pose p = others[r];
       // A heading from a yaw domain wider than half the circle may be 180 degrees off.
@@ -632,7 +377,7 @@ SolveStatus Solver::solve(const Problem& problem, WorkspaceView ws, const hal::C
   out.check = start(problem, ws, clock);
   // Each step() call is bounded; the loop ends because every box either shrinks below
   // epsilon after finitely many bisections or a budget stops it.
-  while (step(1024)) {
+  while (step(kSolveStepBoxes)) {
   }
   finish(out);
   return status_;

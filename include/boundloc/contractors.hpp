@@ -16,14 +16,17 @@
 /// each cofactor, the determinant and the quotient are kernel operations on the exact
 /// double entries, each rounded outward, so the enclosure holds the real inverse (a few
 /// ulps wide) whatever the orthonormality defect.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "boundloc/box.hpp"
 #include "boundloc/capacities.hpp"
 #include "boundloc/interval.hpp"
 #include "boundloc/problem.hpp"
+#include "boundloc/result.hpp"
 
 namespace boundloc {
 
@@ -69,6 +72,29 @@ struct RobotModel {
   [[nodiscard]] bool yaw_constrained() const noexcept { return n_obs > 0; }
 };
 
+/// The position part (x, y, z) of a pose box.
+[[nodiscard]] inline Box3 position_of(const PoseBox& b) noexcept {
+  return Box3(std::array<Interval, 3>{b[pose::kX], b[pose::kY], b[pose::kZ]});
+}
+
+/// Widths of x, y and yaw of a pose box in units of their epsilons: the measure of
+/// progress of the propagation and of the solver's coupling passes.
+struct NormalisedWidths {
+  double w[3];
+  /// The widths of b (x, y in units of epsilon_m, yaw in units of epsilon_yaw_rad).
+  [[nodiscard]] static NormalisedWidths of(const PoseBox& b, const SolverSettings& s) noexcept {
+    return NormalisedWidths{{b[pose::kX].diam() / s.epsilon_m, b[pose::kY].diam() / s.epsilon_m,
+                             b[pose::kYaw].diam() / s.epsilon_yaw_rad}};
+  }
+  /// Largest relative shrink from these widths to after (0 when nothing shrank).
+  [[nodiscard]] double shrink_to(const NormalisedWidths& after) const noexcept {
+    double r = 0.0;
+    for (int i = 0; i < 3; ++i)
+      if (w[i] > 0.0) r = std::max(r, (w[i] - after.w[i]) / w[i]);
+    return r;
+  }
+};
+
 /// Encloses the exact inverse of the 3x3 matrix a (row-major) as adj(a) / det(a), outward
 /// rounded. False (inv entire) when the determinant's enclosure contains 0 or a is not finite.
 [[nodiscard]] bool enclose_inverse(const std::array<double, 9>& a, std::array<Interval, 9>& inv) noexcept;
@@ -79,6 +105,15 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& model)
 /// Range d = |p - q| between the point (x, y, z) of a pose box and a box q,
 /// contracting both (paper C_base, C_r1,r2). False when proved empty.
 [[nodiscard]] bool ctc_range(Interval& x, Interval& y, Interval& z, Box3& q, const Interval& d) noexcept;
+
+/// All constraints of one robot on its pose box b, propagated: the base range (base_p_w),
+/// the ranges to teammates and the image points (polar, chain or both, per s.projection),
+/// in rounds until no round shrinks x, y or yaw by s.stop_ratio of its width (at most
+/// kMaxPropagationRounds). teammates[k] holds robot k's position for each link's other
+/// end k; the teammates' boxes are not narrowed. Adds to stats.contractor_calls and
+/// stats.propagation_rounds. False when b is proved empty (b is then set empty).
+[[nodiscard]] bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
+                             const SolverSettings& s, SolveStats& stats) noexcept;
 
 /// Full chain world -> robot -> camera -> pixel for one image point, forward-backward
 /// on x, y, z, roll, pitch, yaw of b and on the landmark box l (paper C_proj and

@@ -31,7 +31,8 @@ struct RobotWork {
   std::size_t n_stack = 0;                              ///< pending boxes in use
   std::array<PoseBox, kMaxSubpavingBoxes> accepted{};   ///< accepted boxes (outer subpaving)
   std::size_t n_accepted = 0;                           ///< accepted boxes in use
-  /// Hull of accepted and pending boxes (the robot's current enclosure).
+  /// Hull of accepted and pending boxes (the robot's current enclosure): kept current by
+  /// the decoupled search; the joint search leaves the contracted prior until it ends.
   PoseBox enclosure;
   bool merged = false;      ///< accepted boxes were merged (subpaving full)
   bool kept_whole = false;  ///< a box was accepted unbisected (stack full)
@@ -49,6 +50,85 @@ struct SolverWorkspace {
   std::array<RobotWork, MaxRobots> robots{};  ///< storage of each robot
   /// The view the Solver takes.
   [[nodiscard]] WorkspaceView view() noexcept { return WorkspaceView{std::span<RobotWork>(robots)}; }
+};
+
+/// What a search strategy works on, set by Solver::start(): the problem, the caller's
+/// workspace and the solver's counters, with the steps every strategy shares.
+struct SearchContext {
+  const Problem* problem = nullptr;  ///< the validated problem
+  WorkspaceView ws{};                ///< the caller's storage, n_robots entries in use
+  std::size_t n_robots = 0;          ///< robots of the problem
+  SolveStats* stats = nullptr;       ///< counters the steps add to
+
+  /// All constraints of robot r on b (ctc_robot()), the other ends of its range links
+  /// taken from teammates (by robot index). False when b is proved empty.
+  [[nodiscard]] bool contract(std::size_t r, PoseBox& b, std::span<const Box3> teammates) const noexcept;
+  /// contract() with each teammate's position taken from its current enclosure.
+  [[nodiscard]] bool contract_in_team(std::size_t r, PoseBox& b) const noexcept;
+  /// True when b needs no further bisection (narrower than epsilon where constrained).
+  [[nodiscard]] bool is_small(std::size_t r, const PoseBox& b) const noexcept;
+  /// The variable to bisect: the widest of x, y (and yaw when constrained) in epsilon units.
+  [[nodiscard]] std::size_t choose_bisection(std::size_t r, const PoseBox& b) const noexcept;
+  /// Appends b to robot r's accepted boxes, merging when they are full (nothing dropped).
+  void accept(std::size_t r, const PoseBox& b) const noexcept;
+  /// Sets robot r's enclosure to the hull of its accepted and pending boxes.
+  void update_enclosure(std::size_t r) const noexcept;
+};
+
+/// One search strategy of the Solver: how boxes are taken from the stacks, contracted,
+/// bisected and accepted. Implementations hold a few counters; all boxes live in the
+/// workspace (each robot's pending boxes in RobotWork::stack, its accepted ones in
+/// RobotWork::accepted), so the Solver's enclosure is the same for every strategy.
+class SearchStrategy {
+ public:
+  /// What one advance() did.
+  enum class Progress : std::uint8_t {
+    Box,         ///< processed one box (or one coupling pass): counts against step()'s n
+    Moved,       ///< moved on inside the search without processing a box
+    Searched,    ///< nothing is pending: the accepted boxes are the result
+    Infeasible,  ///< proved that no pose satisfies every bound
+  };
+  /// Fills the stacks from the robots' (contracted) enclosures.
+  virtual void start(const SearchContext& c) noexcept = 0;
+  /// One bounded unit of work.
+  [[nodiscard]] virtual Progress advance(const SearchContext& c) noexcept = 0;
+
+ protected:
+  SearchStrategy() = default;
+  ~SearchStrategy() = default;
+};
+
+/// The default search: one depth-first SIVIA per robot over (x, y, yaw), robots with
+/// more image points first, each range link contracted against the teammate's current
+/// enclosure; then coupling passes over the accepted boxes until the enclosures stop
+/// shrinking, and a chain-contractor polish of small solution sets.
+class DecoupledSearch final : public SearchStrategy {
+ public:
+  void start(const SearchContext& c) noexcept override;
+  [[nodiscard]] Progress advance(const SearchContext& c) noexcept override;
+
+ private:
+  enum class Stage : std::uint8_t { Robots, Couple };
+  Progress search_robot(const SearchContext& c) noexcept;
+  [[nodiscard]] bool couple_pass(const SearchContext& c) noexcept;
+  [[nodiscard]] bool polish_small_sets(const SearchContext& c) noexcept;
+
+  Stage stage_ = Stage::Robots;
+  std::array<std::uint8_t, kMaxRobots> order_{};  // search order of the robots
+  std::size_t order_pos_ = 0;
+};
+
+/// The paper's joint SIVIA (algorithm 1), the reference: one search over tuples of all
+/// robots' boxes, every range link contracted on both of its ends. Pending tuple i is
+/// (robots[0].stack[i], ..., robots[n-1].stack[i]): every robot's stack holds its own
+/// part of each tuple, so all stacks have the same size.
+class JointSearch final : public SearchStrategy {
+ public:
+  void start(const SearchContext& c) noexcept override;
+  [[nodiscard]] Progress advance(const SearchContext& c) noexcept override;
+
+ private:
+  std::size_t n_tuples_ = 0;  // pending tuples (each robot's n_stack)
 };
 
 /// The any-time SIVIA. Holds no buffer of its own beyond a few counters; all
@@ -86,31 +166,23 @@ class Solver {
   [[nodiscard]] const SolveStats& stats() const noexcept { return stats_; }
 
  private:
-  enum class Phase : std::uint8_t { Idle, Search, Couple, Joint, Done };
-  bool check_budget() noexcept;
-  bool step_decoupled_box(std::size_t r) noexcept;
-  bool couple_pass() noexcept;
-  bool polish_small_sets() noexcept;
-  bool step_joint_box() noexcept;
-  void push_accepted(RobotWork& w, const PoseBox& b) noexcept;
-  void update_enclosure(std::size_t r) noexcept;
-  [[nodiscard]] bool contract_robot(std::size_t r, PoseBox& b) noexcept;
-  [[nodiscard]] std::size_t choose_bisection(std::size_t r, const PoseBox& b) const noexcept;
-  [[nodiscard]] bool is_small(std::size_t r, const PoseBox& b) const noexcept;
+  enum class Phase : std::uint8_t { Idle, Search, Done };
+  /// Why the search ended (end_search() turns it into the status).
+  enum class End : std::uint8_t { BoxBudget, Deadline, Infeasible, Searched };
+  [[nodiscard]] bool out_of_budget(End& why) const noexcept;
+  [[nodiscard]] bool contract_priors() noexcept;
+  void end_search(End why) noexcept;
 
   const Problem* problem_ = nullptr;
-  WorkspaceView ws_{};
   const hal::Clock* clock_ = nullptr;
   std::uint64_t t_start_us_ = 0;
   SolveStats stats_{};
+  SearchContext ctx_{};
   SolveStatus status_ = SolveStatus::Running;
   Phase phase_ = Phase::Idle;
-  std::size_t n_robots_ = 0;
-  std::array<std::uint8_t, kMaxRobots> order_{};  // search order of the robots
-  std::size_t order_pos_ = 0;
-  int couple_round_ = 0;
-  // joint mode: the stack of N-tuples is stored in robots[k].stack[i] for each k
-  std::size_t joint_n_stack_ = 0;
+  DecoupledSearch decoupled_;
+  JointSearch joint_;
+  SearchStrategy* search_ = nullptr;  // decoupled_ or joint_, chosen by start()
 };
 
 }  // namespace boundloc

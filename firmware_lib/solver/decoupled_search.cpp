@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: Apache-2.0
+// The decoupled search (the Solver's default).
+//
+// Each robot gets its own depth-first SIVIA over (x, y, yaw); z, roll and pitch are
+// contracted but never bisected (they are measured). While robot r is searched, each
+// inter-robot range is contracted against the other robot's current enclosure (hull of
+// its accepted and pending boxes), which holds that robot's true position, so no
+// solution of the joint CSP is lost. Robots with more image points are searched first,
+// so their tight enclosures help the others. After all searches, a coupling pass
+// re-contracts every accepted box against the others' new enclosures, repeated until no
+// enclosure shrinks by more than the stopping ratio (at most kMaxCouplingRounds rounds).
+//
+// Bisection direction: the widest of x, y, yaw measured in units of their epsilon
+// (width / epsilon_m, width / epsilon_yaw_rad), split at the midpoint. Yaw is not
+// bisected for a robot without image points, and nothing is bisected for a robot
+// without any constraint: no constraint depends on those variables, so splitting
+// them cannot remove anything, only multiply boxes.
+#include <algorithm>
+#include <utility>
+
+#include "boundloc/solver.hpp"
+
+namespace boundloc {
+
+namespace {
+
+/// Rounds of the chain contractor over all image points in the polish of a small set.
+constexpr int kPolishRounds = 2;
+
+/// The robot's own image points through the chain contractor; false when b is proved empty.
+bool chain_all(const RobotModel& m, PoseBox& b, SolveStats& stats) noexcept {
+  bool ok = true;
+  for (std::size_t o = 0; ok && o < m.n_obs; ++o) {
+    Box3 l = m.obs[o].l_w;
+    ++stats.contractor_calls;
+    ok = ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc);
+  }
+  return ok;
+}
+
+/// Takes one box from robot r's stack: contracts it, then accepts, bisects or drops it.
+void process_box(const SearchContext& c, std::size_t r) noexcept {
+  RobotWork& w = c.ws.robots[r];
+  const SolverSettings& s = c.problem->solver;
+  PoseBox b = w.stack[--w.n_stack];
+  ++c.stats->boxes_processed;
+  if (!c.contract_in_team(r, b)) return;
+  if (c.is_small(r, b)) {
+    if (s.polish_accepted && s.projection == ProjectionContractor::Polar && !chain_all(w.model, b, *c.stats)) return;
+    c.accept(r, b);
+    return;
+  }
+  if (w.n_stack + 2 > kStackCapacity) {  // keep the box whole rather than lose it
+    w.kept_whole = true;
+    c.accept(r, b);
+    return;
+  }
+  const std::size_t k = c.choose_bisection(r, b);
+  b.bisect(k, w.stack[w.n_stack], w.stack[w.n_stack + 1]);
+  w.n_stack += 2;
+}
+
+/// Passes each accepted box of robot r through ctc (which narrows it, or returns false to
+/// drop it), then updates the robot's enclosure; false when it is empty.
+template <class Ctc>
+bool recontract_accepted(const SearchContext& c, std::size_t r, Ctc ctc) noexcept {
+  RobotWork& w = c.ws.robots[r];
+  std::size_t i = 0;
+  while (i < w.n_accepted) {  // at most n_accepted iterations: each removes or advances
+    PoseBox b = w.accepted[i];
+    if (ctc(b)) {
+      w.accepted[i++] = b;
+    } else {
+      w.accepted[i] = w.accepted[--w.n_accepted];
+    }
+  }
+  c.update_enclosure(r);
+  return !w.enclosure.is_empty();
+}
+
+}  // namespace
+
+void DecoupledSearch::start(const SearchContext& c) noexcept {
+  stage_ = Stage::Robots;
+  order_pos_ = 0;
+  for (std::size_t r = 0; r < c.n_robots; ++r) {
+    order_[r] = static_cast<std::uint8_t>(r);
+    c.ws.robots[r].stack[0] = c.ws.robots[r].enclosure;
+    c.ws.robots[r].n_stack = 1;
+  }
+  // More image points first, then robots with a base range. Insertion sort: stable,
+  // no temporary buffer (std::stable_sort allocates).
+  auto before = [&c](std::uint8_t a, std::uint8_t b) {
+    const RobotModel& ma = c.ws.robots[a].model;
+    const RobotModel& mb = c.ws.robots[b].model;
+    if (ma.n_obs != mb.n_obs) return ma.n_obs > mb.n_obs;
+    return ma.has_base && !mb.has_base;
+  };
+  for (std::size_t i = 1; i < c.n_robots; ++i)
+    for (std::size_t j = i; j > 0 && before(order_[j], order_[j - 1]); --j) std::swap(order_[j], order_[j - 1]);
+}
+
+SearchStrategy::Progress DecoupledSearch::advance(const SearchContext& c) noexcept {
+  switch (stage_) {
+    case Stage::Robots: return search_robot(c);
+    case Stage::Couple: {
+      bool any_link = false;
+      for (std::size_t r = 0; r < c.n_robots; ++r) any_link = any_link || c.ws.robots[r].model.n_links > 0;
+      const bool again = any_link && couple_pass(c);
+      for (std::size_t r = 0; r < c.n_robots; ++r)
+        if (c.ws.robots[r].enclosure.is_empty()) return Progress::Infeasible;
+      if (again) return Progress::Box;
+      return polish_small_sets(c) ? Progress::Searched : Progress::Infeasible;
+    }
+  }
+  return Progress::Infeasible;
+}
+
+SearchStrategy::Progress DecoupledSearch::search_robot(const SearchContext& c) noexcept {
+  const std::size_t r = order_[order_pos_];
+  RobotWork& w = c.ws.robots[r];
+  if (w.n_stack != 0) {
+    process_box(c, r);
+    return Progress::Box;
+  }
+  c.update_enclosure(r);
+  if (w.enclosure.is_empty()) return Progress::Infeasible;
+  if (++order_pos_ == c.n_robots) stage_ = Stage::Couple;
+  return Progress::Moved;
+}
+
+bool DecoupledSearch::couple_pass(const SearchContext& c) noexcept {
+  const SolverSettings& s = c.problem->solver;
+  double max_shrink = 0.0;
+  for (std::size_t r = 0; r < c.n_robots; ++r) {
+    RobotWork& w = c.ws.robots[r];
+    if (w.model.n_links == 0) continue;
+    const NormalisedWidths before = NormalisedWidths::of(w.enclosure, s);
+    const bool kept = recontract_accepted(c, r, [&](PoseBox& b) {
+      ++c.stats->boxes_processed;
+      // The box is already a fixpoint of the robot's own constraints: contract with the
+      // range links first and run the full propagation only when they changed it.
+      const PoseBox b0 = b;
+      bool ok = true;
+      for (std::size_t k = 0; ok && k < w.model.n_links; ++k) {
+        Box3 q = position_of(c.ws.robots[w.model.links[k].other].enclosure);
+        ++c.stats->contractor_calls;
+        ok = ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, w.model.links[k].range_m);
+      }
+      return ok && (b == b0 || c.contract_in_team(r, b));
+    });
+    if (!kept) return false;
+    max_shrink = std::max(max_shrink, before.shrink_to(NormalisedWidths::of(w.enclosure, s)));
+  }
+  ++c.stats->coupling_rounds;
+  return max_shrink >= s.stop_ratio && c.stats->coupling_rounds < static_cast<std::uint32_t>(kMaxCouplingRounds);
+}
+
+bool DecoupledSearch::polish_small_sets(const SearchContext& c) noexcept {
+  // A solution set of a few boxes is the usual sign of a violated bound: the polar
+  // contractor relaxes roll and pitch per image point, the chain contractor couples
+  // them through all image points and can prove such boxes empty. Cheap: at most
+  // kPolishMaxBoxes boxes per robot.
+  const SolverSettings& s = c.problem->solver;
+  if (s.polish_accepted || s.projection != ProjectionContractor::Polar) return true;
+  for (std::size_t r = 0; r < c.n_robots; ++r) {
+    RobotWork& w = c.ws.robots[r];
+    if (w.n_accepted > kPolishMaxBoxes || w.n_stack != 0) continue;
+    const bool kept = recontract_accepted(c, r, [&](PoseBox& b) {
+      bool ok = true;
+      for (int round = 0; ok && round < kPolishRounds; ++round) ok = chain_all(w.model, b, *c.stats);
+      return ok;
+    });
+    if (!kept) return false;
+  }
+  return true;
+}
+
+}  // namespace boundloc
