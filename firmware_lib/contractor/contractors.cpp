@@ -8,6 +8,12 @@ namespace boundloc {
 namespace {
 
 constexpr Interval kNonNeg = Interval::raw(0.0, kInf);
+/// narrow_angle() leaves psi as it is when theta is at least this wide (radians, just
+/// under 2 pi: theta then covers nearly the whole circle, so little would be removed).
+constexpr double kNarrowAngleMaxWidth = 6.28;
+/// narrow_angle() leaves psi as it is when more than this many whole turns separate the
+/// first and the last shift of theta that could meet it (a bounded loop, at most 5 shifts).
+constexpr double kNarrowAngleMaxTurns = 4.0;
 
 }  // namespace
 
@@ -51,10 +57,10 @@ bool narrow_angle(Interval& psi, const Interval& theta) noexcept {
     psi.set_empty();
     return false;
   }
-  if (theta.diam() >= 6.28 || psi.is_unbounded()) return true;
+  if (theta.diam() >= kNarrowAngleMaxWidth || psi.is_unbounded()) return true;
   const double kmin = std::floor((psi.lb() - theta.ub()) / kTwoPi.lb());
   const double kmax = std::ceil((psi.ub() - theta.lb()) / kTwoPi.lb());
-  if (kmax - kmin > 4.0) return true;
+  if (kmax - kmin > kNarrowAngleMaxTurns) return true;
   Interval r = Interval::empty();
   for (double k = kmin; k <= kmax; k += 1.0) {
     // k * 2 pi for a small integer k: the nearest products moved one ulp outward.

@@ -129,11 +129,12 @@ class YawArc {
  private:
   static constexpr double kTau = kTwoPi.lb();  // the double nearest 2 pi
   static constexpr double kBin = kTau / kBins;
-  void mark(int i) noexcept { bits_[static_cast<std::size_t>(i / 64)] |= std::uint64_t{1} << (i % 64); }
+  static constexpr int kWordBits = 64;  // bins per word of bits_
+  void mark(int i) noexcept { bits_[static_cast<std::size_t>(i / kWordBits)] |= std::uint64_t{1} << (i % kWordBits); }
   [[nodiscard]] bool is_marked(int i) const noexcept {
-    return (bits_[static_cast<std::size_t>(i / 64)] >> (i % 64)) & 1u;
+    return (bits_[static_cast<std::size_t>(i / kWordBits)] >> (i % kWordBits)) & 1u;
   }
-  std::array<std::uint64_t, kBins / 64> bits_{};
+  std::array<std::uint64_t, kBins / kWordBits> bits_{};
   bool full_ = false;
   bool has_cut_ = false;
   double cut_ = 0.0;

@@ -28,6 +28,49 @@ TEST(CtcRange, ContractsToTheCircleAndKeepsTheTruth) {
   EXPECT_TRUE(ctc_range(x3, y3, z3, b3, Interval(5.0)));
 }
 
+/// A point box.
+Box3 point3(double x, double y, double z) {
+  return Box3(std::array<Interval, 3>{Interval(x), Interval(y), Interval(z)});
+}
+
+TEST(CtcRobot, ContractsAgainstTheTeammatesItIsGiven) {
+  // GIVEN robot 1 at (3, 4, 1.5) with only a range of 5 m +- 5 cm to robot 2 at (0, 0, 1.5)
+  Problem p;
+  PoseBox prior;
+  prior[pose::kX] = Interval(-10.0, 10.0);
+  prior[pose::kY] = Interval(-10.0, 10.0);
+  prior[pose::kZ] = Interval(1.49, 1.51);
+  prior[pose::kRoll] = Interval(-0.01, 0.01);
+  prior[pose::kPitch] = Interval(-0.01, 0.01);
+  prior[pose::kYaw] = Interval(-1.0, 1.0);
+  ASSERT_EQ(p.add_robot(1, prior), 0);
+  ASSERT_EQ(p.add_robot(2, prior), 1);
+  ASSERT_TRUE(p.add_inter_range(1, 2, Interval(4.95, 5.05)));
+  RobotModel m;
+  build_robot_model(p, 0, m);
+  ASSERT_EQ(m.n_links, 1u);
+  // Robot 1's own entry is empty: only the other ends of its links may be read.
+  Box3 none;
+  none.set_empty();
+  std::array<Box3, 2> teammates{none, point3(0.0, 0.0, 1.5)};
+  SolveStats stats;
+  PoseBox b = prior;
+  // WHEN contracted with the teammate where it is
+  ASSERT_TRUE(ctc_robot(b, m, p.base_p_w, teammates, p.solver, stats));
+  // THEN the box is narrowed to the range around the teammate and still holds the truth
+  EXPECT_TRUE(b[pose::kX].is_subset(Interval(-5.06, 5.06)) && b[pose::kX].contains(3.0));
+  EXPECT_TRUE(b[pose::kY].is_subset(Interval(-5.06, 5.06)) && b[pose::kY].contains(4.0));
+  EXPECT_EQ(b[pose::kYaw], prior[pose::kYaw]);  // no image point: yaw untouched
+  EXPECT_GT(stats.contractor_calls, 0u);
+  EXPECT_GT(stats.propagation_rounds, 0u);
+  EXPECT_EQ(teammates[1], point3(0.0, 0.0, 1.5));
+  // WHEN the teammate is said to be 20 m away in x and y, THEN no pose of the prior fits
+  teammates[1] = point3(20.0, 20.0, 1.5);
+  b = prior;
+  EXPECT_FALSE(ctc_robot(b, m, p.base_p_w, teammates, p.solver, stats));
+  EXPECT_TRUE(b.is_empty());
+}
+
 TEST(Atan2Corners, EnclosesEveryPointAndMatchesTheKernel) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(-3.0, 3.0), W(0.0, 1.5), T(0.0, 1.0);

@@ -164,6 +164,31 @@ TEST(Solver, JointAndDecoupledAgreeOnAnEasyProblem) {
   EXPECT_LT(d0[pose::kX].diam(), 2.0 * j0[pose::kX].diam() + 0.06);
 }
 
+TEST(Solver, EverySearchEndsWithEachEnclosureTheHullOfItsAcceptedBoxes) {
+  // GIVEN two robots linked by a range, solved by each search
+  for (const SearchMode mode : {SearchMode::Decoupled, SearchMode::Joint}) {
+    test::ScenarioGen gen(8);
+    Problem p;
+    test::Truth t;
+    ASSERT_TRUE(gen.make(test::Scenario::TwoFull, test::ErrorMode::Inside, 0.06, p, t));
+    p.solver.mode = mode;
+    // WHEN solved to the end
+    Solver s;
+    const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
+    ASSERT_TRUE(st == SolveStatus::Complete || st == SolveStatus::CapacityReached) << to_string(st);
+    // THEN nothing is pending and each robot's enclosure is the hull of its accepted
+    // boxes (the joint search no longer leaves a tuple there)
+    for (std::size_t r = 0; r < p.n_robots; ++r) {
+      const RobotWork& w = g_ws.robots[r];
+      PoseBox h;
+      h.set_empty();
+      for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
+      EXPECT_EQ(w.n_stack, 0u);
+      EXPECT_EQ(w.enclosure, h) << (mode == SearchMode::Joint ? "joint" : "decoupled") << ", robot " << r;
+    }
+  }
+}
+
 // Yaw is periodic (issue 12, point 2): the room turned so that the robots face -x.
 
 /// One robot facing yaw `truth_yaw` (near +-pi), exact measurements, the given yaw prior.
