@@ -147,6 +147,7 @@ bool SearchContext::contract(std::size_t r, PoseBox& b, std::span<const Box3> te
 }
 
 bool SearchContext::contract_in_team(std::size_t r, PoseBox& b) const noexcept {
+  if (ws.robots[r].model.n_links == 0) return contract(r, b, {});  // no teammate is read
   std::array<Box3, kMaxRobots> q;
   for (std::size_t k = 0; k < n_robots; ++k) q[k] = position_of(ws.robots[k].enclosure);
   return contract(r, b, std::span<const Box3>(q.data(), n_robots));

@@ -109,7 +109,7 @@ class DecoupledSearch final : public SearchStrategy {
 
  private:
   enum class Stage : std::uint8_t { Robots, Couple };
-  Progress search_robot(const SearchContext& c) noexcept;
+  [[nodiscard]] Progress search_robot(const SearchContext& c) noexcept;
   [[nodiscard]] bool couple_pass(const SearchContext& c) noexcept;
   [[nodiscard]] bool polish_small_sets(const SearchContext& c) noexcept;
 
