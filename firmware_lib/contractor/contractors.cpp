@@ -8,9 +8,13 @@ namespace boundloc {
 namespace {
 
 constexpr Interval kNonNeg = Interval::raw(0.0, kInf);
+/// narrow_angle() leaves psi as it is when theta is at least this wide (radians, just
+/// under 2 pi: theta then covers nearly the whole circle, so little would be removed).
+constexpr double kNarrowAngleMaxWidth = 6.28;
+/// narrow_angle() leaves psi as it is when more than this many whole turns separate the
+/// first and the last shift of theta that could meet it (a bounded loop, at most 5 shifts).
+constexpr double kNarrowAngleMaxTurns = 4.0;
 
-/// Direction of the vector (x, y) as an interval not cut at -pi when the box lies
-/// left of the origin (then in (0, 2 pi)); [-pi, pi] when the box meets the origin.
 }  // namespace
 
 Interval atan2_corners(const Interval& y, const Interval& x) noexcept {
@@ -40,6 +44,8 @@ Interval atan2_corners(const Interval& y, const Interval& x) noexcept {
 
 namespace {
 
+/// Direction of the vector (x, y) as an interval not cut at -pi when the box lies
+/// left of the origin (then in (0, 2 pi)); [-pi, pi] when the box meets the origin.
 Interval bearing(const Interval& y, const Interval& x) noexcept {
   if (x.ub() < 0.0 && y.lb() < 0.0 && y.ub() > 0.0) return atan2_corners(-y, -x) + kPi;
   return atan2_corners(y, x);
@@ -51,10 +57,10 @@ bool narrow_angle(Interval& psi, const Interval& theta) noexcept {
     psi.set_empty();
     return false;
   }
-  if (theta.diam() >= 6.28 || psi.is_unbounded()) return true;
+  if (theta.diam() >= kNarrowAngleMaxWidth || psi.is_unbounded()) return true;
   const double kmin = std::floor((psi.lb() - theta.ub()) / kTwoPi.lb());
   const double kmax = std::ceil((psi.ub() - theta.lb()) / kTwoPi.lb());
-  if (kmax - kmin > 4.0) return true;
+  if (kmax - kmin > kNarrowAngleMaxTurns) return true;
   Interval r = Interval::empty();
   for (double k = kmin; k <= kmax; k += 1.0) {
     // k * 2 pi for a small integer k: the nearest products moved one ulp outward.
@@ -294,6 +300,45 @@ bool ctc_projection_chain(PoseBox& b, Box3& l, const ObservationModel& o, const 
   ok = ok && bwd_sub(dx, l[0], b[0]) && bwd_sub(dy, l[1], b[1]) && bwd_sub(dz, l[2], b[2]);
   if (!ok) b.set_empty();
   return ok;
+}
+
+bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
+               const SolverSettings& s, SolveStats& stats) noexcept {
+  const bool polar = s.projection != ProjectionContractor::Chain;
+  const bool chain = s.projection != ProjectionContractor::Polar;
+  for (int round = 0; round < kMaxPropagationRounds; ++round) {
+    const NormalisedWidths before = NormalisedWidths::of(b, s);
+    ++stats.propagation_rounds;
+    if (m.has_base) {
+      Box3 q = base_p_w;
+      ++stats.contractor_calls;
+      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
+    }
+    for (std::size_t k = 0; k < m.n_links; ++k) {
+      Box3 q = teammates[m.links[k].other];
+      ++stats.contractor_calls;
+      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
+    }
+    if (b.is_empty()) break;
+    for (std::size_t o = 0; o < m.n_obs; ++o) {
+      Box3 l = m.obs[o].l_w;
+      if (polar) {
+        ++stats.contractor_calls;
+        if (!ctc_projection_polar(b, l, m.obs[o], chain)) break;
+      }
+      if (chain) {
+        ++stats.contractor_calls;
+        if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
+      }
+    }
+    if (b.is_empty()) break;
+    if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
+  }
+  if (b.is_empty()) {
+    b.set_empty();
+    return false;
+  }
+  return true;
 }
 
 }  // namespace boundloc
