@@ -42,7 +42,8 @@ test_pkgs=(
   doxygen                             # API reference
   nodejs npm                          # independent decoders for interop tests
   qemu-user                           # runs the aarch64 build
-  python3                             # issue-5 CI stages: fuzz seed corpus, pty feeder
+  python3                             # CI stages: fuzz seed corpus, pty feeder, tree rules
+  clang-format-14                     # the layout check (toolchain/format.sh --check)
 )
 cross_pkgs=(g++-aarch64-linux-gnu)
 # The ARM64 node links Debian's arm64 OpenCV core/imgproc and AprilTag runtime
