@@ -13,6 +13,7 @@
 
 #include "boundloc/node/frame_pipeline.hpp"
 #include "boundloc/node/node.hpp"
+#include "boundloc/platform/node/node.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/platform/posix_clock.hpp"
 #include "flight.hpp"
@@ -27,13 +28,11 @@ namespace {
 
 class FlightObserver final : public replay::ReplayObserver {
  public:
-  FlightObserver(pipeline::EpochAssembler& a, node::FramePipeline& p, const node::NodeConfig& c, bool deadline,
-                 std::FILE* out)
-      : asm_(a), pipe_(p), cfg_(c), deadline_(deadline), out_(out) {}
-  void on_attitude(const hal::AttitudeSample& s) noexcept override { asm_.on_attitude(s); }
-  void on_altitude(const hal::AltitudeSample& s) noexcept override { asm_.on_altitude(s); }
-  void on_range(const hal::RangeSample& s) noexcept override { asm_.on_range(s); }
-  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override { asm_.on_coop(m, t); }
+  FlightObserver(node::Node& n, bool deadline, std::FILE* out) : node_(n), cfg_(n.config()), deadline_(deadline), out_(out) {}
+  void on_attitude(const hal::AttitudeSample& s) noexcept override { node_.sink().on_attitude(s); }
+  void on_altitude(const hal::AltitudeSample& s) noexcept override { node_.sink().on_altitude(s); }
+  void on_range(const hal::RangeSample& s) noexcept override { node_.sink().on_range(s); }
+  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override { node_.sink().on_coop(m, t); }
   void on_truth(std::uint64_t t_us, const std::string& json) override {
     ++sum.truth_samples;
     truth_t_ = t_us;
@@ -57,7 +56,7 @@ class FlightObserver final : public replay::ReplayObserver {
       if (img_err.empty()) img_err = "frame does not decode";
     }
     node::EpochReport rep;
-    pipe_.epoch(t_us, img.empty() ? nullptr : &img, clock_, deadline_ ? cfg_.deadline_us() : 0, rep);
+    node_.epoch(t_us, img.empty() ? nullptr : &img, clock_, deadline_ ? cfg_.deadline_us() : 0, rep);
     if (!img_err.empty()) rep.image_error = img_err;
     ++sum.epochs;
     if (rep.have_image) ++sum.with_image;
@@ -122,8 +121,7 @@ class FlightObserver final : public replay::ReplayObserver {
   std::vector<EpochRecord> epochs;
 
  private:
-  pipeline::EpochAssembler& asm_;
-  node::FramePipeline& pipe_;
+  node::Node& node_;
   const node::NodeConfig& cfg_;
   bool deadline_;
   std::FILE* out_;
@@ -162,12 +160,10 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
                   platform::camera::load_landmark_map(cfg.landmarks, *map, err);
   std::filesystem::remove_all(dir);
   if (!ok) return false;
-  auto scene = std::make_unique<Problem>();
-  auto acfg = std::make_unique<pipeline::AssemblerConfig>();
-  if (!node::build_scene(cfg, *cam, *map, *scene, *acfg, err)) return false;
-  auto assembler = std::make_unique<pipeline::EpochAssembler>(*acfg, *scene);
-  node::FramePipeline pipe(*assembler, *cam, *map);
-  if (!pipe.init(cfg.pixel_bound_px, cfg.refine_edges, err)) return false;
+  auto nd = std::make_unique<node::Node>(cfg, *cam, *map);
+  if (!nd->setup(err) || !nd->enable_camera(err)) return false;
+  const Problem& scene = nd->scene();
+  const pipeline::AssemblerConfig& acfg = nd->assembler_config();
   std::FILE* f = nullptr;
   if (!opt.quiet) {
     f = opt.epochs_path.empty() ? stdout : std::fopen(opt.epochs_path.c_str(), "w");
@@ -176,7 +172,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
       return false;
     }
   }
-  FlightObserver obs(*assembler, pipe, cfg, opt.use_deadline, f);
+  FlightObserver obs(*nd, opt.use_deadline, f);
   replay::Replayer r;
   if (!r.load(rec, err)) return false;
   replay::ReplayOptions ro;
@@ -193,9 +189,9 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     out.device_lines.push_back(b);
   }
   // Per-robot figures.
-  for (std::size_t i = 0; i < acfg->n_robots; ++i) {
+  for (std::size_t i = 0; i < acfg.n_robots; ++i) {
     RobotSummary rs;
-    rs.id = acfg->robots[i].robot_id;
+    rs.id = acfg.robots[i].robot_id;
     std::size_t n_nonempty = 0;
     for (const auto& e : obs.epochs) {
       for (const auto& x : e.robots) {
@@ -227,11 +223,11 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
   }
   if (!opt.svg_path.empty()) {
     FigureScene fs;
-    for (const auto& t : map->tags()) fs.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
-    fs.base_x = scene->base_p_w[0].mid(), fs.base_y = scene->base_p_w[1].mid();
-    for (std::size_t i = 0; i < scene->n_robots; ++i)
+    for (const auto& t : nd->map().tags()) fs.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
+    fs.base_x = scene.base_p_w[0].mid(), fs.base_y = scene.base_p_w[1].mid();
+    for (std::size_t i = 0; i < scene.n_robots; ++i)
       for (std::size_t k = 0; k < 2; ++k) {
-        const Interval& p = scene->robots[i].prior[k];
+        const Interval& p = scene.robots[i].prior[k];
         fs.arena[k][0] = i == 0 ? p.lb() : std::min(fs.arena[k][0], p.lb());
         fs.arena[k][1] = i == 0 ? p.ub() : std::max(fs.arena[k][1], p.ub());
       }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "boundloc/node/node.hpp"
+#include "boundloc/platform/node/node.hpp"
 
 using namespace boundloc;
 namespace rnd = boundloc::rnd;
@@ -60,12 +61,7 @@ TEST(NodeConfig, BaseBoxAndBoundsAreOutward) {
   EXPECT_EQ(c.attitude_bound_rad, rnd::next_up(0.3));
   EXPECT_EQ(c.min_landmark_depth_m, rnd::next_down(0.1));
   // WHEN the scene is built, the base box is base +- bound in interval arithmetic
-  camera::CameraModel cam;
-  cam.fx = cam.fy = 500.0;
-  cam.cx = 320.0;
-  cam.cy = 240.0;
-  cam.width = 640;
-  cam.height = 480;
+  const camera::CameraModel cam = node::fallback_camera();  // VGA pinhole, 500 px
   static camera::LandmarkMap map;
   Problem scene;
   pipeline::AssemblerConfig a;

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// \file
+/// The onboard node as an object: setup (scene, epoch assembler, frame pipeline from a
+/// NodeConfig, boundloc/node/node.hpp) and the run loop over its serial ports as
+/// hal::ByteStream, so that boundloc-node (POSIX serial ports), the flight replay
+/// (recorded samples, no ports) and tests (in-memory streams) run the same code.
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "boundloc/camera/camera_model.hpp"
+#include "boundloc/camera/landmark_map.hpp"
+#include "boundloc/codec/coop.hpp"
+#include "boundloc/codec/mavlink.hpp"
+#include "boundloc/hal/byte_stream.hpp"
+#include "boundloc/hal/clock.hpp"
+#include "boundloc/node/frame_pipeline.hpp"
+#include "boundloc/node/node.hpp"
+#include "boundloc/pipeline/epoch_assembler.hpp"
+#include "boundloc/problem.hpp"
+
+namespace boundloc::node {
+
+/// The node's serial links (not owned; used by the run loop's reader thread only).
+struct NodePorts {
+  hal::ByteStream& uwb;             ///< LinkTrack (nlink) ranges in
+  hal::ByteStream& autopilot;       ///< MAVLink attitude/altitude in, VISION_POSITION_ESTIMATE out
+  hal::ByteStream* coop = nullptr;  ///< cooperative messages both ways (null: none)
+};
+
+/// What Node::run() did.
+struct NodeStats {
+  long epochs = 0, guaranteed = 0, empty = 0, frames = 0, bad_frames = 0;
+  std::uint64_t uwb_samples = 0, autopilot_samples = 0;
+  std::uint64_t coop_messages = 0;  ///< teammates' messages (own echoes not counted)
+  std::uint64_t rx_dropped = 0;     ///< received chunks dropped: the receive ring was full
+  std::uint64_t tx_dropped = 0;     ///< frames not sent: the send ring was full
+};
+
+/// The placeholder camera of a node whose calibration does not load: an undistorted VGA
+/// pinhole (500 px focal length) that only lets the scene validate.
+camera::CameraModel fallback_camera() noexcept;
+
+/// Loads cfg.calibration and cfg.landmarks. On a failure it says so on diag (may be null)
+/// and returns false (run without the camera): cam is then fallback_camera(), map empty.
+bool load_camera_files(const NodeConfig& cfg, camera::CameraModel& cam, camera::LandmarkMap& map, std::FILE* diag);
+
+class Node {
+ public:
+  /// Receive ring: chunks of at most kRxChunkBytes (one read), kRxChunks of them.
+  static constexpr std::size_t kRxChunkBytes = 1024, kRxChunks = 1024;
+  /// Send ring: one encoded frame per chunk.
+  static constexpr std::size_t kTxChunkBytes = codec::kCoopMaxFrame > codec::kMavMaxFrame ? codec::kCoopMaxFrame
+                                                                                          : codec::kMavMaxFrame;
+  static constexpr std::size_t kTxChunks = 64;
+  static constexpr std::uint32_t kReadTimeoutMs = 1;   ///< per port and reader pass
+  static constexpr std::uint32_t kWriteTimeoutMs = 5;  ///< per frame sent
+  /// Aligned camera time: a frame is processed once the serial bytes up to its time plus this are in.
+  static constexpr std::uint64_t kAlignedTransportUs = 2000;
+  static constexpr std::uint64_t kCameraRetryUs = 1'000'000;  ///< reopening a missing camera
+
+  /// Copies cfg, cam and map; nothing is built before setup().
+  Node(const NodeConfig& cfg, const camera::CameraModel& cam, const camera::LandmarkMap& map);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  /// Builds the scene, the epoch assembler and the frame pipeline (build_scene()); false
+  /// with error when the configuration does not make a valid scene.
+  bool setup(std::string& error);
+  /// Creates the tag detector (after setup()); false with error on refused settings, and
+  /// the camera stays off (epochs without images).
+  bool enable_camera(std::string& error);
+  /// True after a successful enable_camera().
+  [[nodiscard]] bool camera_enabled() const noexcept { return camera_on_; }
+
+  /// The one entry of samples into the assembler (after setup()).
+  [[nodiscard]] pipeline::AssemblerSink& sink() noexcept { return *sink_; }
+  [[nodiscard]] const NodeConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] const Problem& scene() const noexcept { return *scene_; }
+  [[nodiscard]] const pipeline::AssemblerConfig& assembler_config() const noexcept { return *acfg_; }
+  [[nodiscard]] const camera::LandmarkMap& map() const noexcept { return *map_; }
+  [[nodiscard]] pipeline::EpochAssembler& assembler() noexcept { return *assembler_; }
+
+  /// One epoch at t_us (FramePipeline::epoch): image may be null; deadline_us 0 = none.
+  void epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clock, std::uint64_t deadline_us,
+             EpochReport& out);
+
+  /// The onboard loop (after setup()): a reader thread moves the ports' bytes into a fixed
+  /// ring (receive times within kReadTimeoutMs while the loop detects and solves) and
+  /// sends the queued frames; the loop decodes the ring, and per camera frame (or per
+  /// frame period without a camera) runs an epoch, writes its JSON line to log, sends
+  /// VISION_POSITION_ESTIMATE to the autopilot and this robot's message on the coop link.
+  /// Messages go to diag (may be null). Returns when stop is non-zero or after
+  /// max_epochs epochs (< 0: no limit), once the queued frames are sent.
+  NodeStats run(NodePorts ports, const hal::Clock& clock, std::FILE* log, std::FILE* diag,
+                const volatile std::sig_atomic_t& stop, long max_epochs = -1);
+
+ private:
+  NodeConfig cfg_;
+  std::unique_ptr<camera::CameraModel> cam_;
+  std::unique_ptr<camera::LandmarkMap> map_;
+  std::unique_ptr<Problem> scene_;
+  std::unique_ptr<pipeline::AssemblerConfig> acfg_;
+  std::unique_ptr<pipeline::EpochAssembler> assembler_;
+  std::unique_ptr<pipeline::AssemblerSink> sink_;
+  std::unique_ptr<FramePipeline> pipe_;
+  bool camera_on_ = false;
+};
+
+}  // namespace boundloc::node
