@@ -10,6 +10,7 @@
 #include "boundloc/contractors.hpp"
 #include "boundloc/decimal.hpp"
 #include "boundloc/node/node.hpp"
+#include "boundloc/platform/assembler_keys.hpp"
 #include "boundloc/platform/camera/frame_source.hpp"
 
 namespace boundloc::node {
@@ -83,6 +84,9 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     const auto eq = line.find('=');
     if (eq == std::string::npos) return fail("expected key = value");
     const std::string key = trim(line.substr(0, eq)), val = trim(line.substr(eq + 1));
+    const platform::KeyStatus ks = platform::set_assembler_key(key, val, c.assembler, c.sensors, error);
+    if (ks == platform::KeyStatus::Ok) continue;
+    if (ks == platform::KeyStatus::Bad) return fail(std::string(error));
     auto num = [&](std::size_t n, const char* what) {
       if (!numbers(val, v, enc) || v.size() != n) {
         error = "line " + std::to_string(no) + ": " + key + ": expected " + what;
@@ -137,9 +141,6 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       ok = num(2, "id uwb_node") && (whole(v[0], 0.0, 255.0) || fail(key + ": id: expected an integer 0..255")) &&
            (whole(v[1], 0.0, 4294967295.0) || fail(key + ": uwb_node: expected a node address 0..4294967295"));
       if (ok) c.teammates.push_back({static_cast<std::int32_t>(v[0]), static_cast<std::uint32_t>(v[1])});
-    } else if (key == "base_node") {
-      ok = ids(1, "a node address", 4294967295.0);
-      if (ok) c.base_node = static_cast<std::uint32_t>(v[0]);
     } else if (key == "base_position") {
       ok = num(3, "x y z");
       if (ok) c.base_position = {v[0], v[1], v[2]}, c.base_position_box = {enc[0], enc[1], enc[2]}, c.base_set = true;
@@ -166,15 +167,6 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       ok = num(1, "0 or 1") && (v[0] == 0 || v[0] == 1);
       if (!ok) return fail("refine_edges: expected 0 or 1");
       c.refine_edges = v[0] == 1;
-    } else if (key == "range_bound_m") ok = nonneg(c.range_bound_m, Round::Up);
-    else if (key == "attitude_bound_rad") ok = nonneg(c.attitude_bound_rad, Round::Up);
-    else if (key == "altitude_bound_m") ok = nonneg(c.altitude_bound_m, Round::Up);
-    else if (key == "altitude") {
-      if (val == "local_up") c.altitude = hal::AltitudeKind::LocalUp;
-      else if (val == "relative") c.altitude = hal::AltitudeKind::Relative;
-      else if (val == "ground_clearance") c.altitude = hal::AltitudeKind::GroundClearance;
-      else if (val == "range_down") c.altitude = hal::AltitudeKind::RangeDown;
-      else return fail("altitude: unknown kind '" + val + "'");
     } else if (key == "prior") {
       ok = num(12, "12 numbers (lo hi of x y z roll pitch yaw)");
       if (ok) {
@@ -183,13 +175,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
           if (!(c.prior[2 * i] <= c.prior[2 * i + 1])) return fail("prior: reversed interval");
         c.prior_set = true;
       }
-    } else if (key == "max_speed_mps") ok = nonneg(c.max_speed_mps, Round::Up);
-    else if (key == "max_vertical_speed_mps") ok = nonneg(c.max_vertical_speed_mps, Round::Up);
-    else if (key == "max_angular_rate_rps") ok = nonneg(c.max_angular_rate_rps, Round::Up);
-    else if (key == "max_age_ms") ok = positive(c.max_age_ms, Round::Nearest);
-    else if (key == "max_latency_ms") ok = nonneg(c.max_latency_ms, Round::Up);
-    else if (key == "camera_latency_ms") ok = nonneg(c.camera_latency_ms, Round::Up);
-    else if (key == "min_landmark_depth_m") ok = positive(c.min_landmark_depth_m, Round::Down);
+    } else if (key == "min_landmark_depth_m") ok = positive(c.min_landmark_depth_m, Round::Down);
     else if (key == "image_rate_px_s") {
       ok = nonneg(c.image_rate_px_s, Round::Up);
       c.image_rate_set = ok;
@@ -225,7 +211,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     error = std::string("missing key '") + missing + "'";
     return false;
   }
-  if (!c.camera.empty() && platform::camera::is_live_source(c.camera) && !(c.camera_latency_ms > 0.0)) {
+  if (!c.camera.empty() && platform::camera::is_live_source(c.camera) && c.assembler.camera_latency_us == 0) {
     // OpenCV gives neither the exposure time nor the driver's timestamp flags.
     error = "camera_latency_ms: required (> 0) with a live camera (camera = " + c.camera +
             "): its frames are stamped when read, after the exposure; give a bound in ms on the "
@@ -279,7 +265,7 @@ pipeline::ImageRateInput image_rate_inputs(const NodeConfig& c, const camera::Ca
   // Unknown before check_injective(): no bound then.
   in.x_max = cam.domain_half_width > 0.0 ? cam.domain_half_width : kInf;
   in.y_max = in.x_max;
-  in.angular_rate_rps = c.max_angular_rate_rps;
+  in.angular_rate_rps = c.assembler.max_angular_rate_rps;
   // The optical centre -Rc^-1 t also moves by the rotation of its lever arm (Rc is
   // orthonormal only to the validate() tolerance: its exact inverse, enclosed).
   std::array<Interval, 9> ri;
@@ -288,10 +274,10 @@ pipeline::ImageRateInput image_rate_inputs(const NodeConfig& c, const camera::Ca
   for (std::size_t i = 0; i < 3; ++i)
     t2 += sqr(ri[3 * i] * Interval(c.camera_translation[0]) + ri[3 * i + 1] * Interval(c.camera_translation[1]) +
               ri[3 * i + 2] * Interval(c.camera_translation[2]));
-  in.speed_mps = (Interval(c.max_speed_mps) + Interval(c.max_angular_rate_rps) * sqrt(t2)).ub();
+  in.speed_mps = (Interval(c.assembler.max_speed_mps) + Interval(c.assembler.max_angular_rate_rps) * sqrt(t2)).ub();
   in.min_depth_m = c.min_landmark_depth_m;
-  // The assembler uses points up to max_age_us (the truncated value below).
-  in.max_age_s = rnd::next_up(static_cast<double>(static_cast<std::uint64_t>(c.max_age_ms * 1000.0)) * 1e-6);
+  // The assembler uses points up to max_age_us.
+  in.max_age_s = rnd::next_up(static_cast<double>(c.assembler.max_age_us) * 1e-6);
   return in;
 }
 
@@ -314,14 +300,8 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   scene.solver.epsilon_m = c.epsilon_m;
   scene.solver.epsilon_yaw_rad = c.epsilon_yaw_rad;
   scene.solver.deadline_us = c.deadline_us();
-  a = pipeline::AssemblerConfig{};
-  a.base_node = c.base_node;
-  a.max_age_us = static_cast<std::uint64_t>(c.max_age_ms * 1000.0);
-  a.max_latency_us = static_cast<std::uint64_t>(std::ceil(c.max_latency_ms * 1000.0));  // a bound: up
-  a.camera_latency_us = static_cast<std::uint64_t>(std::ceil(c.camera_latency_ms * 1000.0));  // a bound: up
-  a.max_speed_mps = c.max_speed_mps;
-  a.max_vertical_speed_mps = c.max_vertical_speed_mps;
-  a.max_angular_rate_rps = c.max_angular_rate_rps;
+  a = c.assembler;
+  a.n_robots = 0;
   if (c.image_rate_set) {
     a.image_rate_px_per_s = c.image_rate_px_s;
   } else {
@@ -331,13 +311,10 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   auto add = [&](std::int32_t id, std::uint32_t node) {
     if (scene.add_robot(id, prior) < 0) return false;
     pipeline::RobotSensorConfig& r = a.robots[a.n_robots++];
+    r = c.sensors;
     r.robot_id = id;
     r.uwb_node = node;
     r.prior = prior;
-    r.attitude_bound_rad = c.attitude_bound_rad;
-    r.altitude_kind = c.altitude;
-    r.altitude_bound_m = c.altitude_bound_m;
-    r.range_bound_m = c.range_bound_m;
     return true;
   };
   a.self_index = 0;

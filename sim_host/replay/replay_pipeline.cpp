@@ -8,6 +8,7 @@
 #include <iterator>
 #include <numbers>
 
+#include "boundloc/platform/assembler_keys.hpp"
 #include "boundloc/sim/problem_json.hpp"
 
 namespace boundloc::replay {
@@ -42,6 +43,35 @@ nlohmann::json source_json(const hal::SourceId& s) {
 
 }  // namespace
 
+namespace {
+/// The text of a JSON scalar for set_assembler_key(): numbers as written by the JSON
+/// writer (shortest round trip), true/false as 1/0, strings as they are; false otherwise.
+bool scalar_text(const nlohmann::json& v, std::string& out) {
+  if (v.is_boolean()) out = v.get<bool>() ? "1" : "0";
+  else if (v.is_string()) out = v.get<std::string>();
+  else if (v.is_number()) out = v.dump();
+  else return false;
+  return true;
+}
+
+/// Sets the assembler key `key` of the JSON entry `where` (robot keys into robot).
+bool set_key(const std::string& where, const std::string& key, const nlohmann::json& v, pipeline::AssemblerConfig& cfg,
+             pipeline::RobotSensorConfig& robot, std::string& err) {
+  std::string text, e;
+  if (!scalar_text(v, text)) {
+    err = where + key + ": expected a number, true/false or a name";
+    return false;
+  }
+  switch (platform::set_assembler_key(key, text, cfg, robot, e)) {
+    case platform::KeyStatus::Ok: return true;
+    case platform::KeyStatus::Bad: err = where + e; return false;
+    case platform::KeyStatus::Unknown: break;
+  }
+  err = where + key + ": unknown key";
+  return false;
+}
+}  // namespace
+
 bool parse_assembler_config(const std::string& text, const Problem& scene, pipeline::AssemblerConfig& cfg,
                             std::uint64_t& epoch_period_us, std::string& err) {
   nlohmann::json j;
@@ -52,15 +82,18 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
     return false;
   }
   try {
+    if (!j.is_object()) {
+      err = "assembler: expected a JSON object";
+      return false;
+    }
     cfg = pipeline::AssemblerConfig{};
+    pipeline::RobotSensorConfig all;  // robot keys given at the top level: every robot's
     const int self = j.at("self_robot").get<int>();
-    cfg.base_node = j.value("base_node", 0u);
     epoch_period_us = static_cast<std::uint64_t>(j.value("epoch_period_ms", 100.0) * 1000.0);
-    cfg.max_age_us = static_cast<std::uint64_t>(j.value("max_age_ms", 200.0) * 1000.0);
-    cfg.max_latency_us = static_cast<std::uint64_t>(j.value("max_latency_ms", 5.0) * 1000.0);
-    cfg.max_speed_mps = j.value("max_speed_mps", 2.0);
-    cfg.max_vertical_speed_mps = j.value("max_vertical_speed_mps", 1.0);
-    cfg.max_angular_rate_rps = j.value("max_angular_rate_rps", 1.0);
+    for (const auto& [key, v] : j.items())
+      if (key != "self_robot" && key != "epoch_period_ms" && key != "robots" &&
+          !set_key("assembler.", key, v, cfg, all, err))
+        return false;
     const auto& robots = j.at("robots");
     if (!robots.is_array() || robots.empty() || robots.size() > kMaxRobots) {
       err = "assembler.robots: 1.." + std::to_string(kMaxRobots) + " entries expected";
@@ -69,6 +102,7 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
     bool found_self = false;
     for (const auto& r : robots) {
       pipeline::RobotSensorConfig& rc = cfg.robots[cfg.n_robots];
+      rc = all;
       rc.robot_id = r.at("id").get<int>();
       rc.uwb_node = r.value("uwb_node", static_cast<unsigned>(rc.robot_id));
       const std::int32_t k = scene.find_robot(rc.robot_id);
@@ -77,21 +111,14 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
         return false;
       }
       rc.prior = scene.robots[static_cast<std::size_t>(k)].prior;
-      rc.attitude_bound_rad = r.value("attitude_bound_rad", rc.attitude_bound_rad);
-      rc.use_yaw = r.value("use_yaw", false);
-      rc.yaw_bound_rad = r.value("yaw_bound_rad", rc.yaw_bound_rad);
-      const std::string alt = r.value("altitude", std::string("range_down"));
-      if (alt == "range_down") rc.altitude_kind = hal::AltitudeKind::RangeDown;
-      else if (alt == "local_up") rc.altitude_kind = hal::AltitudeKind::LocalUp;
-      else if (alt == "relative") rc.altitude_kind = hal::AltitudeKind::Relative;
-      else if (alt == "ground_clearance") rc.altitude_kind = hal::AltitudeKind::GroundClearance;
-      else {
-        err = "assembler.robots[].altitude: unknown kind '" + alt + "'";
-        return false;
+      for (const auto& [key, v] : r.items()) {
+        if (key == "id" || key == "uwb_node") continue;
+        if (platform::assembler_key_scope(key) == platform::KeyScope::Team) {
+          err = "assembler.robots[]." + key + ": a team key (give it at the top level)";
+          return false;
+        }
+        if (!set_key("assembler.robots[].", key, v, cfg, rc, err)) return false;
       }
-      rc.altitude_bound_m = r.value("altitude_bound_m", rc.altitude_bound_m);
-      rc.altitude_offset_m = r.value("altitude_offset_m", 0.0);
-      rc.range_bound_m = r.value("range_bound_m", rc.range_bound_m);
       if (rc.robot_id == self) {
         cfg.self_index = cfg.n_robots;
         found_self = true;

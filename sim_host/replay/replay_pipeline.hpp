@@ -6,15 +6,15 @@
 /// epoch. Reusable: other tools (onboard node replay, solver runs) derive from
 /// PipelineObserver and override on_problem().
 ///
-/// The "assembler" configuration entry (JSON):
+/// The "assembler" configuration entry (JSON): the replay's own keys self_robot (required),
+/// epoch_period_ms [100] and robots (1..kMaxRobots entries, each with id (required) and
+/// uwb_node [id]), plus the assembler keys of boundloc/platform/assembler_keys.hpp (the
+/// node's, with the same reading and defaults): team keys at the top level, robot keys in
+/// a robot's entry or at the top level for every robot. Unknown keys are errors.
 /// ```
 /// {"self_robot": 1, "base_node": 0, "epoch_period_ms": 100, "max_age_ms": 200,
-///  "max_latency_ms": 5, "max_speed_mps": 2, "max_vertical_speed_mps": 1,
-///  "max_angular_rate_rps": 1,
-///  "robots": [{"id": 1, "uwb_node": 1, "attitude_bound_rad": 0.02, "use_yaw": false,
-///              "yaw_bound_rad": 0.2, "altitude": "range_down" | "local_up" | "relative" |
-///              "ground_clearance", "altitude_bound_m": 0.05, "altitude_offset_m": 0,
-///              "range_bound_m": 0.1}]}
+///  "max_latency_ms": 5, "max_speed_mps": 2,
+///  "robots": [{"id": 1, "uwb_node": 1, "altitude": "range_down", "range_bound_m": 0.1}]}
 /// ```
 /// Robot priors come from the scene's robots (same ids).
 ///

@@ -57,8 +57,8 @@ TEST(NodeConfig, BaseBoxAndBoundsAreOutward) {
   EXPECT_EQ(c.base_position_box[2].lb(), 0.5);
   EXPECT_EQ(c.base_position_box[2].ub(), 0.5);
   // and bounds are rounded to their safe side: upper bounds up, the minimum depth down
-  EXPECT_EQ(c.range_bound_m, rnd::next_up(0.3));
-  EXPECT_EQ(c.attitude_bound_rad, rnd::next_up(0.3));
+  EXPECT_EQ(c.sensors.range_bound_m, rnd::next_up(0.3));
+  EXPECT_EQ(c.sensors.attitude_bound_rad, rnd::next_up(0.3));
   EXPECT_EQ(c.min_landmark_depth_m, rnd::next_down(0.1));
   // WHEN the scene is built, the base box is base +- bound in interval arithmetic
   const camera::CameraModel cam = node::fallback_camera();  // VGA pinhole, 500 px

@@ -107,7 +107,7 @@ TEST(NodeImageRate, UncheckedCameraGivesNoBound) {
 
 TEST(NodeCameraLatency, KeyDefaultsToZeroAndIsChecked) {
   const auto l = load("");
-  EXPECT_EQ(l->cfg.camera_latency_ms, 0.0);  // the bundled flight: frame times are exposures
+  EXPECT_EQ(l->cfg.assembler.camera_latency_us, 0u);  // the bundled flight: frame times are exposures
   auto scene = std::make_unique<Problem>();
   auto a = std::make_unique<pipeline::AssemblerConfig>();
   std::string e;
@@ -169,8 +169,8 @@ TEST(NodeImageRate, LeverArmUsesTheInverseOfANearOrthonormalRotation) {
   c.camera_rotation = {0, -1, 0, 0, 0, -1, 1, 0, 0};
   for (double& v : c.camera_rotation) v *= 1.0 - 3e-7;
   c.camera_translation = {0.1, 0.0, 0.0};
-  c.max_speed_mps = 0.0;
-  c.max_angular_rate_rps = 1.0;
+  c.assembler.max_speed_mps = 0.0;
+  c.assembler.max_angular_rate_rps = 1.0;
   EXPECT_GE(image_rate_inputs(c, l->cam).speed_mps, 0.1 / (1.0 - 3e-7));
 }
 

@@ -10,13 +10,17 @@
 /// starts a comment, numbers separated by blanks. Numbers are decimals read outward
 /// (formats/problem-v1.md, decimals): prior bounds lo down / hi up, base_position as
 /// its enclosure, error bounds, speeds, rates and latencies up, min_landmark_depth_m
-/// down; the other settings to nearest. Keys (defaults in brackets):
+/// down; the other settings to nearest. The assembler's keys (base_node, max_age_ms,
+/// max_latency_ms, camera_latency_ms, max_speed_mps, max_vertical_speed_mps,
+/// max_angular_rate_rps, and for every robot of the team attitude_bound_rad, use_yaw,
+/// yaw_bound_rad, altitude, altitude_bound_m, altitude_offset_m, range_bound_m) are
+/// read by set_assembler_key() and documented, with their defaults, in
+/// boundloc/platform/assembler_keys.hpp; the node's own keys (defaults in brackets):
 ///
 ///     boundloc-node 1
 ///     robot_id = 1                 # this robot's id
 ///     uwb_node = 1                 # its UWB node id [robot_id]
 ///     teammate = 2 2               # id uwb_node (one line per teammate)
-///     base_node = 0                # UWB node id of the base station [0]
 ///     base_position = x y z        # base antenna in W (m)
 ///     base_bound_m = 0.01          # per-axis survey bound of the base [0]
 ///     uwb_port = /dev/ttyUSB0 921600        # LinkTrack (nlink) port and baud
@@ -35,27 +39,22 @@
 ///                                  # rendered frames); >= 1.5 (1.0 with refine_edges). Measure
 ///                                  # yours: boundloc-corner-accuracy (integration guide, 10)
 ///     refine_edges = 0             # [0]
-///     range_bound_m = 0.05   attitude_bound_rad = 0.01   altitude_bound_m = 0.03
-///     altitude = local_up | relative | ground_clearance | range_down  [local_up]
 ///     prior = xlo xhi ylo yhi zlo zhi rolllo rollhi pitchlo pitchhi yawlo yawhi  (all robots)
-///     max_speed_mps = 1   max_vertical_speed_mps = 0.5   max_angular_rate_rps = 0.5
-///                                  # max_angular_rate_rps bounds the body rate's norm; roll
-///                                  # and yaw are widened by it / cos(pitch) (Euler rates)
-///     max_age_ms = 150   max_latency_ms = 30
-///     camera_latency_ms = 0        # the exposure of a frame stamped t lies in [t - this, t]:
-///                                  # required (> 0) for a live camera (V4L2 frames are stamped
-///                                  # when read, after the exposure: the node refuses to start
-///                                  # without it); 0 for replayed/aligned frames [0]. Like
-///                                  # max_latency_ms it must be the same on every robot of the
-///                                  # team (it also sizes the windows of teammates' samples)
 ///     min_landmark_depth_m = 0.3   # camera depth of any landmark in view at a frame time [0.3]
 ///     image_rate_px_s = 900        # bound on the undistorted pixel speed of a landmark in view
 ///                                  # (own and teammates' cameras), px/s [derived, see build_scene]
-///     frame_period_ms = 200        # camera frame period; one epoch per frame
+///     frame_period_ms = 200        # camera frame period; one epoch per frame [200]
 ///     budget_fraction = 0.5        # solver deadline = fraction x frame period [0.5]
 ///     epsilon_m = 0.05   epsilon_yaw_rad = 0.02
 ///     heading_offset_rad = 0       # yaw_W = h0 - yaw_NED
 ///     log = path | -               # epoch log (JSON lines) [-: stdout]
+///
+/// camera_latency_ms (the exposure of a frame stamped t lies in [t - this, t]) is required
+/// (> 0) for a live camera: V4L2 frames are stamped when read, after the exposure, and the
+/// node refuses to start without it; 0 for replayed/aligned frames. Like max_latency_ms it
+/// must be the same on every robot of the team (it also sizes the windows of teammates'
+/// samples). max_angular_rate_rps bounds the body rate's norm; roll and yaw are widened
+/// by it / cos(pitch) (Euler rates).
 ///
 /// Unknown keys, missing required keys (robot_id, base_position, uwb_port,
 /// autopilot_port, calibration, landmarks, prior) and unparsable values are
@@ -93,7 +92,6 @@ struct NodeConfig {
   std::uint32_t uwb_node = 0;
   bool uwb_node_set = false;
   std::vector<Teammate> teammates;
-  std::uint32_t base_node = 0;
   std::array<double, 3> base_position{};
   std::array<Interval, 3> base_position_box{};  ///< base_position's decimals read outward
   bool base_set = false;
@@ -105,13 +103,14 @@ struct NodeConfig {
   std::array<double, 3> camera_translation{};
   double pixel_bound_px = 1.5;
   bool refine_edges = false;
-  double range_bound_m = 0.05, attitude_bound_rad = 0.01, altitude_bound_m = 0.03;
-  hal::AltitudeKind altitude = hal::AltitudeKind::LocalUp;
   std::array<double, 12> prior{};
   bool prior_set = false;
-  double max_speed_mps = 1.0, max_vertical_speed_mps = 0.5, max_angular_rate_rps = 0.5;
-  double max_age_ms = 150, max_latency_ms = 30;
-  double camera_latency_ms = 0;  ///< frame exposure in [t_frame - this, t_frame]
+  /// The assembler's team keys (boundloc/platform/assembler_keys.hpp); robots, n_robots,
+  /// self_index and image_rate_px_per_s are set by build_scene().
+  pipeline::AssemblerConfig assembler;
+  /// The assembler's robot keys, applied to every robot of the team (identity and prior
+  /// are set by build_scene()).
+  pipeline::RobotSensorConfig sensors;
   double min_landmark_depth_m = 0.3;
   bool image_rate_set = false;   ///< image_rate_px_s given: used instead of the derived bound
   double image_rate_px_s = 0.0;
@@ -139,6 +138,8 @@ bool scene_landmarks(const camera::LandmarkMap& map, Problem& scene, std::string
 /// The image rate bound is image_rate_px_s when given, else derived by
 /// image_rate_bound() (see image_rate_inputs()); 0 (image points used only at their
 /// frame time) when no bound exists, e.g. for 1 m/s over 150 ms at 0.3 m depth.
+/// The assembler configuration is cfg.assembler with one RobotSensorConfig per robot
+/// (cfg.sensors with the robot's id, UWB node and the prior).
 bool build_scene(const NodeConfig& cfg, const camera::CameraModel& cam, const camera::LandmarkMap& map, Problem& scene,
                  pipeline::AssemblerConfig& acfg, std::string& error);
 
@@ -146,7 +147,7 @@ bool build_scene(const NodeConfig& cfg, const camera::CameraModel& cam, const ca
 /// |x|, |y| <= cam.domain_half_width (undistort_box keeps every undistorted point in that
 /// square; infinite, so no bound, before check_injective()); the angular rate bound; the speed of
 /// the optical centre, max_speed_mps + max_angular_rate_rps |camera_translation|;
-/// min_landmark_depth_m; and max_age_ms. It bounds this robot's camera: give
+/// min_landmark_depth_m; and max_age_us. It bounds this robot's camera: give
 /// image_rate_px_s when teammates' image points come from cameras that move faster.
 pipeline::ImageRateInput image_rate_inputs(const NodeConfig& cfg, const camera::CameraModel& cam);
 
