@@ -4,7 +4,6 @@
 #include <fstream>
 #include <map>
 #include <random>
-#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -82,17 +81,7 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
   const std::array<double, 3> base = anchors.at(0);
 
   // The node's files (texts kept in the recording too).
-  const std::string tmp = (std::filesystem::temp_directory_path() / ("boundloc-flight-" + std::to_string(::getpid()))).string();
-  std::filesystem::create_directories(tmp);
-  if (!platform::camera::save_calibration(tmp + "/calibration.yaml", cam, err)) return false;
-  std::string calib_text;
-  {
-    std::ifstream f(tmp + "/calibration.yaml");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    calib_text = ss.str();
-  }
-  std::filesystem::remove_all(tmp);
+  const std::string calib_text = platform::camera::format_calibration(cam);
   const std::string map_text =
       "# MILUV arena wall tags (constellation 0, ../shared/data/miluv-config, MIT licence), 0.16 m tags\n" +
       sim::format_landmark_map(map);

@@ -2,11 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <memory>
-#include <sstream>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -146,20 +143,20 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     err = mcap_path + ": no boundloc.flight metadata (node_config, calibration, landmarks)";
     return false;
   }
-  // The node's own loaders read files: put the recorded texts in a private folder.
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("boundloc-flight-replay-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "calibration.yaml") << md->entries.at("calibration");
-  std::ofstream(dir / "landmarks.txt") << (opt.landmarks_text.empty() ? md->entries.at("landmarks") : opt.landmarks_text);
+  // The recorded texts, read in memory (the config's file paths are not used).
   node::NodeConfig cfg;
   auto cam = std::make_unique<camera::CameraModel>();
   auto map = std::make_unique<camera::LandmarkMap>();
-  const bool ok = node::parse_node_config(md->entries.at("node_config"), dir.string(), cfg, err) &&
-                  platform::camera::load_calibration(cfg.calibration, *cam, err) &&
-                  platform::camera::load_landmark_map(cfg.landmarks, *map, err);
-  std::filesystem::remove_all(dir);
-  if (!ok) return false;
+  if (!node::parse_node_config(md->entries.at("node_config"), "", cfg, err) ||
+      !platform::camera::parse_calibration(md->entries.at("calibration"), mcap_path + " calibration", *cam, err))
+    return false;
+  camera::MapParseError pe;
+  if (!camera::parse_landmark_map(opt.landmarks_text.empty() ? md->entries.at("landmarks") : opt.landmarks_text, *map,
+                                  pe)) {
+    err = mcap_path + " landmarks" + (pe.line != 0 ? " line " + std::to_string(pe.line) : std::string()) + ": " +
+          std::string(camera::map_error_text(pe.error));
+    return false;
+  }
   auto nd = std::make_unique<node::Node>(cfg, *cam, *map);
   if (!nd->setup(err) || !nd->enable_camera(err)) return false;
   const Problem& scene = nd->scene();
