@@ -85,7 +85,6 @@ class Node {
   [[nodiscard]] const Problem& scene() const noexcept { return *scene_; }
   [[nodiscard]] const pipeline::AssemblerConfig& assembler_config() const noexcept { return *acfg_; }
   [[nodiscard]] const camera::LandmarkMap& map() const noexcept { return *map_; }
-  [[nodiscard]] pipeline::EpochAssembler& assembler() noexcept { return *assembler_; }
 
   /// One epoch at t_us (FramePipeline::epoch): image may be null; deadline_us 0 = none.
   void epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clock, std::uint64_t deadline_us,
