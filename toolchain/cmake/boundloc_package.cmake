@@ -85,8 +85,10 @@ if(TARGET boundloc_platform)
   if(NOT _camera_exported)
     set(_exclude_camera PATTERN camera EXCLUDE)
   endif()
+  # platform/node/: the onboard node's loop, whose library (boundloc_node) is not exported.
   install(DIRECTORY ${boundloc_SOURCE_DIR}/platform/include/boundloc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-    COMPONENT boundloc_development FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" ${_exclude_camera})
+    COMPONENT boundloc_development FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" ${_exclude_camera}
+    PATTERN node EXCLUDE)
 endif()
 
 install(TARGETS ${_boundloc_targets} EXPORT boundlocTargets

@@ -35,8 +35,13 @@ struct NodePorts {
 
 /// What Node::run() did.
 struct NodeStats {
-  long epochs = 0, guaranteed = 0, empty = 0, frames = 0, bad_frames = 0;
-  std::uint64_t uwb_samples = 0, autopilot_samples = 0;
+  long epochs = 0;      ///< epochs run
+  long guaranteed = 0;  ///< epochs with a domain (neither infeasible nor an invalid problem)
+  long empty = 0;       ///< epochs proved empty (some bound violated) or invalid
+  long frames = 0;      ///< camera frames read
+  long bad_frames = 0;  ///< camera frames that could not be read
+  std::uint64_t uwb_samples = 0;        ///< ranges decoded from the UWB port
+  std::uint64_t autopilot_samples = 0;  ///< attitude and altitude samples decoded from the autopilot port
   std::uint64_t coop_messages = 0;  ///< teammates' messages (own echoes not counted)
   std::uint64_t rx_dropped = 0;     ///< received chunks dropped: the receive ring was full
   std::uint64_t tx_dropped = 0;     ///< frames not sent: the send ring was full
@@ -50,13 +55,17 @@ camera::CameraModel fallback_camera() noexcept;
 /// and returns false (run without the camera): cam is then fallback_camera(), map empty.
 bool load_camera_files(const NodeConfig& cfg, camera::CameraModel& cam, camera::LandmarkMap& map, std::FILE* diag);
 
+/// The onboard node: one robot's scene, epoch assembler and frame pipeline, and its loop.
 class Node {
  public:
-  /// Receive ring: chunks of at most kRxChunkBytes (one read), kRxChunks of them.
-  static constexpr std::size_t kRxChunkBytes = 1024, kRxChunks = 1024;
-  /// Send ring: one encoded frame per chunk.
+  /// Receive ring: chunks of at most kRxChunkBytes (one read).
+  static constexpr std::size_t kRxChunkBytes = 1024;
+  /// Receive ring: number of reads that may wait for the loop to decode them (then chunks are dropped, counted).
+  static constexpr std::size_t kRxChunks = 1024;
+  /// Send ring: one encoded frame (VISION_POSITION_ESTIMATE or cooperative message) per chunk.
   static constexpr std::size_t kTxChunkBytes = codec::kCoopMaxFrame > codec::kMavMaxFrame ? codec::kCoopMaxFrame
                                                                                           : codec::kMavMaxFrame;
+  /// Send ring: number of frames waiting for the reader thread (two per epoch).
   static constexpr std::size_t kTxChunks = 64;
   static constexpr std::uint32_t kReadTimeoutMs = 1;   ///< per port and reader pass
   static constexpr std::uint32_t kWriteTimeoutMs = 5;  ///< per frame sent
@@ -81,9 +90,13 @@ class Node {
 
   /// The one entry of samples into the assembler (after setup()).
   [[nodiscard]] pipeline::AssemblerSink& sink() noexcept { return *sink_; }
+  /// The configuration it was built from.
   [[nodiscard]] const NodeConfig& config() const noexcept { return cfg_; }
+  /// The Problem template (after setup()).
   [[nodiscard]] const Problem& scene() const noexcept { return *scene_; }
+  /// The assembler's configuration (after setup()).
   [[nodiscard]] const pipeline::AssemblerConfig& assembler_config() const noexcept { return *acfg_; }
+  /// The landmark map.
   [[nodiscard]] const camera::LandmarkMap& map() const noexcept { return *map_; }
 
   /// One epoch at t_us (FramePipeline::epoch): image may be null; deadline_us 0 = none.
