@@ -2,17 +2,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <memory>
-#include <sstream>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "boundloc/node/frame_pipeline.hpp"
 #include "boundloc/node/node.hpp"
+#include "boundloc/platform/node/node.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/platform/posix_clock.hpp"
 #include "flight.hpp"
@@ -27,13 +25,11 @@ namespace {
 
 class FlightObserver final : public replay::ReplayObserver {
  public:
-  FlightObserver(pipeline::EpochAssembler& a, node::FramePipeline& p, const node::NodeConfig& c, bool deadline,
-                 std::FILE* out)
-      : asm_(a), pipe_(p), cfg_(c), deadline_(deadline), out_(out) {}
-  void on_attitude(const hal::AttitudeSample& s) noexcept override { asm_.on_attitude(s); }
-  void on_altitude(const hal::AltitudeSample& s) noexcept override { asm_.on_altitude(s); }
-  void on_range(const hal::RangeSample& s) noexcept override { asm_.on_range(s); }
-  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override { asm_.on_coop(m, t); }
+  FlightObserver(node::Node& n, bool deadline, std::FILE* out) : node_(n), cfg_(n.config()), deadline_(deadline), out_(out) {}
+  void on_attitude(const hal::AttitudeSample& s) noexcept override { node_.sink().on_attitude(s); }
+  void on_altitude(const hal::AltitudeSample& s) noexcept override { node_.sink().on_altitude(s); }
+  void on_range(const hal::RangeSample& s) noexcept override { node_.sink().on_range(s); }
+  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override { node_.sink().on_coop(m, t); }
   void on_truth(std::uint64_t t_us, const std::string& json) override {
     ++sum.truth_samples;
     truth_t_ = t_us;
@@ -57,7 +53,7 @@ class FlightObserver final : public replay::ReplayObserver {
       if (img_err.empty()) img_err = "frame does not decode";
     }
     node::EpochReport rep;
-    pipe_.epoch(t_us, img.empty() ? nullptr : &img, clock_, deadline_ ? cfg_.deadline_us() : 0, rep);
+    node_.epoch(t_us, img.empty() ? nullptr : &img, clock_, deadline_ ? cfg_.deadline_us() : 0, rep);
     if (!img_err.empty()) rep.image_error = img_err;
     ++sum.epochs;
     if (rep.have_image) ++sum.with_image;
@@ -122,8 +118,7 @@ class FlightObserver final : public replay::ReplayObserver {
   std::vector<EpochRecord> epochs;
 
  private:
-  pipeline::EpochAssembler& asm_;
-  node::FramePipeline& pipe_;
+  node::Node& node_;
   const node::NodeConfig& cfg_;
   bool deadline_;
   std::FILE* out_;
@@ -148,26 +143,24 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     err = mcap_path + ": no boundloc.flight metadata (node_config, calibration, landmarks)";
     return false;
   }
-  // The node's own loaders read files: put the recorded texts in a private folder.
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("boundloc-flight-replay-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "calibration.yaml") << md->entries.at("calibration");
-  std::ofstream(dir / "landmarks.txt") << (opt.landmarks_text.empty() ? md->entries.at("landmarks") : opt.landmarks_text);
+  // The recorded texts, read in memory (the config's file paths are not used).
   node::NodeConfig cfg;
   auto cam = std::make_unique<camera::CameraModel>();
   auto map = std::make_unique<camera::LandmarkMap>();
-  const bool ok = node::parse_node_config(md->entries.at("node_config"), dir.string(), cfg, err) &&
-                  platform::camera::load_calibration(cfg.calibration, *cam, err) &&
-                  platform::camera::load_landmark_map(cfg.landmarks, *map, err);
-  std::filesystem::remove_all(dir);
-  if (!ok) return false;
-  auto scene = std::make_unique<Problem>();
-  auto acfg = std::make_unique<pipeline::AssemblerConfig>();
-  if (!node::build_scene(cfg, *cam, *map, *scene, *acfg, err)) return false;
-  auto assembler = std::make_unique<pipeline::EpochAssembler>(*acfg, *scene);
-  node::FramePipeline pipe(*assembler, *cam, *map);
-  if (!pipe.init(cfg.pixel_bound_px, cfg.refine_edges, err)) return false;
+  if (!node::parse_node_config(md->entries.at("node_config"), "", cfg, err) ||
+      !platform::camera::parse_calibration(md->entries.at("calibration"), mcap_path + " calibration", *cam, err))
+    return false;
+  camera::MapParseError pe;
+  if (!camera::parse_landmark_map(opt.landmarks_text.empty() ? md->entries.at("landmarks") : opt.landmarks_text, *map,
+                                  pe)) {
+    err = mcap_path + " landmarks" + (pe.line != 0 ? " line " + std::to_string(pe.line) : std::string()) + ": " +
+          std::string(camera::map_error_text(pe.error));
+    return false;
+  }
+  auto nd = std::make_unique<node::Node>(cfg, *cam, *map);
+  if (!nd->setup(err) || !nd->enable_camera(err)) return false;
+  const Problem& scene = nd->scene();
+  const pipeline::AssemblerConfig& acfg = nd->assembler_config();
   std::FILE* f = nullptr;
   if (!opt.quiet) {
     f = opt.epochs_path.empty() ? stdout : std::fopen(opt.epochs_path.c_str(), "w");
@@ -176,7 +169,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
       return false;
     }
   }
-  FlightObserver obs(*assembler, pipe, cfg, opt.use_deadline, f);
+  FlightObserver obs(*nd, opt.use_deadline, f);
   replay::Replayer r;
   if (!r.load(rec, err)) return false;
   replay::ReplayOptions ro;
@@ -193,9 +186,9 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     out.device_lines.push_back(b);
   }
   // Per-robot figures.
-  for (std::size_t i = 0; i < acfg->n_robots; ++i) {
+  for (std::size_t i = 0; i < acfg.n_robots; ++i) {
     RobotSummary rs;
-    rs.id = acfg->robots[i].robot_id;
+    rs.id = acfg.robots[i].robot_id;
     std::size_t n_nonempty = 0;
     for (const auto& e : obs.epochs) {
       for (const auto& x : e.robots) {
@@ -227,11 +220,11 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
   }
   if (!opt.svg_path.empty()) {
     FigureScene fs;
-    for (const auto& t : map->tags()) fs.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
-    fs.base_x = scene->base_p_w[0].mid(), fs.base_y = scene->base_p_w[1].mid();
-    for (std::size_t i = 0; i < scene->n_robots; ++i)
+    for (const auto& t : nd->map().tags()) fs.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
+    fs.base_x = scene.base_p_w[0].mid(), fs.base_y = scene.base_p_w[1].mid();
+    for (std::size_t i = 0; i < scene.n_robots; ++i)
       for (std::size_t k = 0; k < 2; ++k) {
-        const Interval& p = scene->robots[i].prior[k];
+        const Interval& p = scene.robots[i].prior[k];
         fs.arena[k][0] = i == 0 ? p.lb() : std::min(fs.arena[k][0], p.lb());
         fs.arena[k][1] = i == 0 ? p.ub() : std::max(fs.arena[k][1], p.ub());
       }
