@@ -12,5 +12,6 @@ target_link_libraries(boundloc_platform PUBLIC boundloc::core PRIVATE $<BUILD_IN
 # Subfolders, listed (tests/rules/check_cmake_folders.py fails on one left out).
 add_subdirectory(camera)
 add_subdirectory(cli)
+add_subdirectory(config)
 add_subdirectory(node)
 add_subdirectory(serial)
