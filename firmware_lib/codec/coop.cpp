@@ -13,10 +13,15 @@ namespace {
 constexpr std::uint8_t kFlagAttitude = 0x01, kFlagAltitude = 0x02, kFlagBaseRange = 0x04;
 constexpr double kTwoPi = 6.283185307179586;
 
-std::size_t body_len(std::uint8_t flags, std::size_t n_img, std::size_t n_rng) noexcept {
+std::size_t body_len(std::uint8_t flags, std::size_t n_img, std::size_t n_rng, std::size_t n_echo) noexcept {
   return kCoopHeaderLen - 8 + ((flags & kFlagAttitude) ? 28 : 0) + ((flags & kFlagAltitude) ? 12 : 0) +
-         ((flags & kFlagBaseRange) ? 12 : 0) + 22 * n_img + 13 * n_rng;
+         ((flags & kFlagBaseRange) ? 12 : 0) + 22 * n_img + 13 * n_rng + 19 * n_echo;
 }
+// Version 1: a 20-byte header, no echoes; only its length and checksum are checked.
+constexpr std::uint8_t kVersion1 = 1;
+constexpr std::size_t kV1HeaderLen = 20;
+constexpr std::size_t kV1MaxFrame = kV1HeaderLen + 28 + 12 + 12 + 22 * kCoopMaxImagePoints + 13 * kCoopMaxRanges + 2;
+static_assert(kV1MaxFrame <= kCoopMaxFrame, "a version-1 frame fits the scanner");
 
 float round_down(double x) noexcept {
   float f = static_cast<float>(x);
@@ -48,7 +53,7 @@ bool get_interval(const std::uint8_t*& p, Interval& out) noexcept {
 }  // namespace
 
 std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept {
-  if (m.n_image_points > kCoopMaxImagePoints || m.n_ranges > kCoopMaxRanges) return 0;
+  if (m.n_image_points > kCoopMaxImagePoints || m.n_ranges > kCoopMaxRanges || m.n_echoes > kCoopMaxEchoes) return 0;
   const std::uint8_t flags = static_cast<std::uint8_t>((m.has_attitude ? kFlagAttitude : 0) |
                                                        (m.has_altitude ? kFlagAltitude : 0) |
                                                        (m.has_base_range ? kFlagBaseRange : 0));
@@ -59,7 +64,7 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
     if (!valid(m.image_points[k].u_px) || !valid(m.image_points[k].v_px)) return 0;
   for (std::size_t k = 0; k < m.n_ranges; ++k)
     if (!valid(m.ranges[k].range_m)) return 0;
-  const std::size_t blen = body_len(flags, m.n_image_points, m.n_ranges);
+  const std::size_t blen = body_len(flags, m.n_image_points, m.n_ranges, m.n_echoes);
   const std::size_t total = 8 + blen + 2;
   if (out.size() < total) return 0;
   std::uint8_t* o = out.data();
@@ -73,7 +78,8 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
   o[16] = flags;
   o[17] = m.n_image_points;
   o[18] = m.n_ranges;
-  o[19] = 0;
+  o[19] = m.n_echoes;
+  wire::put_u64(&o[20], m.t_send_us);
   std::uint8_t* p = &o[kCoopHeaderLen];
   if (m.has_attitude) {
     p = put_interval(p, m.roll_rad);
@@ -107,6 +113,14 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
     wire::put_i32(p, r.dt_us);
     p += 4;
   }
+  for (std::size_t k = 0; k < m.n_echoes; ++k) {
+    const CoopEcho& e = m.echoes[k];
+    p[0] = e.robot_id;
+    wire::put_u16(p + 1, e.seq);
+    wire::put_u64(p + 3, e.t_send_us);
+    wire::put_u64(p + 11, e.t_rx_us);
+    p += 19;
+  }
   wire::put_u16(p, crc16(std::span<const std::uint8_t>(o + 2, 6 + blen)));
   return total;
 }
@@ -115,21 +129,30 @@ Verdict CoopDecoder::check(std::span<const std::uint8_t> buf) noexcept {
   if (buf.size() < 2) return Verdict::need_more();
   if (buf[1] != 0x0C) return Verdict::bad(DropReason::BadHeader);
   if (buf.size() < 3) return Verdict::need_more();
-  if (buf[2] != kCoopVersion) return Verdict::bad(DropReason::BadHeader);
+  if (buf[2] != kCoopVersion && buf[2] != kVersion1) return Verdict::bad(DropReason::BadHeader);
   if (buf.size() < 8) return Verdict::need_more();
   const std::size_t blen = wire::u16(&buf[6]);
   const std::size_t total = 8 + blen + 2;
-  if (blen < kCoopHeaderLen - 8 || total > kCoopMaxFrame) return Verdict::bad(DropReason::BadLength);
-  if (buf.size() < kCoopHeaderLen) return Verdict::need_more();
-  if (buf[17] > kCoopMaxImagePoints || buf[18] > kCoopMaxRanges || buf[16] > 0x07 ||
-      body_len(buf[16], buf[17], buf[18]) != blen)
-    return Verdict::bad(DropReason::BadLength);
+  if (buf[2] == kVersion1) {  // same length and checksum fields: checked whole, then skipped by on_frame()
+    if (blen < kV1HeaderLen - 8 || total > kV1MaxFrame) return Verdict::bad(DropReason::BadLength);
+  } else {
+    if (blen < kCoopHeaderLen - 8 || total > kCoopMaxFrame) return Verdict::bad(DropReason::BadLength);
+    if (buf.size() < kCoopHeaderLen) return Verdict::need_more();
+    if (buf[17] > kCoopMaxImagePoints || buf[18] > kCoopMaxRanges || buf[19] > kCoopMaxEchoes || buf[16] > 0x07 ||
+        body_len(buf[16], buf[17], buf[18], buf[19]) != blen)
+      return Verdict::bad(DropReason::BadLength);
+  }
   if (buf.size() < total) return Verdict::need_more();
   if (crc16(buf.subspan(2, 6 + blen)) != wire::u16(&buf[8 + blen])) return Verdict::bad(DropReason::BadChecksum);
   return Verdict::frame(total);
 }
 
 void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us, CoopSink& sink) noexcept {
+  if (f[2] == kVersion1) {  // its times are on an unknown clock: not used
+    ++old_versions_;
+    ++counters_.frames_ignored;
+    return;
+  }
   CoopMessage& m = msg_;
   m = CoopMessage{};
   m.robot_id = f[3];
@@ -138,6 +161,8 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
   const std::uint8_t flags = f[16];
   m.n_image_points = f[17];
   m.n_ranges = f[18];
+  m.n_echoes = f[19];
+  m.t_send_us = wire::u64(&f[20]);
   const std::uint8_t* p = &f[kCoopHeaderLen];
   bool ok = true;
   auto angle_ok = [](const Interval& i, double lim) noexcept { return i.lb() >= -lim && i.ub() <= lim; };
@@ -175,6 +200,14 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     ok = get_interval(p, r.range_m) && r.range_m.lb() >= 0.0;
     r.dt_us = wire::i32(p);
     p += 4;
+  }
+  for (std::size_t k = 0; ok && k < m.n_echoes; ++k) {
+    CoopEcho& e = m.echoes[k];
+    e.robot_id = p[0];
+    e.seq = wire::u16(p + 1);
+    e.t_send_us = wire::u64(p + 3);
+    e.t_rx_us = wire::u64(p + 11);
+    p += 19;
   }
   if (!ok) {  // structurally valid, checksum good, values impossible: reject whole
     ++counters_.bad_value;

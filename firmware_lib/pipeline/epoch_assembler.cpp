@@ -51,9 +51,12 @@ EulerDrift euler_drift(const Interval& pitch, double w_rps, double age_s) noexce
 
 }  // namespace
 
+static_assert(kMaxRobots - 1 <= codec::kCoopMaxEchoes, "a message echoes every teammate");
+
 EpochAssembler::EpochAssembler(const AssemblerConfig& cfg, const Problem& scene) noexcept : cfg_(cfg), scene_(scene) {
   scene_.n_robots = 0;
   scene_.n_inter_ranges = 0;
+  for (ClockOffset& c : clock_) c = ClockOffset(cfg.clock_drift_ppm);
 }
 
 int EpochAssembler::robot_of_node(std::uint32_t node) const noexcept {
@@ -166,35 +169,56 @@ void EpochAssembler::on_image_point(const hal::ImagePointSample& s) noexcept {
   add_image(state_[cfg_.self_index], s.landmark_id, s.u_px, s.v_px, s.t_sample_us, cfg_.camera_latency_us);
 }
 
-void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t) noexcept {
+void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us) noexcept {
   const int i = robot_of_id(m.robot_id);
   if (i < 0 || static_cast<std::size_t>(i) == cfg_.self_index) {
     ++counters_.unknown_robot;
     return;
   }
-  RobotState& st = state_[static_cast<std::size_t>(i)];
+  const std::size_t ti = static_cast<std::size_t>(i);
+  heard_[ti] = Heard{true, m.seq, m.t_send_us, t_rx_us};
+  ClockOffset& clock = clock_[ti];
+  const std::int32_t self_id = cfg_.robots[cfg_.self_index].robot_id;
+  for (std::size_t k = 0; k < m.n_echoes && k < codec::kCoopMaxEchoes; ++k) {
+    const codec::CoopEcho& e = m.echoes[k];
+    if (e.robot_id != self_id) continue;
+    switch (clock.add(ClockTransfer{e.t_send_us, e.t_rx_us, m.t_send_us, t_rx_us})) {
+      case ClockUpdate::Taken: ++counters_.clock_transfers; break;
+      case ClockUpdate::Rejected: ++counters_.clock_rejected; break;
+      case ClockUpdate::Reset: ++counters_.clock_transfers, ++counters_.clock_resets; break;
+    }
+    break;
+  }
+  RobotState& st = state_[ti];
   // dt is the earliest possible capture minus T (own_message()); the sender's window has
-  // the team-wide length `slack`, so the capture lies in [T + dt, T + dt + slack].
-  auto window = [&](std::int32_t dt, std::uint64_t slack) noexcept {
-    const std::int64_t hi = static_cast<std::int64_t>(m.t_epoch_us) + dt + static_cast<std::int64_t>(slack);
-    return Timed{true, hi < 0 ? std::uint64_t{0} : static_cast<std::uint64_t>(hi), slack};
+  // the team-wide length `slack`, so the capture lies in [T + dt, T + dt + slack] on the
+  // sender's clock, mapped onto this one through the offset interval.
+  auto window = [&](std::int32_t dt, std::uint64_t slack, Timed& w) noexcept {
+    const std::int64_t lo = static_cast<std::int64_t>(m.t_epoch_us) + dt;
+    std::uint64_t own_lo = 0, own_hi = 0;
+    if (lo < 0 || !clock.to_own(static_cast<std::uint64_t>(lo), static_cast<std::uint64_t>(lo) + slack, own_lo, own_hi)) {
+      ++counters_.clock_unknown;
+      return false;
+    }
+    w = Timed{true, own_hi, own_hi - own_lo};
+    return true;
   };
   const std::uint64_t lat = cfg_.max_latency_us;
-  if (m.has_attitude) st.att = Att{window(m.attitude_dt_us, lat), m.roll_rad, m.pitch_rad, m.yaw_rad};
-  if (m.has_altitude) st.alt = Alt{window(m.altitude_dt_us, lat), m.z_m};
-  if (m.has_base_range) st.base = Rng{window(m.base_range_dt_us, lat), m.base_range_m};
+  Timed w;
+  if (m.has_attitude && window(m.attitude_dt_us, lat, w)) st.att = Att{w, m.roll_rad, m.pitch_rad, m.yaw_rad};
+  if (m.has_altitude && window(m.altitude_dt_us, lat, w)) st.alt = Alt{w, m.z_m};
+  if (m.has_base_range && window(m.base_range_dt_us, lat, w)) st.base = Rng{w, m.base_range_m};
   for (std::size_t k = 0; k < m.n_ranges && k < codec::kCoopMaxRanges; ++k) {
     const int j = robot_of_id(m.ranges[k].peer_robot);
     if (j < 0 || j == i) {
       ++counters_.unknown_robot;
       continue;
     }
-    st.peer[static_cast<std::size_t>(j)] = Rng{window(m.ranges[k].dt_us, lat), m.ranges[k].range_m};
+    if (window(m.ranges[k].dt_us, lat, w)) st.peer[static_cast<std::size_t>(j)] = Rng{w, m.ranges[k].range_m};
   }
   for (std::size_t k = 0; k < m.n_image_points && k < codec::kCoopMaxImagePoints; ++k) {
     const codec::CoopImagePoint& p = m.image_points[k];
-    const Timed w = window(p.dt_us, cfg_.camera_latency_us);
-    add_image(st, p.landmark_id, p.u_px, p.v_px, w.t_us, w.slack_us);
+    if (window(p.dt_us, cfg_.camera_latency_us, w)) add_image(st, p.landmark_id, p.u_px, p.v_px, w.t_us, w.slack_us);
   }
 }
 
@@ -319,6 +343,12 @@ codec::CoopMessage EpochAssembler::own_message(std::uint64_t t_epoch_us, std::ui
   m.robot_id = static_cast<std::uint8_t>(rc.robot_id);
   m.seq = seq;
   m.t_epoch_us = t_epoch_us;
+  m.t_send_us = t_epoch_us;
+  for (std::size_t j = 0; j < cfg_.n_robots && m.n_echoes < codec::kCoopMaxEchoes; ++j) {
+    if (j == cfg_.self_index || !heard_[j].valid) continue;
+    m.echoes[m.n_echoes++] = {static_cast<std::uint8_t>(cfg_.robots[j].robot_id), heard_[j].seq, heard_[j].t_send_us,
+                              heard_[j].t_rx_us};
+  }
   const Epoch ep{t_epoch_us, 0};
   auto dt_of = [&](const Timed& t) noexcept {
     // The earliest possible capture: on_coop() adds the team-wide window length back.

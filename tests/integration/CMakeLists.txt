@@ -6,3 +6,8 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_replay)
 endif()
 # Subfolders with their own CMakeLists.txt (sim/: the simulation campaign end to end, issue 4).
 boundloc_add_subfolders()
+# Two robots with different clocks exchanging cooperative messages through a pty (host only).
+if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_platform)
+  boundloc_add_gtest(test_coop_clock_integration SOURCES test_coop_clock.cpp
+    LIBS boundloc::platform boundloc::core LABELS "integration;host-only" TIMEOUT 60)
+endif()

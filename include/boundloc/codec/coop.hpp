@@ -4,10 +4,10 @@
 /// The cooperative message: one robot's bounded measurements for one epoch, for
 /// teammates (over the UWB data channel or any byte link).
 ///
-/// Wire format, version 1 (little-endian):
+/// Wire format, version 2 (little-endian):
 /// ```
 ///  0  magic  B1 0C
-///  2  version u8 (1)
+///  2  version u8 (2)
 ///  3  robot_id u8
 ///  4  seq u16
 ///  6  body_len u16 (bytes from offset 8 up to, not including, the CRC)
@@ -15,18 +15,29 @@
 /// 16  flags u8 (bit0 attitude, bit1 altitude, bit2 base range)
 /// 17  n_image_points u8 (<= kCoopMaxImagePoints)
 /// 18  n_ranges u8 (<= kCoopMaxRanges)
-/// 19  reserved u8 (0)
+/// 19  n_echoes u8 (<= kCoopMaxEchoes)
+/// 20  t_send_us u64: the sender's clock when it built the frame, before sending it
 ///     [attitude]   roll, pitch, yaw as f32 lo, hi (24) · dt_us i32
 ///     [altitude]   z f32 lo, hi · dt_us i32
 ///     [base range] f32 lo, hi · dt_us i32
 ///     image point × n: landmark u16 · u f32 lo, hi · v f32 lo, hi · dt_us i32
 ///     range × n: peer robot u8 · f32 lo, hi · dt_us i32
+///     echo × n: robot u8 · seq u16 · t_send_us u64 · t_rx_us u64
 ///  .. crc u16: CRC-16/MCRF4XX over bytes 2 .. end of body
 /// ```
-/// dt_us is the sample time minus t_epoch_us. Intervals travel as float32 rounded
-/// outward (lo down, hi up), so a decoded interval contains the sent one. Size:
-/// 22 bytes + 28 + 12 + 12 + 22 per image point + 13 per range, at most
-/// kCoopMaxFrame bytes.
+/// Times are µs of the sender's monotonic clock, except an echo's t_send_us (the echoed
+/// robot's clock). dt_us is the sample time minus t_epoch_us. An echo repeats the last
+/// message the sender received from that robot: its seq and t_send_us as received, and
+/// t_rx_us, the sender's clock when its last byte had arrived (stamped after the read).
+/// With the echoing frame's own t_send_us and its receive time, the echoed robot has a
+/// two-way time transfer (as in NTP and MAVLink TIMESYNC; pipeline/clock_offset.hpp).
+/// Intervals travel as float32 rounded outward (lo down, hi up), so a decoded interval
+/// contains the sent one. Size: 30 bytes + 28 + 12 + 12 + 22 per image point + 13 per
+/// range + 19 per echo, at most kCoopMaxFrame bytes.
+///
+/// Version 1 (no t_send_us and no echoes; byte 19 reserved, header 20 bytes) is not
+/// accepted: a whole, checksum-valid version-1 frame is skipped and counted
+/// (CoopDecoder::old_versions()), since its times cannot be related to the receiver's clock.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -38,16 +49,18 @@
 namespace boundloc::codec {
 
 /// Wire format version written and accepted.
-inline constexpr std::uint8_t kCoopVersion = 1;
+inline constexpr std::uint8_t kCoopVersion = 2;
 /// Capacity of image points in one message.
 inline constexpr std::size_t kCoopMaxImagePoints = 16;
 /// Capacity of inter-robot ranges in one message.
 inline constexpr std::size_t kCoopMaxRanges = 8;
-/// Fixed header length (magic to reserved), bytes.
-inline constexpr std::size_t kCoopHeaderLen = 20;
+/// Capacity of echoes (one per teammate) in one message.
+inline constexpr std::size_t kCoopMaxEchoes = 8;
+/// Fixed header length (magic to t_send_us), bytes.
+inline constexpr std::size_t kCoopHeaderLen = 28;
 /// Largest frame (all sections, full counts, CRC), bytes.
 inline constexpr std::size_t kCoopMaxFrame =
-    kCoopHeaderLen + 28 + 12 + 12 + 22 * kCoopMaxImagePoints + 13 * kCoopMaxRanges + 2;
+    kCoopHeaderLen + 28 + 12 + 12 + 22 * kCoopMaxImagePoints + 13 * kCoopMaxRanges + 19 * kCoopMaxEchoes + 2;
 
 /// One landmark seen in the robot's image: pixel intervals containing the true projection.
 struct CoopImagePoint {
@@ -66,11 +79,23 @@ struct CoopRange {
   friend constexpr bool operator==(const CoopRange&, const CoopRange&) = default;
 };
 
+/// The last message received from one robot, repeated for its two-way time transfer.
+struct CoopEcho {
+  std::uint8_t robot_id = 0;    ///< the robot whose message is echoed
+  std::uint16_t seq = 0;        ///< that message's seq
+  std::uint64_t t_send_us = 0;  ///< that message's t_send_us (the echoed robot's clock)
+  std::uint64_t t_rx_us = 0;    ///< when its last byte had arrived, µs of the echoing robot's clock
+  /// Member-wise equality.
+  friend constexpr bool operator==(const CoopEcho&, const CoopEcho&) = default;
+};
+
 /// One robot's measurements for one epoch, as intervals that contain the truth.
 struct CoopMessage {
   std::uint8_t robot_id = 0;     ///< sender's robot id
   std::uint16_t seq = 0;         ///< sender's message counter (wraps)
   std::uint64_t t_epoch_us = 0;  ///< epoch time, µs of the sender's host clock
+  /// The sender's clock no later than the frame left it (set just before encoding), µs.
+  std::uint64_t t_send_us = 0;
   bool has_attitude = false /**< roll_rad, pitch_rad, yaw_rad are set */, has_altitude = false /**< z_m is set */, has_base_range = false;  ///< base_range_m is set
   Interval roll_rad /**< roll of R in W, rad */, pitch_rad /**< pitch of R in W, rad */, yaw_rad;  ///< yaw of R in W, rad
   std::int32_t attitude_dt_us = 0;  ///< earliest possible attitude capture minus t_epoch_us, µs
@@ -82,6 +107,8 @@ struct CoopMessage {
   std::array<CoopImagePoint, kCoopMaxImagePoints> image_points{};  ///< landmarks seen, first n_image_points valid
   std::uint8_t n_ranges = 0;  ///< used entries of ranges
   std::array<CoopRange, kCoopMaxRanges> ranges{};  ///< ranges to teammates, first n_ranges valid
+  std::uint8_t n_echoes = 0;  ///< used entries of echoes
+  std::array<CoopEcho, kCoopMaxEchoes> echoes{};  ///< last message heard from each teammate, first n_echoes valid
 };
 
 /// Encodes m; returns the frame length, or 0 when out is too small or a count exceeds
@@ -97,7 +124,8 @@ class CoopSink {
 };
 
 /// Byte-fed decoder. Rejects bad CRC, unknown versions, impossible lengths and values
-/// (NaN or reversed intervals, negative ranges, angles beyond ±2π, counts over capacity).
+/// (NaN or reversed intervals, negative ranges, angles beyond ±2π, counts over capacity);
+/// skips and counts whole version-1 frames (old_versions(), also in frames_ignored).
 class CoopDecoder {
  public:
   /// Decodes bytes received at t_rx_us (µs, host clock); messages go to sink. Work O(bytes.size()).
@@ -106,6 +134,8 @@ class CoopDecoder {
   }
   /// What was decoded and dropped so far.
   [[nodiscard]] const DecoderCounters& counters() const noexcept { return counters_; }
+  /// Checksum-valid frames of an older version (1), skipped whole.
+  [[nodiscard]] std::uint32_t old_versions() const noexcept { return old_versions_; }
   /// Bytes buffered towards the next frame.
   [[nodiscard]] std::size_t pending() const noexcept { return scanner_.pending(); }
 
@@ -118,6 +148,7 @@ class CoopDecoder {
 
  private:
   DecoderCounters counters_;
+  std::uint32_t old_versions_ = 0;
   CoopMessage msg_;
   FrameScanner<kCoopMaxFrame> scanner_;
 };

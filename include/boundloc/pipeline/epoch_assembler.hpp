@@ -24,14 +24,18 @@
 /// when the epoch window is that frame's exposure window (epoch_slack_us ==
 /// camera_latency_us), were taken at the true epoch instant: age 0.
 ///
-/// Teammates. The cooperative wire format (codec/coop.hpp, version 1) carries one time
-/// per sample, dt = the earliest possible capture minus the sender's t_epoch. The
-/// receiver rebuilds the window from the team-wide bounds of its own configuration:
-/// [T + dt, T + dt + max_latency_us] for attitude, altitude and ranges,
-/// [T + dt, T + dt + camera_latency_us] for image points. This assumes that every robot
-/// of the team runs with the same max_latency_us and camera_latency_us (a robot whose
-/// bound is larger makes the receiver's windows too short); own_message() and
-/// on_coop() then agree exactly: the receiver's window is the sender's.
+/// Teammates. The cooperative wire format (codec/coop.hpp, version 2) carries one time
+/// per sample, dt = the earliest possible capture minus the sender's t_epoch, on the
+/// sender's clock. The receiver rebuilds the window on the sender's clock from the
+/// team-wide bounds of its own configuration: [T + dt, T + dt + max_latency_us] for
+/// attitude, altitude and ranges, [T + dt, T + dt + camera_latency_us] for image points
+/// (this assumes that every robot of the team runs with the same max_latency_us and
+/// camera_latency_us). Robots never share a clock: the window is then mapped onto this
+/// robot's clock through the guaranteed interval of that teammate's clock offset
+/// (clock_offset.hpp), kept per teammate from the two-way transfers that the messages
+/// carry (each message echoes the last one heard from every teammate, with its receive
+/// time) and widened by clock_drift_ppm over time. Until a transfer with a teammate has
+/// been made, its samples are not used (counters().clock_unknown).
 /// No heap; work per call is bounded by the capacities.
 #include <array>
 #include <cstddef>
@@ -40,6 +44,7 @@
 #include "boundloc/capacities.hpp"
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/hal/samples.hpp"
+#include "boundloc/pipeline/clock_offset.hpp"
 #include "boundloc/problem.hpp"
 
 namespace boundloc::pipeline {
@@ -92,6 +97,10 @@ struct AssemblerConfig {
   /// worst age a > 0 is widened by rate × a; with 0 (or any value that is not a finite
   /// positive number) it is used only at its own frame time (age 0), else dropped.
   double image_rate_px_per_s = 0.0;
+  /// Bound on the drift between this robot's clock and any teammate's, ppm: a teammate's
+  /// clock runs at (1 ± 1e-6 clock_drift_ppm) times this one's. Widens each clock offset
+  /// interval by that rate times the time since its transfer (clock_offset.hpp).
+  double clock_drift_ppm = 100.0;
 };
 
 /// Counters of what the assembler dropped (part of the interface).
@@ -107,6 +116,12 @@ struct AssemblerCounters {
   /// Image points not used (by assemble() or own_message()) because they were away from
   /// their frame time while image_rate_px_per_s gave no bound.
   std::uint32_t image_aged = 0;
+  /// Teammates' samples not used because their time could not be put on this robot's
+  /// clock: no clock transfer with that teammate yet (or a window before the clock's origin).
+  std::uint32_t clock_unknown = 0;
+  std::uint32_t clock_transfers = 0;  ///< two-way transfers taken into a teammate's clock offset
+  std::uint32_t clock_rejected = 0;   ///< transfers with impossible stamps, ignored
+  std::uint32_t clock_resets = 0;     ///< transfers that contradicted the kept offset and replaced it
 };
 
 /// Outcome of EpochAssembler::assemble().
@@ -133,9 +148,12 @@ class EpochAssembler {
   /// Adds the own image point s, exposed in [s.t_sample_us − camera_latency_us, s.t_sample_us]
   /// (a newer frame time replaces older points; unknown landmarks are dropped).
   void on_image_point(const hal::ImagePointSample& s) noexcept;
-  /// Takes teammate m's measurements as its latest (unknown robots are dropped; t_rx_us is
-  /// not used). Each sample's capture window is rebuilt from its dt and the team-wide
-  /// max_latency_us / camera_latency_us (see the file comment).
+  /// Takes teammate m, whose last byte had arrived by t_rx_us (own clock): keeps its seq,
+  /// t_send_us and t_rx_us for the echo in own_message(), adds the clock transfer of its
+  /// echo of this robot's message (if any), then takes its measurements as the latest.
+  /// Each sample's capture window is rebuilt from its dt and the team-wide max_latency_us /
+  /// camera_latency_us and mapped onto this clock (see the file comment); without a known
+  /// clock offset the samples are dropped and counted. Unknown robots are dropped.
   void on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us) noexcept;
 
   /// Fills out for the epoch whose true instant lies in [t_epoch_us − epoch_slack_us,
@@ -150,7 +168,12 @@ class EpochAssembler {
   /// broadcasting. Each interval is the one at its capture time and dt is the earliest
   /// possible capture (window start) minus t_epoch_us; the receiver rebuilds the window
   /// and widens for age. Image points are subject to the same age rule as in assemble().
+  /// It echoes the last message heard from each teammate. t_send_us is set to t_epoch_us;
+  /// a caller that sends later may set it again just before encoding (no later than the
+  /// frame leaves: a later stamp gives a tighter offset).
   [[nodiscard]] codec::CoopMessage own_message(std::uint64_t t_epoch_us, std::uint16_t seq) noexcept;
+  /// The clock offset interval kept for the robot at index i of the configuration.
+  [[nodiscard]] const ClockOffset& clock_offset(std::size_t i) const noexcept { return clock_[i < kMaxRobots ? i : 0]; }
   /// What was dropped so far.
   [[nodiscard]] const AssemblerCounters& counters() const noexcept { return counters_; }
   /// The configuration it runs with.
@@ -195,6 +218,15 @@ class EpochAssembler {
   AssemblerConfig cfg_;
   Problem scene_;
   std::array<RobotState, kMaxRobots> state_{};
+  /// The last message heard from a teammate, echoed in own_message().
+  struct Heard {
+    bool valid = false;
+    std::uint16_t seq = 0;
+    std::uint64_t t_send_us = 0;  ///< its sender's clock
+    std::uint64_t t_rx_us = 0;    ///< own clock
+  };
+  std::array<ClockOffset, kMaxRobots> clock_{};  ///< per robot index; the own entry is unused
+  std::array<Heard, kMaxRobots> heard_{};
   hal::AttitudeSample last_att_{};  ///< raw own attitude for the rangefinder projection
   bool has_last_att_ = false;
   AssemblerCounters counters_;

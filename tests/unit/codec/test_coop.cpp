@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include "boundloc/codec/checksum.hpp"
 #include "boundloc/codec/coop.hpp"
 #include "codec_test_util.hpp"
 
@@ -35,6 +36,11 @@ CoopMessage sample_message(std::mt19937& rng) {
     const double x = u(0.3, 50);
     m.ranges[k] = {static_cast<std::uint8_t>(rng() % 8), Interval(x - 0.1, x + 0.1), -3};
   }
+  m.t_send_us = m.t_epoch_us + rng() % 50'000;
+  m.n_echoes = static_cast<std::uint8_t>(rng() % (kCoopMaxEchoes + 1));
+  for (std::size_t k = 0; k < m.n_echoes; ++k)
+    m.echoes[k] = {static_cast<std::uint8_t>(rng() % 8), static_cast<std::uint16_t>(rng()),
+                   (std::uint64_t{rng()} << 32) | rng(), (std::uint64_t{rng()} << 32) | rng()};
   return m;
 }
 
@@ -42,6 +48,9 @@ void expect_encloses(const CoopMessage& got, const CoopMessage& sent) {
   EXPECT_EQ(got.robot_id, sent.robot_id);
   EXPECT_EQ(got.seq, sent.seq);
   EXPECT_EQ(got.t_epoch_us, sent.t_epoch_us);
+  EXPECT_EQ(got.t_send_us, sent.t_send_us);
+  ASSERT_EQ(got.n_echoes, sent.n_echoes);
+  for (std::size_t k = 0; k < sent.n_echoes; ++k) EXPECT_EQ(got.echoes[k], sent.echoes[k]);
   ASSERT_EQ(got.has_attitude, sent.has_attitude);
   if (sent.has_attitude) {
     EXPECT_TRUE(sent.roll_rad.is_subset(got.roll_rad));
@@ -101,7 +110,59 @@ TEST(Coop, MinimalMessageIsSmall) {
   m.n_ranges = 1;
   m.ranges[0].range_m = Interval(2, 2.1);
   std::uint8_t buf[kCoopMaxFrame];
-  EXPECT_EQ(encode_coop(m, buf), 22u + 28 + 12 + 12 + 13);
+  EXPECT_EQ(encode_coop(m, buf), 30u + 28 + 12 + 12 + 13);
+  m.n_echoes = 1;  // one teammate heard
+  EXPECT_EQ(encode_coop(m, buf), 30u + 28 + 12 + 12 + 13 + 19);
+}
+
+using Bytes = std::vector<std::uint8_t>;
+
+/// A version-1 frame (20-byte header, no send time, no echoes) with one altitude section.
+Bytes v1_frame(std::uint16_t seq) {
+  Bytes f = {0xB1, 0x0C, 1, 2, static_cast<std::uint8_t>(seq), static_cast<std::uint8_t>(seq >> 8), 24, 0};
+  for (int i = 0; i < 8; ++i) f.push_back(static_cast<std::uint8_t>(0x10 + i));  // t_epoch_us
+  const Bytes rest = {0x02, 0, 0, 0,  // flags altitude, no points, no ranges, reserved
+                      0x00, 0x00, 0xC0, 0x3F, 0x9A, 0x99, 0xD9, 0x3F,  // z [1.5, 1.7] f32
+                      0xF0, 0xD8, 0xFF, 0xFF};                        // dt -10000
+  f.insert(f.end(), rest.begin(), rest.end());
+  const std::uint16_t crc = crc16(std::span<const std::uint8_t>(f.data() + 2, f.size() - 2));
+  f.push_back(static_cast<std::uint8_t>(crc));
+  f.push_back(static_cast<std::uint8_t>(crc >> 8));
+  return f;
+}
+
+TEST(Coop, OldVersionIsRejectedAndCounted) {
+  // GIVEN a stream of a version-1 frame, a version-2 frame, another version-1 frame, one
+  // with a broken checksum and one claiming version 3
+  CoopMessage m;
+  m.robot_id = 2;
+  m.has_altitude = true;
+  m.z_m = Interval(1.5, 1.7);
+  std::uint8_t buf[kCoopMaxFrame];
+  const std::size_t n = encode_coop(m, buf);
+  ASSERT_GT(n, 0u);
+  EXPECT_EQ(buf[2], 2);
+  const Bytes v1 = v1_frame(7);
+  ASSERT_EQ(v1.size(), 8u + 24 + 2);
+  Bytes bad_crc = v1;
+  bad_crc.back() ^= 0x5A;
+  Bytes v3(buf, buf + n);
+  v3[2] = 3;
+  Bytes stream = v1;
+  stream.insert(stream.end(), buf, buf + n);
+  for (const Bytes* b : {&v1, static_cast<const Bytes*>(&bad_crc), static_cast<const Bytes*>(&v3)}) stream.insert(stream.end(), b->begin(), b->end());
+  // WHEN it is decoded
+  CoopDecoder d;
+  test::Collect c;
+  d.feed(std::span<const std::uint8_t>(stream.data(), stream.size()), 5, c);
+  // THEN only the version-2 message is delivered; the whole old frames are counted as such
+  ASSERT_EQ(c.coops.size(), 1u);
+  EXPECT_EQ(c.coops[0].z_m.lb(), 1.5);
+  EXPECT_EQ(d.old_versions(), 2u);
+  EXPECT_EQ(d.counters().frames_ignored, 2u);
+  EXPECT_EQ(d.counters().frames_ok, 1u);
+  EXPECT_GE(d.counters().bad_checksum, 1u);  // the broken old frame: not counted as an old version
+  EXPECT_GE(d.counters().bad_header, 1u);    // version 3
 }
 
 TEST(Coop, EncoderRefusesInvalidInput) {

@@ -120,6 +120,7 @@ TEST(FrameScannerTime, CoopFramesBehindALongFalseHeaderKeepTheirReadTimes) {
   for (auto& ip : big.image_points) ip.u_px = ip.v_px = Interval(10.0, 11.0);
   big.n_ranges = kCoopMaxRanges;
   for (auto& r : big.ranges) r.range_m = Interval(2.0, 2.1);
+  big.n_echoes = kCoopMaxEchoes;
   std::uint8_t buf[kCoopMaxFrame];
   ASSERT_EQ(encode_coop(big, buf), kCoopMaxFrame);
   const Bytes fh(buf, buf + kCoopHeaderLen);

@@ -6,6 +6,7 @@
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/nlink.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
+#include "clock_sync.hpp"
 #include "support/alloc_guard.hpp"
 
 namespace boundloc::pipeline {
@@ -88,6 +89,7 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   m.z_m = Interval(1.2, 1.3);
   m.n_ranges = 1;
   m.ranges[0] = {1, Interval(2.45, 2.58), 0};
+  test::sync_clocks(a, 2, 1, t - 60'000);
   a.on_coop(m, t);
 
   // WHEN the epoch at t is assembled
@@ -211,6 +213,7 @@ TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   EpochAssembler b(c2, scene());
   codec::CoopDecoder dec;
   AssemblerSink sink(b);
+  test::sync_clocks(b, 1, 2, 2'000'000);
   dec.feed(std::span<const std::uint8_t>(buf, n), 2'011'000, sink);
   Problem p;
   ASSERT_EQ(b.assemble(2'010'000, p), AssembleStatus::Ok);
@@ -304,32 +307,49 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
   m.image_points[0] = {7, Interval(300, 302), Interval(50, 52), -20'000};
   Problem p;
   {
-    // WHEN robot 1 has a rate bound THEN the point is widened by rate x |epoch - (T + dt)|
+    // WHEN robot 1 has a rate bound THEN the point is widened by rate x |epoch - (T + dt)|,
+    // the capture instant on robot 1's clock known to within the clock offset interval
+    // (+-1 us of stamp slack, +1 us of reading, 100 ppm x 20 ms of drift: 6 us, 0.003 px)
+    AssemblerConfig cfg = two_robots();
+    cfg.image_rate_px_per_s = 500.0;
+    EpochAssembler a(cfg, scene());
+    test::sync_clocks(a, 2, 1, T);
+    a.on_coop(m, T + 1'000);
+    constexpr double kClockPx = 0.004;
+    ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);  // its frame time
+    ASSERT_EQ(p.robots[1].n_image_points, 1u);
+    EXPECT_TRUE(Interval(300, 302).is_subset(p.robots[1].image_points[0].u_px));
+    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(300 - kClockPx, 302 + kClockPx)));
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);  // 20 ms later: +-10 px
+    ASSERT_EQ(p.robots[1].n_image_points, 1u);
+    EXPECT_TRUE(Interval(290, 312).is_subset(p.robots[1].image_points[0].u_px));
+    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(290 - kClockPx, 312 + kClockPx)));
+    EXPECT_TRUE(Interval(40, 62).is_subset(p.robots[1].image_points[0].v_px));
+    ASSERT_EQ(a.assemble(T - 50'000, p), AssembleStatus::Ok);  // 30 ms before it: +-15 px
+    EXPECT_TRUE(Interval(285, 317).is_subset(p.robots[1].image_points[0].u_px));
+    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(285 - kClockPx, 317 + kClockPx)));
+  }
+  {
+    // WHEN it has none THEN the point is never used: on robot 1's clock its frame time is
+    // only known to within the offset interval, so no epoch is exactly at it
+    EpochAssembler a(two_robots(), scene());
+    test::sync_clocks(a, 2, 1, T);
+    a.on_coop(m, T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(a.counters().image_aged, 2u);
+  }
+  {
+    // WHEN no clock transfer was made THEN nothing of the message is used, and counted
     AssemblerConfig cfg = two_robots();
     cfg.image_rate_px_per_s = 500.0;
     EpochAssembler a(cfg, scene());
     a.on_coop(m, T + 1'000);
-    ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);  // its frame time: as sent
-    ASSERT_EQ(p.robots[1].n_image_points, 1u);
-    EXPECT_TRUE(as_given(p.robots[1].image_points[0].u_px, 300, 302));
-    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);  // 20 ms later: +-10 px
-    ASSERT_EQ(p.robots[1].n_image_points, 1u);
-    EXPECT_TRUE(Interval(290, 312).is_subset(p.robots[1].image_points[0].u_px));
-    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(290 - 1e-9, 312 + 1e-9)));
-    EXPECT_TRUE(Interval(40, 62).is_subset(p.robots[1].image_points[0].v_px));
-    ASSERT_EQ(a.assemble(T - 50'000, p), AssembleStatus::Ok);  // 30 ms before it: +-15 px
-    EXPECT_TRUE(Interval(285, 317).is_subset(p.robots[1].image_points[0].u_px));
-    EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(285 - 1e-9, 317 + 1e-9)));
-  }
-  {
-    // WHEN it has none THEN the point is used only at T + dt
-    EpochAssembler a(two_robots(), scene());
-    a.on_coop(m, T + 1'000);
     ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
     EXPECT_EQ(p.robots[1].n_image_points, 0u);
-    EXPECT_EQ(a.counters().image_aged, 1u);
-    ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);
-    EXPECT_EQ(p.robots[1].n_image_points, 1u);
+    EXPECT_EQ(a.counters().clock_unknown, 1u);
   }
 }
 
@@ -343,6 +363,7 @@ TEST(EpochAssembler, AgingImagePointsNeedNoHeap) {
   in.t_epoch_us = 1'000'000;
   in.n_image_points = 1;
   in.image_points[0] = {7, Interval(300, 302), Interval(50, 52), -5'000};
+  test::sync_clocks(a, 2, 1, 1'000'000);
   test::AllocGuard g;
   std::size_t used = 0;
   for (std::uint64_t k = 0; k < 50; ++k) {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "boundloc/pipeline/epoch_assembler.hpp"
+#include "clock_sync.hpp"
 
 namespace boundloc::pipeline {
 namespace {
@@ -56,6 +57,7 @@ TEST(EpochAssemblerYaw, PriorOfTheWholeCircleMetWithAYawNearPi) {
   m.pitch_rad = Interval(-0.01, 0.01);
   m.yaw_rad = Interval(2.9, 3.3);
   m.attitude_dt_us = -500;
+  test::sync_clocks(a, 2, 1, 1'000'000);
   a.on_coop(m, 1'000'000);
   // WHEN the epoch is assembled
   Problem p;

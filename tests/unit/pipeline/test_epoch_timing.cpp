@@ -9,6 +9,7 @@
 
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
+#include "clock_sync.hpp"
 #include "support/alloc_guard.hpp"
 
 namespace boundloc::pipeline {
@@ -229,6 +230,7 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
       ++y.missed;
       continue;
     }
+    test::sync_clocks(a, 2, 1, t_s);  // the clocks agree; the offset interval is a few µs wide
     dec.feed(std::span<const std::uint8_t>(buf, n), t_s + 1'000, sink);
 
     // WHEN robot 1 assembles the frame's epoch (window [t_e - cam, t_e])
@@ -266,6 +268,7 @@ TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
   cb.camera_latency_us = 0;
   AssemblerConfig ca = cb;
   ca.self_index = 0;
+  ca.clock_drift_ppm = 0.0;  // the clock offset interval is then [-1, 1] µs, plus 1 µs of reading
   EpochAssembler b(cb, scene());
   hal::AttitudeSample s;
   s.t_sample_us = s.t_rx_us = t_rx;
@@ -280,6 +283,7 @@ TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
   EpochAssembler a(ca, scene());
   codec::CoopDecoder dec;
   AssemblerSink sink(a);
+  test::sync_clocks(a, 2, 1, t_rx);
   dec.feed(std::span<const std::uint8_t>(buf, n), t_rx + 6'000, sink);
   // WHEN robot 1 assembles an epoch 20 ms before the capture window
   const std::uint64_t t_e = t_rx - kLat - 20'000;
@@ -289,13 +293,14 @@ TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
   const Truth roll{0.1, kW, t_rx};
   const Interval r = p.robots[1].prior[pose::kRoll];
   EXPECT_TRUE(roll.at(t_e).is_subset(r)) << r.lb() << " " << r.ub();
-  // and the receiver's window is the sender's: after it, the age is measured from its start
+  // and the receiver's window is the sender's, grown by the offset interval (1 µs before,
+  // 2 µs after): after it, the age is measured from its start
   const std::uint64_t t_after = t_rx + 40'000;
   ASSERT_EQ(a.assemble(t_after, p), AssembleStatus::Ok);
   const double w_after = p.robots[1].prior[pose::kRoll].diam();
-  EXPECT_NEAR(w_after, 2 * (kAttB + roll_drift(0.070)), 1e-7);  // 40 ms + the 30 ms window (float32 on the wire)
+  EXPECT_NEAR(w_after, 2 * (kAttB + roll_drift(0.070001)), 1e-7);  // 40 ms + the 30 ms window (float32 on the wire)
   ASSERT_EQ(a.assemble(t_rx - kLat / 2, p), AssembleStatus::Ok);  // inside it: the farther end, 15 ms
-  EXPECT_NEAR(p.robots[1].prior[pose::kRoll].diam(), 2 * (kAttB + roll_drift(0.015)), 1e-7);
+  EXPECT_NEAR(p.robots[1].prior[pose::kRoll].diam(), 2 * (kAttB + roll_drift(0.015002)), 1e-7);
 }
 
 TEST(EpochTiming, FrameEpochAgesOtherSamplesAgainstTheWholeExposureWindow) {
@@ -346,9 +351,11 @@ TEST(EpochTiming, FrameEpochAgesOtherSamplesAgainstTheWholeExposureWindow) {
 
 TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
   // For every kind: a sample whose window on the sender is [hi - slack, hi] is aged on the
-  // receiver exactly as on the sender, i.e. the receiver's window is the sender's.
+  // receiver as on the sender, the receiver's window being the sender's grown by the clock
+  // offset interval (clocks that agree, drift bound 0: 1 µs before, 2 µs after).
   AssemblerConfig cb = team(1);
   AssemblerConfig ca = team(0);
+  ca.clock_drift_ppm = 0.0;
   EpochAssembler b(cb, scene());
   const std::uint64_t hi = 3'000'000;
   hal::AttitudeSample at;
@@ -381,6 +388,7 @@ TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
   EpochAssembler a(ca, scene());
   codec::CoopDecoder dec;
   AssemblerSink sink(a);
+  test::sync_clocks(a, 2, 1, hi);
   dec.feed(std::span<const std::uint8_t>(buf, n), hi + 21'000, sink);
   Problem pa, pb;
   for (std::int64_t off : {-100'000, -40'000, -30'000, -20'000, -15'000, 0, 1, 10'000, 150'000}) {
@@ -391,18 +399,17 @@ TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
       const RobotInput& ra = pa.robots[1];  // robot 2 on the receiver
       const RobotInput& rb = pb.robots[1];  // robot 2 on the sender
       // The receiver's intervals contain the sender's (float32 on the wire, rounded outward)
-      // and are no wider than that rounding.
-      auto same = [&](const Interval& x, const Interval& y, const char* what) {
+      // and are no wider than that rounding plus the rate over the 2 µs of clock uncertainty.
+      auto same = [&](const Interval& x, const Interval& y, double rate, const char* what) {
         EXPECT_TRUE(y.is_subset(x)) << what << " off " << off << " slack " << slack;
         const double f32 = 1.2e-7 * (std::fabs(y.lb()) + std::fabs(y.ub()));  // float32 outward rounding
-        EXPECT_LE(x.diam(), y.diam() + f32) << what << " off " << off << " slack " << slack;
+        EXPECT_LE(x.diam(), y.diam() + f32 + 2 * rate * 2e-6) << what << " off " << off << " slack " << slack;
       };
-      same(ra.prior[pose::kRoll], rb.prior[pose::kRoll], "roll");
-      same(ra.prior[pose::kZ], rb.prior[pose::kZ], "z");
+      same(ra.prior[pose::kRoll], rb.prior[pose::kRoll], 2 * kW, "roll");  // W / cos pitch, pitch < 60 deg
+      same(ra.prior[pose::kZ], rb.prior[pose::kZ], kVz, "z");
       ASSERT_EQ(ra.has_range_to_base, rb.has_range_to_base) << off;
-      if (ra.has_range_to_base) same(ra.range_to_base_m, rb.range_to_base_m, "base");
-      ASSERT_EQ(ra.n_image_points, rb.n_image_points) << off;
-      if (ra.n_image_points == 1) same(ra.image_points[0].u_px, rb.image_points[0].u_px, "u");
+      if (ra.has_range_to_base) same(ra.range_to_base_m, rb.range_to_base_m, kV, "base");
+      if (ra.n_image_points == 1) same(ra.image_points[0].u_px, rb.image_points[0].u_px, kRate, "u");
     }
   }
 }

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "boundloc/codec/coop.hpp"
+#include "clock_sync.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
 #include "boundloc/pipeline/image_rate.hpp"
 #include "support/alloc_guard.hpp"
@@ -375,10 +376,13 @@ TEST(ImageRate, TeammatesPointsHoldTheTruthAtTheReceiversEpoch) {
     EpochAssembler receiver(receiver_cfg, one_landmark_scene());
     codec::CoopDecoder dec;
     AssemblerSink sink(receiver);
+    test::sync_clocks(receiver, 1, 2, t0);
     dec.feed(std::span<const std::uint8_t>(buf, len), t0 + static_cast<std::uint64_t>(send_dt) + 2'000, sink);
-    // The receiver's epoch: up to A before or after the frame.
-    const std::int64_t a_us = n % 5 == 0 ? static_cast<std::int64_t>(max_age_us)
-                              : n % 5 == 1 ? -static_cast<std::int64_t>(max_age_us)
+    // The receiver's epoch: up to A before or after the frame (less the few µs of the
+    // clock offset interval, which the receiver adds to the age).
+    const std::int64_t end_us = static_cast<std::int64_t>(max_age_us) - 10;
+    const std::int64_t a_us = n % 5 == 0 ? end_us
+                              : n % 5 == 1 ? -end_us
                                            : static_cast<std::int64_t>((2 * u01(rng) - 1) * static_cast<double>(max_age_us));
     Mat3 R = Mat3::Identity();
     Vec3 c = Vec3::Zero();
