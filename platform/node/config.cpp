@@ -147,6 +147,10 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     else if (key == "uwb_port") ok = port(c.uwb_port);
     else if (key == "autopilot_port") ok = port(c.autopilot_port);
     else if (key == "coop_port") ok = port(c.coop_port);
+    else if (key == "coop_clock_drift_ppm") {
+      ok = nonneg(c.coop_clock_drift_ppm, Round::Up);
+      if (ok && c.coop_clock_drift_ppm > 1e5) return fail("coop_clock_drift_ppm: must be at most 100000");
+    }
     else if (key == "camera") c.camera = resolve(base_dir, val);
     else if (key == "camera_time") {
       if (val == "aligned") c.camera_time_aligned = true;
@@ -322,6 +326,7 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   a.max_speed_mps = c.max_speed_mps;
   a.max_vertical_speed_mps = c.max_vertical_speed_mps;
   a.max_angular_rate_rps = c.max_angular_rate_rps;
+  a.clock_drift_ppm = c.coop_clock_drift_ppm;
   if (c.image_rate_set) {
     a.image_rate_px_per_s = c.image_rate_px_s;
   } else {

@@ -266,7 +266,8 @@ int main(int argc, char** argv) {
       outq.push_back({1, t_us, std::vector<std::uint8_t>(out, out + n)});
     }
     if (coop) {
-      const codec::CoopMessage m = assembler->own_message(t_us, coop_seq++);
+      codec::CoopMessage m = assembler->own_message(t_us, coop_seq++);
+      m.t_send_us = clock.now_us();  // before the frame is queued, so before it leaves
       const std::size_t n = codec::encode_coop(m, out);
       std::lock_guard<std::mutex> g(qm);
       if (n > 0) outq.push_back({2, t_us, std::vector<std::uint8_t>(out, out + n)});

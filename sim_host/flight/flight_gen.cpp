@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,6 +42,10 @@ constexpr std::uint64_t kStartUs = 10'000'000;
 constexpr double kRangeNoise = 0.03, kRangeBound = 0.05;
 constexpr double kAttNoise = 0.005, kAttBound = 0.01;
 constexpr double kAltNoise = 0.01, kAltBound = 0.03;
+// Robot 1's cooperative message (not recorded: the replay is robot 1) leaves this long
+// after its frame (detection and solving) and takes this long to reach robot 2 (about 350
+// bytes at 115200 baud); robot 2 echoes the last one it heard (coop version 2).
+constexpr std::uint64_t kR1SendAfterFrameUs = 60'000, kR1TransitUs = 30'000;
 
 double dist(const Pose6& a, double x, double y, double z) {
   return std::sqrt((a.x - x) * (a.x - x) + (a.y - y) * (a.y - y) + (a.z - z) * (a.z - z));
@@ -103,6 +108,7 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
                 "robot_id = 1\nuwb_node = 1\nteammate = 2 2\nbase_node = 0\n"
                 "base_position = %.9g %.9g %.9g\nbase_bound_m = 0.005\n"
                 "uwb_port = /dev/ttyUSB0 921600\nautopilot_port = /dev/ttyACM0 921600\ncoop_port = /dev/ttyUSB1 115200\n"
+                "coop_clock_drift_ppm = 100\n"
                 "camera = folder:frames\ncamera_time = source\n"
                 "calibration = calibration.yaml\nlandmarks = landmarks.txt\n"
                 "camera_rotation = %s\ncamera_translation = 0 0 0\n"
@@ -170,7 +176,7 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
     return false;
   }
   const Camera& pc = scene.camera;
-  std::uint8_t buf[600];
+  std::uint8_t buf[std::max<std::size_t>(600, codec::kCoopMaxFrame)];
   std::array<std::uint8_t, codec::kMavMaxPayload> pl{};
   std::uint8_t seq = 0;
   const std::uint64_t end_us = kStartUs + static_cast<std::uint64_t>(opt.seconds * 1e6);
@@ -257,7 +263,8 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
       ev.emplace(t, std::make_pair(ch_cam, std::move(jpg)));
     }
     if ((t - kStartUs + 10'000) % frame_us == 0) {
-      // Robot 2's cooperative message: measured 5 ms before the next frame, received 3 ms before it.
+      // Robot 2's cooperative message: measured 5 ms before the next frame, sent 1 ms later,
+      // received 3 ms before the frame; it echoes robot 1's message of the previous frame.
       const std::uint64_t te = t + 5'000;
       const Pose6 q = robot2_pose(static_cast<double>(te - kStartUs) * 1e-6);
       const Pose6 q1 = robot1_pose(static_cast<double>(te - kStartUs) * 1e-6);
@@ -279,6 +286,11 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
       m.n_ranges = 1;
       const double d12 = dist(q, q1.x, q1.y, q1.z) + kRangeNoise * U(rng);
       m.ranges[0] = {1, Interval(d12 - kRangeBound, d12 + kRangeBound), 0};
+      m.t_send_us = te + 1'000;
+      const std::uint64_t f1 = t + 10'000 - frame_us;  // robot 1's previous frame
+      m.n_echoes = 1;
+      m.echoes[0] = {1, static_cast<std::uint16_t>((f1 - kStartUs) / frame_us), f1 + kR1SendAfterFrameUs,
+                     f1 + kR1SendAfterFrameUs + kR1TransitUs};
       put(t + 7000, ch_coop, buf, codec::encode_coop(m, buf));
     }
   }

@@ -19,6 +19,7 @@ std::string assembler_json_text(const pipeline::AssemblerConfig& a, double epoch
   j["max_speed_mps"] = a.max_speed_mps;
   j["max_vertical_speed_mps"] = a.max_vertical_speed_mps;
   j["max_angular_rate_rps"] = a.max_angular_rate_rps;
+  j["clock_drift_ppm"] = a.clock_drift_ppm;
   j["robots"] = nlohmann::json::array();
   for (std::size_t i = 0; i < a.n_robots; ++i) {
     const auto& r = a.robots[i];

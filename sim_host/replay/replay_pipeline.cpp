@@ -61,6 +61,7 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
     cfg.max_speed_mps = j.value("max_speed_mps", 2.0);
     cfg.max_vertical_speed_mps = j.value("max_vertical_speed_mps", 1.0);
     cfg.max_angular_rate_rps = j.value("max_angular_rate_rps", 1.0);
+    cfg.clock_drift_ppm = j.value("clock_drift_ppm", cfg.clock_drift_ppm);
     const auto& robots = j.at("robots");
     if (!robots.is_array() || robots.empty() || robots.size() > kMaxRobots) {
       err = "assembler.robots: 1.." + std::to_string(kMaxRobots) + " entries expected";

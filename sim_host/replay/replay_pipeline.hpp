@@ -10,7 +10,7 @@
 /// ```
 /// {"self_robot": 1, "base_node": 0, "epoch_period_ms": 100, "max_age_ms": 200,
 ///  "max_latency_ms": 5, "max_speed_mps": 2, "max_vertical_speed_mps": 1,
-///  "max_angular_rate_rps": 1,
+///  "max_angular_rate_rps": 1, "clock_drift_ppm": 100,
 ///  "robots": [{"id": 1, "uwb_node": 1, "attitude_bound_rad": 0.02, "use_yaw": false,
 ///              "yaw_bound_rad": 0.2, "altitude": "range_down" | "local_up" | "relative" |
 ///              "ground_clearance", "altitude_bound_m": 0.05, "altitude_offset_m": 0,

@@ -30,7 +30,7 @@
 /// team-wide bounds of its own configuration: [T + dt, T + dt + max_latency_us] for
 /// attitude, altitude and ranges, [T + dt, T + dt + camera_latency_us] for image points
 /// (this assumes that every robot of the team runs with the same max_latency_us and
-/// camera_latency_us). Robots never share a clock: the window is then mapped onto this
+/// camera_latency_us: a robot whose bound is larger makes the windows too short). Robots never share a clock: the window is then mapped onto this
 /// robot's clock through the guaranteed interval of that teammate's clock offset
 /// (clock_offset.hpp), kept per teammate from the two-way transfers that the messages
 /// carry (each message echoes the last one heard from every teammate, with its receive

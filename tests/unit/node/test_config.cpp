@@ -18,6 +18,17 @@ std::string config(const std::string& extra) {
          extra;
 }
 
+/// A 640 x 480 pinhole camera (f 500 px).
+camera::CameraModel small_camera() {
+  camera::CameraModel cam;
+  cam.fx = cam.fy = 500.0;
+  cam.cx = 320.0;
+  cam.cy = 240.0;
+  cam.width = 640;
+  cam.height = 480;
+  return cam;
+}
+
 }  // namespace
 
 TEST(NodeConfig, PriorBoundsAreReadOutward) {
@@ -60,12 +71,7 @@ TEST(NodeConfig, BaseBoxAndBoundsAreOutward) {
   EXPECT_EQ(c.attitude_bound_rad, rnd::next_up(0.3));
   EXPECT_EQ(c.min_landmark_depth_m, rnd::next_down(0.1));
   // WHEN the scene is built, the base box is base +- bound in interval arithmetic
-  camera::CameraModel cam;
-  cam.fx = cam.fy = 500.0;
-  cam.cx = 320.0;
-  cam.cy = 240.0;
-  cam.width = 640;
-  cam.height = 480;
+  const camera::CameraModel cam = small_camera();
   static camera::LandmarkMap map;
   Problem scene;
   pipeline::AssemblerConfig a;
@@ -85,5 +91,31 @@ TEST(NodeConfig, NumbersThatAreNotDecimalsAreRefused) {
     std::string err;
     EXPECT_FALSE(node::parse_node_config(config(std::string("base_position = 0 0 0\n") + bad), "", c, err)) << bad;
     EXPECT_NE(err.find("range_bound_m"), std::string::npos) << err;
+  }
+}
+
+TEST(NodeConfig, CoopClockDriftBoundReachesTheAssembler) {
+  const camera::CameraModel cam = small_camera();
+  static camera::LandmarkMap map;
+  const std::string base = "base_position = 0 0 0\nprior = -1 1 -1 1 0 1 0 0 0 0 -1 1\ncoop_port = /dev/null 115200\n";
+  // GIVEN no key THEN the default bound (two +-50 ppm crystals) is used
+  node::NodeConfig c;
+  std::string err;
+  Problem scene;
+  pipeline::AssemblerConfig a;
+  ASSERT_TRUE(node::parse_node_config(config(base), "", c, err)) << err;
+  ASSERT_TRUE(node::build_scene(c, cam, map, scene, a, err)) << err;
+  EXPECT_EQ(a.clock_drift_ppm, 100.0);
+  // GIVEN 20.5 ppm THEN the assembler gets it, rounded up
+  ASSERT_TRUE(node::parse_node_config(config(base + "coop_clock_drift_ppm = 20.5\n"), "", c, err)) << err;
+  ASSERT_TRUE(node::build_scene(c, cam, map, scene, a, err)) << err;
+  EXPECT_EQ(a.clock_drift_ppm, 20.5);
+  ASSERT_TRUE(node::parse_node_config(config(base + "coop_clock_drift_ppm = 0.3\n"), "", c, err)) << err;
+  EXPECT_EQ(c.coop_clock_drift_ppm, rnd::next_up(0.3));  // 0.3 is below 3/10
+  // GIVEN a negative, non-decimal or absurd bound THEN the line is refused, naming the key
+  for (const char* bad : {"-1", "nan", "200000", "x"}) {
+    node::NodeConfig d;
+    EXPECT_FALSE(node::parse_node_config(config(base + "coop_clock_drift_ppm = " + bad + "\n"), "", d, err)) << bad;
+    EXPECT_NE(err.find("coop_clock_drift_ppm"), std::string::npos) << err;
   }
 }

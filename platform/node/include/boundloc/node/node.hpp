@@ -22,6 +22,8 @@
 ///     uwb_port = /dev/ttyUSB0 921600        # LinkTrack (nlink) port and baud
 ///     autopilot_port = /dev/ttyACM0 921600  # MAVLink: ATTITUDE/ALTITUDE in, VISION_POSITION_ESTIMATE out
 ///     coop_port = /dev/ttyUSB1 115200       # cooperative messages (both ways) [none]
+///     coop_clock_drift_ppm = 100   # bound on the drift between this robot's clock and any
+///                                  # teammate's (two crystals of +-50 ppm: 100), ppm [100]
 ///     camera = folder:/data/frames          # frame source (see frame_source.hpp) [none]
 ///     camera_time = source | aligned        # frame time: the source's clock, or the first
 ///                                           # frame put at the first serial byte [source]
@@ -99,6 +101,7 @@ struct NodeConfig {
   bool base_set = false;
   double base_bound_m = 0.0;
   PortSpec uwb_port, autopilot_port, coop_port;
+  double coop_clock_drift_ppm = 100;  ///< teammates' clocks run at (1 +- this 1e-6) times ours
   std::string camera, calibration, landmarks, log = "-";
   bool camera_time_aligned = false;
   std::array<double, 9> camera_rotation{0, -1, 0, 0, 0, -1, 1, 0, 0};
