@@ -182,6 +182,10 @@ void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us)
   for (std::size_t k = 0; k < m.n_echoes && k < codec::kCoopMaxEchoes; ++k) {
     const codec::CoopEcho& e = m.echoes[k];
     if (e.robot_id != self_id) continue;
+    if (e.t_send_us < clock_start_us_) {  // sent before this run: maybe another clock
+      ++counters_.clock_rejected;
+      break;
+    }
     switch (clock.add(ClockTransfer{e.t_send_us, e.t_rx_us, m.t_send_us, t_rx_us})) {
       case ClockUpdate::Taken: ++counters_.clock_transfers; break;
       case ClockUpdate::Rejected: ++counters_.clock_rejected; break;

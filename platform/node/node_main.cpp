@@ -150,6 +150,7 @@ int main(int argc, char** argv) {
   uwb_sink.a = assembler.get();
   AutopilotSink ap_sink;
   ap_sink.a = assembler.get();
+  assembler->set_clock_start(clock.now_us());  // echoes of a previous run are not transfers
   CoopSinkFwd coop_sink;
   coop_sink.a = assembler.get();
   coop_sink.self = static_cast<std::uint8_t>(cfg.robot_id);

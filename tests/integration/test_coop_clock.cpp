@@ -111,6 +111,7 @@ Run run(double offset_s, double drift, double seconds) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   std::uint8_t buf[codec::kCoopMaxFrame], rb[512];
   std::uint16_t seq_a = 0, seq_b = 0;
+  std::uint32_t unmapped = 0;  // samples robot 2 sent before any transfer was possible
   auto tau = [&](std::uint64_t t_us) { return static_cast<double>(t_us - t0) * 1e-6; };
 
   const std::uint64_t end = t0 + static_cast<std::uint64_t>(seconds * 1e6);
@@ -144,6 +145,9 @@ Run run(double offset_s, double drift, double seconds) {
       next_b_send += 400'000;
       codec::CoopMessage m = b.own_message(clock_b.now_us(), seq_b++);
       m.t_send_us = clock_b.now_us();
+      if (m.n_echoes == 0)  // robot 2 has not heard robot 1 yet: no transfer, samples unused
+        unmapped += (m.has_attitude ? 1 : 0) + (m.has_altitude ? 1 : 0) + (m.has_base_range ? 1 : 0) + m.n_ranges +
+                    m.n_image_points;
       const std::size_t n = codec::encode_coop(m, buf);
       EXPECT_GT(n, 0u);
       EXPECT_EQ(::write(fd_b, buf, n), static_cast<ssize_t>(n));
@@ -204,8 +208,8 @@ Run run(double offset_s, double drift, double seconds) {
               a.counters().clock_unknown);
   EXPECT_EQ(dec_a.old_versions() + dec_b.old_versions(), 0u);
   EXPECT_GT(a.counters().clock_transfers, 0u);
-  // Robot 2's first message (at 0.05 s) comes before it heard robot 1: no offset, not used.
-  EXPECT_EQ(a.counters().clock_unknown, 3u);
+  // Robot 2's first message (at 0.05 s) normally comes before it heard robot 1: no offset, not used.
+  EXPECT_EQ(a.counters().clock_unknown, unmapped);
   return out;
 }
 

@@ -16,6 +16,8 @@
 /// Drift. The teammate's clock runs at (1 ± rho) times this robot's (rho = drift_ppm
 /// 1e-6, the configured bound), so |theta(t) − theta(u)| <= rho |t − u|: each bound is
 /// widened by rho times the distance from t to the farther end of its transfer.
+/// The echoed t1 is trusted to be a stamp of this robot's current clock (a clock restarts
+/// at a reboot: EpochAssembler::set_clock_start() rejects echoes from before the start).
 /// Of two transfers each bound keeps the one that is tighter from then on (both hold);
 /// a transfer that contradicts the kept bounds (a clock jumped, or a bound was violated)
 /// replaces them. Fixed size, no heap; all arithmetic is integer µs or rounded up.

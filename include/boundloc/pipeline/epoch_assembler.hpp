@@ -172,6 +172,10 @@ class EpochAssembler {
   /// a caller that sends later may set it again just before encoding (no later than the
   /// frame leaves: a later stamp gives a tighter offset).
   [[nodiscard]] codec::CoopMessage own_message(std::uint64_t t_epoch_us, std::uint16_t seq) noexcept;
+  /// Echoes of own messages sent before t_us (own clock) are rejected from now on: a node
+  /// sets its start time, so that echoes of a previous run (or of a clock before a reboot)
+  /// are never taken as transfers. Replays of recorded messages need not call it.
+  void set_clock_start(std::uint64_t t_us) noexcept { clock_start_us_ = t_us; }
   /// The clock offset interval kept for the robot at index i of the configuration.
   [[nodiscard]] const ClockOffset& clock_offset(std::size_t i) const noexcept { return clock_[i < kMaxRobots ? i : 0]; }
   /// What was dropped so far.
@@ -227,6 +231,7 @@ class EpochAssembler {
   };
   std::array<ClockOffset, kMaxRobots> clock_{};  ///< per robot index; the own entry is unused
   std::array<Heard, kMaxRobots> heard_{};
+  std::uint64_t clock_start_us_ = 0;  ///< echoed send times before it are rejected
   hal::AttitudeSample last_att_{};  ///< raw own attitude for the rangefinder projection
   bool has_last_att_ = false;
   AssemblerCounters counters_;

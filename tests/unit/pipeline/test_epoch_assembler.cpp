@@ -342,6 +342,26 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
     EXPECT_EQ(a.counters().image_aged, 2u);
   }
   {
+    // WHEN the only echo is of a message sent before this run's start THEN it is no transfer
+    AssemblerConfig cfg = two_robots();
+    cfg.image_rate_px_per_s = 500.0;
+    EpochAssembler a(cfg, scene());
+    a.set_clock_start(T - 10'000);
+    codec::CoopMessage old_echo;
+    old_echo.robot_id = 2;
+    old_echo.t_send_us = T - 20'000;
+    old_echo.n_echoes = 1;
+    old_echo.echoes[0] = {1, 0, T - 30'000, T - 25'000};
+    a.on_coop(old_echo, T - 19'000);
+    a.on_coop(m, T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(a.counters().clock_rejected, 1u);
+    EXPECT_EQ(a.counters().clock_transfers, 0u);
+    test::sync_clocks(a, 2, 1, T);  // one of this run's: taken
+    EXPECT_EQ(a.counters().clock_transfers, 1u);
+  }
+  {
     // WHEN no clock transfer was made THEN nothing of the message is used, and counted
     AssemblerConfig cfg = two_robots();
     cfg.image_rate_px_per_s = 500.0;
