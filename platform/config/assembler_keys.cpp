@@ -14,7 +14,7 @@ using pipeline::AssemblerConfig;
 using pipeline::RobotSensorConfig;
 
 /// What a value must be.
-enum class Value : unsigned char { Positive, NonNeg, Any, NodeId, Flag, Altitude };
+enum class Value : unsigned char { Positive, NonNeg, Ppm, Any, NodeId, Flag, Altitude };
 /// How a number is taken from its decimal: a bound the guarantee rests on to its safe side.
 enum class Round : unsigned char { Nearest, Up };
 
@@ -38,6 +38,7 @@ constexpr Key kKeys[] = {
     {"max_speed_mps", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_speed_mps = v; }},
     {"max_vertical_speed_mps", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_vertical_speed_mps = v; }},
     {"max_angular_rate_rps", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_angular_rate_rps = v; }},
+    {"coop_clock_drift_ppm", false, Value::Ppm, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.clock_drift_ppm = v; }},
     {"attitude_bound_rad", true, Value::NonNeg, Round::Up, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.attitude_bound_rad = v; }},
     {"use_yaw", true, Value::Flag, Round::Nearest, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.use_yaw = v == 1.0; }},
     {"yaw_bound_rad", true, Value::NonNeg, Round::Up, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.yaw_bound_rad = v; }},
@@ -96,6 +97,9 @@ KeyStatus set_assembler_key(std::string_view key, std::string_view value, Assemb
         break;
       case Value::NonNeg:
         if (!(d >= 0)) return bad("must be >= 0");
+        break;
+      case Value::Ppm:
+        if (!(d >= 0 && d <= 1e5)) return bad("must be from 0 to 100000");
         break;
       case Value::NodeId:
         if (!(d >= 0 && d <= 4294967295.0 && d == std::floor(d)))

@@ -98,6 +98,7 @@ void Node::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clo
 NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, std::FILE* diag,
                     const volatile std::sig_atomic_t& stop, long max_epochs) {
   NodeStats st;
+  assembler_->set_clock_start(clock.now_us());  // echoes of a previous run are not transfers
   codec::NlinkDecoder uwb_dec;
   codec::MavlinkConfig mc;
   mc.heading_offset_rad = cfg_.heading_offset_rad;
@@ -195,7 +196,8 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
       if (!tx.push(kAutopilot, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
     }
     if (ports.coop != nullptr) {
-      const codec::CoopMessage m = assembler_->own_message(t_us, coop_seq++);
+      codec::CoopMessage m = assembler_->own_message(t_us, coop_seq++);
+      m.t_send_us = clock.now_us();  // before the frame is queued, so before it leaves
       const std::size_t n = codec::encode_coop(m, out);
       if (n > 0 && !tx.push(kCoop, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
     }

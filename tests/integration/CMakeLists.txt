@@ -11,3 +11,8 @@ add_subdirectory(flight)
 add_subdirectory(node)
 add_subdirectory(sim)
 add_subdirectory(tools)
+# Two robots with different clocks exchanging cooperative messages through a pty (host only).
+if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_platform)
+  boundloc_add_gtest(test_coop_clock_integration SOURCES test_coop_clock.cpp
+    LIBS boundloc::platform boundloc::core LABELS "integration;host-only" TIMEOUT 60)
+endif()

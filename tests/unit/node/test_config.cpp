@@ -83,3 +83,29 @@ TEST(NodeConfig, NumbersThatAreNotDecimalsAreRefused) {
     EXPECT_NE(err.find("range_bound_m"), std::string::npos) << err;
   }
 }
+
+TEST(NodeConfig, CoopClockDriftBoundReachesTheAssembler) {
+  const camera::CameraModel cam = node::fallback_camera();
+  static camera::LandmarkMap map;
+  const std::string base = "base_position = 0 0 0\nprior = -1 1 -1 1 0 1 0 0 0 0 -1 1\ncoop_port = /dev/null 115200\n";
+  // GIVEN no key THEN the default bound (two +-50 ppm crystals) is used
+  node::NodeConfig c;
+  std::string err;
+  Problem scene;
+  pipeline::AssemblerConfig a;
+  ASSERT_TRUE(node::parse_node_config(config(base), "", c, err)) << err;
+  ASSERT_TRUE(node::build_scene(c, cam, map, scene, a, err)) << err;
+  EXPECT_EQ(a.clock_drift_ppm, 100.0);
+  // GIVEN 20.5 ppm THEN the assembler gets it, rounded up
+  ASSERT_TRUE(node::parse_node_config(config(base + "coop_clock_drift_ppm = 20.5\n"), "", c, err)) << err;
+  ASSERT_TRUE(node::build_scene(c, cam, map, scene, a, err)) << err;
+  EXPECT_EQ(a.clock_drift_ppm, 20.5);
+  ASSERT_TRUE(node::parse_node_config(config(base + "coop_clock_drift_ppm = 0.3\n"), "", c, err)) << err;
+  EXPECT_EQ(c.assembler.clock_drift_ppm, rnd::next_up(0.3));  // 0.3 is below 3/10
+  // GIVEN a negative, non-decimal or absurd bound THEN the line is refused, naming the key
+  for (const char* bad : {"-1", "nan", "200000", "x"}) {
+    node::NodeConfig d;
+    EXPECT_FALSE(node::parse_node_config(config(base + "coop_clock_drift_ppm = " + bad + "\n"), "", d, err)) << bad;
+    EXPECT_NE(err.find("coop_clock_drift_ppm"), std::string::npos) << err;
+  }
+}
