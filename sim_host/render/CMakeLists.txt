@@ -20,5 +20,6 @@ if(TARGET opencv_imgcodecs)
   target_include_directories(boundloc_corner_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(boundloc_corner_accuracy PUBLIC boundloc_camera opencv_core PRIVATE boundloc_flags)
   add_executable(boundloc-corner-accuracy corner_accuracy_main.cpp)
-  target_link_libraries(boundloc-corner-accuracy PRIVATE boundloc_corner_accuracy opencv_imgcodecs boundloc_flags)
+  target_link_libraries(boundloc-corner-accuracy PRIVATE boundloc_corner_accuracy opencv_imgcodecs boundloc_cli
+    boundloc_flags)
 endif()

@@ -4,7 +4,6 @@
 // Usage: boundloc-corner-accuracy [options] IMAGE...   (see --help)
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -12,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "boundloc/cli/cli.hpp"
 #include "boundloc/sim/corner_accuracy.hpp"
 
 namespace bs = boundloc::sim;
@@ -19,44 +19,9 @@ namespace pc = boundloc::platform::camera;
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: boundloc-corner-accuracy [options] IMAGE...\n"
-    "Detects AprilTags in each IMAGE and compares their corners with the reference\n"
-    "corners in IMAGE's name with the extension replaced by .txt, one tag per line:\n"
-    "    ID, (u0 v0), (u1 v1), (u2 v2), (u3 v3)\n"
-    "corners in the AprilTag library's order and pixel convention (top-left pixel\n"
-    "centre at (0.5, 0.5)), as in the library's test data; '#' lines are skipped.\n"
-    "Prints per tag and overall the worst corner coordinate error max(|du|, |dv|)\n"
-    "and the angle-normalised error (times sqrt(1 - |cos corner angle|), what\n"
-    "pixel_bound_px bounds), and a suggested pixel_bound_px. A detection matches a\n"
-    "reference tag of the same id when no corner is off by more than half its side.\n"
-    "Detector settings (defaults: the flight defaults of DetectorConfig):\n"
-    "  --refine 0|1          edge refinement (node key refine_edges) [0]\n"
-    "  --max-hamming N       accepted corrected bits, 0..2 [0]\n"
-    "  --min-margin X        minimum decision margin [30]\n"
-    "  --min-side PX         minimum tag side [20]\n"
-    "  --border PX           minimum white-border distance to the image edge [2]\n"
-    "  --family NAME         tag family [tag36h11]\n"
-    "  --reference-settings  the settings of the library's reference files:\n"
-    "                        hamming 2, margin 0, side 0, border 0, refine 0\n"
-    "Output and checks:\n"
-    "  --safety F            suggested bound = F x worst angle-normalised error,\n"
-    "                        at least the validated minimum [2]\n"
-    "  --max-error PX        exit 1 if the worst corner coordinate error exceeds PX\n"
-    "  --require-all         exit 1 if a reference tag is not detected\n"
-    "  --quiet               summary only\n"
-    "  --help                this text\n"
-    "Exit status: 0 done, 1 a check failed, 2 bad arguments or files.\n";
-
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "boundloc-corner-accuracy: %s\n(--help for usage)\n", msg.c_str());
+int input_error(const std::string& msg) {
+  std::fprintf(stderr, "boundloc-corner-accuracy: %s\n", msg.c_str());
   return 2;
-}
-
-bool to_double(const char* s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s, &end);
-  return end != s && *end == '\0' && std::isfinite(v);
 }
 
 std::string reference_path(const std::string& image) {
@@ -69,79 +34,76 @@ std::string reference_path(const std::string& image) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace cli = boundloc::cli;
   pc::DetectorConfig cfg;
   double safety = 2.0, max_error = -1.0;
-  bool require_all = false, quiet = false;
+  bool require_all = false, quiet = false, reference_settings = false;
+  int refine = cfg.refine_edges ? 1 : 0;
+  double min_margin = cfg.min_decision_margin;
+  std::string family = "tag36h11";
   std::vector<std::string> images;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](double& v) {
-      if (i + 1 >= argc) return false;
-      return to_double(argv[++i], v);
-    };
-    double v = 0;
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--refine") {
-      if (!value(v) || (v != 0 && v != 1)) return usage_error("--refine needs 0 or 1");
-      cfg.refine_edges = v == 1;
-    } else if (a == "--max-hamming") {
-      if (!value(v) || !(v == 0 || v == 1 || v == 2)) return usage_error("--max-hamming needs 0, 1 or 2");
-      cfg.max_hamming = static_cast<int>(v);
-    } else if (a == "--min-margin") {
-      if (!value(v) || v < 0) return usage_error("--min-margin needs a number >= 0");
-      cfg.min_decision_margin = static_cast<float>(v);
-    } else if (a == "--min-side") {
-      if (!value(v) || v < 0) return usage_error("--min-side needs pixels >= 0");
-      cfg.min_side_px = v;
-    } else if (a == "--border") {
-      if (!value(v) || v < 0) return usage_error("--border needs pixels >= 0");
-      cfg.border_margin_px = v;
-    } else if (a == "--family") {
-      if (i + 1 >= argc || !boundloc::camera::family_from_name(argv[++i], cfg.family))
-        return usage_error("--family needs a tag family name (tag36h11, tag25h9, tag16h5, tagStandard41h12)");
-    } else if (a == "--reference-settings") {
-      cfg.refine_edges = false;
-      cfg.max_hamming = 2;
-      cfg.min_decision_margin = 0;
-      cfg.min_side_px = 0;
-      cfg.border_margin_px = 0;
-    } else if (a == "--safety") {
-      if (!value(v) || !(v >= 1)) return usage_error("--safety needs a number >= 1");
-      safety = v;
-    } else if (a == "--max-error") {
-      if (!value(v) || v < 0) return usage_error("--max-error needs pixels >= 0");
-      max_error = v;
-    } else if (a == "--require-all") {
-      require_all = true;
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option " + a);
-    } else {
-      images.push_back(a);
-    }
+  CLI::App app{"Detects AprilTags in each IMAGE and compares their corners with the reference corners in IMAGE's "
+               "name with the extension replaced by .txt, one tag per line: ID, (u0 v0), (u1 v1), (u2 v2), (u3 v3), "
+               "corners in the AprilTag library's order and pixel convention (top-left pixel centre at (0.5, 0.5)), "
+               "as in the library's test data; '#' lines are skipped. Prints per tag and overall the worst corner "
+               "coordinate error max(|du|, |dv|) and the angle-normalised error (times sqrt(1 - |cos corner angle|), "
+               "what pixel_bound_px bounds), and a suggested pixel_bound_px. A detection matches a reference tag of "
+               "the same id when no corner is off by more than half its side. Detector settings default to the "
+               "flight defaults of DetectorConfig.",
+               "boundloc-corner-accuracy"};
+  app.add_option("IMAGE", images, "images with reference corners beside them")->required()->type_name("IMAGE");
+  app.add_option("--refine", refine, "edge refinement (node key refine_edges)")->type_name("0|1")
+      ->transform(cli::integer(0, 1))->capture_default_str();
+  app.add_option("--max-hamming", cfg.max_hamming, "accepted corrected bits")->type_name("N")
+      ->transform(cli::integer(0, 2))->capture_default_str();
+  app.add_option("--min-margin", min_margin, "minimum decision margin")->type_name("X")->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--min-side", cfg.min_side_px, "minimum tag side, px")->type_name("PX")->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--border", cfg.border_margin_px, "minimum white-border distance to the image edge, px")
+      ->type_name("PX")->check(cli::real(0))->capture_default_str();
+  app.add_option("--family", family, "tag family")->type_name("NAME")
+      ->check(CLI::IsMember({"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"}))->capture_default_str();
+  app.add_flag("--reference-settings", reference_settings,
+               "the settings of the library's reference files: hamming 2, margin 0, side 0, border 0, refine 0 "
+               "(for the detector options not given)");
+  app.add_option("--safety", safety, "suggested bound = F x worst angle-normalised error, at least the validated "
+                 "minimum")->type_name("F")->check(cli::real(1))->capture_default_str();
+  app.add_option("--max-error", max_error, "exit 1 if the worst corner coordinate error exceeds PX")
+      ->type_name("PX")->check(cli::real(0));
+  app.add_flag("--require-all", require_all, "exit 1 if a reference tag is not detected");
+  app.add_flag("--quiet", quiet, "summary only");
+  app.footer("Exit status: 0 done, 1 a check failed, 2 bad arguments or files.");
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  if (reference_settings) {  // the reference values, for the detector options not given
+    if (app.count("--refine") == 0) refine = 0;
+    if (app.count("--max-hamming") == 0) cfg.max_hamming = 2;
+    if (app.count("--min-margin") == 0) min_margin = 0;
+    if (app.count("--min-side") == 0) cfg.min_side_px = 0;
+    if (app.count("--border") == 0) cfg.border_margin_px = 0;
   }
-  if (images.empty()) return usage_error("no image given");
+  cfg.refine_edges = refine != 0;
+  cfg.min_decision_margin = static_cast<float>(min_margin);
+  if (!boundloc::camera::family_from_name(family, cfg.family))
+    return cli::usage_error(app, "--family: unknown tag family " + family);
   std::string err;
   auto det = pc::TagDetector::create(cfg, err);
-  if (!det) return usage_error("detector settings: " + err);
+  if (!det) return input_error("detector settings: " + err);
   std::size_t n_ref = 0, n_matched = 0, n_det = 0;
   double worst = 0, worst_norm = 0, sum = 0;
   std::string worst_where;
   for (const std::string& path : images) {
     const std::string ref_path = reference_path(path);
     std::ifstream rf(ref_path);
-    if (!rf) return usage_error(ref_path + ": cannot read the reference corners");
+    if (!rf) return input_error(ref_path + ": cannot read the reference corners");
     std::stringstream ss;
     ss << rf.rdbuf();
     std::vector<bs::ReferenceTag> ref;
-    if (!bs::parse_reference_tags(ss.str(), ref, err)) return usage_error(ref_path + ": " + err);
+    if (!bs::parse_reference_tags(ss.str(), ref, err)) return input_error(ref_path + ": " + err);
     const cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    if (gray.empty()) return usage_error(path + ": cannot read the image");
+    if (gray.empty()) return input_error(path + ": cannot read the image");
     bs::ImageAccuracy acc;
-    if (!bs::measure_image(*det, gray, ref, acc, err)) return usage_error(path + ": " + err);
+    if (!bs::measure_image(*det, gray, ref, acc, err)) return input_error(path + ": " + err);
     std::size_t matched = 0;
     double img_worst = 0;
     for (const bs::TagAccuracy& t : acc.tags) {

@@ -92,7 +92,7 @@ TEST(CornerAccuracy, ChecksAndExitStatuses) {
   EXPECT_NE(r.err.find("exceeds --max-error"), std::string::npos) << r.err;
   r = run("--help");
   EXPECT_EQ(r.status, 0);
-  EXPECT_NE(r.out.find("usage: boundloc-corner-accuracy"), std::string::npos);
+  EXPECT_NE(r.out.find("Usage: boundloc-corner-accuracy"), std::string::npos) << r.out;
   for (const char* bad : {"", "--bogus x.jpg", "--refine 2 x.jpg", "--safety 0.5 x.jpg", "--max-error", "--family nope x.jpg"}) {
     r = run(bad);
     EXPECT_EQ(r.status, 2) << bad;

@@ -141,6 +141,20 @@ std::vector<Tool> tools() {
                 {"--refine 2", "--refine"},
                 {"--lens fisheye", "--lens"}}});
 #endif
+#ifdef BOUNDLOC_CORNER_ACCURACY_EXE
+  t.push_back({"boundloc-corner-accuracy", BOUNDLOC_CORNER_ACCURACY_EXE,
+               {"IMAGE", "--refine", "--max-hamming", "--min-margin", "--min-side", "--border", "--family",
+                "--reference-settings", "--safety", "--max-error", "--require-all", "--quiet"},
+               "x.jpg",
+               {{"x.jpg --refine 2", "--refine"},
+                {"x.jpg --max-hamming 3", "--max-hamming"},
+                {"x.jpg --min-margin -1", "--min-margin"},
+                {"x.jpg --min-side abc", "--min-side"},
+                {"x.jpg --safety 0.5", "--safety"},
+                {"x.jpg --max-error nan", "--max-error"},
+                {"x.jpg --family nope", "--family"},
+                {"x.jpg --border", "--border"}}});
+#endif
   return t;
 }
 
