@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: Apache-2.0
-target_sources(boundloc_core PRIVATE problem.cpp problem_check.cpp)
+target_sources(boundloc_core PRIVATE problem.cpp problem_check.cpp storage.cpp)

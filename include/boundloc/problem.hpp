@@ -235,6 +235,10 @@ std::size_t describe(const ProblemCheck& check, std::span<char> out) noexcept;
 
 /// One localisation epoch (paper eq. 3). A plain value: fill it, validate(), solve.
 struct Problem {
+  /// The defaults below, set by the library (not constexpr): a static Problem is then
+  /// zero-filled storage (.bss) set at start-up, not a 300 KB image in .data.
+  Problem() noexcept;
+
   Camera camera;  ///< the camera, the same for every robot
   /// Base station position in W (a box; degenerate when exactly known).
   Box3 base_p_w{std::array<Interval, 3>{Interval(0.0), Interval(0.0), Interval(0.0)}};

@@ -94,6 +94,10 @@ struct SolveStats {
 
 /// The solver's answer for one epoch, in the robots' order of the Problem.
 struct Result {
+  /// The defaults below, set by the library (not constexpr): a static Result is then
+  /// zero-filled storage (.bss) set at start-up, not an image in .data.
+  Result() noexcept;
+
   SolveStatus status = SolveStatus::Running;     ///< why the solver stopped
   std::array<RobotResult, kMaxRobots> robots{};  ///< the first n_robots are used
   std::size_t n_robots = 0;                      ///< robots in use

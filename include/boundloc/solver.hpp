@@ -42,10 +42,19 @@ struct WorkspaceView {
   std::span<RobotWork> robots;  ///< one entry per robot the workspace can hold
 };
 
+namespace detail {
+/// Called by SolverWorkspace's constructor; sets nothing the defaults have not set.
+void workspace_constructed(WorkspaceView ws) noexcept;
+}  // namespace detail
+
 /// Solver memory for up to MaxRobots robots (static storage recommended: it is large).
 template <std::size_t MaxRobots>
 struct SolverWorkspace {
   static_assert(MaxRobots >= 1 && MaxRobots <= kMaxRobots);
+  /// Empty storage. Calls the library (detail::workspace_constructed()), so that no
+  /// compiler turns a static workspace into an image of its defaults in .data: it is
+  /// zero-filled storage (.bss) set at start-up.
+  SolverWorkspace() noexcept { detail::workspace_constructed(view()); }
   std::array<RobotWork, MaxRobots> robots{};  ///< storage of each robot
   /// The view the Solver takes.
   [[nodiscard]] WorkspaceView view() noexcept { return WorkspaceView{std::span<RobotWork>(robots)}; }

@@ -78,7 +78,7 @@ set(BOUNDLOC_INSTALL_PKGCONFIGDIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig CACHE STRING
 
 install(DIRECTORY ${boundloc_SOURCE_DIR}/include/boundloc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   COMPONENT boundloc_development FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h")
-install(FILES ${_gen_include}/boundloc/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/boundloc
+install(FILES ${_gen_include}/boundloc/version.hpp ${_gen_include}/boundloc/capacities_config.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/boundloc
   COMPONENT boundloc_development)
 if(TARGET boundloc_platform)
   set(_exclude_camera "")
