@@ -58,6 +58,7 @@ struct RobotSummary {
 };
 
 struct ReplaySummary {
+  std::vector<std::string> warnings;  ///< rules of replay/recording.hpp the recording breaks (replayed anyway)
   std::size_t epochs = 0, frames = 0, bad_frames = 0, with_image = 0, infeasible = 0, deadline = 0;
   std::size_t truth_outside = 0;  ///< epochs where some robot's truth is outside its domain (empty included)
   std::size_t outside_nonempty = 0;  ///< epochs where a non-empty domain misses the truth (a real failure)

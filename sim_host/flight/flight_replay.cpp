@@ -19,6 +19,7 @@
 #include "flight_figure.hpp"
 #include "mcap.hpp"
 #include "recording.hpp"
+#include "recording_check.hpp"
 #include "replay.hpp"
 
 namespace boundloc::flight {
@@ -177,6 +178,8 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     }
   }
   FlightObserver obs(*assembler, pipe, cfg, opt.use_deadline, f);
+  const replay::RecordingCheck check =
+      replay::check_recording(rec, 0, acfg->robots[acfg->self_index].robot_id);
   replay::Replayer r;
   if (!r.load(rec, err)) return false;
   replay::ReplayOptions ro;
@@ -184,6 +187,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
   if (f != nullptr && f != stdout) std::fclose(f);
   if (!ran) return false;
   out = std::move(obs.sum);
+  out.warnings = check.warnings;
   for (const auto& d : r.devices()) {
     char b[256];
     std::snprintf(b, sizeof b, "%-10s %-8s messages %llu bytes %llu frames_ok %u bad_crc %u samples %u", d.name.c_str(),

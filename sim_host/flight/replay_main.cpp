@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "boundloc-flight-replay: %s\n", err.c_str());
     return 2;
   }
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "boundloc-flight-replay: warning: %s\n", w.c_str());
   std::FILE* f = o.quiet || !o.epochs_path.empty() ? stdout : stderr;
   for (const auto& l : s.device_lines) std::fprintf(f, "%s\n", l.c_str());
   std::fprintf(f, "epochs %zu (frames %zu, bad frames %zu, with image points %zu), infeasible %zu, deadline reached %zu\n",

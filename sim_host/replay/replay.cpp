@@ -12,6 +12,7 @@
 #include "boundloc/platform/posix_clock.hpp"
 #include "boundloc/platform/serial_port.hpp"
 #include "recording.hpp"
+#include "recording_check.hpp"
 
 namespace boundloc::replay {
 
@@ -51,6 +52,10 @@ Replayer::~Replayer() = default;
 bool Replayer::load(const mcap::Reader& rec, std::string& err) {
   rec_ = &rec;
   devices_.clear();
+  if (const RecordingCheck c = check_recording(rec); !c.error.empty()) {
+    err = c.error;
+    return false;
+  }
   for (const auto& [id, ch] : rec.channels()) {
     if (ch.message_encoding != kSerialEncoding) continue;
     auto d = std::make_unique<Device>();

@@ -56,7 +56,8 @@ class Replayer {
   Replayer();
   ~Replayer();
   /// Prepares the channels of a parsed recording; false (and err) when a serial channel
-  /// is malformed (unknown protocol, bad baud).
+  /// is malformed (unknown protocol, bad baud) or the recording breaks a rule that
+  /// check_recording() refuses (recording.hpp).
   bool load(const mcap::Reader& rec, std::string& err);
   /// Replays every message; false (and err) on a pty/port failure.
   bool run(const ReplayOptions& opt, ReplayObserver& obs, std::string& err);

@@ -13,6 +13,7 @@
 #include "boundloc/sim/problem_json.hpp"
 #include "mcap.hpp"
 #include "recording.hpp"
+#include "recording_check.hpp"
 #include "replay.hpp"
 #include "replay_pipeline.hpp"
 
@@ -59,6 +60,13 @@ int main(int argc, char** argv) {
     }
     have_cfg = true;
   }
+  const replay::RecordingCheck check = replay::check_recording(
+      rec, have_cfg ? opt.epoch_period_us : 0, have_cfg ? cfg.robots[cfg.self_index].robot_id : -1);
+  if (!check.error.empty()) {
+    std::fprintf(stderr, "boundloc-replay: %s: %s\n", path.c_str(), check.error.c_str());
+    return 2;
+  }
+  for (const std::string& w : check.warnings) std::fprintf(stderr, "boundloc-replay: warning: %s\n", w.c_str());
   if (!problem_dir.empty()) {
     if (!have_cfg) {
       std::fprintf(stderr, "boundloc-replay: --problems needs the boundloc.config metadata in the recording\n");

@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # Recordings replayed through real pseudo-terminals into the drivers (host only).
 if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_replay)
-  boundloc_add_gtest(test_replay_integration SOURCES test_replay.cpp test_mcap.cpp
+  boundloc_add_gtest(test_replay_integration SOURCES test_replay.cpp test_mcap.cpp test_recording_rules.cpp
     LIBS boundloc_replay LABELS "integration;host-only" TIMEOUT 120)
+  # The recording rules are checked through the tool (its exit status and stderr).
+  target_compile_definitions(test_replay_integration PRIVATE BOUNDLOC_REPLAY_EXE="$<TARGET_FILE:boundloc-replay>")
+  add_dependencies(test_replay_integration boundloc-replay)
 endif()
 # Subfolders with their own CMakeLists.txt (sim/: the simulation campaign end to end, issue 4).
 boundloc_add_subfolders()
