@@ -236,7 +236,7 @@ std::size_t describe(const ProblemCheck& check, std::span<char> out) noexcept;
 /// One localisation epoch (paper eq. 3). A plain value: fill it, validate(), solve.
 struct Problem {
   /// The defaults below, set by the library (not constexpr): a static Problem is then
-  /// zero-filled storage (.bss) set at start-up, not a 300 KB image in .data.
+  /// zero-filled storage (.bss) set at start-up, not an image of the defaults in .data.
   Problem() noexcept;
 
   Camera camera;  ///< the camera, the same for every robot

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# SDK stage (issue 7): installs boundloc into temporary prefixes (host static, host
-# shared, ARM64 sysroot-style), builds the onboard consumer in tests/consumer/ against
-# each (CMake package, add_subdirectory, plain compiler + pkg-config) with aggressive
-# flags of its own, runs it (ARM64 under qemu), checks two negative controls, the
+# SDK stage (issue 7): installs boundloc into temporary prefixes (host static at
+# non-default capacities, host shared, ARM64 sysroot-style), builds the onboard consumer
+# in tests/consumer/ against each (CMake package, add_subdirectory, plain compiler +
+# pkg-config) with aggressive flags of its own, runs it (ARM64 under qemu), checks that
+# headers and libraries of different capacities do not link, two negative controls, the
 # package version rules, that every public header compiles on its own, that the
 # integration guide's example is the compiled source, and that Doxygen builds the
 # API reference without a warning. Everything lives under build/sdk/.
@@ -64,12 +65,14 @@ check_flags() {  # check_flags BUILD_DIR TARGET: the exported FP options come af
   [ "$pos_no" -gt "$pos_fast" ] || fail "-fno-fast-math does not follow -ffast-math: $cmd"
 }
 
-# --- host: static library, installed
-step "host: build and install the static libraries"
-quiet cmake -S . -B "$B/host-lib" "${lib_opts[@]}" -DCMAKE_INSTALL_PREFIX="$B/host-prefix"
+# --- host: static library at non-default capacities (issue 17), installed
+caps=(-DBOUNDLOC_MAX_ROBOTS=3 -DBOUNDLOC_MAX_SUBPAVING_BOXES=1024)
+step "host: build and install the static libraries, ${caps[*]}"
+quiet cmake -S . -B "$B/host-lib" "${lib_opts[@]}" "${caps[@]}" -DCMAKE_INSTALL_PREFIX="$B/host-prefix"
 quiet cmake --build "$B/host-lib" -j "$jobs"
 quiet cmake --install "$B/host-lib"
-for f in include/boundloc/version.hpp include/boundloc/interval.hpp include/boundloc/platform/posix_clock.hpp \
+for f in include/boundloc/version.hpp include/boundloc/capacities_config.hpp include/boundloc/interval.hpp \
+         include/boundloc/platform/posix_clock.hpp \
          lib/libboundloc_core.a lib/libboundloc_platform.a lib/cmake/boundloc/boundlocConfig.cmake \
          lib/cmake/boundloc/boundlocConfigVersion.cmake lib/cmake/boundloc/boundlocTargets.cmake \
          lib/pkgconfig/boundloc.pc lib/pkgconfig/boundloc-platform.pc; do
@@ -95,6 +98,14 @@ read -r -a pc_flags <<<"$(pc "$B/host-prefix/lib/pkgconfig" --cflags --libs boun
 quiet g++ $aggr_host $strict $consumer_src "${pc_flags[@]}" \
   -o "$B/consumer-pc-host"
 run_consumer "$B/consumer-pc-host"
+
+step "host: the installed headers carry the capacities the library was built with"
+echo 'static_assert(boundloc::kMaxRobots == 3 && boundloc::kMaxSubpavingBoxes == 1024 &&
+              boundloc::kMaxInterRanges == 3 && boundloc::kMaxLandmarks == 64);' >"$B/caps_probe.cpp"
+sed -i '1i #include <boundloc/capacities.hpp>' "$B/caps_probe.cpp"
+# shellcheck disable=SC2086
+quiet g++ $aggr_host $strict -fsyntax-only "$B/caps_probe.cpp" "${pc_flags[@]}"
+grep -q 'kMaxRobots = 3;' "$B/host-prefix/include/boundloc/capacities_config.hpp" || fail "installed header lacks kMaxRobots = 3"
 
 if command -v clang++ >/dev/null; then
   step "host: consumer via pkg-config and clang++, same flags"
@@ -177,6 +188,22 @@ needed=$(readelf -d "$B/consumer-shared/boundloc_consumer" | sed -n 's/.*NEEDED.
 [ -n "$needed" ] || fail "the consumer needs no libboundloc_*.so"
 echo "    consumer needs: ${needed//$'\n'/ }"
 run_consumer "$B/consumer-shared/boundloc_consumer"
+
+step "host: headers of one build and libraries of another (capacities 3 vs 8) do not link"
+read -r -a caps3_cflags <<<"$(pc "$B/host-prefix/lib/pkgconfig" --cflags boundloc-platform)"
+read -r -a caps8_libs <<<"$(pc "$B/host-shared-prefix/lib/pkgconfig" --libs boundloc-platform)"
+read -r -a caps8_cflags <<<"$(pc "$B/host-shared-prefix/lib/pkgconfig" --cflags boundloc-platform)"
+read -r -a caps3_libs <<<"$(pc "$B/host-prefix/lib/pkgconfig" --libs boundloc-platform)"
+for mix in "3:8" "8:3"; do
+  if [ "$mix" = "3:8" ]; then fl=("${caps3_cflags[@]}" "${caps8_libs[@]}"); want=capacities_robots_3_
+  else fl=("${caps8_cflags[@]}" "${caps3_libs[@]}"); want=capacities_robots_8_; fi
+  # shellcheck disable=SC2086
+  if g++ $aggr_host $strict $consumer_src "${fl[@]}" -o "$B/consumer-mismatch" >"$log" 2>&1; then
+    fail "the consumer linked with headers and libraries of different capacities ($mix)"
+  fi
+  grep -q "undefined reference to .*boundloc::detail::$want" "$log" || { cat "$log"; fail "not the capacity check ($mix)"; }
+  echo "    headers:libraries $mix refused: $(grep -m1 -o "undefined reference to .*$want[a-z0-9_]*" "$log")"
+done
 
 step "host: consumer with boundloc as a subdirectory (add_subdirectory), same flags"
 quiet cmake -S tests/consumer -B "$B/consumer-subdir" -G Ninja -DCMAKE_BUILD_TYPE=Release \

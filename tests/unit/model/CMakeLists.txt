@@ -22,9 +22,13 @@ function(boundloc_capacity_link_test)
   get_target_property(eigen Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
   set(incs ${PROJECT_SOURCE_DIR}/include ${boundloc_BINARY_DIR}/generated/include ${eigen})
   string(REPLACE ";" "|" incs "${incs}")
+  set(flags "")
+  if(BOUNDLOC_SANITIZE)  # the library is instrumented: so is the probe
+    set(flags "-fsanitize=address,undefined")
+  endif()
   add_test(NAME Capacities.OtherHeadersFailToLink COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
     -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/capacity_probe.cpp -DLIB=$<TARGET_FILE:boundloc_core> "-DINCLUDES=${incs}"
-    -DOTHER=${other} -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_capacity_link.cmake)
+    "-DFLAGS=${flags}" -DOTHER=${other} -DWORK=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_capacity_link.cmake)
 endfunction()
 if(NOT BOUNDLOC_MAX_ROBOTS EQUAL 3)
   boundloc_capacity_link_test()

@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
-# cmake -DCXX=... -DSRC=... -DLIB=... -DINCLUDES="a|b" -DOTHER=... -DWORK=... -P check_capacity_link.cmake:
+# cmake -DCXX=... -DSRC=... -DLIB=... -DINCLUDES="a|b" [-DFLAGS=...] -DOTHER=... -DWORK=... -P check_capacity_link.cmake:
 # capacity_probe.cpp links with the library when compiled with the library's own
 # headers, and fails to link, naming the capacities, when compiled with a
 # capacities_config.hpp of other values (OTHER, first on the include path).
-set(common -std=c++20 ${SRC} -o)
+set(common -std=c++20 ${FLAGS} ${SRC} -o)
 set(incs)
 string(REPLACE "|" ";" INCLUDES "${INCLUDES}")
 foreach(d IN LISTS INCLUDES)
