@@ -389,7 +389,10 @@ bool parse_problem(const std::string& text, Problem& p, ReadError& err) {
   return true;
 }
 
-bool read_problem_file(const std::string& path, Problem& p, ReadError& err) {
+namespace {
+
+/// The whole file as text; false (and err) when it cannot be opened.
+bool read_text(const std::string& path, std::string& text, ReadError& err) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     err = ReadError{"", "cannot open the file"};
@@ -397,7 +400,151 @@ bool read_problem_file(const std::string& path, Problem& p, ReadError& err) {
   }
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_problem(ss.str(), p, err);
+  text = ss.str();
+  return true;
+}
+
+}  // namespace
+
+bool read_problem_file(const std::string& path, Problem& p, ReadError& err) {
+  std::string text;
+  return read_text(path, text, err) && parse_problem(text, p, err);
+}
+
+namespace {
+
+/// Parses text with the enclosing SAX; false and err on a syntax error.
+bool sax_parse(const std::string& text, json& doc, Enclosures& numbers, ReadError& err) {
+  EnclosingSax sax(doc);
+  if (!json::sax_parse(text, &sax) || !sax.error.empty()) {
+    err = ReadError{"", printable(sax.error.empty() ? std::string("JSON syntax error") : sax.error)};
+    return false;
+  }
+  numbers = std::move(sax.numbers);
+  return true;
+}
+
+double bound(const json& m, const char* key, const std::string& path) {
+  const double v = number(need(m, key, path), path + "." + key);
+  if (!(v >= 0.0)) throw Bad{path + "." + key, "must be >= 0"};
+  return v;
+}
+
+}  // namespace
+
+std::uint64_t Sequence::t_us(std::size_t k) const {
+  return static_cast<std::uint64_t>(std::llround((t_s[k] - t_s[0]) * 1e6));
+}
+
+bool is_sequence_text(const std::string& text) {
+  try {
+    const json doc = json::parse(text, nullptr, false);
+    if (!doc.is_object()) return false;
+    const auto it = doc.find("format");
+    return it != doc.end() && it->is_string() && it->get<std::string>() == "boundloc-sequence/1";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+bool parse_sequence(const std::string& text, Sequence& s, ReadError& err) {
+  s = Sequence{};
+  std::string prefix;  // the epoch being read, for errors thrown by parse()
+  try {
+    json doc;
+    Enclosures numbers;
+    if (!sax_parse(text, doc, numbers, err)) return false;
+    if (!doc.is_object()) throw Bad{"", "the document is not a JSON object"};
+    const json& f = need(doc, "format", "");
+    if (!f.is_string() || f.get<std::string>() != "boundloc-sequence/1")
+      throw Bad{"format", "expected \"boundloc-sequence/1\""};
+    const json& motion = array_of(need(doc, "motion", ""), "motion");
+    for (std::size_t i = 0; i < motion.size(); ++i) {
+      const std::string path = "motion[" + std::to_string(i) + "]";
+      MotionBounds m;
+      m.id = integer(need(motion[i], "id", path), path + ".id");
+      for (const MotionBounds& o : s.motion)
+        if (o.id == m.id) throw Bad{path + ".id", "duplicate robot id " + std::to_string(m.id)};
+      m.max_speed_mps = bound(motion[i], "max_speed_mps", path);
+      m.max_vertical_speed_mps = bound(motion[i], "max_vertical_speed_mps", path);
+      m.max_yaw_rate_rps = bound(motion[i], "max_yaw_rate_rps", path);
+      s.motion.push_back(m);
+    }
+    const json& epochs = array_of(need(doc, "epochs", ""), "epochs");
+    // Each epoch's number enclosures, keyed as parse() spells them (without "epochs[k].").
+    std::vector<Enclosures> per_epoch(epochs.size());
+    for (auto& [key, e] : numbers) {
+      if (key.rfind("epochs[", 0) != 0) continue;
+      const auto close = key.find("].", 7);
+      if (close == std::string::npos) continue;
+      const std::size_t k = std::strtoull(key.c_str() + 7, nullptr, 10);
+      if (k < per_epoch.size()) per_epoch[k][key.substr(close + 2)] = e;
+    }
+    s.epochs.resize(epochs.size());
+    s.t_s.resize(epochs.size());
+    s.truth.resize(epochs.size());
+    s.has_truth.resize(epochs.size());
+    for (std::size_t k = 0; k < epochs.size(); ++k) {
+      const std::string path = "epochs[" + std::to_string(k) + "]";
+      s.t_s[k] = number(need(epochs[k], "t_s", path), path + ".t_s");
+      if (k > 0 && !(s.t_s[k] > s.t_s[k - 1]))
+        throw Bad{path + ".t_s", "not after epochs[" + std::to_string(k - 1) + "].t_s (" + num(s.t_s[k - 1]) + ")"};
+      if (!std::isfinite(s.t_s[k] - s.t_s[0]) || std::fabs(s.t_s[k] - s.t_s[0]) > 1e9)
+        throw Bad{path + ".t_s", "more than 1e9 s after epochs[0].t_s"};
+      prefix = path + ".";
+      struct Scope {
+        explicit Scope(const Enclosures& e) { g_enclosures = &e; }
+        ~Scope() { g_enclosures = nullptr; }
+      } scope(per_epoch[k]);
+      parse(epochs[k], s.epochs[k]);
+      prefix.clear();
+      (void)read_truth(epochs[k], s.truth[k], s.has_truth[k]);
+    }
+  } catch (const Bad& b) {
+    err = ReadError{printable(prefix + b.field), printable(b.message)};
+    return false;
+  } catch (const std::exception& e) {
+    err = ReadError{printable(prefix), printable(e.what())};
+    return false;
+  }
+  return true;
+}
+
+bool read_sequence_file(const std::string& path, Sequence& s, ReadError& err) {
+  std::string text;
+  return read_text(path, text, err) && parse_sequence(text, s, err);
+}
+
+json sequence_to_json(std::span<const MotionBounds> motion, std::span<const double> t_s, std::span<const Problem> epochs,
+                      std::span<const std::vector<Pose>> truth) {
+  json d = json::object();
+  d["format"] = "boundloc-sequence/1";
+  json m = json::array();
+  for (const MotionBounds& b : motion)
+    m.push_back({{"id", b.id},
+                 {"max_speed_mps", b.max_speed_mps},
+                 {"max_vertical_speed_mps", b.max_vertical_speed_mps},
+                 {"max_yaw_rate_rps", b.max_yaw_rate_rps}});
+  d["motion"] = m;
+  json e = json::array();
+  for (std::size_t k = 0; k < epochs.size() && k < t_s.size(); ++k) {
+    json o = k < truth.size() ? problem_to_json(epochs[k], truth[k]) : problem_to_json(epochs[k]);
+    o["t_s"] = t_s[k];
+    e.push_back(std::move(o));
+  }
+  d["epochs"] = e;
+  return d;
+}
+
+json sequence_epoch_json(const Problem& p, const Result& r, double solve_ms, double t_s, TrackPath path) {
+  json o = result_to_json(p, r, solve_ms);
+  o["t_s"] = t_s;
+  o["track"] = to_string(path);  // extra field: the tracker's path (tracker.hpp)
+  return o;
+}
+
+json sequence_result_json(json epochs) {
+  return json{{"format", "boundloc-sequence-result/1"}, {"epochs", std::move(epochs)}};
 }
 
 bool read_truth(const json& doc, std::array<Pose, kMaxRobots>& truth, std::array<bool, kMaxRobots>& has) {

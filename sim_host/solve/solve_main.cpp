@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// boundloc-solve: solves problem files (formats/problem-v1.md) and writes result files.
+// boundloc-solve: solves problem files (formats/problem-v1.md) and writes result files;
+// a boundloc-sequence/1 file is tracked epoch by epoch (boundloc/tracker.hpp) into a
+// boundloc-sequence-result/1 file.
 //   boundloc-solve PROBLEM.json -o RESULT.json
 //   boundloc-solve DIR_OR_FILES... --out-dir DIR     (DIR/<name>.result.json each)
 // Options: --mode decoupled|joint, --projection polar|chain|both, --quiet (--help: all).
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +20,7 @@
 #include "boundloc/platform/posix_clock.hpp"
 #include "boundloc/sim/problem_json.hpp"
 #include "boundloc/solver.hpp"
+#include "boundloc/tracker.hpp"
 
 namespace fs = std::filesystem;
 using namespace boundloc;
@@ -43,9 +47,53 @@ struct Options {
   bool quiet = false;
 };
 
+/// The tracked sequence: 0 solved, 2 malformed, 1 output not written.
+int solve_sequence(const std::string& in, const std::string& text, const std::string& out, const Options& opt,
+                   SolverWorkspace<kMaxRobots>& ws, Result& res) {
+  sim::Sequence seq;
+  sim::ReadError err;
+  if (!sim::parse_sequence(text, seq, err)) {
+    std::fprintf(stderr, "boundloc-solve: %s: %s\n", in.c_str(), err.text().c_str());
+    nlohmann::json doc = sim::sequence_result_json(nlohmann::json::array());
+    doc["status"] = "error";
+    doc["message"] = err.text();
+    if (!write_json(out, doc)) std::fprintf(stderr, "boundloc-solve: %s: cannot write\n", out.c_str());
+    return 2;
+  }
+  auto tracker = std::make_unique<Tracker>();
+  platform::PosixClock clock;
+  nlohmann::json epochs = nlohmann::json::array();
+  std::size_t tracked = 0, violations = 0;
+  for (std::size_t k = 0; k < seq.epochs.size(); ++k) {
+    Problem& p = seq.epochs[k];
+    if (opt.joint) p.solver.mode = SearchMode::Joint;
+    p.solver.projection = opt.projection;
+    const std::uint64_t t0 = clock.now_us();
+    const TrackPath path = tracker->solve(seq.t_us(k), p, seq.motion, ws.view(), &clock, res);
+    const double solve_ms = static_cast<double>(clock.now_us() - t0) / 1000.0;
+    tracked += path == TrackPath::Tracked;
+    violations += path == TrackPath::Violation;
+    epochs.push_back(sim::sequence_epoch_json(p, res, solve_ms, seq.t_s[k], path));
+  }
+  if (!write_json(out, sim::sequence_result_json(std::move(epochs)))) {
+    std::fprintf(stderr, "boundloc-solve: %s: cannot write\n", out.c_str());
+    return 1;
+  }
+  if (!opt.quiet)
+    std::printf("%s: %zu epochs, %zu tracked, %zu violations -> %s\n", in.c_str(), seq.epochs.size(), tracked,
+                violations, out.c_str());
+  return 0;
+}
+
 /// 0 solved, 2 malformed, 1 output not written.
 int solve_one(const std::string& in, const std::string& out, const Options& opt, SolverWorkspace<kMaxRobots>& ws,
               Result& res) {
+  std::string text;
+  {
+    std::ifstream f(in, std::ios::binary);
+    if (f) text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  if (sim::is_sequence_text(text)) return solve_sequence(in, text, out, opt, ws, res);
   auto problem = std::make_unique<Problem>();
   sim::ReadError err;
   if (!sim::read_problem_file(in, *problem, err)) {

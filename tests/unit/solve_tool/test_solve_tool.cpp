@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -430,5 +431,134 @@ TEST(ProblemJson, DamagedTextGivesAPrintableErrorNeverAnException) {
     EXPECT_NE(msg.find(what), std::string::npos) << msg;
     for (const char c : msg) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << msg;
     EXPECT_NO_THROW((void)sim::error_result_json(msg).dump());
+  }
+}
+
+/// A boundloc-sequence/1 document of the two-robot problem at three times (the robots
+/// at rest); robot 2 sees no landmark in the last epoch.
+nlohmann::json two_robot_sequence() {
+  const nlohmann::json base = load(kData + "/two_robots.json");
+  nlohmann::json seq = {{"format", "boundloc-sequence/1"}, {"motion", nlohmann::json::array()}, {"epochs", nlohmann::json::array()}};
+  for (int id : {1, 2})
+    seq["motion"].push_back(
+        {{"id", id}, {"max_speed_mps", 1.5}, {"max_vertical_speed_mps", 0.5}, {"max_yaw_rate_rps", 0.8}});
+  for (double t : {10.0, 10.2, 10.5}) {
+    nlohmann::json e = base;
+    e["t_s"] = t;
+    if (t == 10.2) e.erase("format");
+    if (t == 10.5) e["robots"][1]["image_points"] = nlohmann::json::array();
+    seq["epochs"].push_back(e);
+  }
+  return seq;
+}
+
+TEST(SolveTool, SequenceIsTrackedEpochByEpoch) {
+  // GIVEN a sequence file
+  const fs::path d = tmpdir("seq");
+  const nlohmann::json seq = two_robot_sequence();
+  std::ofstream(d / "seq.json") << seq.dump();
+  // WHEN boundloc-solve reads it
+  const ToolRun r = run((d / "seq.json").string() + " -o " + (d / "r.json").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  // THEN one result per epoch, with its time and path, each holding the truth
+  const auto res = load(d / "r.json");
+  EXPECT_EQ(res["format"], "boundloc-sequence-result/1");
+  ASSERT_EQ(res["epochs"].size(), 3u);
+  const char* paths[] = {"alone", "tracked", "tracked"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& e = res["epochs"][k];
+    EXPECT_EQ(e["t_s"].get<double>(), seq["epochs"][k]["t_s"].get<double>());
+    EXPECT_EQ(e["track"], paths[k]);
+    ASSERT_EQ(e["status"], "ok");
+    for (std::size_t i = 0; i < 2; ++i) {
+      const auto& truth = seq["epochs"][k]["robots"][i]["truth"];
+      for (const char* c : {"x", "y"}) {
+        const auto& h = e["robots"][i]["hull"][c];
+        EXPECT_LE(h[0].get<double>(), truth[c].get<double>()) << k << " " << i << " " << c;
+        EXPECT_GE(h[1].get<double>(), truth[c].get<double>()) << k << " " << i << " " << c;
+      }
+    }
+  }
+  // robot 2 without landmarks is still bounded by the carried set
+  const auto w = [&](std::size_t k) {
+    const auto& h = res["epochs"][k]["robots"][1]["hull"]["x"];
+    return h[1].get<double>() - h[0].get<double>();
+  };
+  EXPECT_LT(w(2), w(0) + 2 * 1.5 * 0.5 + 0.1);
+  fs::remove_all(d);
+}
+
+TEST(SequenceJson, BadSequencesNameTheirField) {
+  struct Case {
+    std::function<void(nlohmann::json&)> edit;
+    const char* field;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& s) { s.erase("format"); }, "format", "missing field"},
+      {[](nlohmann::json& s) { s["format"] = "boundloc-problem/1"; }, "format", "expected"},
+      {[](nlohmann::json& s) { s.erase("motion"); }, "motion", "missing field"},
+      {[](nlohmann::json& s) { s["epochs"][1]["t_s"] = 10.0; }, "epochs[1].t_s", "not after epochs[0].t_s"},
+      {[](nlohmann::json& s) { s["epochs"][2].erase("t_s"); }, "epochs[2].t_s", "missing field"},
+      {[](nlohmann::json& s) { s["motion"][0]["max_speed_mps"] = -1.0; }, "motion[0].max_speed_mps", "must be >= 0"},
+      {[](nlohmann::json& s) { s["motion"][1].erase("max_yaw_rate_rps"); }, "motion[1].max_yaw_rate_rps", "missing field"},
+      {[](nlohmann::json& s) { s["motion"][1]["id"] = 1; }, "motion[1].id", "duplicate robot id 1"},
+      {[](nlohmann::json& s) { s["epochs"][1]["robots"][0]["prior"].erase("yaw"); }, "epochs[1].robots[0].prior.yaw",
+       "missing field"},
+      {[](nlohmann::json& s) { s["epochs"][2]["format"] = "x"; }, "epochs[2].format", "expected"},
+      {[](nlohmann::json& s) { s["epochs"][0]["robots"][0]["prior"]["x"] = {3, 2}; }, "epochs[0].robots[0].prior.x",
+       "reversed interval"},
+      {[](nlohmann::json& s) { s["epochs"] = 3; }, "epochs", "expected an array"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json s = two_robot_sequence();
+    c.edit(s);
+    sim::Sequence seq;
+    sim::ReadError err;
+    EXPECT_FALSE(sim::parse_sequence(s.dump(), seq, err)) << c.field;
+    EXPECT_EQ(err.field, c.field) << err.text();
+    EXPECT_NE(err.message.find(c.message), std::string::npos) << err.text();
+  }
+  // the tool: exit 2, the file and the field named, an error document written
+  const fs::path d = tmpdir("badseq");
+  nlohmann::json s = two_robot_sequence();
+  s["epochs"][1]["t_s"] = 1.0;
+  std::ofstream(d / "seq.json") << s.dump();
+  const ToolRun r = run((d / "seq.json").string() + " -o " + (d / "r.json").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("seq.json: epochs[1].t_s: not after epochs[0].t_s"), std::string::npos) << r.err;
+  EXPECT_EQ(load(d / "r.json")["status"], "error");
+  fs::remove_all(d);
+}
+
+TEST(SequenceJson, EpochBoundsAreReadOutwardAndTheWriterRoundTrips) {
+  nlohmann::json s = two_robot_sequence();
+  s["epochs"][1]["robots"][0]["prior"]["x"] = {0.1, 0.1};
+  sim::Sequence seq;
+  sim::ReadError err;
+  ASSERT_TRUE(sim::parse_sequence(s.dump(), seq, err)) << err.text();
+  const Interval x = seq.epochs[1].robots[0].prior[pose::kX];
+  EXPECT_LT(x.lb(), 0.1);
+  EXPECT_GT(x.diam(), 0.0);  // the decimal 0.1 lies strictly between two doubles
+  EXPECT_EQ(seq.t_us(2), 500000u);
+  ASSERT_TRUE(seq.has_truth[0][0]);
+  std::vector<std::vector<Pose>> truth(seq.epochs.size());
+  for (std::size_t k = 0; k < truth.size(); ++k) truth[k].assign(seq.truth[k].begin(), seq.truth[k].begin() + 2);
+  const nlohmann::json out = sim::sequence_to_json(seq.motion, seq.t_s, seq.epochs, truth);
+  sim::Sequence back;
+  ASSERT_TRUE(sim::parse_sequence(out.dump(), back, err)) << err.text();
+  ASSERT_EQ(back.epochs.size(), 3u);
+  EXPECT_EQ(back.t_s, seq.t_s);
+  EXPECT_EQ(back.motion[1].max_yaw_rate_rps, 0.8);
+  for (std::size_t k = 0; k < 3; ++k) {  // the same problem, read outward (at most one ulp wider)
+    ASSERT_EQ(back.epochs[k].n_robots, seq.epochs[k].n_robots);
+    for (std::size_t r = 0; r < seq.epochs[k].n_robots; ++r) {
+      const RobotInput &a = seq.epochs[k].robots[r], &b = back.epochs[k].robots[r];
+      EXPECT_TRUE(a.prior.is_subset(b.prior)) << k << " " << r;
+      EXPECT_EQ(a.n_image_points, b.n_image_points);
+      EXPECT_TRUE(a.range_to_base_m.is_subset(b.range_to_base_m));
+      EXPECT_LE(b.prior[pose::kX].diam() - a.prior[pose::kX].diam(), 1e-15);
+    }
+    EXPECT_EQ(back.truth[k][1], seq.truth[k][1]);
   }
 }

@@ -10,12 +10,14 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "boundloc/hal/clock.hpp"
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
+#include "boundloc/tracker.hpp"
 
 namespace boundloc::sim {
 
@@ -62,5 +64,47 @@ bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, 
 
 /// An error result document with a message.
 [[nodiscard]] nlohmann::json error_result_json(const std::string& message);
+
+/// A sequence file (formats/problem-v1.md, "Sequences"): the epochs of one flight in
+/// time order and each robot's motion bounds.
+struct Sequence {
+  std::vector<MotionBounds> motion;  ///< `motion`, in file order (velocity intervals unused)
+  std::vector<double> t_s;           ///< each epoch's `t_s`, strictly increasing
+  std::vector<Problem> epochs;       ///< each epoch's problem
+  /// Each epoch's truth poses by robot index and which robots have one (evaluation only).
+  std::vector<std::array<Pose, kMaxRobots>> truth;
+  std::vector<std::array<bool, kMaxRobots>> has_truth;
+  /// Epoch k's time in whole microseconds after epoch 0 (rounded to nearest: the tracker
+  /// widens every elapsed time by 1 µs for it).
+  [[nodiscard]] std::uint64_t t_us(std::size_t k) const;
+};
+
+/// True when the JSON text's top-level `format` is "boundloc-sequence/1" (a cheap look;
+/// false for anything unparsable).
+[[nodiscard]] bool is_sequence_text(const std::string& text);
+
+/// Parses sequence JSON text; false (and err, with the field's full path such as
+/// "epochs[3].robots[0].prior.x") when malformed or meaningless. Each epoch is read as a
+/// problem (its `format` may be omitted); `t_s` must be finite and strictly increasing;
+/// `motion` entries need `id` (unique) and the three bounds, finite and >= 0. Never throws.
+[[nodiscard]] bool parse_sequence(const std::string& text, Sequence& s, ReadError& err);
+
+/// Reads a sequence file; false (and err, field "" for I/O and syntax errors) on failure.
+[[nodiscard]] bool read_sequence_file(const std::string& path, Sequence& s, ReadError& err);
+
+/// The boundloc-sequence/1 document of epochs with their times and truths (truth[k] by
+/// robot index, may be empty), and the motion bounds. Each epoch as problem_to_json()
+/// writes it, with `t_s`.
+[[nodiscard]] nlohmann::json sequence_to_json(std::span<const MotionBounds> motion, std::span<const double> t_s,
+                                              std::span<const Problem> epochs,
+                                              std::span<const std::vector<Pose>> truth = {});
+
+/// One epoch's entry of a boundloc-sequence-result/1 document: result_to_json() with
+/// `t_s` and the extra field `track` (to_string(TrackPath): alone, tracked, violation, ...).
+[[nodiscard]] nlohmann::json sequence_epoch_json(const Problem& p, const Result& r, double solve_ms, double t_s,
+                                                 TrackPath path);
+
+/// The boundloc-sequence-result/1 document of the epochs' entries, in order.
+[[nodiscard]] nlohmann::json sequence_result_json(nlohmann::json epochs);
 
 }  // namespace boundloc::sim
