@@ -480,13 +480,12 @@ bool parse_sequence(const std::string& text, Sequence& s, ReadError& err) {
       const std::size_t k = std::strtoull(key.c_str() + 7, nullptr, 10);
       if (k < per_epoch.size()) per_epoch[k][key.substr(close + 2)] = e;
     }
-    s.epochs.resize(epochs.size());
-    s.t_s.resize(epochs.size());
-    s.truth.resize(epochs.size());
-    s.has_truth.resize(epochs.size());
-    for (std::size_t k = 0; k < epochs.size(); ++k) {
+    for (std::size_t k = 0; k < epochs.size(); ++k) {  // grown as read: memory follows the valid text
       const std::string path = "epochs[" + std::to_string(k) + "]";
-      s.t_s[k] = number(need(epochs[k], "t_s", path), path + ".t_s");
+      s.epochs.emplace_back();
+      s.truth.emplace_back();
+      s.has_truth.emplace_back();
+      s.t_s.push_back(number(need(epochs[k], "t_s", path), path + ".t_s"));
       if (k > 0 && !(s.t_s[k] > s.t_s[k - 1]))
         throw Bad{path + ".t_s", "not after epochs[" + std::to_string(k - 1) + "].t_s (" + num(s.t_s[k - 1]) + ")"};
       if (!std::isfinite(s.t_s[k] - s.t_s[0]) || std::fabs(s.t_s[k] - s.t_s[0]) > 1e9)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Fuzz stage: the libFuzzer targets of tests/fuzz/ (every decoder and every file or stream
-# reader: problem files, node configuration, landmark maps, calibration, MCAP) built as
+# reader: problem and sequence files, node configuration, landmark maps, calibration, MCAP) built as
 # CMake targets with clang -fsanitize=fuzzer,address,undefined (preset `fuzz`), each run
 # for a bounded time from its regression corpus tests/fuzz/corpus/<target>/ (plus the
 # bundled problem files for `problem`), two at a time. New inputs go to build/fuzz/work/,
@@ -18,11 +18,11 @@ cd "$(dirname "$0")/../.."
 mult="${1:-1}"
 secs=60
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2; exit 1; }
-targets=(nlink benewake dwm1001 dwm1001_shell mavlink coop mcap landmark_map problem node_config calibration)
+targets=(nlink benewake dwm1001 dwm1001_shell mavlink coop mcap landmark_map problem sequence node_config calibration)
 # Inputs per target: about 6 s of each target's speed on this machine (measured with
 # 15 s runs, which found nothing beyond the corpus).
 declare -A runs=([nlink]=95000 [benewake]=120000 [dwm1001]=130000 [dwm1001_shell]=170000 [mavlink]=85000
-                 [coop]=90000 [mcap]=350000 [landmark_map]=330000 [problem]=15000 [node_config]=120000
+                 [coop]=90000 [mcap]=350000 [landmark_map]=330000 [problem]=15000 [sequence]=10000 [node_config]=120000
                  [calibration]=30000)
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
