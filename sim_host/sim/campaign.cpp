@@ -222,6 +222,25 @@ std::vector<Outcome> run_configs(const std::vector<Config>& configs, const Campa
   return out;
 }
 
+Pose trajectory_truth(const CampaignOptions& opt, int k, double t) {
+  const Room room = paper_room();
+  const double duration = 0.1 * static_cast<double>(std::max<std::size_t>(opt.trajectory_epochs, 2) - 1);
+  // Truth: R1 along y = 2.0, R2 along y = 3.2, both from x = -2.4 to x = 2.4, with
+  // small lateral, vertical and heading motions; both keep facing the landmarks.
+  const double s = t / duration;
+  const double y0 = k == 0 ? 2.0 : 3.2;
+  const double x = -2.4 + 4.8 * s + (k == 0 ? 0.0 : -0.3);
+  const double y = y0 + 0.15 * std::sin(2 * std::numbers::pi * t / 9.0 + k);
+  Pose p{};
+  p[pose::kX] = x;
+  p[pose::kY] = y;
+  p[pose::kZ] = room.flight_z_m + (k == 0 ? 0.0 : 0.3) + 0.05 * std::sin(2 * std::numbers::pi * t / 7.0);
+  p[pose::kRoll] = 1.5 * kDeg * std::sin(2 * std::numbers::pi * t / 3.0 + k);
+  p[pose::kPitch] = 1.5 * kDeg * std::cos(2 * std::numbers::pi * t / 4.0 + k);
+  p[pose::kYaw] = std::atan2(8.0 - y, 0.0 - x) + 4.0 * kDeg * std::sin(2 * std::numbers::pi * t / 11.0 + k);
+  return p;
+}
+
 void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& problems,
                          std::vector<TrajectoryEpoch>& epochs) {
   const Room room = paper_room();
@@ -231,22 +250,7 @@ void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& probl
   Rng rng(job_seed(opt.seed, 77'000'000ULL));
   SensorBounds bounds;
 
-  // Truth: R1 along y = 2.0, R2 along y = 3.2, both from x = -2.4 to x = 2.4, with
-  // small lateral, vertical and heading motions; both keep facing the landmarks.
-  auto truth_at = [&](int k, double t) {
-    const double s = t / duration;
-    const double y0 = k == 0 ? 2.0 : 3.2;
-    const double x = -2.4 + 4.8 * s + (k == 0 ? 0.0 : -0.3);
-    const double y = y0 + 0.15 * std::sin(2 * std::numbers::pi * t / 9.0 + k);
-    Pose p{};
-    p[pose::kX] = x;
-    p[pose::kY] = y;
-    p[pose::kZ] = room.flight_z_m + (k == 0 ? 0.0 : 0.3) + 0.05 * std::sin(2 * std::numbers::pi * t / 7.0);
-    p[pose::kRoll] = 1.5 * kDeg * std::sin(2 * std::numbers::pi * t / 3.0 + k);
-    p[pose::kPitch] = 1.5 * kDeg * std::cos(2 * std::numbers::pi * t / 4.0 + k);
-    p[pose::kYaw] = std::atan2(8.0 - y, 0.0 - x) + 4.0 * kDeg * std::sin(2 * std::numbers::pi * t / 11.0 + k);
-    return p;
-  };
+  auto truth_at = [&](int k, double t) { return trajectory_truth(opt, k, t); };
 
   // Image errors: per robot, landmark and axis a constant bias within +-0.25 px plus a
   // first-order Gauss-Markov process (time constant 1 s), clipped to 0.49 px in total.

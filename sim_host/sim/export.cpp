@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "boundloc/sim/tracking.hpp"
+
 namespace boundloc::sim {
 
 bool campaign_problems(const std::string& what, const CampaignOptions& opt, std::vector<Problem>& problems,
@@ -41,6 +43,31 @@ bool campaign_problems(const std::string& what, const CampaignOptions& opt, std:
 bool export_campaign(const std::string& what, const CampaignOptions& opt, const std::string& dir,
                      std::size_t& n_written, std::string& error) {
   n_written = 0;
+#if BOUNDLOC_SIM_HAVE_COMMON
+  if (what == "trajectory-sequence" || what == "trajectory-dropouts-sequence") {
+    std::vector<Problem> problems;
+    std::vector<TrajectoryEpoch> ep;
+    std::vector<std::array<bool, 2>> lost;
+    trajectory_sequence(opt, what == "trajectory-dropouts-sequence", problems, ep, lost);
+    std::vector<double> t_s;
+    std::vector<std::vector<Pose>> tr;
+    for (const auto& e : ep) {
+      t_s.push_back(e.t_s);
+      tr.push_back({e.truth[0], e.truth[1]});
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    const std::string path = (std::filesystem::path(dir) / (what + ".json")).string();
+    std::ofstream f(path);
+    f << sequence_to_json(trajectory_motion(opt), t_s, problems, tr).dump(1) << "\n";
+    if (!f) {
+      error = "cannot write " + path;
+      return false;
+    }
+    n_written = 1;
+    return true;
+  }
+#endif
   std::vector<Problem> problems;
   std::vector<std::vector<Pose>> tr;
   if (!campaign_problems(what, opt, problems, tr, error)) return false;

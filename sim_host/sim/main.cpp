@@ -50,13 +50,16 @@ int main(int argc, char** argv) {
       {"timing", "campaign 5: solver time at epsilon 30 mm and 60 mm"},
       {"trajectory", "campaign 6: two robots along x, EKF comparison (table V, fig. 8)"},
       {"joint", "campaigns 2 and 3 with the paper's joint SIVIA, beside the decoupled search"},
+      {"tracking", "campaign 7: campaign 6 tracked over time, and with camera dropouts (issue 13)"},
       {"all", "every campaign (and joint); writes <out>/README.md"}};
   app.fallthrough();  // the commands (set up next) pass the options below to the tool
   for (const auto& [name, help] : commands) app.add_subcommand(name, help)->footer("Options: see boundloc-sim --help.");
-  app.add_subcommand("export", "CAMPAIGN (single, coop, reduced or trajectory) as problem files with truth, into --dir")
+  app.add_subcommand("export", "CAMPAIGN (single, coop, reduced or trajectory) as problem files with truth, into "
+                                "--dir; trajectory-sequence or trajectory-dropouts-sequence as one sequence file")
       ->footer("Options: see boundloc-sim --help.")
       ->add_option("CAMPAIGN", what, "the campaign to export")
-      ->check(CLI::IsMember({"single", "coop", "reduced", "trajectory"}))
+      ->check(CLI::IsMember({"single", "coop", "reduced", "trajectory", "trajectory-sequence",
+                             "trajectory-dropouts-sequence"}))
       ->required();
   app.require_subcommand(1);
   app.add_option("--positions", opt.n_positions, "test positions used, evenly picked from the 50")->type_name("N")
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boundloc-sim: export: %s\n", err.c_str());
       return 2;
     }
-    std::printf("wrote %zu problem files to %s\n", n, dir.c_str());
+    std::printf("wrote %zu %s to %s\n", n, what.ends_with("-sequence") ? "sequence files" : "problem files", dir.c_str());
     return 0;
   }
 
@@ -107,6 +110,7 @@ int main(int argc, char** argv) {
   else if (cmd == "timing") study.timing();
   else if (cmd == "trajectory") study.trajectory();
   else if (cmd == "joint") study.joint();
+  else if (cmd == "tracking") study.tracking();
   else {  // all
     study.single();
     study.coop();
@@ -115,6 +119,7 @@ int main(int argc, char** argv) {
     study.timing();
     study.trajectory();
     study.joint();
+    study.tracking();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::string line = "boundloc-sim";

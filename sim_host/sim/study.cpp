@@ -14,6 +14,7 @@
 
 #include "boundloc/report/stats.hpp"
 #include "boundloc/report/svg.hpp"
+#include "boundloc/sim/tracking.hpp"
 
 namespace boundloc::sim {
 
@@ -745,6 +746,93 @@ Markdown Study::report(const std::string& command, double wall_s) const {
   m.code(lines);
   m.append(body_);
   return m;
+}
+
+void Study::tracking() {
+  section("Campaign 7: set-membership tracking of campaign 6 (issue 13)");
+  const std::vector<MotionBounds> motion = trajectory_motion(opt_);
+  const std::array<double, 3> rates = trajectory_truth_rates(opt_);
+  std::vector<std::vector<std::string>> rows;
+  std::size_t bad = 0, epochs_run = 0;
+  for (const bool dropouts : {false, true}) {
+    const std::vector<TrackingEpoch> ep = run_tracking(opt_, dropouts);
+    epochs_run += ep.size();
+    std::size_t lost = 0;
+    for (const auto& e : ep) lost += e.camera_lost[0] + e.camera_lost[1];
+    for (const bool tracked : {false, true}) {
+      double boxes = 0, processed = 0, ms = 0, ms_max = 0;
+      std::vector<double> wx, wy, wyaw;
+      std::size_t available = 0, available_lost = 0, empty = 0, out_premise = 0, out_all = 0, violations = 0, n = 0;
+      for (const auto& e : ep) {
+        processed += static_cast<double>(tracked ? e.tracked_boxes : e.alone_boxes);
+        ms += tracked ? e.tracked_ms : e.alone_ms;
+        ms_max = std::max(ms_max, tracked ? e.tracked_ms : e.alone_ms);
+        violations += tracked && e.path == TrackPath::Violation;
+        const bool premise = tracked ? e.premise_tracked : e.premise_alone;
+        bool any_empty = false;
+        for (std::size_t k = 0; k < 2; ++k) {
+          const TrackedRobot& r = (tracked ? e.tracked : e.alone)[k];
+          ++n;
+          if (!r.nonempty) {
+            any_empty = true;
+            if (premise) ++out_premise;
+            ++out_all;
+            continue;
+          }
+          boxes += static_cast<double>(r.n_boxes);
+          wx.push_back(100 * r.wx);
+          wy.push_back(100 * r.wy);
+          wyaw.push_back(kRad2Deg * r.wyaw);
+          const bool usable = r.wx <= 1.0 && r.wy <= 1.0;
+          available += usable;
+          available_lost += usable && e.camera_lost[k];
+          if (!r.contained) {
+            ++out_all;
+            if (premise) ++out_premise;
+          }
+        }
+        empty += any_empty;
+      }
+      bad += out_premise;
+      const auto mean = [](const std::vector<double>& v) {
+        double s = 0;
+        for (double x : v) s += x;
+        return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+      };
+      const double ne = static_cast<double>(ep.size());
+      rows.push_back({dropouts ? "dropouts" : "table V", tracked ? "tracked" : "alone", std::to_string(ep.size()),
+                      fmt(boxes / std::max<double>(1.0, static_cast<double>(wx.size())), 1), fmt(processed / ne, 0),
+                      fmt(ms / ne, 2) + " / " + fmt(ms_max, 1), fmt(mean(wx), 1), fmt(mean(wy), 1), fmt(mean(wyaw), 1),
+                      fmt(100.0 * static_cast<double>(available) / static_cast<double>(n), 1) +
+                          (dropouts ? " (" + std::to_string(available_lost) + " of " + std::to_string(lost) + ")" : ""),
+                      std::to_string(empty), std::to_string(out_premise), std::to_string(out_all),
+                      tracked ? std::to_string(violations) : "-"});
+    }
+  }
+  violations_ += bad;
+  configs_ += epochs_run;
+  char line[256];
+  std::snprintf(line, sizeof line, "tracking: %zu epochs, truth outside a guaranteed domain: %zu", epochs_run, bad);
+  checks_.push_back(line);
+  std::fprintf(out_, "%s\n", line);
+  Markdown t;
+  t.table({"trajectory", "solved", "epochs", "boxes / robot", "boxes processed", "time ms mean / max",
+           "width x cm", "width y cm", "width yaw deg", "available % (robot-epochs without camera)", "empty epochs",
+           "truth outside, premise holds", "truth outside, all", "violations reported"},
+          rows);
+  body_.paragraph(
+      "The epochs of campaign 6 solved alone and with the tracker (boundloc/tracker.hpp): each robot's domain "
+      "carried from the previous epoch with motion bounds of " + fmt(motion[0].max_speed_mps, 1) +
+      " m/s horizontal, " + fmt(motion[0].max_vertical_speed_mps, 1) + " m/s vertical, " +
+      fmt(motion[0].max_yaw_rate_rps, 1) + " rad/s yaw (the truth's largest: " + fmt(rates[0], 3) + " m/s, " +
+      fmt(rates[1], 3) + " m/s, " + fmt(rates[2], 3) + " rad/s), intersected with the epoch's priors and kept to "
+      "the carried subpaving. `dropouts`: the same flight with each robot's camera lost for 1-3 s windows, 2-5 s "
+      "apart (ranges kept). Available: robot-epochs with a domain of at most 1 m in x and y. The premise of the "
+      "guarantee: every bound of the epoch holds (alone), and of every epoch since the tracker's last reset "
+      "(tracked); campaign 6 has epochs with tracking failures beyond the bound, so `truth outside, all` may "
+      "count epochs after them. Widths and boxes are over the robot-epochs with a domain.");
+  body_.paragraph(t.str().substr(1));
+  std::fprintf(out_, "%s", t.str().c_str());
 }
 
 }  // namespace boundloc::sim

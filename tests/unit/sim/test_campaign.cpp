@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "boundloc/sim/campaign.hpp"
+#include "boundloc/sim/tracking.hpp"
 #include "boundloc/sim/ekf.hpp"
 
 namespace {
@@ -158,3 +159,45 @@ TEST(Ekf, TracksAStaticPairFromExactMeasurements) {
 }
 
 }  // namespace
+
+namespace boundloc::sim {
+namespace {
+
+TEST(Tracking, TrajectoryTrackedHoldsTheTruthAndStaysAvailableThroughDropouts) {
+  // GIVEN the trajectory campaign, shortened, with camera dropouts
+  CampaignOptions opt;
+  opt.trajectory_epochs = 61;
+  opt.epsilon_m = opt.epsilon_yaw_rad = 0.05;
+  opt.progress = false;
+  // THEN its motion bounds hold for the truth
+  const auto rates = trajectory_truth_rates(opt);
+  const auto m = trajectory_motion(opt);
+  EXPECT_LT(rates[0], m[0].max_speed_mps);
+  EXPECT_LT(rates[1], m[0].max_vertical_speed_mps);
+  EXPECT_LT(rates[2], m[0].max_yaw_rate_rps);
+  // WHEN tracked
+  const auto ep = run_tracking(opt, true);
+  ASSERT_EQ(ep.size(), 61u);
+  std::size_t lost = 0, alone_ok = 0, tracked_ok = 0;
+  for (const auto& e : ep)
+    for (std::size_t k = 0; k < 2; ++k) {
+      // THEN no guaranteed domain misses the truth
+      if (e.premise_tracked) {
+        EXPECT_TRUE(e.tracked[k].nonempty && e.tracked[k].contained) << e.t_s << " " << k;
+      }
+      if (e.premise_alone) {
+        EXPECT_TRUE(e.alone[k].nonempty && e.alone[k].contained) << e.t_s << " " << k;
+      }
+      if (!e.camera_lost[k]) continue;
+      ++lost;
+      alone_ok += e.alone[k].wx <= 1.0 && e.alone[k].wy <= 1.0;
+      tracked_ok += e.tracked[k].nonempty && e.tracked[k].wx <= 1.0 && e.tracked[k].wy <= 1.0;
+    }
+  // AND without a camera the tracked domain stays usable more often than the epoch alone
+  EXPECT_GT(lost, 0u);
+  EXPECT_GT(tracked_ok, alone_ok);
+  std::printf("%zu robot-epochs without camera: %zu usable alone, %zu tracked\n", lost, alone_ok, tracked_ok);
+}
+
+}  // namespace
+}  // namespace boundloc::sim

@@ -99,6 +99,9 @@ struct TrajectoryEpoch {
   std::array<Pose, 2> truth{};
 };
 
+/// True pose of robot k (0 or 1) at time t_s of the trajectory campaign.
+[[nodiscard]] Pose trajectory_truth(const CampaignOptions& opt, int k, double t_s);
+
 /// The trajectory campaign's problems and truths (epochs without solver outcomes).
 void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& problems,
                          std::vector<TrajectoryEpoch>& epochs);
