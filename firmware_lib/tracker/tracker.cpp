@@ -231,9 +231,12 @@ void Tracker::filter(Result& out) const noexcept {
       rr.refined_valid = false;
       continue;
     }
-    (void)rr.hull[pose::kX].narrow(h[0]);
-    (void)rr.hull[pose::kY].narrow(h[1]);
-    (void)rr.hull[pose::kYaw].narrow(h[2]);  // the boxes' yaw are in the hull's representation
+    // The kept boxes lie in the old ones, so their hull in the hull (the boxes' yaw are
+    // stated in the hull's representation); a component is replaced only when it does.
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t k = c == 2 ? pose::kYaw : c;
+      if (h[c].is_subset(rr.hull[k])) rr.hull[k] = h[c];
+    }
     for (std::size_t k = 0; k < 6; ++k) rr.center[k] = rr.hull[k].mid();
     rr.yaw_ambiguous = rr.hull[pose::kYaw].diam() > kYawAmbiguousRad;
     if (!contains_pose(rr.hull, rr.refined) || rr.yaw_ambiguous) {
@@ -250,6 +253,7 @@ void Tracker::current_enclosure(Result& out) const noexcept {
     return;
   }
   out.n_robots = work_.n_robots;
+  for (std::size_t r = 0; r < work_.n_robots; ++r) out.robots[r].id = work_.robots[r].id;
   if (phase_ == Phase::Violated) write_empty(out);
 }
 

@@ -9,6 +9,7 @@
 #include <boundloc/problem.hpp>
 #include <boundloc/result.hpp>
 #include <boundloc/solver.hpp>
+#include <boundloc/tracker.hpp>
 #include <boundloc/version.hpp>
 
 #include <cstdint>
@@ -46,6 +47,17 @@ static_assert(noexcept(std::declval<Solver&>().current_enclosure(std::declval<Re
 static_assert(noexcept(std::declval<Solver&>().finish(std::declval<Result&>())));
 static_assert(noexcept(std::declval<Solver&>().solve(std::declval<Problem&>(), std::declval<WorkspaceView>(), nullptr, std::declval<Result&>())));
 static_assert(noexcept(to_string(SolveStatus::Complete)) && noexcept(to_string(ProblemError::Ok)));
+static_assert(std::is_trivially_destructible_v<Tracker> && !std::is_copy_constructible_v<Tracker>,
+              "the tracker is fixed storage and is not copied while it points at its epoch");
+static_assert(kPlainValue<MotionBounds> && kPlainValue<Track>);
+static_assert(noexcept(std::declval<Tracker&>().solve(std::uint64_t{0}, std::declval<Problem&>(),
+                                                      std::span<const MotionBounds>{}, std::declval<WorkspaceView>(),
+                                                      nullptr, std::declval<Result&>())));
+static_assert(noexcept(std::declval<Tracker&>().start(std::uint64_t{0}, std::declval<Problem&>(),
+                                                      std::span<const MotionBounds>{}, std::declval<WorkspaceView>(),
+                                                      nullptr)));
+static_assert(noexcept(std::declval<Tracker&>().step(1)) && noexcept(std::declval<Tracker&>().reset()));
+static_assert(noexcept(std::declval<Tracker&>().finish(std::declval<Result&>())));
 static_assert(noexcept(std::declval<Interval>() * std::declval<Interval>()));
 static_assert(noexcept(sin(std::declval<Interval>())) && noexcept(sqrt(std::declval<Interval>())));
 static_assert(std::is_nothrow_default_constructible_v<codec::NlinkDecoder>);
