@@ -23,6 +23,7 @@
 ///   that some bound (motion, or a measurement of this or an earlier epoch) was violated.
 ///   The result is Infeasible (empty, as the file contract says), stats().violations counts
 ///   it, every track is dropped, and the next epoch starts again from its own measurements.
+///   TODO(#13): with solver.max_outliers = q > 0 the q-relaxed epoch is tried first.
 /// - Infeasible alone: the Solver's proof; every track is dropped too.
 /// - InvalidProblem: nothing changes (the tracks are carried over the longer gap later).
 /// A stop at any step (budget, deadline, capacity) keeps each of these guarantees.

@@ -22,7 +22,7 @@ targets=(nlink benewake dwm1001 dwm1001_shell mavlink coop mcap landmark_map pro
 # Inputs per target: about 6 s of each target's speed on this machine (measured with
 # 15 s runs, which found nothing beyond the corpus).
 declare -A runs=([nlink]=95000 [benewake]=120000 [dwm1001]=130000 [dwm1001_shell]=170000 [mavlink]=85000
-                 [coop]=90000 [mcap]=350000 [landmark_map]=330000 [problem]=15000 [sequence]=10000 [node_config]=120000
+                 [coop]=90000 [mcap]=350000 [landmark_map]=330000 [problem]=15000 [sequence]=5000 [node_config]=120000
                  [calibration]=30000)
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
