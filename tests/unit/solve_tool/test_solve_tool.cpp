@@ -562,3 +562,32 @@ TEST(SequenceJson, EpochBoundsAreReadOutwardAndTheWriterRoundTrips) {
     EXPECT_EQ(back.truth[k][1], seq.truth[k][1]);
   }
 }
+
+TEST(SolveTool, SequenceContradictionGivesAnEmptyEpochThenStartsAgain) {
+  // GIVEN epoch 1, 10 ms after epoch 0, consistent on its own but 1 m away: the whole
+  // scene (base station and landmarks) moved by 1 m in x
+  const fs::path d = tmpdir("seqviol");
+  nlohmann::json seq = two_robot_sequence();
+  seq["epochs"][1]["t_s"] = 10.01;
+  auto& e1 = seq["epochs"][1];
+  for (auto& b : e1["base_station"]["position"][0]) b = b.get<double>() + 1.0;
+  for (auto& l : e1["landmarks"])
+    for (auto& b : l["position"][0]) b = b.get<double>() + 1.0;
+  std::ofstream(d / "seq.json") << seq.dump();
+  // WHEN it is tracked
+  const ToolRun r = run((d / "seq.json").string() + " -o " + (d / "r.json").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  // THEN epoch 1 is empty (the proof that a bound was violated), epoch 2 starts again
+  const auto res = load(d / "r.json");
+  ASSERT_EQ(res["epochs"].size(), 3u);
+  EXPECT_EQ(res["epochs"][0]["track"], "alone");
+  EXPECT_EQ(res["epochs"][1]["track"], "violation");
+  EXPECT_EQ(res["epochs"][1]["status"], "empty");
+  EXPECT_EQ(res["epochs"][2]["track"], "alone");
+  EXPECT_EQ(res["epochs"][2]["status"], "ok");
+  // AND epoch 1 alone is consistent: the history is what it contradicts
+  std::ofstream(d / "e1.json") << e1.dump();
+  ASSERT_EQ(run((d / "e1.json").string() + " -o " + (d / "r1.json").string()).status, 0);
+  EXPECT_EQ(load(d / "r1.json")["status"], "ok");
+  fs::remove_all(d);
+}
