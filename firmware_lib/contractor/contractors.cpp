@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "boundloc/contractors.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace boundloc {
 
@@ -157,7 +159,7 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
     if (ir.a == ro.id) other = problem.find_robot(ir.b);
     else if (ir.b == ro.id) other = problem.find_robot(ir.a);
     if (other < 0 || m.n_links >= m.links.size()) continue;
-    m.links[m.n_links++] = RangeLink{static_cast<std::uint8_t>(other), ir.range_m};
+    m.links[m.n_links++] = RangeLink{static_cast<std::uint8_t>(other), ir.range_m, static_cast<std::uint8_t>(i)};
   }
 }
 
@@ -302,8 +304,88 @@ bool ctc_projection_chain(PoseBox& b, Box3& l, const ObservationModel& o, const 
   return ok;
 }
 
+bool ctc_measurement(PoseBox& b, const RobotModel& m, std::size_t i, const Box3& base_p_w,
+                     std::span<const Box3> teammates, const SolverSettings& s, SolveStats& stats) noexcept {
+  bool ok = true;
+  if (i < m.n_obs) {
+    Box3 l = m.obs[i].l_w;
+    const bool chain = s.projection != ProjectionContractor::Polar;
+    if (s.projection != ProjectionContractor::Chain) {
+      ++stats.contractor_calls;
+      ok = ctc_projection_polar(b, l, m.obs[i], chain);
+    }
+    if (ok && chain) {
+      ++stats.contractor_calls;
+      ok = ctc_projection_chain(b, l, m.obs[i], m.rc, m.tc);
+    }
+  } else if (i - m.n_obs < m.n_links + (m.has_base ? 1u : 0u)) {
+    const bool base = m.has_base && i == m.n_obs;
+    const std::size_t k = i - m.n_obs - (m.has_base ? 1u : 0u);
+    Box3 q = base ? base_p_w : teammates[m.links[k].other];
+    ++stats.contractor_calls;
+    ok = ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, base ? m.range_base_m : m.links[k].range_m);
+  }
+  if (!ok || b.is_empty()) {
+    b.set_empty();
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+/// The q-relaxed form of ctc_robot() (q = s.max_outliers > 0): a point of b survives a
+/// round when it lies in the contraction of b by all but q of the measurements, so each
+/// component keeps [(q'+1)-th largest lower bound, (q'+1)-th smallest upper bound] of the
+/// contracted copies, q' being q less the measurements proved violated in b.
+bool ctc_robot_relaxed(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
+                       const SolverSettings& s, SolveStats& stats) noexcept {
+  const std::size_t n = std::min(m.n_measurements(), kMaxRobotMeasurements);
+  const std::size_t q = s.max_outliers;
+  if (q >= n) return !b.is_empty();  // any measurement may be a violated one: nothing is removed
+  std::array<std::array<double, kMaxRobotMeasurements>, 6> lo, hi;
+  for (int round = 0; round < kMaxPropagationRounds; ++round) {
+    const NormalisedWidths before = NormalisedWidths::of(b, s);
+    ++stats.propagation_rounds;
+    std::size_t n_ok = 0, n_violated = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      PoseBox c = b;
+      if (!ctc_measurement(c, m, i, base_p_w, teammates, s, stats)) {
+        if (++n_violated > q) {
+          b.set_empty();
+          return false;
+        }
+        continue;
+      }
+      for (std::size_t k = 0; k < 6; ++k) {
+        lo[k][n_ok] = c[k].lb();
+        hi[k][n_ok] = c[k].ub();
+      }
+      ++n_ok;
+    }
+    // q < n, so keep < n_ok: a point must lie in n_ok - keep of the n_ok copies.
+    const std::size_t keep = q - n_violated;
+    for (std::size_t k = 0; k < 6; ++k) {
+      const auto l0 = lo[k].begin(), h0 = hi[k].begin();
+      const auto l_end = l0 + static_cast<std::ptrdiff_t>(n_ok), h_end = h0 + static_cast<std::ptrdiff_t>(n_ok);
+      const auto lk = l0 + static_cast<std::ptrdiff_t>(keep), hk = h0 + static_cast<std::ptrdiff_t>(keep);
+      std::nth_element(l0, lk, l_end, std::greater<double>());
+      std::nth_element(h0, hk, h_end, std::less<double>());
+      if (*lk > *hk || !b[k].narrow(Interval::raw(*lk, *hk))) {
+        b.set_empty();
+        return false;
+      }
+    }
+    if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
                const SolverSettings& s, SolveStats& stats) noexcept {
+  if (s.max_outliers > 0) return ctc_robot_relaxed(b, m, base_p_w, teammates, s, stats);
   const bool polar = s.projection != ProjectionContractor::Chain;
   const bool chain = s.projection != ProjectionContractor::Polar;
   for (int round = 0; round < kMaxPropagationRounds; ++round) {

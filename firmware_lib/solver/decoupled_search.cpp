@@ -15,6 +15,14 @@
 // bisected for a robot without image points, and nothing is bisected for a robot
 // without any constraint: no constraint depends on those variables, so splitting
 // them cannot remove anything, only multiply boxes.
+//
+// With solver.max_outliers = q > 0 every contraction is ctc_robot()'s q-relaxed one and
+// each robot counts its own violated measurements (its links against the teammates'
+// enclosures, which hold every teammate pose of the relaxed set): a box goes only when
+// more than q of the robot's measurements are proved violated in it. A team pose
+// violating at most q measurements violates at most q of each robot's, so nothing of the
+// relaxed set is lost (more may be kept). The links-only shortcut of the coupling pass
+// and the chain polish hold every measurement, so they are off then.
 #include <algorithm>
 #include <utility>
 
@@ -46,7 +54,10 @@ void process_box(const SearchContext& c, std::size_t r) noexcept {
   ++c.stats->boxes_processed;
   if (!c.contract_in_team(r, b)) return;
   if (c.is_small(r, b)) {
-    if (s.polish_accepted && s.projection == ProjectionContractor::Polar && !chain_all(w.model, b, *c.stats)) return;
+    // chain_all() holds every image point: not with outliers allowed.
+    if (s.polish_accepted && s.max_outliers == 0 && s.projection == ProjectionContractor::Polar &&
+        !chain_all(w.model, b, *c.stats))
+      return;
     c.accept(r, b);
     return;
   }
@@ -138,6 +149,7 @@ bool DecoupledSearch::couple_pass(const SearchContext& c) noexcept {
     const NormalisedWidths before = NormalisedWidths::of(w.enclosure, s);
     const bool kept = recontract_accepted(c, r, [&](PoseBox& b) {
       ++c.stats->boxes_processed;
+      if (s.max_outliers > 0) return c.contract_in_team(r, b);  // the links alone hold no more
       // The box is already a fixpoint of the robot's own constraints: contract with the
       // range links first and run the full propagation only when they changed it.
       const PoseBox b0 = b;
@@ -162,7 +174,7 @@ bool DecoupledSearch::polish_small_sets(const SearchContext& c) noexcept {
   // them through all image points and can prove such boxes empty. Cheap: at most
   // kPolishMaxBoxes boxes per robot.
   const SolverSettings& s = c.problem->solver;
-  if (s.polish_accepted || s.projection != ProjectionContractor::Polar) return true;
+  if (s.polish_accepted || s.projection != ProjectionContractor::Polar || s.max_outliers > 0) return true;
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     RobotWork& w = c.ws.robots[r];
     if (w.n_accepted > kPolishMaxBoxes || w.n_stack != 0) continue;

@@ -44,9 +44,10 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
       const NormalisedWidths before = NormalisedWidths::of(t[r], s);
       for (std::size_t k = 0; k < c.n_robots; ++k) q[k] = position_of(t[k]);
       if (!c.contract(r, t[r], teammates)) return Progress::Box;
-      // Range links act on both ends of the tuple: contract the other side too.
+      // Range links act on both ends of the tuple: contract the other side too (not with
+      // outliers allowed: each robot then counts its violated links itself).
       const RobotModel& m = c.ws.robots[r].model;
-      for (std::size_t k = 0; k < m.n_links; ++k) {
+      for (std::size_t k = 0; s.max_outliers == 0 && k < m.n_links; ++k) {
         PoseBox& o = t[m.links[k].other];
         Box3 p = position_of(o);
         ++c.stats->contractor_calls;

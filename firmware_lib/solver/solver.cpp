@@ -156,7 +156,8 @@ bool SearchContext::contract_in_team(std::size_t r, PoseBox& b) const noexcept {
 bool SearchContext::is_small(std::size_t r, const PoseBox& b) const noexcept {
   const RobotModel& m = ws.robots[r].model;
   const SolverSettings& s = problem->solver;
-  const bool xy_free = m.n_obs == 0 && !m.has_base && m.n_links == 0;
+  // No measurement (or no more than may be violated): no box of the robot can be discarded.
+  const bool xy_free = m.n_measurements() <= s.max_outliers;
   if (xy_free) return true;
   const bool xy = b[pose::kX].diam() < s.epsilon_m && b[pose::kY].diam() < s.epsilon_m;
   return xy && (!m.yaw_constrained() || b[pose::kYaw].diam() < s.epsilon_yaw_rad);
@@ -353,6 +354,60 @@ void Solver::current_enclosure(Result& out) const noexcept {
     for (std::size_t k = 0; k < 6; ++k) rr.center[k] = h.is_empty() ? 0.0 : h[k].mid();
     rr.refined = rr.center;
     out.stats.capacity_reached = out.stats.capacity_reached || rr.boxes_merged || w.kept_whole;
+  }
+  name_outliers(out);
+}
+
+void Solver::name_outliers(Result& out) const noexcept {
+  out.n_outliers = 0;
+  if (problem_->solver.max_outliers == 0 || status_ == SolveStatus::Infeasible) return;
+  // Each robot's position hull over its accepted and pending boxes: the teammates of a
+  // link (a link violated against the hull is violated against every box of the other end).
+  std::array<Box3, kMaxRobots> hulls;
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+    const RobotWork& w = ctx_.ws.robots[r];
+    PoseBox h;
+    h.set_empty();
+    for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
+    for (std::size_t i = 0; i < w.n_stack; ++i) h.unite(w.stack[i]);
+    hulls[r] = position_of(h);
+  }
+  const std::span<const Box3> teammates(hulls.data(), ctx_.n_robots);
+  std::array<bool, kMaxInterRanges> range_named{};
+  SolveStats scratch;  // the naming is not part of the search's counters
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+    const RobotWork& w = ctx_.ws.robots[r];
+    const RobotModel& m = w.model;
+    const std::size_t n_boxes = w.n_accepted + w.n_stack;
+    if (n_boxes == 0) continue;
+    const std::size_t n = std::min(m.n_measurements(), kMaxRobotMeasurements);
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool link = i >= m.n_obs + (m.has_base ? 1u : 0u);
+      const std::size_t k = link ? i - m.n_obs - (m.has_base ? 1u : 0u) : 0;
+      if (link && range_named[m.links[k].range]) continue;
+      bool violated = true;  // in every box, accepted and pending (at most n_boxes contractions)
+      for (std::size_t j = 0; violated && j < n_boxes; ++j) {
+        PoseBox b = j < w.n_accepted ? w.accepted[j] : w.stack[j - w.n_accepted];
+        violated = !ctc_measurement(b, m, i, problem_->base_p_w, teammates, problem_->solver, scratch);
+      }
+      if (!violated || out.n_outliers >= kMaxMeasurements) continue;
+      MeasurementId& id = out.outliers[out.n_outliers++];
+      id = MeasurementId{};
+      id.robot = problem_->robots[r].id;
+      if (i < m.n_obs) {
+        id.kind = MeasurementId::Kind::ImagePoint;
+        id.landmark = problem_->landmarks[m.obs[i].landmark].id;
+      } else if (!link) {
+        id.kind = MeasurementId::Kind::RangeToBase;
+      } else {
+        const InterRange& ir = problem_->inter_ranges[m.links[k].range];
+        range_named[m.links[k].range] = true;
+        id.kind = MeasurementId::Kind::InterRange;
+        id.robot = 0;
+        id.a = ir.a;
+        id.b = ir.b;
+      }
+    }
   }
 }
 

@@ -54,7 +54,11 @@ struct ObservationModel {
 struct RangeLink {
   std::uint8_t other = 0;  ///< index of the other robot in Problem::robots
   Interval range_m;        ///< measured range, metres
+  std::uint8_t range = 0;  ///< index of the range in Problem::inter_ranges
 };
+
+/// Measurements of one robot at most: its image points, its base range, its links.
+inline constexpr std::size_t kMaxRobotMeasurements = kMaxObservationsPerRobot + 1 + (kMaxRobots - 1);
 
 /// The constraints of one robot, precomputed by build_robot_model().
 struct RobotModel {
@@ -70,6 +74,8 @@ struct RobotModel {
   std::array<Interval, 9> rc_inv{};  ///< enclosure of Rc^-1 (row-major), see enclose_inverse()
   /// Whether yaw enters any constraint (no image point: bisecting yaw removes nothing).
   [[nodiscard]] bool yaw_constrained() const noexcept { return n_obs > 0; }
+  /// The robot's measurements, numbered image points first, then the base range, then the links.
+  [[nodiscard]] std::size_t n_measurements() const noexcept { return n_obs + (has_base ? 1u : 0u) + n_links; }
 };
 
 /// The position part (x, y, z) of a pose box.
@@ -112,8 +118,20 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& model)
 /// kMaxPropagationRounds). teammates[k] holds robot k's position for each link's other
 /// end k; the teammates' boxes are not narrowed. Adds to stats.contractor_calls and
 /// stats.propagation_rounds. False when b is proved empty (b is then set empty).
+/// With q = s.max_outliers > 0 it is the q-relaxed contractor: each round contracts a
+/// copy of b with each measurement alone (ctc_measurement()) and keeps, per component,
+/// the hull of the points lying in all but q of the copies; false only when more than q
+/// measurements are proved violated in b (or no point lies in enough copies).
 [[nodiscard]] bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
                              const SolverSettings& s, SolveStats& stats) noexcept;
+
+/// Measurement i of m alone on b (numbered as in RobotModel::n_measurements()): the
+/// image point (polar, chain or both, per s.projection), the base range or the link,
+/// with teammates as in ctc_robot(). Adds to stats.contractor_calls. False when the
+/// measurement is proved violated everywhere in b (b is then set empty).
+[[nodiscard]] bool ctc_measurement(PoseBox& b, const RobotModel& m, std::size_t i, const Box3& base_p_w,
+                                   std::span<const Box3> teammates, const SolverSettings& s,
+                                   SolveStats& stats) noexcept;
 
 /// Full chain world -> robot -> camera -> pixel for one image point, forward-backward
 /// on x, y, z, roll, pitch, yaw of b and on the landmark box l (paper C_proj and

@@ -175,6 +175,10 @@ struct SolverSettings {
   bool polish_accepted = false;
   /// Compute the Levenberg-Marquardt refinement in the result.
   bool refine = true;
+  /// q of formats/problem-v1.md `solver.max_outliers`: the domain encloses every team pose
+  /// violating at most q measurements (image points, base ranges, inter-robot ranges);
+  /// priors, landmark and base boxes are never relaxed. 0: every measurement holds.
+  std::uint32_t max_outliers = 0;
 };
 
 /// What is wrong with a Problem (validate()).

@@ -92,6 +92,17 @@ struct SolveStats {
   bool capacity_reached = false;
 };
 
+/// One measurement of a Problem, named as in formats/problem-v1.md `outliers`.
+struct MeasurementId {
+  /// Which kind of measurement.
+  enum class Kind : std::uint8_t { ImagePoint, RangeToBase, InterRange };
+  Kind kind = Kind::ImagePoint;  ///< image point, base range or inter-robot range
+  std::int32_t robot = 0;        ///< robot id (ImagePoint, RangeToBase)
+  std::int32_t landmark = 0;     ///< landmark id (ImagePoint)
+  std::int32_t a = 0;            ///< one robot id (InterRange)
+  std::int32_t b = 0;            ///< the other robot id (InterRange)
+};
+
 /// The solver's answer for one epoch, in the robots' order of the Problem.
 struct Result {
   SolveStatus status = SolveStatus::Running;     ///< why the solver stopped
@@ -100,6 +111,11 @@ struct Result {
   SolveStats stats;                              ///< counters
   /// Validation outcome (status InvalidProblem when not ok).
   ProblemCheck check;
+  /// With solver.max_outliers > 0: the measurements proved violated in every box of the
+  /// enclosure (every robot's accepted and pending boxes). Whenever at most max_outliers
+  /// bounds are violated, each one named here is violated. Empty when max_outliers is 0.
+  std::array<MeasurementId, kMaxMeasurements> outliers{};
+  std::size_t n_outliers = 0;  ///< outliers in use
 };
 
 }  // namespace boundloc

@@ -172,6 +172,8 @@ class Solver {
   [[nodiscard]] bool out_of_budget(End& why) const noexcept;
   [[nodiscard]] bool contract_priors() noexcept;
   void end_search(End why) noexcept;
+  /// Fills out.outliers (max_outliers > 0): the measurements proved violated in every box.
+  void name_outliers(Result& out) const noexcept;
 
   const Problem* problem_ = nullptr;
   const hal::Clock* clock_ = nullptr;

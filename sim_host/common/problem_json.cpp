@@ -296,6 +296,12 @@ void parse(const json& doc, Problem& p) {
     if (!m->is_number_integer() || m->get<std::int64_t>() < 0) throw Bad{"solver.max_boxes", "expected an integer >= 0"};
     p.solver.max_boxes = m->get<std::uint64_t>();
   }
+  if (const json* q = opt(s, "max_outliers")) {
+    if (!q->is_number_integer() || q->get<std::int64_t>() < 0 ||
+        q->get<std::int64_t>() > std::int64_t{std::numeric_limits<std::uint32_t>::max()})
+      throw Bad{"solver.max_outliers", "expected an integer >= 0 (at most 4294967295)"};
+    p.solver.max_outliers = q->get<std::uint32_t>();
+  }
   if (const json* d = opt(s, "deadline_ms")) {
     const double ms = number(*d, "solver.deadline_ms");
     if (ms < 0.0) throw Bad{"solver.deadline_ms", "must be >= 0"};
@@ -363,6 +369,7 @@ json problem_to_json(const Problem& p, std::span<const Pose> truth) {
                  {"epsilon_yaw", p.solver.epsilon_yaw_rad},
                  {"max_boxes", p.solver.max_boxes},
                  {"deadline_ms", static_cast<double>(p.solver.deadline_us) / 1000.0}};
+  if (p.solver.max_outliers != 0) d["solver"]["max_outliers"] = p.solver.max_outliers;
   return d;
 }
 
@@ -449,7 +456,20 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
     robots.push_back(o);
   }
   doc["robots"] = robots;
-  (void)p;
+  if (p.solver.max_outliers != 0) {
+    json outliers = json::array();
+    for (std::size_t i = 0; i < r.n_outliers && i < kMaxMeasurements; ++i) {
+      const MeasurementId& m = r.outliers[i];
+      switch (m.kind) {
+        case MeasurementId::Kind::ImagePoint:
+          outliers.push_back({{"kind", "image_point"}, {"robot", m.robot}, {"landmark", m.landmark}});
+          break;
+        case MeasurementId::Kind::RangeToBase: outliers.push_back({{"kind", "range_to_base"}, {"robot", m.robot}}); break;
+        case MeasurementId::Kind::InterRange: outliers.push_back({{"kind", "inter_range"}, {"a", m.a}, {"b", m.b}}); break;
+      }
+    }
+    doc["outliers"] = outliers;
+  }
   doc["stats"] = {{"boxes_processed", r.stats.boxes_processed},
                   {"solve_ms", solve_ms},
                   {"budget_exhausted", r.stats.box_budget_reached || r.stats.deadline_reached},

@@ -16,10 +16,20 @@
 
 #include "boundloc/interval_angle.hpp"
 #include "boundloc/problem.hpp"
+#include "boundloc/result.hpp"
 
 namespace boundloc::test {
 
+/// True where every instruction is slow (sanitizers, qemu): property tests run fewer problems.
+#if defined(__SANITIZE_ADDRESS__) || defined(__aarch64__)
+inline constexpr bool kSlowBuild = true;
+#else
+inline constexpr bool kSlowBuild = false;
+#endif
+
 enum class ErrorMode { Inside, OnBounds, Zero, Gross, GrossShift };
+/// Which measurements corrupt() may push outside their bounds.
+enum class Corrupt { Any, Range, Pixel };
 enum class Scenario { OneRobot, TwoFull, TwoOneLandmark, ThreeOneBlind };
 
 inline constexpr double kRangeErr = 0.05, kPixErr = 0.5, kYawErr = 20.0 * 3.14159265358979323846 / 180.0,
@@ -74,6 +84,56 @@ class ScenarioGen {
       hi += s;
     }
     return Interval(lo, hi);
+  }
+
+  /// Pushes n distinct measurements of p, drawn at random among those of the kind,
+  /// outside their bounds (issue 13): a base or inter-robot range biased by 0.3 to 1.5 m,
+  /// an image point moved 20 to 60 px along u or v, either sign. Their ids go to ids;
+  /// returns how many were corrupted (fewer when p has fewer such measurements).
+  std::size_t corrupt(Problem& p, std::size_t n, Corrupt kind, std::array<MeasurementId, kMaxMeasurements>& ids) {
+    std::array<MeasurementId, kMaxMeasurements> cand{};
+    std::size_t n_cand = 0;
+    for (std::size_t r = 0; r < p.n_robots; ++r) {
+      const RobotInput& ro = p.robots[r];
+      if (kind != Corrupt::Range)
+        for (std::size_t o = 0; o < ro.n_image_points; ++o)
+          cand[n_cand++] = MeasurementId{MeasurementId::Kind::ImagePoint, ro.id, ro.image_points[o].landmark_id, 0, 0};
+      if (kind != Corrupt::Pixel && ro.has_range_to_base)
+        cand[n_cand++] = MeasurementId{MeasurementId::Kind::RangeToBase, ro.id, 0, 0, 0};
+    }
+    if (kind != Corrupt::Pixel)
+      for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
+        cand[n_cand++] = MeasurementId{MeasurementId::Kind::InterRange, 0, 0, p.inter_ranges[i].a, p.inter_ranges[i].b};
+    std::size_t done = 0;
+    for (; done < n && done < n_cand; ++done) {
+      const std::size_t j = done + static_cast<std::size_t>(uni(0.0, 1.0) * static_cast<double>(n_cand - done)) % (n_cand - done);
+      std::swap(cand[done], cand[j]);
+      const MeasurementId& m = cand[done];
+      ids[done] = m;
+      const double sign = uni(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+      switch (m.kind) {
+        case MeasurementId::Kind::ImagePoint: {
+          RobotInput& ro = p.robots[static_cast<std::size_t>(p.find_robot(m.robot))];
+          for (std::size_t o = 0; o < ro.n_image_points; ++o) {
+            if (ro.image_points[o].landmark_id != m.landmark) continue;
+            Interval& c = uni(0.0, 1.0) < 0.5 ? ro.image_points[o].u_px : ro.image_points[o].v_px;
+            c = c + Interval(sign * uni(20.0, 60.0));
+          }
+          break;
+        }
+        case MeasurementId::Kind::RangeToBase: {
+          RobotInput& ro = p.robots[static_cast<std::size_t>(p.find_robot(m.robot))];
+          ro.range_to_base_m = ro.range_to_base_m + Interval(sign * uni(0.3, 1.5));
+          break;
+        }
+        case MeasurementId::Kind::InterRange:
+          for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
+            if (p.inter_ranges[i].a == m.a && p.inter_ranges[i].b == m.b)
+              p.inter_ranges[i].range_m = p.inter_ranges[i].range_m + Interval(sign * uni(0.3, 1.5));
+          break;
+      }
+    }
+    return done;
   }
 
   /// Fills p (and truth) with a random problem of the scenario; returns false if a

@@ -276,9 +276,15 @@ TEST(NoHeap, SolvingAllocatesNothing) {
   test::Truth truth;
   hal::ManualClock clock(0);
   const Scenario scs[4] = {Scenario::OneRobot, Scenario::TwoFull, Scenario::TwoOneLandmark, Scenario::ThreeOneBlind};
-  for (int i = 0; i < 8; ++i) {
-    ASSERT_TRUE(gen.make(scs[i % 4], ErrorMode::Inside, 0.03, p, truth));
-    p.solver.mode = i == 5 ? SearchMode::Joint : SearchMode::Decoupled;
+  // Scenarios 8 to 11: q-relaxed (issue 13), one or two measurements corrupted.
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_TRUE(gen.make(scs[i % 4], ErrorMode::Inside, i < 8 ? 0.03 : 0.06, p, truth));
+    p.solver.mode = i == 5 || i == 9 ? SearchMode::Joint : SearchMode::Decoupled;
+    if (i >= 8) {
+      std::array<MeasurementId, kMaxMeasurements> ids;
+      p.solver.max_outliers = i % 2 ? 2u : 1u;
+      (void)gen.corrupt(p, p.solver.max_outliers, test::Corrupt::Any, ids);
+    }
     p.solver.deadline_us = 1000000;
     Solver s;
     test::AllocGuard guard;

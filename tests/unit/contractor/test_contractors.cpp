@@ -71,6 +71,58 @@ TEST(CtcRobot, ContractsAgainstTheTeammatesItIsGiven) {
   EXPECT_TRUE(b.is_empty());
 }
 
+TEST(CtcRobot, RelaxedKeepsEveryPoseViolatingAtMostQRanges) {
+  // GIVEN robot 1 at (3, 4, 1.5): base range 5 m, range 5 m to robot 2 at (6, 0, 1.5), and a
+  // range to robot 3 at (3, 10, 1.5) stated 8 m (true 6 m: violated)
+  Problem p;
+  PoseBox prior;
+  prior[pose::kX] = Interval(-10.0, 10.0);
+  prior[pose::kY] = Interval(-10.0, 10.0);
+  prior[pose::kZ] = Interval(1.49, 1.51);
+  prior[pose::kRoll] = Interval(-0.01, 0.01);
+  prior[pose::kPitch] = Interval(-0.01, 0.01);
+  prior[pose::kYaw] = Interval(-1.0, 1.0);
+  for (std::int32_t id = 1; id <= 3; ++id) ASSERT_GE(p.add_robot(id, prior), 0);
+  p.base_p_w = point3(0.0, 0.0, 1.5);
+  p.robots[0].set_range_to_base(Interval(4.95, 5.05));
+  ASSERT_TRUE(p.add_inter_range(1, 2, Interval(4.95, 5.05)));
+  ASSERT_TRUE(p.add_inter_range(3, 1, Interval(7.95, 8.05)));
+  RobotModel m;
+  build_robot_model(p, 0, m);
+  ASSERT_EQ(m.n_measurements(), 3u);
+  const std::array<Box3, 3> teammates{point3(3.0, 4.0, 1.5), point3(6.0, 0.0, 1.5), point3(3.0, 10.0, 1.5)};
+  SolveStats stats;
+  // WHEN every range must hold, THEN the truth may be lost: here no pose fits
+  PoseBox b = prior;
+  EXPECT_FALSE(ctc_robot(b, m, p.base_p_w, teammates, p.solver, stats));
+  // WHEN one may be violated, THEN the box keeps the truth and is still contracted
+  p.solver.max_outliers = 1;
+  b = prior;
+  ASSERT_TRUE(ctc_robot(b, m, p.base_p_w, teammates, p.solver, stats));
+  EXPECT_TRUE(b[pose::kX].contains(3.0) && b[pose::kY].contains(4.0));
+  // y: two of the three circles (base, robot 2) end at 5.05 m, so y <= 5.05 for every pose
+  // violating at most one; x: only one circle ends below the prior's 10 m
+  EXPECT_TRUE(b[pose::kY].is_subset(Interval(-5.06, 5.06)));
+  EXPECT_TRUE(b[pose::kX].is_subset(Interval(-5.06, 10.0)));
+  // and the violated range alone is proved violated near the truth
+  PoseBox near = prior;
+  near[pose::kX] = Interval(2.9, 3.1);
+  near[pose::kY] = Interval(3.9, 4.1);
+  PoseBox c = near;
+  EXPECT_FALSE(ctc_measurement(c, m, 2, p.base_p_w, teammates, p.solver, stats));
+  c = near;
+  EXPECT_TRUE(ctc_measurement(c, m, 0, p.base_p_w, teammates, p.solver, stats));
+  // WHEN two are violated (robot 2 moved away too) and q = 1, THEN the box near the truth goes
+  const std::array<Box3, 3> moved{teammates[0], point3(9.0, 0.0, 1.5), teammates[2]};
+  c = near;
+  EXPECT_FALSE(ctc_robot(c, m, p.base_p_w, moved, p.solver, stats));
+  // WHEN q is at least the number of measurements, THEN nothing is removed
+  p.solver.max_outliers = 3;
+  b = prior;
+  ASSERT_TRUE(ctc_robot(b, m, p.base_p_w, moved, p.solver, stats));
+  EXPECT_EQ(b, prior);
+}
+
 TEST(Atan2Corners, EnclosesEveryPointAndMatchesTheKernel) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(-3.0, 3.0), W(0.0, 1.5), T(0.0, 1.0);

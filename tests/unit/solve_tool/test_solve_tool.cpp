@@ -78,6 +78,35 @@ TEST(SolveTool, SolvesOneFileAndTheTruthIsInside) {
   fs::remove_all(d);
 }
 
+TEST(SolveTool, MaxOutliersToleratesAndNamesABiasedRange) {
+  // GIVEN one_robot.json with its base range 1 m short, solved with q = 0 and q = 1
+  const fs::path d = tmpdir("outliers");
+  auto prob = load(kData + "/one_robot.json");
+  for (auto& v : prob["robots"][0]["range_to_base"]) v = v.get<double>() - 1.0;
+  for (const int q : {0, 1}) {
+    prob["solver"]["max_outliers"] = q;
+    const fs::path in = d / ("p" + std::to_string(q) + ".json"), out = d / ("r" + std::to_string(q) + ".json");
+    std::ofstream(in) << prob.dump(1);
+    const ToolRun r = run(in.string() + " -o " + out.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto res = load(out);
+    if (q == 0) {
+      // THEN q = 0 finds no domain holding the truth and writes no outliers
+      EXPECT_FALSE(res.contains("outliers"));
+      continue;
+    }
+    // THEN q = 1 encloses the truth and names the range as in formats/problem-v1.md
+    ASSERT_EQ(res["status"], "ok");
+    const auto& h = res["robots"][0]["hull"];
+    for (const char* k : {"x", "y", "z"}) {
+      EXPECT_LE(h[k][0].get<double>(), prob["robots"][0]["truth"][k].get<double>()) << k;
+      EXPECT_GE(h[k][1].get<double>(), prob["robots"][0]["truth"][k].get<double>()) << k;
+    }
+    EXPECT_EQ(res["outliers"], nlohmann::json::parse(R"([{"kind": "range_to_base", "robot": 1}])")) << res["outliers"];
+  }
+  fs::remove_all(d);
+}
+
 TEST(SolveTool, BatchGoesOnAfterABadFileAndExitsTwo) {
   const fs::path d = tmpdir("batch");
   const ToolRun r = run(kData + "/bad/reversed_interval.json " + kData + "/one_robot.json " + kData +
@@ -142,6 +171,7 @@ TEST(ProblemJson, DefaultsAndUnknownFields) {
   EXPECT_EQ(p.solver.epsilon_yaw_rad, p.solver.epsilon_m);  // epsilon read as radians
   EXPECT_EQ(p.solver.max_boxes, 0u);
   EXPECT_EQ(p.solver.deadline_us, 0u);
+  EXPECT_EQ(p.solver.max_outliers, 0u);
   EXPECT_EQ(p.n_inter_ranges, 0u);
   EXPECT_EQ(p.robots[0].id, 5);
 }
@@ -174,6 +204,10 @@ TEST(ProblemJson, RejectsMeaninglessValues) {
       {"/robots/0/prior/x", nlohmann::json::array({1.0}), "robots[0].prior.x"},
       {"/robots/0/id", 1.5, "robots[0].id"},
       {"/base_station/position/1", nlohmann::json::array({1.0, 0.0}), "base_station.position[1]"},
+      {"/solver/max_outliers", -1, "solver.max_outliers"},
+      {"/solver/max_outliers", 1.5, "solver.max_outliers"},
+      {"/solver/max_outliers", "1", "solver.max_outliers"},
+      {"/solver/max_outliers", 4294967296LL, "solver.max_outliers"},
   };
   for (const C& c : cases) {
     auto doc = base;
@@ -281,6 +315,7 @@ void expect_same_problem(const Problem& a, const Problem& b) {
   same_bits(a.solver.epsilon_yaw_rad, b.solver.epsilon_yaw_rad, "epsilon_yaw");
   EXPECT_EQ(a.solver.max_boxes, b.solver.max_boxes);
   EXPECT_EQ(a.solver.deadline_us, b.solver.deadline_us);
+  EXPECT_EQ(a.solver.max_outliers, b.solver.max_outliers);
 }
 
 // A problem using every field, with numbers that have no short decimal form.
@@ -320,6 +355,7 @@ Problem awkward_problem() {
   p.solver.epsilon_yaw_rad = 0.0123;
   p.solver.max_boxes = 123456789012ull;
   p.solver.deadline_us = 100000;
+  p.solver.max_outliers = 2;
   return p;
 }
 

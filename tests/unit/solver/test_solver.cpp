@@ -202,6 +202,73 @@ void facing_minus_x(std::uint64_t seed, double truth_yaw, const Interval& yaw_pr
   ASSERT_TRUE(p.validate().ok());
 }
 
+TEST(SolverOutliers, OneBiasedBaseRangeIsToleratedAndNamed) {
+  // GIVEN one robot whose base range is 1 m long (every other bound holds)
+  test::ScenarioGen gen(13);
+  Problem p;
+  test::Truth t;
+  ASSERT_TRUE(gen.make(test::Scenario::OneRobot, test::ErrorMode::Inside, 0.03, p, t));
+  p.robots[0].range_to_base_m = p.robots[0].range_to_base_m + Interval(1.0);
+  // WHEN solved with every bound kept, THEN there is no domain (or one without the truth)
+  Solver s;
+  const SolveStatus st0 = s.solve(p, g_ws.view(), nullptr, g_res);
+  EXPECT_TRUE(st0 == SolveStatus::Infeasible || !g_res.robots[0].contains(t.pose[0]));
+  EXPECT_EQ(g_res.n_outliers, 0u);
+  // WHEN one outlier is allowed, THEN the truth is inside; the range may be named, nothing
+  // else (here the biased range fits two of the image points: it is not named)
+  p.solver.max_outliers = 1;
+  const SolveStatus st1 = s.solve(p, g_ws.view(), nullptr, g_res);
+  ASSERT_EQ(st1, SolveStatus::Complete);
+  EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
+  ASSERT_LE(g_res.n_outliers, 1u);
+  for (std::size_t i = 0; i < g_res.n_outliers; ++i) {
+    EXPECT_EQ(g_res.outliers[i].kind, MeasurementId::Kind::RangeToBase);
+    EXPECT_EQ(g_res.outliers[i].robot, 1);
+  }
+  EXPECT_LT(g_res.robots[0].hull[pose::kX].diam(), 2.0);
+}
+
+TEST(SolverOutliers, BiasedInterRangeIsNamedByItsPairAndTheTruthKept) {
+  // GIVEN two robots whose inter-robot range is 1.2 m short
+  test::ScenarioGen gen(14);
+  Problem p;
+  test::Truth t;
+  ASSERT_TRUE(gen.make(test::Scenario::TwoFull, test::ErrorMode::OnBounds, 0.03, p, t));
+  ASSERT_EQ(p.n_inter_ranges, 1u);
+  p.inter_ranges[0].range_m = p.inter_ranges[0].range_m - Interval(1.2);
+  p.solver.max_outliers = 1;
+  for (const SearchMode mode : {SearchMode::Decoupled, SearchMode::Joint}) {
+    p.solver.mode = mode;
+    Solver s;
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);
+    ASSERT_NE(g_res.status, SolveStatus::Infeasible);
+    for (std::size_t r = 0; r < 2; ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r])) << r;
+    for (std::size_t i = 0; i < g_res.n_outliers; ++i) {
+      EXPECT_EQ(g_res.outliers[i].kind, MeasurementId::Kind::InterRange);
+      EXPECT_EQ(g_res.outliers[i].a, 1);
+      EXPECT_EQ(g_res.outliers[i].b, 2);
+    }
+    EXPECT_LE(g_res.n_outliers, 1u);
+  }
+}
+
+TEST(SolverOutliers, MoreViolationsThanQIsAProofOfEmpty) {
+  // GIVEN one robot with two image points 40 px off and a 1 m long base range, q = 1
+  test::ScenarioGen gen(15);
+  Problem p;
+  test::Truth t;
+  ASSERT_TRUE(gen.make(test::Scenario::OneRobot, test::ErrorMode::Inside, 0.06, p, t));
+  RobotInput& ro = p.robots[0];
+  ro.image_points[0].u_px = ro.image_points[0].u_px + Interval(40.0);
+  ro.image_points[2].u_px = ro.image_points[2].u_px - Interval(40.0);
+  ro.range_to_base_m = ro.range_to_base_m + Interval(1.0);
+  p.solver.max_outliers = 1;
+  Solver s;
+  // THEN no pose violates at most one of them: empty
+  EXPECT_EQ(s.solve(p, g_ws.view(), nullptr, g_res), SolveStatus::Infeasible);
+  EXPECT_EQ(g_res.n_outliers, 0u);
+}
+
 TEST(SolverYaw, HeadingNearPiWithAWholeCirclePriorIsNotAValid180DegreeError) {
   // GIVEN the case: true heading 3.13 rad, prior [-pi, pi]
   Problem p;

@@ -30,7 +30,8 @@ struct ReadError {
 /// Interval bounds are read outward from their decimal text (lo down, hi up; a point
 /// such as [0.1, 0.1] becomes the one-ulp interval around 0.1); other numbers to nearest.
 /// Never throws; err is printable ASCII (other bytes of the input appear as \xNN).
-/// Solver defaults: epsilon_yaw = epsilon (as radians), max_boxes 0, deadline_ms 0.
+/// Solver defaults: epsilon_yaw = epsilon (as radians), max_boxes 0, deadline_ms 0,
+/// max_outliers 0 (an integer >= 0 when given).
 [[nodiscard]] bool parse_problem(const std::string& text, Problem& p, ReadError& err);
 
 /// Reads a problem file; false (and err, field "" for I/O and syntax errors) on failure.
@@ -42,6 +43,7 @@ bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, 
 
 /// The problem-v1 document of p: every field of the format, `image_points` and
 /// `inter_ranges` always (possibly empty), `range_to_base` when the robot has one,
+/// `solver.max_outliers` when not 0,
 /// `solver.deadline_ms` as a floating-point number of milliseconds (deadline_us / 1000,
 /// exact for every deadline below 2^53 µs). Numbers are JSON numbers that nlohmann's
 /// dump() prints in the shortest form that reads back to the same double, so
@@ -52,7 +54,8 @@ bool read_truth(const nlohmann::json& doc, std::array<Pose, kMaxRobots>& truth, 
 /// beyond truth.size() get no truth.
 [[nodiscard]] nlohmann::json problem_to_json(const Problem& p, std::span<const Pose> truth = {});
 
-/// The result document: status ok / empty / error, robots, stats (solve_ms given).
+/// The result document: status ok / empty / error, robots, stats (solve_ms given), and
+/// with solver.max_outliers > 0 the format's `outliers` (Result::outliers, possibly empty).
 /// Extra fields beside the format's: `solver_status`, per robot `boxes_merged` and
 /// `yaw_ambiguous` (the hull's yaw arc is wider than pi/2: the yaw of `center` and
 /// `refined` is then no heading to steer by). Yaw intervals are arcs: the hull's is the
