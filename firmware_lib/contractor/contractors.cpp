@@ -334,6 +334,94 @@ bool ctc_measurement(PoseBox& b, const RobotModel& m, std::size_t i, const Box3&
 
 namespace {
 
+/// Work bound of the relaxed contractor's subset form: at most this many propagations
+/// per call (one per set of q measurements left out); beyond it, the order statistics.
+constexpr std::size_t kMaxRelaxedSubsets = 64;
+
+/// ctc_robot() with every measurement but those whose bit is set in skip (numbered as in
+/// RobotModel::n_measurements()), propagated in rounds.
+bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
+               const SolverSettings& s, SolveStats& stats, std::uint64_t skip) noexcept {
+  const bool polar = s.projection != ProjectionContractor::Chain;
+  const bool chain = s.projection != ProjectionContractor::Polar;
+  const std::size_t first_link = m.n_obs + (m.has_base ? 1u : 0u);
+  auto skipped = [skip](std::size_t i) noexcept { return ((skip >> i) & 1u) != 0; };
+  for (int round = 0; round < kMaxPropagationRounds; ++round) {
+    const NormalisedWidths before = NormalisedWidths::of(b, s);
+    ++stats.propagation_rounds;
+    if (m.has_base && !skipped(m.n_obs)) {
+      Box3 q = base_p_w;
+      ++stats.contractor_calls;
+      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
+    }
+    for (std::size_t k = 0; k < m.n_links; ++k) {
+      if (skipped(first_link + k)) continue;
+      Box3 q = teammates[m.links[k].other];
+      ++stats.contractor_calls;
+      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
+    }
+    if (b.is_empty()) break;
+    for (std::size_t o = 0; o < m.n_obs; ++o) {
+      if (skipped(o)) continue;
+      Box3 l = m.obs[o].l_w;
+      if (polar) {
+        ++stats.contractor_calls;
+        if (!ctc_projection_polar(b, l, m.obs[o], chain)) break;
+      }
+      if (chain) {
+        ++stats.contractor_calls;
+        if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
+      }
+    }
+    if (b.is_empty()) break;
+    if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
+  }
+  if (b.is_empty()) {
+    b.set_empty();
+    return false;
+  }
+  return true;
+}
+
+/// C(n, k), or limit + 1 when it is larger than limit.
+std::size_t choose_capped(std::size_t n, std::size_t k, std::size_t limit) noexcept {
+  std::size_t c = 1;
+  for (std::size_t i = 0; i < k; ++i) {  // c = C(n, i + 1) after each step, exact in integers
+    c = c * (n - i) / (i + 1);
+    if (c > limit) return limit + 1;
+  }
+  return c;
+}
+
+/// The q-relaxed contraction as the hull of the union, over every set J of q of the n
+/// measurements, of b propagated with all measurements but J: a pose violating at most q
+/// of them violates none outside some such J (n > q), so it is kept. C(n, q) <= limit.
+bool relaxed_by_subsets(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
+                        const SolverSettings& s, SolveStats& stats, std::size_t n, std::size_t q) noexcept {
+  std::array<std::size_t, kMaxRobotMeasurements> idx{};  // the left-out set J, increasing
+  for (std::size_t i = 0; i < q; ++i) idx[i] = i;
+  PoseBox h;
+  h.set_empty();
+  for (std::size_t count = 0; count < kMaxRelaxedSubsets; ++count) {
+    std::uint64_t skip = 0;
+    for (std::size_t i = 0; i < q; ++i) skip |= std::uint64_t{1} << idx[i];
+    PoseBox c = b;
+    if (propagate(c, m, base_p_w, teammates, s, stats, skip)) h.unite(c);
+    // Next set in lexicographic order: the last index that can move, then the rest after it.
+    std::size_t i = q;
+    while (i > 0 && idx[i - 1] == n - q + (i - 1)) --i;
+    if (i == 0) break;
+    ++idx[i - 1];
+    for (std::size_t j = i; j < q; ++j) idx[j] = idx[j - 1] + 1;
+  }
+  if (h.is_empty()) {
+    b.set_empty();
+    return false;
+  }
+  b = h;  // each c lies in b
+  return true;
+}
+
 /// The q-relaxed form of ctc_robot() (q = s.max_outliers > 0): a point of b survives a
 /// round when it lies in the contraction of b by all but q of the measurements, so each
 /// component keeps [(q'+1)-th largest lower bound, (q'+1)-th smallest upper bound] of the
@@ -343,6 +431,8 @@ bool ctc_robot_relaxed(PoseBox& b, const RobotModel& m, const Box3& base_p_w, st
   const std::size_t n = std::min(m.n_measurements(), kMaxRobotMeasurements);
   const std::size_t q = s.max_outliers;
   if (q >= n) return !b.is_empty();  // any measurement may be a violated one: nothing is removed
+  if (choose_capped(n, q, kMaxRelaxedSubsets) <= kMaxRelaxedSubsets)
+    return relaxed_by_subsets(b, m, base_p_w, teammates, s, stats, n, q);
   std::array<std::array<double, kMaxRobotMeasurements>, 6> lo, hi;
   for (int round = 0; round < kMaxPropagationRounds; ++round) {
     const NormalisedWidths before = NormalisedWidths::of(b, s);
@@ -386,41 +476,7 @@ bool ctc_robot_relaxed(PoseBox& b, const RobotModel& m, const Box3& base_p_w, st
 bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
                const SolverSettings& s, SolveStats& stats) noexcept {
   if (s.max_outliers > 0) return ctc_robot_relaxed(b, m, base_p_w, teammates, s, stats);
-  const bool polar = s.projection != ProjectionContractor::Chain;
-  const bool chain = s.projection != ProjectionContractor::Polar;
-  for (int round = 0; round < kMaxPropagationRounds; ++round) {
-    const NormalisedWidths before = NormalisedWidths::of(b, s);
-    ++stats.propagation_rounds;
-    if (m.has_base) {
-      Box3 q = base_p_w;
-      ++stats.contractor_calls;
-      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
-    }
-    for (std::size_t k = 0; k < m.n_links; ++k) {
-      Box3 q = teammates[m.links[k].other];
-      ++stats.contractor_calls;
-      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
-    }
-    if (b.is_empty()) break;
-    for (std::size_t o = 0; o < m.n_obs; ++o) {
-      Box3 l = m.obs[o].l_w;
-      if (polar) {
-        ++stats.contractor_calls;
-        if (!ctc_projection_polar(b, l, m.obs[o], chain)) break;
-      }
-      if (chain) {
-        ++stats.contractor_calls;
-        if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
-      }
-    }
-    if (b.is_empty()) break;
-    if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
-  }
-  if (b.is_empty()) {
-    b.set_empty();
-    return false;
-  }
-  return true;
+  return propagate(b, m, base_p_w, teammates, s, stats, 0);
 }
 
 }  // namespace boundloc

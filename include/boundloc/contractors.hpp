@@ -118,10 +118,13 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& model)
 /// kMaxPropagationRounds). teammates[k] holds robot k's position for each link's other
 /// end k; the teammates' boxes are not narrowed. Adds to stats.contractor_calls and
 /// stats.propagation_rounds. False when b is proved empty (b is then set empty).
-/// With q = s.max_outliers > 0 it is the q-relaxed contractor: each round contracts a
+/// With q = s.max_outliers > 0 it is a q-relaxed contractor: it keeps every pose of b
+/// that violates at most q of the robot's measurements. When C(n, q) of its n
+/// measurements is at most 64, b becomes the hull of the union, over each set of q
+/// measurements, of b propagated with all the others; otherwise each round contracts a
 /// copy of b with each measurement alone (ctc_measurement()) and keeps, per component,
-/// the hull of the points lying in all but q of the copies; false only when more than q
-/// measurements are proved violated in b (or no point lies in enough copies).
+/// the hull of the points lying in all but q of the copies. False only when that proves
+/// more than q measurements violated everywhere in b.
 [[nodiscard]] bool ctc_robot(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
                              const SolverSettings& s, SolveStats& stats) noexcept;
 

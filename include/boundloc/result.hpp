@@ -20,7 +20,7 @@ enum class SolveStatus : std::uint8_t {
   BudgetExhausted,  ///< max_boxes reached; pending boxes are part of the enclosure
   DeadlineReached,  ///< deadline_us reached; pending boxes are part of the enclosure
   CapacityReached,  ///< a stack or subpaving capacity forced keeping or merging boxes whole
-  Infeasible,       ///< the enclosure is empty: some measurement bound is violated
+  Infeasible,       ///< the enclosure is empty: more than solver.max_outliers bounds are violated
   InvalidProblem,   ///< validate() failed; no enclosure
 };
 

@@ -33,9 +33,8 @@ Box3 point3(double x, double y, double z) {
   return Box3(std::array<Interval, 3>{Interval(x), Interval(y), Interval(z)});
 }
 
-TEST(CtcRobot, ContractsAgainstTheTeammatesItIsGiven) {
-  // GIVEN robot 1 at (3, 4, 1.5) with only a range of 5 m +- 5 cm to robot 2 at (0, 0, 1.5)
-  Problem p;
+/// x, y in [-10, 10] m, z 1.5 m +- 1 cm, roll and pitch +- 0.01 rad, yaw [-1, 1] rad.
+PoseBox room_prior() {
   PoseBox prior;
   prior[pose::kX] = Interval(-10.0, 10.0);
   prior[pose::kY] = Interval(-10.0, 10.0);
@@ -43,6 +42,13 @@ TEST(CtcRobot, ContractsAgainstTheTeammatesItIsGiven) {
   prior[pose::kRoll] = Interval(-0.01, 0.01);
   prior[pose::kPitch] = Interval(-0.01, 0.01);
   prior[pose::kYaw] = Interval(-1.0, 1.0);
+  return prior;
+}
+
+TEST(CtcRobot, ContractsAgainstTheTeammatesItIsGiven) {
+  // GIVEN robot 1 at (3, 4, 1.5) with only a range of 5 m +- 5 cm to robot 2 at (0, 0, 1.5)
+  Problem p;
+  const PoseBox prior = room_prior();
   ASSERT_EQ(p.add_robot(1, prior), 0);
   ASSERT_EQ(p.add_robot(2, prior), 1);
   ASSERT_TRUE(p.add_inter_range(1, 2, Interval(4.95, 5.05)));
@@ -75,13 +81,7 @@ TEST(CtcRobot, RelaxedKeepsEveryPoseViolatingAtMostQRanges) {
   // GIVEN robot 1 at (3, 4, 1.5): base range 5 m, range 5 m to robot 2 at (6, 0, 1.5), and a
   // range to robot 3 at (3, 10, 1.5) stated 8 m (true 6 m: violated)
   Problem p;
-  PoseBox prior;
-  prior[pose::kX] = Interval(-10.0, 10.0);
-  prior[pose::kY] = Interval(-10.0, 10.0);
-  prior[pose::kZ] = Interval(1.49, 1.51);
-  prior[pose::kRoll] = Interval(-0.01, 0.01);
-  prior[pose::kPitch] = Interval(-0.01, 0.01);
-  prior[pose::kYaw] = Interval(-1.0, 1.0);
+  const PoseBox prior = room_prior();
   for (std::int32_t id = 1; id <= 3; ++id) ASSERT_GE(p.add_robot(id, prior), 0);
   p.base_p_w = point3(0.0, 0.0, 1.5);
   p.robots[0].set_range_to_base(Interval(4.95, 5.05));
