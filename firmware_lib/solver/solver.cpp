@@ -156,8 +156,12 @@ bool SearchContext::contract_in_team(std::size_t r, PoseBox& b) const noexcept {
 bool SearchContext::is_small(std::size_t r, const PoseBox& b) const noexcept {
   const RobotModel& m = ws.robots[r].model;
   const SolverSettings& s = problem->solver;
-  // No measurement (or no more than may be violated): no box of the robot can be discarded.
-  const bool xy_free = m.n_measurements() <= s.max_outliers;
+  // No measurement: no box of the robot can be discarded. With q > 0, also when at most
+  // one measurement must hold: the set is then the union of single-measurement sets
+  // (annuli, wedges), whose hull the relaxed contraction of the whole box already gives;
+  // bisecting would only spend (area / epsilon^2) boxes on its subpaving.
+  const std::size_t n = m.n_measurements();
+  const bool xy_free = s.max_outliers == 0 ? n == 0 : n <= std::size_t{s.max_outliers} + 1;
   if (xy_free) return true;
   const bool xy = b[pose::kX].diam() < s.epsilon_m && b[pose::kY].diam() < s.epsilon_m;
   return xy && (!m.yaw_constrained() || b[pose::kYaw].diam() < s.epsilon_yaw_rad);

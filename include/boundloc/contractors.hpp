@@ -86,7 +86,7 @@ struct RobotModel {
 /// Widths of x, y and yaw of a pose box in units of their epsilons: the measure of
 /// progress of the propagation and of the solver's coupling passes.
 struct NormalisedWidths {
-  double w[3];
+  double w[3];  ///< x, y widths over epsilon_m, yaw width over epsilon_yaw_rad
   /// The widths of b (x, y in units of epsilon_m, yaw in units of epsilon_yaw_rad).
   [[nodiscard]] static NormalisedWidths of(const PoseBox& b, const SolverSettings& s) noexcept {
     return NormalisedWidths{{b[pose::kX].diam() / s.epsilon_m, b[pose::kY].diam() / s.epsilon_m,

@@ -95,7 +95,11 @@ struct SolveStats {
 /// One measurement of a Problem, named as in formats/problem-v1.md `outliers`.
 struct MeasurementId {
   /// Which kind of measurement.
-  enum class Kind : std::uint8_t { ImagePoint, RangeToBase, InterRange };
+  enum class Kind : std::uint8_t {
+    ImagePoint,   ///< one image point (both coordinates): robot and landmark
+    RangeToBase,  ///< one robot's range to the base station: robot
+    InterRange,   ///< one range between two robots: a and b, as in the Problem
+  };
   Kind kind = Kind::ImagePoint;  ///< image point, base range or inter-robot range
   std::int32_t robot = 0;        ///< robot id (ImagePoint, RangeToBase)
   std::int32_t landmark = 0;     ///< landmark id (ImagePoint)

@@ -161,6 +161,42 @@ TEST(OutlierJoint, JointModeEncloses) {
   }
 }
 
+TEST(OutlierManyMeasurements, OrderStatisticsFormKeepsTheTruth) {
+  // One robot seeing 12 landmarks, with its base range: 13 measurements, q = 3. C(13, 3) =
+  // 286 sets exceed the subset form's bound, so the relaxed contractor takes the order
+  // statistics of the 13 single contractions.
+  test::ScenarioGen gen(4300);
+  Problem p;
+  test::Truth truth;
+  const int n = 3 * kScale;
+  int named = 0;
+  for (int i = 0; i < n; ++i) {
+    const ErrorMode mode = i % 2 ? ErrorMode::OnBounds : ErrorMode::Inside;
+    ASSERT_TRUE(gen.make(Scenario::OneRobot, mode, 0.1, p, truth));
+    RobotInput& ro = p.robots[0];
+    for (int j = 0; ro.n_image_points < 12 && j < 40; ++j) {
+      const std::array<double, 3> l{gen.uni(-2.5, 2.5), 8.0, gen.uni(0.6, 2.2)};
+      double u = 0, v = 0;
+      if (!project_point(p.camera, truth.pose[0], l, u, v) || u < 5 || u > 635 || v < 5 || v > 475) continue;
+      const std::int32_t id = 20 + j;
+      ASSERT_TRUE(p.add_landmark(id, Box3(std::array<Interval, 3>{gen.meas(mode, l[0], 0.001), gen.meas(mode, l[1], 0.001),
+                                                                   gen.meas(mode, l[2], 0.001)})));
+      ASSERT_TRUE(ro.add_image_point(id, gen.meas(mode, u, test::kPixErr, true), gen.meas(mode, v, test::kPixErr, true)));
+    }
+    ASSERT_EQ(ro.n_image_points, 12u);
+    Corrupted bad;
+    bad.n = gen.corrupt(p, 3, Corrupt::Any, bad.ids);
+    p.solver.max_outliers = 3;
+    p.solver.epsilon_yaw_rad = 0.05;
+    Solver s;
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
+    expect_sound(g_res, truth, bad, "many problem " + std::to_string(i));
+    if (HasFailure()) return;
+    named += static_cast<int>(g_res.n_outliers);
+  }
+  std::printf("many measurements: %d problems, 13 measurements, 3 corrupted, q 3: %d named\n", n, named);
+}
+
 TEST(OutlierQ0, CorruptedMeasurementWithoutRelaxationIsNotTrusted) {
   // The same problems with q = 0: the truth is not enclosed (or the result is empty), which
   // is what max_outliers is for; a reminder that q = 0 keeps every bound.

@@ -104,6 +104,12 @@ TEST(SolveTool, MaxOutliersToleratesAndNamesABiasedRange) {
     }
     EXPECT_EQ(res["outliers"], nlohmann::json::parse(R"([{"kind": "range_to_base", "robot": 1}])")) << res["outliers"];
   }
+  // A bad q exits 2 and names the field
+  prob["solver"]["max_outliers"] = -1;
+  std::ofstream(d / "bad.json") << prob.dump(1);
+  const ToolRun bad = run((d / "bad.json").string() + " -o " + (d / "bad.result.json").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("solver.max_outliers"), std::string::npos) << bad.err;
   fs::remove_all(d);
 }
 
