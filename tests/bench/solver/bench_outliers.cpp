@@ -74,8 +74,7 @@ void row(const char* what, const Tally& t, const Tally* ref) {
   std::printf("| %s | %.2f | %.0f | %.1f | %.1f | %.2f |", what, t.ms / t.n, t.boxes / t.n, t.mx(), t.my(), t.myaw());
   if (ref != nullptr && ref->mx() > 0.0)
     std::printf(" %.2f / %.2f / %.2f |", t.mx() / ref->mx(), t.my() / ref->my(), t.myaw() / ref->myaw());
-  else
-    std::printf(" - |");
+  else std::printf(" - |");
   std::printf(" %d / %d | %d | %d | %d |\n", t.inside, t.n, t.empty, t.named, t.wrongly_named);
 }
 
@@ -109,8 +108,9 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("%s\n\n", names[k]);
-    std::printf("| problems | ms | boxes | hull x cm | hull y cm | hull yaw deg | x / y / yaw vs clean q=0 | truth inside |"
-                " empty | corrupted one named | other named |\n");
+    std::printf(
+        "| problems | ms | boxes | hull x cm | hull y cm | hull yaw deg | x / y / yaw vs clean q=0 | truth inside |"
+        " empty | corrupted one named | other named |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     row("clean, q=0", clean[0], nullptr);
     row("clean, q=1", clean[1], &clean[0]);

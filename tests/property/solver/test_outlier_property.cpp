@@ -65,8 +65,8 @@ void expect_sound(const Result& res, const test::Truth& truth, const Corrupted& 
 struct Case {
   Scenario sc;
   ErrorMode mode;
-  std::uint32_t q;            // max_outliers
-  std::size_t n_corrupted;    // at most q
+  std::uint32_t q;          // max_outliers
+  std::size_t n_corrupted;  // at most q
   const char* name;
 };
 
@@ -98,20 +98,20 @@ TEST_P(OutlierGuarantee, TruthInsideAndNamedOnesCorrupted) {
               c.n_corrupted, c.q, named, named_all);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Scenarios, OutlierGuarantee,
-    ::testing::Values(Case{Scenario::OneRobot, ErrorMode::Inside, 1, 1, "one_inside_q1"},
-                      Case{Scenario::OneRobot, ErrorMode::OnBounds, 1, 1, "one_bounds_q1"},
-                      Case{Scenario::OneRobot, ErrorMode::OnBounds, 2, 2, "one_bounds_q2"},
-                      Case{Scenario::OneRobot, ErrorMode::Inside, 2, 1, "one_inside_q2_one_bad"},
-                      Case{Scenario::OneRobot, ErrorMode::Inside, 1, 0, "one_inside_q1_clean"},
-                      Case{Scenario::TwoFull, ErrorMode::Inside, 1, 1, "two_inside_q1"},
-                      Case{Scenario::TwoFull, ErrorMode::OnBounds, 1, 1, "two_bounds_q1"},
-                      Case{Scenario::TwoFull, ErrorMode::OnBounds, 2, 2, "two_bounds_q2"},
-                      Case{Scenario::TwoOneLandmark, ErrorMode::OnBounds, 1, 1, "two1lm_bounds_q1"},
-                      Case{Scenario::ThreeOneBlind, ErrorMode::Inside, 1, 1, "three_inside_q1"},
-                      Case{Scenario::ThreeOneBlind, ErrorMode::OnBounds, 1, 1, "three_bounds_q1"}),
-    [](const ::testing::TestParamInfo<Case>& pi) { return std::string(pi.param.name); });
+INSTANTIATE_TEST_SUITE_P(Scenarios, OutlierGuarantee,
+                         ::testing::Values(Case{Scenario::OneRobot, ErrorMode::Inside, 1, 1, "one_inside_q1"},
+                                           Case{Scenario::OneRobot, ErrorMode::OnBounds, 1, 1, "one_bounds_q1"},
+                                           Case{Scenario::OneRobot, ErrorMode::OnBounds, 2, 2, "one_bounds_q2"},
+                                           Case{Scenario::OneRobot, ErrorMode::Inside, 2, 1, "one_inside_q2_one_bad"},
+                                           Case{Scenario::OneRobot, ErrorMode::Inside, 1, 0, "one_inside_q1_clean"},
+                                           Case{Scenario::TwoFull, ErrorMode::Inside, 1, 1, "two_inside_q1"},
+                                           Case{Scenario::TwoFull, ErrorMode::OnBounds, 1, 1, "two_bounds_q1"},
+                                           Case{Scenario::TwoFull, ErrorMode::OnBounds, 2, 2, "two_bounds_q2"},
+                                           Case{Scenario::TwoOneLandmark, ErrorMode::OnBounds, 1, 1,
+                                                "two1lm_bounds_q1"},
+                                           Case{Scenario::ThreeOneBlind, ErrorMode::Inside, 1, 1, "three_inside_q1"},
+                                           Case{Scenario::ThreeOneBlind, ErrorMode::OnBounds, 1, 1, "three_bounds_q1"}),
+                         [](const ::testing::TestParamInfo<Case>& pi) { return std::string(pi.param.name); });
 
 TEST(OutlierAnyTime, StoppedAfterKStepsStillEncloses) {
   const Scenario scs[4] = {Scenario::OneRobot, Scenario::TwoFull, Scenario::TwoOneLandmark, Scenario::ThreeOneBlind};
@@ -179,9 +179,11 @@ TEST(OutlierManyMeasurements, OrderStatisticsFormKeepsTheTruth) {
       double u = 0, v = 0;
       if (!project_point(p.camera, truth.pose[0], l, u, v) || u < 5 || u > 635 || v < 5 || v > 475) continue;
       const std::int32_t id = 20 + j;
-      ASSERT_TRUE(p.add_landmark(id, Box3(std::array<Interval, 3>{gen.meas(mode, l[0], 0.001), gen.meas(mode, l[1], 0.001),
-                                                                   gen.meas(mode, l[2], 0.001)})));
-      ASSERT_TRUE(ro.add_image_point(id, gen.meas(mode, u, test::kPixErr, true), gen.meas(mode, v, test::kPixErr, true)));
+      ASSERT_TRUE(
+          p.add_landmark(id, Box3(std::array<Interval, 3>{gen.meas(mode, l[0], 0.001), gen.meas(mode, l[1], 0.001),
+                                                          gen.meas(mode, l[2], 0.001)})));
+      ASSERT_TRUE(
+          ro.add_image_point(id, gen.meas(mode, u, test::kPixErr, true), gen.meas(mode, v, test::kPixErr, true)));
     }
     ASSERT_EQ(ro.n_image_points, 12u);
     Corrupted bad;
