@@ -8,10 +8,12 @@
 //     against the clean problem's q = 0 domain, how often the corrupted one is named (and
 //     how often anything else is: never, if the guarantee holds).
 //   build/<dir>/tests/bench/solver/bench_outliers [problems per scenario = 24] [epsilon = 0.06]
+//       [projection polar|both = polar] [scenarios = 4: the first N of the four]
 // epsilon_yaw = epsilon / 2 rad. Timings are the wall clock of solve(), one core.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "boundloc/solver.hpp"
 #include "property/solver/scenario.hpp"
@@ -83,11 +85,13 @@ void row(const char* what, const Tally& t, const Tally* ref) {
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 24;
   const double eps = argc > 2 ? std::atof(argv[2]) : 0.06;
+  const bool both = argc > 3 && std::strcmp(argv[3], "both") == 0;
+  const int n_scenarios = argc > 4 ? std::atoi(argv[4]) : 4;
   const char* const names[4] = {"one robot, 3 landmarks, base range", "two robots, 3 landmarks each, all ranges",
                                 "two robots, the second sees 1 landmark", "three robots, the third blind"};
-  std::printf("epsilon %.3f m, epsilon_yaw %.3f rad, %d problems per scenario (errors inside the bounds)\n\n", eps,
-              eps / 2.0, n);
-  for (int k = 0; k < 4; ++k) {
+  std::printf("epsilon %.3f m, epsilon_yaw %.3f rad, %d problems per scenario (errors inside the bounds), %s\n\n", eps,
+              eps / 2.0, n, both ? "polar and chain contractors" : "polar contractor");
+  for (int k = 0; k < 4 && k < n_scenarios; ++k) {
     const auto sc = static_cast<test::Scenario>(k);
     test::ScenarioGen gen(2024u + static_cast<unsigned>(k));
     Tally clean[3], range, pixel;
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n; ++i) {
       if (!gen.make(sc, test::ErrorMode::Inside, eps, g_clean, truth)) return 1;
       g_clean.solver.epsilon_yaw_rad = eps / 2.0;
+      if (both) g_clean.solver.projection = ProjectionContractor::Both;
       for (std::uint32_t q = 0; q < 3; ++q) {
         g_clean.solver.max_outliers = q;
         solve(g_clean, truth, clean[q], nullptr);
