@@ -14,10 +14,6 @@ inline constexpr std::size_t kMaxLandmarks = 64;
 inline constexpr std::size_t kMaxObservationsPerRobot = 32;
 /// Inter-robot ranges in one Problem: every pair of kMaxRobots robots once.
 inline constexpr std::size_t kMaxInterRanges = kMaxRobots * (kMaxRobots - 1) / 2;
-/// Measurements of one Problem (image points, base ranges, inter-robot ranges): the
-/// capacity of Result::outliers.
-inline constexpr std::size_t kMaxMeasurements =
-    kMaxRobots * (kMaxObservationsPerRobot + 1) + kMaxInterRanges;
 /// Depth of the solver's LIFO stack, per robot in the decoupled search and in
 /// joint tuples in the joint search. A depth-first SIVIA needs about one entry per
 /// bisection level (~25 per robot for an 8 m room at 3 cm); when it is full the

@@ -92,6 +92,10 @@ struct SolveStats {
   bool capacity_reached = false;
 };
 
+/// Measurements of one Problem at most (image points, base ranges, inter-robot ranges):
+/// the capacity of Result::outliers.
+inline constexpr std::size_t kMaxMeasurements = kMaxRobots * (kMaxObservationsPerRobot + 1) + kMaxInterRanges;
+
 /// One measurement of a Problem, named as in formats/problem-v1.md `outliers`.
 struct MeasurementId {
   /// Which kind of measurement.
