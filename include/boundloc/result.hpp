@@ -20,7 +20,7 @@ enum class SolveStatus : std::uint8_t {
   BudgetExhausted,  ///< max_boxes reached; pending boxes are part of the enclosure
   DeadlineReached,  ///< deadline_us reached; pending boxes are part of the enclosure
   CapacityReached,  ///< a stack or subpaving capacity forced keeping or merging boxes whole
-  Infeasible,       ///< the enclosure is empty: some measurement bound is violated
+  Infeasible,       ///< the enclosure is empty: more than solver.max_outliers bounds are violated
   InvalidProblem,   ///< validate() failed; no enclosure
 };
 
@@ -92,6 +92,25 @@ struct SolveStats {
   bool capacity_reached = false;
 };
 
+/// Measurements of one Problem at most (image points, base ranges, inter-robot ranges):
+/// the capacity of Result::outliers.
+inline constexpr std::size_t kMaxMeasurements = kMaxRobots * (kMaxObservationsPerRobot + 1) + kMaxInterRanges;
+
+/// One measurement of a Problem, named as in formats/problem-v1.md `outliers`.
+struct MeasurementId {
+  /// Which kind of measurement.
+  enum class Kind : std::uint8_t {
+    ImagePoint,   ///< one image point (both coordinates): robot and landmark
+    RangeToBase,  ///< one robot's range to the base station: robot
+    InterRange,   ///< one range between two robots: a and b, as in the Problem
+  };
+  Kind kind = Kind::ImagePoint;  ///< image point, base range or inter-robot range
+  std::int32_t robot = 0;        ///< robot id (ImagePoint, RangeToBase)
+  std::int32_t landmark = 0;     ///< landmark id (ImagePoint)
+  std::int32_t a = 0;            ///< one robot id (InterRange)
+  std::int32_t b = 0;            ///< the other robot id (InterRange)
+};
+
 /// The solver's answer for one epoch, in the robots' order of the Problem.
 struct Result {
   /// The defaults below, set by the library (not constexpr): a static Result is then
@@ -104,6 +123,11 @@ struct Result {
   SolveStats stats;                              ///< counters
   /// Validation outcome (status InvalidProblem when not ok).
   ProblemCheck check;
+  /// With solver.max_outliers > 0: the measurements proved violated in every box of the
+  /// enclosure (every robot's accepted and pending boxes). Whenever at most max_outliers
+  /// bounds are violated, each one named here is violated. Empty when max_outliers is 0.
+  std::array<MeasurementId, kMaxMeasurements> outliers{};
+  std::size_t n_outliers = 0;  ///< outliers in use
 };
 
 }  // namespace boundloc
