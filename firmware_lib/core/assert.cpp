@@ -11,6 +11,9 @@ AssertHandler g_handler = &default_handler;
 
 void set_assert_handler(AssertHandler handler) noexcept { g_handler = handler ? handler : &default_handler; }
 
-void assert_failed(const char* expr, const char* file, int line) noexcept { g_handler(expr, file, line); }
+void assert_failed(const char* expr, const char* file, int line) noexcept {
+  g_handler(expr, file, line);
+  std::abort();
+}
 
 }  // namespace boundloc

@@ -143,6 +143,8 @@ class YawArc {
 }  // namespace
 
 bool SearchContext::contract(std::size_t r, PoseBox& b, std::span<const Box3> teammates) const noexcept {
+  BOUNDLOC_ASSERT(problem != nullptr && stats != nullptr && r < n_robots && n_robots <= ws.robots.size());
+  BOUNDLOC_ASSERT(teammates.empty() || teammates.size() == n_robots);
   return ctc_robot(b, ws.robots[r].model, problem->base_p_w, teammates, problem->solver, *stats);
 }
 
@@ -176,6 +178,7 @@ std::size_t SearchContext::choose_bisection(std::size_t r, const PoseBox& b) con
 }
 
 void SearchContext::accept(std::size_t r, const PoseBox& b) const noexcept {
+  BOUNDLOC_ASSERT(problem != nullptr && r < n_robots && n_robots <= ws.robots.size());
   const SolverSettings& s = problem->solver;
   const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
   RobotWork& w = ws.robots[r];
@@ -183,6 +186,7 @@ void SearchContext::accept(std::size_t r, const PoseBox& b) const noexcept {
 }
 
 void SearchContext::update_enclosure(std::size_t r) const noexcept {
+  BOUNDLOC_ASSERT(r < n_robots && n_robots <= ws.robots.size());
   RobotWork& w = ws.robots[r];
   PoseBox h;
   h.set_empty();

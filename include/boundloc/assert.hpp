@@ -3,14 +3,16 @@
 
 namespace boundloc {
 
-/// Called on a broken precondition (a programmer error, never bad input).
+/// Called on a broken precondition (a programmer error, never bad input): a place to
+/// log, flush and tell the watchdog. When it returns, the library calls std::abort():
+/// nothing after a broken precondition can be trusted.
 using AssertHandler = void (*)(const char* expr, const char* file, int line) noexcept;
 
-/// Installs the handler; the default one calls std::abort(). Not thread-safe: call at start-up.
+/// Installs the handler (nullptr: none, abort at once). Not thread-safe: call at start-up.
 void set_assert_handler(AssertHandler handler) noexcept;
 
-/// Reports a failed assertion through the installed handler.
-void assert_failed(const char* expr, const char* file, int line) noexcept;
+/// Reports a failed assertion through the installed handler, then aborts.
+[[noreturn]] void assert_failed(const char* expr, const char* file, int line) noexcept;
 
 }  // namespace boundloc
 

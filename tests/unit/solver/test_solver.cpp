@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include "boundloc/assert.hpp"
 #include "boundloc/solver.hpp"
 #include "property/solver/scenario.hpp"
 
@@ -378,3 +381,34 @@ TEST(Solver, CapacityFlagAgreesWithMergedBoxesAtEveryStop) {
 
 }  // namespace
 }  // namespace boundloc
+
+// A broken precondition goes to the installed handler, then the process aborts.
+namespace {
+void print_and_return(const char* expr, const char* file, int line) noexcept {
+  std::fprintf(stderr, "precondition %s broken at %s:%d\n", expr, file, line);
+}
+}  // namespace
+
+TEST(SolverPreconditions, ARobotIndexBeyondTheProblemGoesToTheHandlerThenAborts) {
+  EXPECT_DEATH(
+      {
+        boundloc::set_assert_handler(&print_and_return);
+        static boundloc::SolverWorkspace<2> ws;
+        boundloc::SearchContext c;
+        c.ws = ws.view();
+        c.n_robots = 1;
+        c.update_enclosure(1);  // robot 1 of a one-robot problem
+      },
+      "precondition r < n_robots && n_robots <= ws.robots.size\\(\\) broken at .*solver.cpp");
+  // Without a handler the abort is immediate.
+  EXPECT_DEATH(
+      {
+        boundloc::set_assert_handler(nullptr);
+        static boundloc::SolverWorkspace<2> ws;
+        boundloc::SearchContext c;
+        c.ws = ws.view();
+        c.n_robots = 3;
+        c.update_enclosure(0);  // a workspace of 2 for 3 robots
+      },
+      "");
+}
