@@ -35,8 +35,10 @@ add_library(boundloc_flags INTERFACE)
 target_compile_options(boundloc_flags INTERFACE -Wall -Wextra -Wshadow -Wdouble-promotion
   -Wfloat-conversion $<$<BOOL:${BOUNDLOC_WERROR}>:-Werror>)
 if(BOUNDLOC_SANITIZE)
-  target_compile_options(boundloc_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-    -fno-omit-frame-pointer)
+  # vptr checks need RTTI, which the core is built without (-fno-rtti): a class with a
+  # virtual function used from RTTI code would otherwise need the core's typeinfo.
+  target_compile_options(boundloc_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=vptr
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(boundloc_flags INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -201,8 +201,8 @@ CameraError CameraModel::check_injective() noexcept {
   double h = 0.0;
   for (int i = 0; i <= kSteps; ++i) {
     const double s = static_cast<double>(i) / kSteps;
-    const double pts[4][2] = {{u0 + s * (u1 - u0), v0}, {u0 + s * (u1 - u0), v1},
-                              {u0, v0 + s * (v1 - v0)}, {u1, v0 + s * (v1 - v0)}};
+    const double pts[4][2] = {
+        {u0 + s * (u1 - u0), v0}, {u0 + s * (u1 - u0), v1}, {u0, v0 + s * (v1 - v0)}, {u1, v0 + s * (v1 - v0)}};
     for (const auto& p : pts) {
       double x = 0, y = 0;
       if (!undistort_normalized(p[0], p[1], x, y)) return CameraError::BadDistortion;

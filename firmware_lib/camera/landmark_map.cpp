@@ -118,8 +118,9 @@ MapError LandmarkMap::add(const TagSurvey& tag) noexcept {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       double d = 0.0;
-      for (int k = 0; k < 3; ++k) d += R[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] *
-                                       R[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)];
+      for (int k = 0; k < 3; ++k)
+        d += R[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] *
+             R[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)];
       if (!(std::fabs(d - (i == j ? 1.0 : 0.0)) < 1e-9)) return MapError::BadValue;
     }
   const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -

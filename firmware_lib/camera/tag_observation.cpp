@@ -49,7 +49,8 @@ std::size_t hull_of_boxes(const Interval& u0, const Interval& v0, const Interval
 }
 
 // Clips convex polygon a (n vertices) by convex CCW polygon b (m vertices); returns the vertex count.
-std::size_t clip(std::array<P2, kMaxPoly>& a, std::size_t n, const std::array<P2, kMaxPoly>& b, std::size_t m) noexcept {
+std::size_t clip(std::array<P2, kMaxPoly>& a, std::size_t n, const std::array<P2, kMaxPoly>& b,
+                 std::size_t m) noexcept {
   std::array<P2, kMaxPoly> tmp{};
   for (std::size_t e = 0; e < m && n > 0; ++e) {
     const P2 p = b[e], q = b[(e + 1) % m];
@@ -256,8 +257,8 @@ bool diagonal_intersection(const std::array<Interval, 4>& u, const std::array<In
   return true;
 }
 
-TagPointsStatus tag_image_points(const TagCorners& det, double pixel_bound_px, const CameraModel& cam,
-                                 bool with_centre, std::span<ImagePoint> out, std::size_t& n_out) noexcept {
+TagPointsStatus tag_image_points(const TagCorners& det, double pixel_bound_px, const CameraModel& cam, bool with_centre,
+                                 std::span<ImagePoint> out, std::size_t& n_out) noexcept {
   n_out = 0;
   if (!(std::isfinite(pixel_bound_px) && pixel_bound_px >= 0.0)) return TagPointsStatus::BadInput;
   if (out.size() < (with_centre ? 5u : 4u)) return TagPointsStatus::CapacityFull;

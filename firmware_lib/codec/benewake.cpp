@@ -14,8 +14,7 @@ Verdict BenewakeDecoder::check(std::span<const std::uint8_t> buf) noexcept {
   return sum8(buf.first(8)) == buf[8] ? Verdict::frame(kBenewakeFrameLen) : Verdict::bad(DropReason::BadChecksum);
 }
 
-void BenewakeDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us,
-                               hal::SampleSink& sink) noexcept {
+void BenewakeDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us, hal::SampleSink& sink) noexcept {
   ++counters_.frames_ok;
   last_.distance_cm = wire::u16(&f[2]);
   last_.strength = wire::u16(&f[4]);

@@ -54,9 +54,9 @@ bool get_interval(const std::uint8_t*& p, Interval& out) noexcept {
 
 std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept {
   if (m.n_image_points > kCoopMaxImagePoints || m.n_ranges > kCoopMaxRanges || m.n_echoes > kCoopMaxEchoes) return 0;
-  const std::uint8_t flags = static_cast<std::uint8_t>((m.has_attitude ? kFlagAttitude : 0) |
-                                                       (m.has_altitude ? kFlagAltitude : 0) |
-                                                       (m.has_base_range ? kFlagBaseRange : 0));
+  const std::uint8_t flags =
+      static_cast<std::uint8_t>((m.has_attitude ? kFlagAttitude : 0) | (m.has_altitude ? kFlagAltitude : 0) |
+                                (m.has_base_range ? kFlagBaseRange : 0));
   if (m.has_attitude && !(valid(m.roll_rad) && valid(m.pitch_rad) && valid(m.yaw_rad))) return 0;
   if (m.has_altitude && !valid(m.z_m)) return 0;
   if (m.has_base_range && !valid(m.base_range_m)) return 0;

@@ -61,14 +61,12 @@ Verdict Dwm1001Decoder::check(std::span<const std::uint8_t> buf) noexcept {
     case kCfg:
       if (len != 2) return Verdict::bad(DropReason::BadLength);
       return buf.size() < 4 ? Verdict::need_more() : Verdict::frame(4);
-    case kAnchorList:
-      return buf.size() < 2 + len ? Verdict::need_more() : Verdict::frame(2 + len);
+    case kAnchorList: return buf.size() < 2 + len ? Verdict::need_more() : Verdict::frame(2 + len);
     default: return Verdict::bad(DropReason::BadHeader);
   }
 }
 
-void Dwm1001Decoder::feed(std::span<const std::uint8_t> bytes, std::uint64_t t_rx_us,
-                          hal::SampleSink& sink) noexcept {
+void Dwm1001Decoder::feed(std::span<const std::uint8_t> bytes, std::uint64_t t_rx_us, hal::SampleSink& sink) noexcept {
   poll(t_rx_us);
   if (!bytes.empty()) last_rx_us_ = t_rx_us;
   scanner_.feed(*this, bytes, t_rx_us, sink, counters_);
@@ -83,8 +81,7 @@ void Dwm1001Decoder::poll(std::uint64_t now_us) noexcept {
   }
 }
 
-void Dwm1001Decoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us,
-                              hal::SampleSink& sink) noexcept {
+void Dwm1001Decoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us, hal::SampleSink& sink) noexcept {
   ++counters_.frames_ok;
   const std::uint8_t type = f[0];
   if (type == kStatus) {

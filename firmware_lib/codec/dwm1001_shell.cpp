@@ -67,7 +67,10 @@ bool hex_id(const Tok& t, std::uint32_t& v) noexcept {
   v = 0;
   for (std::size_t i = 0; i < t.n; ++i) {
     const char c = t.p[i];
-    const int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'A' && c <= 'F') ? c - 'A' + 10 : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
+    const int d = (c >= '0' && c <= '9')   ? c - '0'
+                  : (c >= 'A' && c <= 'F') ? c - 'A' + 10
+                  : (c >= 'a' && c <= 'f') ? c - 'a' + 10
+                                           : -1;
     if (d < 0) return false;
     v = v * 16 + static_cast<std::uint32_t>(d);
   }

@@ -302,7 +302,7 @@ MavHeartbeat unpack_heartbeat(const MavFrame& f) noexcept {
 }
 MavAttitude unpack_attitude(const MavFrame& f) noexcept {
   const std::uint8_t* p = f.payload.data();
-  return {wire::u32(&p[0]), wire::f32(&p[4]),  wire::f32(&p[8]), wire::f32(&p[12]),
+  return {wire::u32(&p[0]),  wire::f32(&p[4]),  wire::f32(&p[8]), wire::f32(&p[12]),
           wire::f32(&p[16]), wire::f32(&p[20]), wire::f32(&p[24])};
 }
 MavDistanceSensor unpack_distance_sensor(const MavFrame& f) noexcept {
@@ -364,7 +364,8 @@ std::size_t encode_v2_impl(std::uint32_t msgid, std::span<const std::uint8_t> pa
   o[6] = h.compid;
   wire::put_u24(&o[7], msgid);
   for (std::size_t i = 0; i < len; ++i) o[kV2Header + i] = i < payload.size() ? payload[i] : 0;
-  wire::put_u16(&o[kV2Header + len], frame_crc(std::span<const std::uint8_t>(o + 1, kV2Header - 1 + len), info->crc_extra));
+  wire::put_u16(&o[kV2Header + len],
+                frame_crc(std::span<const std::uint8_t>(o + 1, kV2Header - 1 + len), info->crc_extra));
   if (sign) {
     std::uint8_t* s = &o[kV2Header + len + 2];
     s[0] = sign->link_id;
@@ -400,7 +401,8 @@ std::size_t encode_mav_v1(std::uint32_t msgid, std::span<const std::uint8_t> pay
   o[4] = h.compid;
   o[5] = static_cast<std::uint8_t>(msgid);
   for (std::size_t i = 0; i < len; ++i) o[kV1Header + i] = i < payload.size() ? payload[i] : 0;
-  wire::put_u16(&o[kV1Header + len], frame_crc(std::span<const std::uint8_t>(o + 1, kV1Header - 1 + len), info->crc_extra));
+  wire::put_u16(&o[kV1Header + len],
+                frame_crc(std::span<const std::uint8_t>(o + 1, kV1Header - 1 + len), info->crc_extra));
   return total;
 }
 

@@ -50,9 +50,7 @@ constexpr std::size_t kEntryOffFpRssi = 5;
 constexpr std::size_t kEntryOffRxRssi = 6;
 constexpr std::size_t kEntry2OffSystemTime = 7;  // NodeFrame2 entries only
 
-bool checksum_ok(std::span<const std::uint8_t> f) noexcept {
-  return sum8(f.first(f.size() - 1)) == f[f.size() - 1];
-}
+bool checksum_ok(std::span<const std::uint8_t> f) noexcept { return sum8(f.first(f.size() - 1)) == f[f.size() - 1]; }
 
 }  // namespace
 
@@ -67,7 +65,7 @@ Verdict NlinkDecoder::check(std::span<const std::uint8_t> buf) noexcept {
   if (mark == kMarkAnchorFrame0) {  // AnchorFrame0: fixed length, ends with 0xEE, no checksum
     if (buf.size() < kAnchorFrame0Len) return Verdict::need_more();
     return buf[kAnchorFrame0Len - 1] == kAnchorFrame0End ? Verdict::frame(kAnchorFrame0Len)
-                                             : Verdict::bad(DropReason::BadChecksum);
+                                                         : Verdict::bad(DropReason::BadChecksum);
   }
   if (mark > kMaxMark) return Verdict::bad(DropReason::BadHeader);
   if (buf.size() < kOffLength + 2) return Verdict::need_more();
@@ -116,8 +114,7 @@ void NlinkDecoder::emit_range(std::uint32_t from, std::uint32_t to, std::int32_t
   sink.on_range(s);
 }
 
-void NlinkDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us,
-                            hal::SampleSink& sink) noexcept {
+void NlinkDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_us, hal::SampleSink& sink) noexcept {
   const std::uint8_t mark = f[kOffMark];
   if (mark == kMarkNodeFrame3) {
     ++counters_.frames_ok;

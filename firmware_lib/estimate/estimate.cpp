@@ -14,7 +14,6 @@ namespace {
 constexpr std::size_t kMaxResiduals = 2 * kMaxObservationsPerRobot + 1 + kMaxRobots + 6;
 using Residuals = std::array<double, kMaxResiduals>;
 
-
 double half_width(const Interval& a) noexcept { return std::max(0.5 * (a.ub() - a.lb()), 1e-6); }
 
 /// Weighted residuals of robot r at pose p; returns their count.

@@ -108,11 +108,12 @@ bool is_rotation(const std::array<double, 9>& m) noexcept {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       double dot = 0.0;  // rows i and j
-      for (int k = 0; k < 3; ++k) dot += m[static_cast<std::size_t>(3 * i + k)] * m[static_cast<std::size_t>(3 * j + k)];
+      for (int k = 0; k < 3; ++k)
+        dot += m[static_cast<std::size_t>(3 * i + k)] * m[static_cast<std::size_t>(3 * j + k)];
       if (std::fabs(dot - (i == j ? 1.0 : 0.0)) > kTol) return false;
     }
-  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
-                     m[2] * (m[3] * m[7] - m[4] * m[6]);
+  const double det =
+      m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
   return std::fabs(det - 1.0) <= kTol;
 }
 
@@ -134,14 +135,16 @@ ProblemCheck Problem::validate() const noexcept {
     if (int k = first_bad(landmarks[i].p_w); k >= 0)
       return fail(ProblemError::BadInterval, ProblemField::LandmarkPosition, i, k);
     for (std::size_t j = 0; j < i; ++j)
-      if (landmarks[j].id == landmarks[i].id) return fail(ProblemError::DuplicateLandmark, ProblemField::LandmarkPosition, i);
+      if (landmarks[j].id == landmarks[i].id)
+        return fail(ProblemError::DuplicateLandmark, ProblemField::LandmarkPosition, i);
   }
   for (std::size_t r = 0; r < n_robots; ++r) {
     const RobotInput& ro = robots[r];
     for (std::size_t j = 0; j < r; ++j)
       if (robots[j].id == ro.id) return fail(ProblemError::DuplicateRobot, ProblemField::RobotPrior, r);
     if (int k = first_bad(ro.prior); k >= 0) return fail(ProblemError::UnboundedPrior, ProblemField::RobotPrior, r, k);
-    if (ro.n_image_points > kMaxObservationsPerRobot) return fail(ProblemError::TooMany, ProblemField::ImagePointCount, r);
+    if (ro.n_image_points > kMaxObservationsPerRobot)
+      return fail(ProblemError::TooMany, ProblemField::ImagePointCount, r);
     for (std::size_t o = 0; o < ro.n_image_points; ++o) {
       const ImagePoint& ip = ro.image_points[o];
       if (!finite_interval(ip.u_px) || !finite_interval(ip.v_px))
@@ -156,7 +159,8 @@ ProblemCheck Problem::validate() const noexcept {
     const InterRange& ir = inter_ranges[i];
     if (!finite_interval(ir.range_m) || ir.range_m.ub() < 0.0)
       return fail(ProblemError::BadInterval, ProblemField::InterRange, i);
-    if (find_robot(ir.a) < 0 || find_robot(ir.b) < 0) return fail(ProblemError::UnknownRobot, ProblemField::InterRange, i);
+    if (find_robot(ir.a) < 0 || find_robot(ir.b) < 0)
+      return fail(ProblemError::UnknownRobot, ProblemField::InterRange, i);
     if (ir.a == ir.b) return fail(ProblemError::SelfRange, ProblemField::InterRange, i);
     for (std::size_t j = 0; j < i; ++j) {
       const InterRange& o = inter_ranges[j];
@@ -165,8 +169,8 @@ ProblemCheck Problem::validate() const noexcept {
     }
   }
   const SolverSettings& s = solver;
-  if (!(std::isfinite(s.epsilon_m) && s.epsilon_m > 0.0 && std::isfinite(s.epsilon_yaw_rad) && s.epsilon_yaw_rad > 0.0 &&
-        s.stop_ratio >= 0.0 && s.stop_ratio < 1.0))
+  if (!(std::isfinite(s.epsilon_m) && s.epsilon_m > 0.0 && std::isfinite(s.epsilon_yaw_rad) &&
+        s.epsilon_yaw_rad > 0.0 && s.stop_ratio >= 0.0 && s.stop_ratio < 1.0))
     return fail(ProblemError::BadSettings, ProblemField::Solver);
   return ProblemCheck{};
 }
@@ -175,9 +179,15 @@ std::array<double, 9> rotation_w_r(double roll, double pitch, double yaw) noexce
   const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
   const double cy = std::cos(yaw), sy = std::sin(yaw);
   // Rz(yaw) * Ry(pitch) * Rx(roll)
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
+  return {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,
+          -sp,
+          cp * sr,
+          cp * cr};
 }
 
 bool project_point(const Camera& cam, const Pose& pose, const std::array<double, 3>& p_w, double& u_px,

@@ -39,8 +39,8 @@ ClockOffset::ClockOffset(double drift_ppm) noexcept {
 bool ClockOffset::widen(const Side& s, std::uint64_t t_us, double rho, std::int64_t& w_us) const noexcept {
   if (t_us > kMaxStamp) return false;
   const std::int64_t t = static_cast<std::int64_t>(t_us);
-  return scaled(std::max(dist(t, static_cast<std::int64_t>(s.a_us)), dist(t, static_cast<std::int64_t>(s.b_us))),
-                rho, w_us);
+  return scaled(std::max(dist(t, static_cast<std::int64_t>(s.a_us)), dist(t, static_cast<std::int64_t>(s.b_us))), rho,
+                w_us);
 }
 
 ClockUpdate ClockOffset::add(const ClockTransfer& x) noexcept {
@@ -63,8 +63,7 @@ ClockUpdate ClockOffset::add(const ClockTransfer& x) noexcept {
   const Side new_lo = later(lo, 1.0) > later(lo_, 1.0) ? lo : lo_;
   const Side new_hi = later(hi, -1.0) < later(hi_, -1.0) ? hi : hi_;
   std::int64_t wl = 0, wh = 0;
-  if (!widen(new_lo, lo.b_us, rho_, wl) || !widen(new_hi, lo.b_us, rho_, wh) ||
-      new_lo.v_us - wl > new_hi.v_us + wh) {
+  if (!widen(new_lo, lo.b_us, rho_, wl) || !widen(new_hi, lo.b_us, rho_, wh) || new_lo.v_us - wl > new_hi.v_us + wh) {
     lo_ = lo, hi_ = hi;
     return ClockUpdate::Reset;
   }

@@ -98,9 +98,10 @@ void EpochAssembler::on_altitude(const hal::AltitudeSample& s) noexcept {
     // The attitude is from another instant: move it by the Euler-rate bounds over the gap.
     const std::uint64_t a_lo = at.t_us > at.slack_us ? at.t_us - at.slack_us : 0;
     const std::uint64_t s_lo = s.t_sample_us > cfg_.max_latency_us ? s.t_sample_us - cfg_.max_latency_us : 0;
-    const std::uint64_t gap = std::max(s.t_sample_us > a_lo ? s.t_sample_us - a_lo : 0,
-                                       at.t_us > s_lo ? at.t_us - s_lo : 0);
-    const EulerDrift dr = euler_drift(at.pitch, cfg_.max_angular_rate_rps, rnd::next_up(static_cast<double>(gap) * 1e-6));
+    const std::uint64_t gap =
+        std::max(s.t_sample_us > a_lo ? s.t_sample_us - a_lo : 0, at.t_us > s_lo ? at.t_us - s_lo : 0);
+    const EulerDrift dr =
+        euler_drift(at.pitch, cfg_.max_angular_rate_rps, rnd::next_up(static_cast<double>(gap) * 1e-6));
     const Interval roll = dr.bounded() ? widen(at.roll, dr.roll_yaw) : Interval(-kHalfPi.ub(), kHalfPi.ub());
     tilt = intersect(cos(roll) * cos(widen(at.pitch, dr.pitch)), Interval(0.0, 1.0));
   } else if (s.kind == hal::AltitudeKind::RangeDown) {
@@ -200,7 +201,8 @@ void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us)
   auto window = [&](std::int32_t dt, std::uint64_t slack, Timed& w) noexcept {
     const std::int64_t lo = static_cast<std::int64_t>(m.t_epoch_us) + dt;
     std::uint64_t own_lo = 0, own_hi = 0;
-    if (lo < 0 || !clock.to_own(static_cast<std::uint64_t>(lo), static_cast<std::uint64_t>(lo) + slack, own_lo, own_hi)) {
+    if (lo < 0 ||
+        !clock.to_own(static_cast<std::uint64_t>(lo), static_cast<std::uint64_t>(lo) + slack, own_lo, own_hi)) {
       ++counters_.clock_unknown;
       return false;
     }
@@ -300,8 +302,8 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
       r.set_range_to_base(intersect(widen(st.base.r, rnd::next_up(cfg_.max_speed_mps * dt)), Interval(0.0, kInf)));
     // The own frame stamped t_epoch_us, when the epoch window is its exposure window, was
     // taken at the true epoch instant (whichever it is in the window).
-    const bool this_frame = i == cfg_.self_index && st.img_frame_us == t_epoch_us &&
-                            epoch_slack_us == cfg_.camera_latency_us;
+    const bool this_frame =
+        i == cfg_.self_index && st.img_frame_us == t_epoch_us && epoch_slack_us == cfg_.camera_latency_us;
     for (std::size_t k = 0; k < st.n_img; ++k) {
       Interval u, v;
       if (!image_at(st.img[k], ep, this_frame, u, v)) continue;

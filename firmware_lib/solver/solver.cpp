@@ -278,9 +278,7 @@ void Solver::end_search(End why) noexcept {
       stats_.deadline_reached = true;
       status_ = SolveStatus::DeadlineReached;
       return;
-    case End::Infeasible:
-      status_ = SolveStatus::Infeasible;
-      return;
+    case End::Infeasible: status_ = SolveStatus::Infeasible; return;
     case End::Searched: {
       bool capacity = false;
       for (std::size_t r = 0; r < ctx_.n_robots; ++r)
@@ -335,7 +333,9 @@ void Solver::current_enclosure(Result& out) const noexcept {
     h.set_empty();
     if (!infeasible) {
       const std::size_t n_pending = w.n_stack;
-      auto box = [&](std::size_t i) -> const PoseBox& { return i < w.n_accepted ? w.accepted[i] : w.stack[i - w.n_accepted]; };
+      auto box = [&](std::size_t i) -> const PoseBox& {
+        return i < w.n_accepted ? w.accepted[i] : w.stack[i - w.n_accepted];
+      };
       const std::size_t n = w.n_accepted + n_pending;
       // Yaw on the circle: every box's yaw shifted by whole turns onto one short arc.
       YawArc arc;
@@ -442,8 +442,7 @@ SolveStatus Solver::solve(const Problem& problem, WorkspaceView ws, const hal::C
   out.check = start(problem, ws, clock);
   // Each step() call is bounded; the loop ends because every box either shrinks below
   // epsilon after finitely many bisections or a budget stops it.
-  while (step(kSolveStepBoxes)) {
-  }
+  while (step(kSolveStepBoxes)) {}
   finish(out);
   return status_;
 }

@@ -316,8 +316,7 @@ TrackPath Tracker::solve(std::uint64_t t_us, const Problem& epoch, std::span<con
                          WorkspaceView ws, const hal::Clock* clock, Result& out) noexcept {
   if (!start(t_us, epoch, motion, ws, clock).ok()) return finish(out);
   // Bounded: the solver's budget and capacities end the search.
-  while (step(256)) {
-  }
+  while (step(256)) {}
   return finish(out);
 }
 

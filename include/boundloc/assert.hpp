@@ -17,5 +17,4 @@ void set_assert_handler(AssertHandler handler) noexcept;
 }  // namespace boundloc
 
 /// Checks a precondition; on failure calls the installed handler.
-#define BOUNDLOC_ASSERT(cond) \
-  ((cond) ? static_cast<void>(0) : ::boundloc::assert_failed(#cond, __FILE__, __LINE__))
+#define BOUNDLOC_ASSERT(cond) ((cond) ? static_cast<void>(0) : ::boundloc::assert_failed(#cond, __FILE__, __LINE__))

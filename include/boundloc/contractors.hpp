@@ -36,15 +36,15 @@ struct ObservationModel {
   Box3 l_w;                   ///< landmark box in W
   Interval u_px;              ///< measured column, pixels
   Interval v_px;              ///< measured row, pixels
-  Interval mu;  ///< normalised image coordinate (u - cx) / fx
-  Interval nu;  ///< normalised image coordinate (v - cy) / fy
+  Interval mu;                ///< normalised image coordinate (u - cx) / fx
+  Interval nu;                ///< normalised image coordinate (v - cy) / fy
   /// Polar form: the bearing direction e = Ry(pitch) Rx(roll) Rc^-1 (mu, nu, 1) in the
   /// yaw-only frame, over the prior roll and pitch; alpha = atan2(e_y, e_x) is the
   /// bearing relative to yaw, gamma = e_z / |e_xy| the elevation slope.
   Interval alpha;
-  Interval gamma;  ///< elevation slope e_z / |e_xy| (see alpha)
-  bool has_bearing = false;   ///< false when |e_xy| may be 0 or alpha is wider than pi/2
-  bool has_elevation = false; ///< false when gamma is unbounded
+  Interval gamma;              ///< elevation slope e_z / |e_xy| (see alpha)
+  bool has_bearing = false;    ///< false when |e_xy| may be 0 or alpha is wider than pi/2
+  bool has_elevation = false;  ///< false when gamma is unbounded
   /// Camera centre in the yaw-only frame, f = Ry Rx (-Rc^-1 t); zero when the camera is at the origin.
   std::array<Interval, 3> f{};
   bool camera_offset = false;  ///< true when f is not exactly zero
@@ -63,14 +63,14 @@ inline constexpr std::size_t kMaxRobotMeasurements = kMaxObservationsPerRobot + 
 /// The constraints of one robot, precomputed by build_robot_model().
 struct RobotModel {
   std::array<ObservationModel, kMaxObservationsPerRobot> obs{};  ///< the first n_obs are used
-  std::size_t n_obs = 0;                                          ///< image points with a known landmark
-  bool has_base = false;                                          ///< a range to the base station exists
-  Interval range_base_m;                                          ///< that range, metres
-  std::array<RangeLink, kMaxRobots - 1> links{};                  ///< the first n_links are used
-  std::size_t n_links = 0;                                        ///< ranges to other robots
+  std::size_t n_obs = 0;                                         ///< image points with a known landmark
+  bool has_base = false;                                         ///< a range to the base station exists
+  Interval range_base_m;                                         ///< that range, metres
+  std::array<RangeLink, kMaxRobots - 1> links{};                 ///< the first n_links are used
+  std::size_t n_links = 0;                                       ///< ranges to other robots
   /// Extrinsics as intervals: Rc (row-major) and t.
   std::array<Interval, 9> rc{};
-  std::array<Interval, 3> tc{};  ///< t_cam_robot as intervals (see rc)
+  std::array<Interval, 3> tc{};      ///< t_cam_robot as intervals (see rc)
   std::array<Interval, 9> rc_inv{};  ///< enclosure of Rc^-1 (row-major), see enclose_inverse()
   /// Whether yaw enters any constraint (no image point: bisecting yaw removes nothing).
   [[nodiscard]] bool yaw_constrained() const noexcept { return n_obs > 0; }
@@ -89,8 +89,8 @@ struct NormalisedWidths {
   double w[3];  ///< x, y widths over epsilon_m, yaw width over epsilon_yaw_rad
   /// The widths of b (x, y in units of epsilon_m, yaw in units of epsilon_yaw_rad).
   [[nodiscard]] static NormalisedWidths of(const PoseBox& b, const SolverSettings& s) noexcept {
-    return NormalisedWidths{{b[pose::kX].diam() / s.epsilon_m, b[pose::kY].diam() / s.epsilon_m,
-                             b[pose::kYaw].diam() / s.epsilon_yaw_rad}};
+    return NormalisedWidths{
+        {b[pose::kX].diam() / s.epsilon_m, b[pose::kY].diam() / s.epsilon_m, b[pose::kYaw].diam() / s.epsilon_yaw_rad}};
   }
   /// Largest relative shrink from these widths to after (0 when nothing shrank).
   [[nodiscard]] double shrink_to(const NormalisedWidths& after) const noexcept {
@@ -140,8 +140,7 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& model)
 /// on x, y, z, roll, pitch, yaw of b and on the landmark box l (paper C_proj and
 /// C_front, Z_c > 0). rc, tc are the extrinsics. False when proved empty.
 [[nodiscard]] bool ctc_projection_chain(PoseBox& b, Box3& l, const ObservationModel& o,
-                                        const std::array<Interval, 9>& rc,
-                                        const std::array<Interval, 3>& tc) noexcept;
+                                        const std::array<Interval, 9>& rc, const std::array<Interval, 3>& tc) noexcept;
 
 /// Polar form of the same constraint: the landmark seen from the camera centre lies in the
 /// wedge of horizontal bearings yaw + alpha (front side only), and its height difference is

@@ -17,7 +17,7 @@ namespace boundloc {
 /// Each residual is weighted by the inverse half-width of its interval. The result is
 /// clamped to `hull` (which holds the truth; its yaw in one representation).
 /// Bounded: kMaxLmIterations iterations. Returns false when no step could be made.
-bool refine_pose(const Problem& problem, std::size_t r, const std::array<Pose, kMaxRobots>& others,
-                 const PoseBox& hull, Pose& pose) noexcept;
+bool refine_pose(const Problem& problem, std::size_t r, const std::array<Pose, kMaxRobots>& others, const PoseBox& hull,
+                 Pose& pose) noexcept;
 
 }  // namespace boundloc

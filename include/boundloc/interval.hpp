@@ -270,7 +270,7 @@ inline constexpr int kLibmUlps = 4;
   const double b0 = base;
   const unsigned n0 = n;
   double r = 1.0;
-  while (n != 0u) {  // at most 32 rounds
+  while (n != 0u) {                                          // at most 32 rounds
     if (n & 1u) r = std::max(0.0, mul_down_tight(r, base));  // clamp: an underflow must not go negative
     n >>= 1u;
     if (n != 0u) base = std::max(0.0, mul_down_tight(base, base));

@@ -122,7 +122,7 @@ inline bool bwd_pow(const Interval& z, Interval& x, int n) noexcept {
     if (!z.contains(1.0)) x.set_empty();
     return !x.is_empty();
   }
-  if (n < 0) {  // x^|n| = 1 / z
+  if (n < 0) {                                              // x^|n| = 1 / z
     if (n == std::numeric_limits<int>::min()) return true;  // no contraction
     Interval r1, r2;
     div_to_pair(Interval(1.0), z, r1, r2);

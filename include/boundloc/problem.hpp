@@ -62,10 +62,10 @@ using Box3 = Box<3>;
 
 /// Pinhole camera, undistorted image points, extrinsics camera-from-robot.
 struct Camera {
-  double fx = 550.0;  ///< focal length in pixels along u
-  double fy = 550.0;  ///< focal length in pixels along v
-  double cx = 320.0;  ///< principal point u, pixels
-  double cy = 240.0;  ///< principal point v, pixels
+  double fx = 550.0;          ///< focal length in pixels along u
+  double fy = 550.0;          ///< focal length in pixels along v
+  double cx = 320.0;          ///< principal point u, pixels
+  double cy = 240.0;          ///< principal point v, pixels
   std::int32_t width = 640;   ///< image width, pixels (informative)
   std::int32_t height = 480;  ///< image height, pixels (informative)
   /// R_cam_robot, row-major: X_c = R_cam_robot * X_r + t_cam_robot. Default: forward-looking.
@@ -88,7 +88,7 @@ struct Camera {
 /// A surveyed landmark: identifier and a box for its position in W.
 struct Landmark {
   std::int32_t id = 0;  ///< identifier named by image points
-  Box3 p_w;            ///< surveyed position in W, metres
+  Box3 p_w;             ///< surveyed position in W, metres
 };
 
 /// One image point: which landmark, and the bounded-error pixel coordinates.
@@ -125,12 +125,11 @@ struct RobotInput {
   /// A plain number is not a measurement: say its bound, with
   /// Interval::measurement(value, bound) or Interval(lo, hi).
   template <class T>
-    requires std::is_arithmetic_v<T>
+  requires std::is_arithmetic_v<T>
   void set_range_to_base(T) = delete;
   /// A plain number is not a measurement (see set_range_to_base).
   template <class U, class V>
-    requires(std::is_arithmetic_v<U> || std::is_arithmetic_v<V>)
-  bool add_image_point(std::int32_t, U, V) = delete;
+  requires(std::is_arithmetic_v<U> || std::is_arithmetic_v<V>) bool add_image_point(std::int32_t, U, V) = delete;
 };
 
 /// Range between the antennas of robots with ids a and b, metres.
@@ -184,19 +183,19 @@ struct SolverSettings {
 /// What is wrong with a Problem (validate()).
 enum class ProblemError : std::uint8_t {
   Ok,
-  BadCamera,            ///< fx, fy not finite and > 0, or cx, cy, t_cam_robot not finite
-  NonRotationExtrinsic, ///< R_cam_robot not orthonormal with determinant +1 (tolerance 1e-6)
-  BadInterval,          ///< an interval is empty (reversed or NaN) or not finite
-  UnboundedPrior,       ///< a prior component is empty or not finite
-  DuplicateLandmark,    ///< two landmarks share an id
-  DuplicateRobot,       ///< two robots share an id
-  UnknownLandmark,      ///< an image point names a landmark id that is not in the problem
-  UnknownRobot,         ///< an inter-robot range names a robot id that is not in the problem
-  SelfRange,            ///< an inter-robot range from a robot to itself
-  DuplicateRange,       ///< two inter-robot ranges for the same pair
-  TooMany,              ///< a count exceeds its capacity
-  NoRobot,              ///< the problem has no robot
-  BadSettings,          ///< epsilon not finite and > 0, or stop_ratio outside [0, 1)
+  BadCamera,             ///< fx, fy not finite and > 0, or cx, cy, t_cam_robot not finite
+  NonRotationExtrinsic,  ///< R_cam_robot not orthonormal with determinant +1 (tolerance 1e-6)
+  BadInterval,           ///< an interval is empty (reversed or NaN) or not finite
+  UnboundedPrior,        ///< a prior component is empty or not finite
+  DuplicateLandmark,     ///< two landmarks share an id
+  DuplicateRobot,        ///< two robots share an id
+  UnknownLandmark,       ///< an image point names a landmark id that is not in the problem
+  UnknownRobot,          ///< an inter-robot range names a robot id that is not in the problem
+  SelfRange,             ///< an inter-robot range from a robot to itself
+  DuplicateRange,        ///< two inter-robot ranges for the same pair
+  TooMany,               ///< a count exceeds its capacity
+  NoRobot,               ///< the problem has no robot
+  BadSettings,           ///< epsilon not finite and > 0, or stop_ratio outside [0, 1)
 };
 
 /// Which field an error is about.
@@ -219,10 +218,10 @@ enum class ProblemField : std::uint8_t {
 
 /// Outcome of validate(): the error, the field, and which items (or -1).
 struct ProblemCheck {
-  ProblemError error = ProblemError::Ok;   ///< what is wrong (Ok when valid)
-  ProblemField field = ProblemField::None; ///< which field
-  std::int32_t index = -1;      ///< landmark, robot or inter-range index in the arrays
-  std::int32_t sub_index = -1;  ///< image point index inside the robot, or pose component
+  ProblemError error = ProblemError::Ok;    ///< what is wrong (Ok when valid)
+  ProblemField field = ProblemField::None;  ///< which field
+  std::int32_t index = -1;                  ///< landmark, robot or inter-range index in the arrays
+  std::int32_t sub_index = -1;              ///< image point index inside the robot, or pose component
   /// True when the problem is valid.
   [[nodiscard]] bool ok() const noexcept { return error == ProblemError::Ok; }
 };
@@ -246,13 +245,13 @@ struct Problem {
   Camera camera;  ///< the camera, the same for every robot
   /// Base station position in W (a box; degenerate when exactly known).
   Box3 base_p_w{std::array<Interval, 3>{Interval(0.0), Interval(0.0), Interval(0.0)}};
-  std::array<Landmark, kMaxLandmarks> landmarks{};        ///< the first n_landmarks are used
-  std::size_t n_landmarks = 0;                            ///< landmarks in use
-  std::array<RobotInput, kMaxRobots> robots{};            ///< the first n_robots are used
-  std::size_t n_robots = 0;                               ///< robots in use
-  std::array<InterRange, kMaxInterRanges> inter_ranges{}; ///< the first n_inter_ranges are used
-  std::size_t n_inter_ranges = 0;                         ///< inter-robot ranges in use
-  SolverSettings solver;                                  ///< precision, budgets, modes
+  std::array<Landmark, kMaxLandmarks> landmarks{};         ///< the first n_landmarks are used
+  std::size_t n_landmarks = 0;                             ///< landmarks in use
+  std::array<RobotInput, kMaxRobots> robots{};             ///< the first n_robots are used
+  std::size_t n_robots = 0;                                ///< robots in use
+  std::array<InterRange, kMaxInterRanges> inter_ranges{};  ///< the first n_inter_ranges are used
+  std::size_t n_inter_ranges = 0;                          ///< inter-robot ranges in use
+  SolverSettings solver;                                   ///< precision, budgets, modes
 
   /// Appends a landmark; false when full.
   [[nodiscard]] bool add_landmark(std::int32_t id, const Box3& p_w) noexcept;
@@ -262,7 +261,7 @@ struct Problem {
   [[nodiscard]] bool add_inter_range(std::int32_t a, std::int32_t b, Interval range_m) noexcept;
   /// A plain number is not a measurement (see RobotInput::set_range_to_base).
   template <class T>
-    requires std::is_arithmetic_v<T>
+  requires std::is_arithmetic_v<T>
   bool add_inter_range(std::int32_t, std::int32_t, T) = delete;
 
   /// Index of the landmark with this id, or -1.
@@ -279,7 +278,7 @@ struct Problem {
 [[nodiscard]] std::array<double, 9> rotation_w_r(double roll, double pitch, double yaw) noexcept;
 
 /// Exact (double) projection of a world point for a pose; false when Z_c <= 0.
-[[nodiscard]] bool project_point(const Camera& cam, const Pose& pose, const std::array<double, 3>& p_w,
-                                 double& u_px, double& v_px) noexcept;
+[[nodiscard]] bool project_point(const Camera& cam, const Pose& pose, const std::array<double, 3>& p_w, double& u_px,
+                                 double& v_px) noexcept;
 
 }  // namespace boundloc

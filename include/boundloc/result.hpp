@@ -76,11 +76,11 @@ struct RobotResult {
 
 /// Counters of one solve.
 struct SolveStats {
-  std::uint64_t boxes_processed = 0;   ///< boxes taken from a stack and contracted
-  std::uint64_t contractor_calls = 0;  ///< individual constraint contractions
-  std::uint64_t propagation_rounds = 0;///< rounds of the propagation loop, all boxes
-  std::uint32_t coupling_rounds = 0;   ///< fixpoint rounds over the inter-robot ranges
-  std::uint64_t solve_us = 0;          ///< clock time of the solve (0 without a clock)
+  std::uint64_t boxes_processed = 0;     ///< boxes taken from a stack and contracted
+  std::uint64_t contractor_calls = 0;    ///< individual constraint contractions
+  std::uint64_t propagation_rounds = 0;  ///< rounds of the propagation loop, all boxes
+  std::uint32_t coupling_rounds = 0;     ///< fixpoint rounds over the inter-robot ranges
+  std::uint64_t solve_us = 0;            ///< clock time of the solve (0 without a clock)
   /// Set by max_boxes alone: the box budget stopped the search.
   bool box_budget_reached = false;
   /// Set by deadline_us alone: the injected clock stopped the search.

@@ -26,11 +26,11 @@ namespace boundloc {
 /// Everything the solver needs for one robot: precomputed measurements, LIFO stack,
 /// accepted boxes. Lives in the caller's SolverWorkspace.
 struct RobotWork {
-  RobotModel model;                                     ///< precomputed constraints
-  std::array<PoseBox, kStackCapacity> stack{};          ///< pending boxes (LIFO)
-  std::size_t n_stack = 0;                              ///< pending boxes in use
-  std::array<PoseBox, kMaxSubpavingBoxes> accepted{};   ///< accepted boxes (outer subpaving)
-  std::size_t n_accepted = 0;                           ///< accepted boxes in use
+  RobotModel model;                                    ///< precomputed constraints
+  std::array<PoseBox, kStackCapacity> stack{};         ///< pending boxes (LIFO)
+  std::size_t n_stack = 0;                             ///< pending boxes in use
+  std::array<PoseBox, kMaxSubpavingBoxes> accepted{};  ///< accepted boxes (outer subpaving)
+  std::size_t n_accepted = 0;                          ///< accepted boxes in use
   /// Hull of accepted and pending boxes (the robot's current enclosure): kept current by
   /// the decoupled search; the joint search leaves the contracted prior until it ends.
   PoseBox enclosure;

@@ -47,10 +47,10 @@ inline constexpr std::size_t kMaxTrackBoxes = 64;
 
 /// Bounds on one robot's motion that hold at every instant between two epochs.
 struct MotionBounds {
-  std::int32_t id = 0;                 ///< the robot's id in the Problems
-  double max_speed_mps = 0.0;          ///< bound on the norm of the horizontal velocity, m/s
-  double max_vertical_speed_mps = 0.0; ///< bound on |dz/dt|, m/s
-  double max_yaw_rate_rps = 0.0;       ///< bound on |d yaw/dt|, rad/s
+  std::int32_t id = 0;                  ///< the robot's id in the Problems
+  double max_speed_mps = 0.0;           ///< bound on the norm of the horizontal velocity, m/s
+  double max_vertical_speed_mps = 0.0;  ///< bound on |dz/dt|, m/s
+  double max_yaw_rate_rps = 0.0;        ///< bound on |d yaw/dt|, rad/s
   /// When true, the velocity in W (x, y, z, m/s) lies in velocity_w_mps at every instant
   /// since the previous epoch (from the autopilot); used beside the bounds above.
   bool has_velocity = false;
@@ -79,12 +79,12 @@ struct TrackerStats {
 
 /// The carried domain of one robot.
 struct Track {
-  std::int32_t id = 0;          ///< robot id
-  bool valid = false;           ///< false: no carried domain
-  std::uint64_t t_us = 0;       ///< epoch time of the domain, µs
-  Interval z_m;                 ///< z enclosure at t_us, metres
+  std::int32_t id = 0;                           ///< robot id
+  bool valid = false;                            ///< false: no carried domain
+  std::uint64_t t_us = 0;                        ///< epoch time of the domain, µs
+  Interval z_m;                                  ///< z enclosure at t_us, metres
   std::array<XyYawBox, kMaxTrackBoxes> boxes{};  ///< (x, y, yaw) boxes, yaw in one representation
-  std::size_t n_boxes = 0;      ///< boxes in use
+  std::size_t n_boxes = 0;                       ///< boxes in use
 };
 
 /// Carries domains from epoch to epoch (one instance per team; not copyable).

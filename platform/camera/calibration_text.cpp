@@ -35,7 +35,7 @@ struct Node {
   std::string text;  // a scalar's text, unquoted and trimmed
   std::vector<Node> items;
   std::vector<std::string> keys;  // a map's keys, in order; values[i] belongs to keys[i]
-  std::vector<Node> values;        // (std::vector allows the incomplete Node, std::pair does not)
+  std::vector<Node> values;       // (std::vector allows the incomplete Node, std::pair does not)
   int line = 0;
 
   const Node* find(std::string_view key) const {
@@ -93,7 +93,8 @@ class Parser {
   }
 
   int line_at(std::size_t pos) const {
-    return 1 + static_cast<int>(std::count(s_.begin(), s_.begin() + static_cast<std::ptrdiff_t>(std::min(pos, s_.size())), '\n'));
+    return 1 + static_cast<int>(
+                   std::count(s_.begin(), s_.begin() + static_cast<std::ptrdiff_t>(std::min(pos, s_.size())), '\n'));
   }
 
   bool count_node(std::size_t pos) {
@@ -430,7 +431,8 @@ class Parser {
       if (i >= s_.size() || s_[i] != '=') return fail(line_at(i), "a malformed attribute in <" + name + ">");
       ++i;
       skip_ws(i, false);
-      if (i >= s_.size() || (s_[i] != '"' && s_[i] != '\'')) return fail(line_at(i), "an attribute value must be quoted");
+      if (i >= s_.size() || (s_[i] != '"' && s_[i] != '\''))
+        return fail(line_at(i), "an attribute value must be quoted");
       const char q = s_[i++];
       while (i < s_.size() && s_[i] != q) ++i;
       if (i >= s_.size()) return fail(out.line, "an attribute value is not closed");

@@ -129,9 +129,7 @@ class FolderSource final : public FrameSource {
     out.name = it.name;
     return FrameStatus::Ok;
   }
-  std::string describe() const override {
-    return "folder:" + dir_ + " (" + std::to_string(items_.size()) + " frames)";
-  }
+  std::string describe() const override { return "folder:" + dir_ + " (" + std::to_string(items_.size()) + " frames)"; }
 
  private:
   std::string dir_;
@@ -173,9 +171,8 @@ std::unique_ptr<FrameSource> open_folder(const std::string& dir, std::string& er
             (skipped ? " (" + std::to_string(skipped) + " images without a timestamp in their name)" : "");
     return nullptr;
   }
-  std::sort(items.begin(), items.end(), [](const auto& a, const auto& b) {
-    return a.t_us != b.t_us ? a.t_us < b.t_us : a.name < b.name;
-  });
+  std::sort(items.begin(), items.end(),
+            [](const auto& a, const auto& b) { return a.t_us != b.t_us ? a.t_us < b.t_us : a.name < b.name; });
   for (std::size_t i = 1; i < items.size(); ++i)
     if (items[i].t_us == items[i - 1].t_us) {
       error = "image folder '" + dir + "': two images with timestamp " + std::to_string(items[i].t_us) + " (" +

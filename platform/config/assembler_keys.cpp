@@ -31,21 +31,38 @@ struct Key {
 
 // One line per key; the table in assembler_keys.hpp documents them.
 constexpr Key kKeys[] = {
-    {"base_node", false, Value::NodeId, Round::Nearest, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.base_node = static_cast<std::uint32_t>(v); }},
-    {"max_age_ms", false, Value::Positive, Round::Nearest, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_age_us = us_truncated(v); }},
-    {"max_latency_ms", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_latency_us = us_up(v); }},
-    {"camera_latency_ms", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.camera_latency_us = us_up(v); }},
-    {"max_speed_mps", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_speed_mps = v; }},
-    {"max_vertical_speed_mps", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_vertical_speed_mps = v; }},
-    {"max_angular_rate_rps", false, Value::NonNeg, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_angular_rate_rps = v; }},
-    {"coop_clock_drift_ppm", false, Value::Ppm, Round::Up, [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.clock_drift_ppm = v; }},
-    {"attitude_bound_rad", true, Value::NonNeg, Round::Up, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.attitude_bound_rad = v; }},
-    {"use_yaw", true, Value::Flag, Round::Nearest, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.use_yaw = v == 1.0; }},
-    {"yaw_bound_rad", true, Value::NonNeg, Round::Up, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.yaw_bound_rad = v; }},
-    {"altitude", true, Value::Altitude, Round::Nearest, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.altitude_kind = static_cast<hal::AltitudeKind>(static_cast<int>(v)); }},
-    {"altitude_bound_m", true, Value::NonNeg, Round::Up, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.altitude_bound_m = v; }},
-    {"altitude_offset_m", true, Value::Any, Round::Nearest, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.altitude_offset_m = v; }},
-    {"range_bound_m", true, Value::NonNeg, Round::Up, [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.range_bound_m = v; }},
+    {"base_node", false, Value::NodeId, Round::Nearest,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.base_node = static_cast<std::uint32_t>(v); }},
+    {"max_age_ms", false, Value::Positive, Round::Nearest,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_age_us = us_truncated(v); }},
+    {"max_latency_ms", false, Value::NonNeg, Round::Up,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_latency_us = us_up(v); }},
+    {"camera_latency_ms", false, Value::NonNeg, Round::Up,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.camera_latency_us = us_up(v); }},
+    {"max_speed_mps", false, Value::NonNeg, Round::Up,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_speed_mps = v; }},
+    {"max_vertical_speed_mps", false, Value::NonNeg, Round::Up,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_vertical_speed_mps = v; }},
+    {"max_angular_rate_rps", false, Value::NonNeg, Round::Up,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.max_angular_rate_rps = v; }},
+    {"coop_clock_drift_ppm", false, Value::Ppm, Round::Up,
+     [](AssemblerConfig& a, RobotSensorConfig&, double v) { a.clock_drift_ppm = v; }},
+    {"attitude_bound_rad", true, Value::NonNeg, Round::Up,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.attitude_bound_rad = v; }},
+    {"use_yaw", true, Value::Flag, Round::Nearest,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.use_yaw = v == 1.0; }},
+    {"yaw_bound_rad", true, Value::NonNeg, Round::Up,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.yaw_bound_rad = v; }},
+    {"altitude", true, Value::Altitude, Round::Nearest,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) {
+       r.altitude_kind = static_cast<hal::AltitudeKind>(static_cast<int>(v));
+     }},
+    {"altitude_bound_m", true, Value::NonNeg, Round::Up,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.altitude_bound_m = v; }},
+    {"altitude_offset_m", true, Value::Any, Round::Nearest,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.altitude_offset_m = v; }},
+    {"range_bound_m", true, Value::NonNeg, Round::Up,
+     [](AssemblerConfig&, RobotSensorConfig& r, double v) { r.range_bound_m = v; }},
 };
 
 const Key* find(std::string_view name) noexcept {
@@ -109,8 +126,7 @@ KeyStatus set_assembler_key(std::string_view key, std::string_view value, Assemb
         if (d != 0 && d != 1) return bad("expected 0 or 1");
         break;
       case Value::Any:
-      case Value::Altitude:
-        break;
+      case Value::Altitude: break;
     }
     if (name.size() > 3 && name.compare(name.size() - 3, 3, "_ms") == 0 && !(d <= 86400000.0))
       return bad("at most 86400000 (a day)");

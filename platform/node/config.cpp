@@ -50,7 +50,8 @@ std::string resolve(const std::string& base, const std::string& p) {
   const auto colon = p.find(':');
   if (colon != std::string::npos && colon < 8 && p.find('/') > colon) {  // scheme:path
     const std::string rest = p.substr(colon + 1);
-    if (!rest.empty() && rest[0] != '/' && p.substr(0, colon) != "v4l2") return p.substr(0, colon + 1) + base + "/" + rest;
+    if (!rest.empty() && rest[0] != '/' && p.substr(0, colon) != "v4l2")
+      return p.substr(0, colon + 1) + base + "/" + rest;
     return p;
   }
   return base + "/" + p;
@@ -126,7 +127,9 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     auto ids = [&](std::size_t n, const char* what, double hi) {
       if (!num(n, what)) return false;
       for (std::size_t i = 0; i < n; ++i)
-        if (!whole(v[i], 0.0, hi)) return fail(key + ": expected " + what + " as whole numbers 0.." + std::to_string(static_cast<long long>(hi)));
+        if (!whole(v[i], 0.0, hi))
+          return fail(key + ": expected " + what + " as whole numbers 0.." +
+                      std::to_string(static_cast<long long>(hi)));
       return true;
     };
     bool ok = true;
@@ -158,7 +161,8 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     else if (key == "log") c.log = resolve(base_dir, val);
     else if (key == "camera_rotation") {
       ok = num(9, "9 numbers (row-major)");
-      if (ok) for (std::size_t i = 0; i < 9; ++i) c.camera_rotation[i] = v[i];
+      if (ok)
+        for (std::size_t i = 0; i < 9; ++i) c.camera_rotation[i] = v[i];
     } else if (key == "camera_translation") {
       ok = num(3, "x y z");
       if (ok) c.camera_translation = {v[0], v[1], v[2]};
@@ -179,8 +183,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     else if (key == "image_rate_px_s") {
       ok = nonneg(c.image_rate_px_s, Round::Up);
       c.image_rate_set = ok;
-    }
-    else if (key == "frame_period_ms") ok = positive(c.frame_period_ms, Round::Nearest);
+    } else if (key == "frame_period_ms") ok = positive(c.frame_period_ms, Round::Nearest);
     else if (key == "budget_fraction") {
       ok = positive(c.budget_fraction, Round::Nearest);
       if (ok && c.budget_fraction > 1.0) return fail("budget_fraction: must be in (0, 1]");

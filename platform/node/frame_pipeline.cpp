@@ -11,8 +11,12 @@ namespace boundloc::node {
 
 FramePipeline::FramePipeline(pipeline::EpochAssembler& assembler, const camera::CameraModel& cam,
                              const camera::LandmarkMap& map)
-    : asm_(assembler), cam_(cam), map_(map), problem_(std::make_unique<Problem>()),
-      ws_(std::make_unique<SolverWorkspace<kMaxRobots>>()), result_(std::make_unique<Result>()) {}
+    : asm_(assembler),
+      cam_(cam),
+      map_(map),
+      problem_(std::make_unique<Problem>()),
+      ws_(std::make_unique<SolverWorkspace<kMaxRobots>>()),
+      result_(std::make_unique<Result>()) {}
 
 bool FramePipeline::init(double pixel_bound_px, bool refine_edges, std::string& error) {
   platform::camera::DetectorConfig dc;

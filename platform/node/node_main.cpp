@@ -38,9 +38,10 @@ void err(const std::string& s) {
 int main(int argc, char** argv) {
   std::string cfg_path;
   long max_epochs = -1;  // -1: until SIGINT/SIGTERM
-  CLI::App app{"The onboard localisation node: reads CONFIG, then per camera frame logs the pose domain (JSON "
-               "line), sends it to the autopilot and this robot's message to the teammates.",
-               "boundloc-node"};
+  CLI::App app{
+      "The onboard localisation node: reads CONFIG, then per camera frame logs the pose domain (JSON "
+      "line), sends it to the autopilot and this robot's message to the teammates.",
+      "boundloc-node"};
   app.add_option("CONFIG", cfg_path, "node configuration (format: include/boundloc/node/node.hpp)")
       ->type_name("FILE")
       ->required();
@@ -80,7 +81,8 @@ int main(int argc, char** argv) {
   platform::PosixSerialPort uwb(cfg.uwb_port.path, cfg.uwb_port.baud, clock);
   platform::PosixSerialPort ap(cfg.autopilot_port.path, cfg.autopilot_port.baud, clock);
   std::unique_ptr<platform::PosixSerialPort> coop;
-  if (cfg.coop_port.given()) coop = std::make_unique<platform::PosixSerialPort>(cfg.coop_port.path, cfg.coop_port.baud, clock);
+  if (cfg.coop_port.given())
+    coop = std::make_unique<platform::PosixSerialPort>(cfg.coop_port.path, cfg.coop_port.baud, clock);
   if (!uwb.open()) err("uwb port " + cfg.uwb_port.path + ": cannot open (retrying)");
   if (!ap.open()) err("autopilot port " + cfg.autopilot_port.path + ": cannot open (retrying)");
   if (coop && !coop->open()) err("coop port " + cfg.coop_port.path + ": cannot open (retrying)");

@@ -253,7 +253,8 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
     next_epoch_us += period_us;
     if (next_epoch_us < now) next_epoch_us = now + period_us;
     if (src && !camera_done) {
-      if (next_frame("(epoch without image)") == platform::camera::FrameStatus::Ok) run_epoch(frame.t_sample_us, &frame.image, {});
+      if (next_frame("(epoch without image)") == platform::camera::FrameStatus::Ok)
+        run_epoch(frame.t_sample_us, &frame.image, {});
       else run_epoch(now, nullptr, e);
       continue;
     }

@@ -51,7 +51,9 @@ bool configure_raw(int fd, std::uint32_t baud) noexcept {
 
 PosixSerialPort::PosixSerialPort(std::string path, std::uint32_t baud, const hal::Clock& clock,
                                  std::uint32_t reopen_interval_ms)
-    : path_(std::move(path)), baud_(baud), clock_(clock),
+    : path_(std::move(path)),
+      baud_(baud),
+      clock_(clock),
       reopen_interval_us_(static_cast<std::uint64_t>(reopen_interval_ms) * 1000u) {}
 
 PosixSerialPort::~PosixSerialPort() { close(); }

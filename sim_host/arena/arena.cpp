@@ -252,8 +252,7 @@ bool load_miluv_arena(const std::string& dir, ArenaConfig& out, std::string& err
   if (!get_list("intrinsics", 4, K) || !get_list("distortion_coeffs", 4, D) || !get_list("resolution", 2, R))
     return false;
   const auto model = m.find("camera_model"), dmodel = m.find("distortion_model");
-  if (model == m.end() || model->second.scalar != "pinhole" || dmodel == m.end() ||
-      dmodel->second.scalar != "radtan") {
+  if (model == m.end() || model->second.scalar != "pinhole" || dmodel == m.end() || dmodel->second.scalar != "radtan") {
     error = "'" + cpath + "': only camera_model pinhole with distortion_model radtan is supported";
     return false;
   }

@@ -52,7 +52,9 @@ class EnclosingSax {
 
   bool null() { return scalar() && dom_.null(); }
   bool boolean(bool v) { return scalar() && dom_.boolean(v); }
-  bool number_integer(json::number_integer_t v) { return number(integer_enclosure(static_cast<long long>(v))) && dom_.number_integer(v); }
+  bool number_integer(json::number_integer_t v) {
+    return number(integer_enclosure(static_cast<long long>(v))) && dom_.number_integer(v);
+  }
   bool number_unsigned(json::number_unsigned_t v) {
     return number(integer_enclosure(static_cast<unsigned long long>(v))) && dom_.number_unsigned(v);
   }
@@ -211,12 +213,14 @@ void parse(const json& doc, Problem& p) {
     for (std::size_t i = 0; i < 3; ++i) {
       const std::string pi = "camera.R_cam_robot[" + std::to_string(i) + "]";
       if (!(*R)[i].is_array() || (*R)[i].size() != 3) throw Bad{pi, "expected a row of 3 numbers"};
-      for (std::size_t j = 0; j < 3; ++j) p.camera.R_cam_robot[3 * i + j] = number((*R)[i][j], pi + "[" + std::to_string(j) + "]");
+      for (std::size_t j = 0; j < 3; ++j)
+        p.camera.R_cam_robot[3 * i + j] = number((*R)[i][j], pi + "[" + std::to_string(j) + "]");
     }
   }
   if (const json* t = opt(cam, "t_cam_robot")) {
     if (!t->is_array() || t->size() != 3) throw Bad{"camera.t_cam_robot", "expected 3 numbers"};
-    for (std::size_t j = 0; j < 3; ++j) p.camera.t_cam_robot[j] = number((*t)[j], "camera.t_cam_robot[" + std::to_string(j) + "]");
+    for (std::size_t j = 0; j < 3; ++j)
+      p.camera.t_cam_robot[j] = number((*t)[j], "camera.t_cam_robot[" + std::to_string(j) + "]");
   }
   p.base_p_w = box3(need(need(doc, "base_station", ""), "position", "base_station"), "base_station.position");
 
@@ -293,7 +297,8 @@ void parse(const json& doc, Problem& p) {
     if (!(p.solver.epsilon_yaw_rad > 0.0)) throw Bad{"solver.epsilon_yaw", "must be > 0"};
   }
   if (const json* m = opt(s, "max_boxes")) {
-    if (!m->is_number_integer() || m->get<std::int64_t>() < 0) throw Bad{"solver.max_boxes", "expected an integer >= 0"};
+    if (!m->is_number_integer() || m->get<std::int64_t>() < 0)
+      throw Bad{"solver.max_boxes", "expected an integer >= 0"};
     p.solver.max_boxes = m->get<std::uint64_t>();
   }
   if (const json* q = opt(s, "max_outliers")) {
@@ -340,8 +345,11 @@ json problem_to_json(const Problem& p, std::span<const Pose> truth) {
   json R = json::array();
   for (std::size_t r = 0; r < 3; ++r)
     R.push_back(json::array({c.R_cam_robot[3 * r], c.R_cam_robot[3 * r + 1], c.R_cam_robot[3 * r + 2]}));
-  d["camera"] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height},
-                 {"R_cam_robot", R}, {"t_cam_robot", json::array({c.t_cam_robot[0], c.t_cam_robot[1], c.t_cam_robot[2]})}};
+  d["camera"] = {
+      {"fx", c.fx},       {"fy", c.fy},
+      {"cx", c.cx},       {"cy", c.cy},
+      {"width", c.width}, {"height", c.height},
+      {"R_cam_robot", R}, {"t_cam_robot", json::array({c.t_cam_robot[0], c.t_cam_robot[1], c.t_cam_robot[2]})}};
   d["base_station"] = {{"position", box3_json(p.base_p_w)}};
   d["landmarks"] = json::array();
   for (std::size_t i = 0; i < p.n_landmarks; ++i)
@@ -521,8 +529,8 @@ bool read_sequence_file(const std::string& path, Sequence& s, ReadError& err) {
   return read_text(path, text, err) && parse_sequence(text, s, err);
 }
 
-json sequence_to_json(std::span<const MotionBounds> motion, std::span<const double> t_s, std::span<const Problem> epochs,
-                      std::span<const std::vector<Pose>> truth) {
+json sequence_to_json(std::span<const MotionBounds> motion, std::span<const double> t_s,
+                      std::span<const Problem> epochs, std::span<const std::vector<Pose>> truth) {
   json d = json::object();
   d["format"] = "boundloc-sequence/1";
   json m = json::array();
@@ -610,8 +618,12 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
         case MeasurementId::Kind::ImagePoint:
           outliers.push_back({{"kind", "image_point"}, {"robot", m.robot}, {"landmark", m.landmark}});
           break;
-        case MeasurementId::Kind::RangeToBase: outliers.push_back({{"kind", "range_to_base"}, {"robot", m.robot}}); break;
-        case MeasurementId::Kind::InterRange: outliers.push_back({{"kind", "inter_range"}, {"a", m.a}, {"b", m.b}}); break;
+        case MeasurementId::Kind::RangeToBase:
+          outliers.push_back({{"kind", "range_to_base"}, {"robot", m.robot}});
+          break;
+        case MeasurementId::Kind::InterRange:
+          outliers.push_back({{"kind", "inter_range"}, {"a", m.a}, {"b", m.b}});
+          break;
       }
     }
     doc["outliers"] = outliers;

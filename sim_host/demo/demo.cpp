@@ -8,9 +8,10 @@
 #include "boundloc/cli/cli.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"A first look at the kernel: contracts a robot's position box with one UWB range to the base "
-               "station by forward-backward propagation. No options.",
-               "boundloc-demo"};
+  CLI::App app{
+      "A first look at the kernel: contracts a robot's position box with one UWB range to the base "
+      "station by forward-backward propagation. No options.",
+      "boundloc-demo"};
   app.footer("Exit status: 0 contracted; 1 the range is inconsistent with the prior; 2 bad arguments.");
   if (const auto rc = boundloc::cli::parse(app, argc, argv)) return *rc;
   using boundloc::Interval;

@@ -43,11 +43,11 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
                   std::string& err);
 
 struct ReplayOptions {
-  bool use_deadline = true;       ///< solver deadline from the configuration (else no deadline: deterministic)
-  std::string svg_path;           ///< figure of the domains along the trajectory (empty: none)
-  std::string epochs_path;        ///< JSON lines per epoch (empty: stdout)
-  bool quiet = false;             ///< no per-epoch lines
-  std::string landmarks_text;     ///< replaces the recorded landmark map (fault injection), empty: recorded
+  bool use_deadline = true;    ///< solver deadline from the configuration (else no deadline: deterministic)
+  std::string svg_path;        ///< figure of the domains along the trajectory (empty: none)
+  std::string epochs_path;     ///< JSON lines per epoch (empty: stdout)
+  bool quiet = false;          ///< no per-epoch lines
+  std::string landmarks_text;  ///< replaces the recorded landmark map (fault injection), empty: recorded
 };
 
 struct RobotSummary {
@@ -60,7 +60,7 @@ struct RobotSummary {
 struct ReplaySummary {
   std::vector<std::string> warnings;  ///< rules of replay/recording.hpp the recording breaks (replayed anyway)
   std::size_t epochs = 0, frames = 0, bad_frames = 0, with_image = 0, infeasible = 0, deadline = 0;
-  std::size_t truth_outside = 0;  ///< epochs where some robot's truth is outside its domain (empty included)
+  std::size_t truth_outside = 0;     ///< epochs where some robot's truth is outside its domain (empty included)
   std::size_t outside_nonempty = 0;  ///< epochs where a non-empty domain misses the truth (a real failure)
   std::size_t truth_samples = 0;     ///< truth messages in the recording
   std::size_t epochs_checked = 0;    ///< epochs where every robot had a truth sample at the epoch's time

@@ -51,15 +51,15 @@ std::string flight_figure_svg(const std::vector<EpochRecord>& ep, const FigureSc
   const double t1 = ep.empty() ? 1.0 : static_cast<double>(ep.back().t_us) * 1e-6;
   report::SvgFigure fig(1, 3, fig_w, 300);
   fig.row_heights({800, 300, 300});
-  fig.title("Bundled flight: guaranteed pose domains of two UAVs along the trajectory",
-            count(ep.size(), "epoch") + " over " + fmt("%.1f", t1 - t0) + " s (one per camera frame), " +
-                (scene.use_deadline ? "solver deadline from the node configuration"
-                                    : "no solver deadline (deterministic)") +
-                "\ntruth outside its domain: " + std::to_string(outside) + " of " +
-                count(robot_epochs, "robot-epoch"));
+  fig.title(
+      "Bundled flight: guaranteed pose domains of two UAVs along the trajectory",
+      count(ep.size(), "epoch") + " over " + fmt("%.1f", t1 - t0) + " s (one per camera frame), " +
+          (scene.use_deadline ? "solver deadline from the node configuration" : "no solver deadline (deterministic)") +
+          "\ntruth outside its domain: " + std::to_string(outside) + " of " + count(robot_epochs, "robot-epoch"));
 
-  report::SvgPanel& top = fig.add(report::SvgPanel(-3.7, 3.9, -4.1, 4.6, "Top view of the arena: (x, y) domains per epoch",
-                                                   "x (m)", "y (m)", /*equal_aspect=*/true));
+  report::SvgPanel& top =
+      fig.add(report::SvgPanel(-3.7, 3.9, -4.1, 4.6, "Top view of the arena: (x, y) domains per epoch", "x (m)",
+                               "y (m)", /*equal_aspect=*/true));
   top.compact_ticks(true);
   top.tick_steps(1.0, 1.0);
   top.legend_below(true);
@@ -79,11 +79,11 @@ std::string flight_figure_svg(const std::vector<EpochRecord>& ep, const FigureSc
                  ri == 0 ? 0.6 : 0.2);
     }
     if (whole > 0)
-      notes.insert(notes.begin(), "robot " + std::to_string(ri + 1) +
-                                      (whole == 1 ? " at t = " + fmt("%.1f", first_t) + " s"
-                                                  : " in " + count(whole, "epoch") + " from t = " +
-                                                        fmt("%.1f", first_t) + " s") +
-                                      ": domain = the whole arena (the prior, not narrowed), not drawn, no estimate");
+      notes.insert(notes.begin(),
+                   "robot " + std::to_string(ri + 1) +
+                       (whole == 1 ? " at t = " + fmt("%.1f", first_t) + " s"
+                                   : " in " + count(whole, "epoch") + " from t = " + fmt("%.1f", first_t) + " s") +
+                       ": domain = the whole arena (the prior, not narrowed), not drawn, no estimate");
   }
   // The base anchor shares a mast with a tag: an outline under the tags keeps both visible.
   top.marker(scene.base_x, scene.base_y, "^o", "#1a8a1a", 7);
@@ -144,8 +144,9 @@ std::string flight_figure_svg(const std::vector<EpochRecord>& ep, const FigureSc
     }
     std::string title = std::string("Robot 1 ") + names[comp] + "(t): domain, truth and estimate";
     if (clipped > 0) title += " (band clipped at the panel edge in " + count(clipped, "epoch") + ")";
-    report::SvgPanel& p = fig.add(report::SvgPanel(0.0, std::max(t1 - t0, 1e-3), lo, hi, title,
-                                                   "time since the first frame (s)", std::string(names[comp]) + " (m)"));
+    report::SvgPanel& p =
+        fig.add(report::SvgPanel(0.0, std::max(t1 - t0, 1e-3), lo, hi, title, "time since the first frame (s)",
+                                 std::string(names[comp]) + " (m)"));
     p.compact_ticks(true);
     p.legend_below(true);
     p.band(ts, blo, bhi, col[0], 0.3);

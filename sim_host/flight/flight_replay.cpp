@@ -23,10 +23,10 @@
 namespace boundloc::flight {
 namespace {
 
-
 class FlightObserver final : public replay::ReplayObserver {
  public:
-  FlightObserver(node::Node& n, bool deadline, std::FILE* out) : node_(n), cfg_(n.config()), deadline_(deadline), out_(out) {}
+  FlightObserver(node::Node& n, bool deadline, std::FILE* out)
+      : node_(n), cfg_(n.config()), deadline_(deadline), out_(out) {}
   void on_attitude(const hal::AttitudeSample& s) noexcept override { node_.sink().on_attitude(s); }
   void on_altitude(const hal::AltitudeSample& s) noexcept override { node_.sink().on_altitude(s); }
   void on_range(const hal::RangeSample& s) noexcept override { node_.sink().on_range(s); }
@@ -106,7 +106,7 @@ class FlightObserver final : public replay::ReplayObserver {
     if (all_checked) ++sum.epochs_checked;
     if (out_ != nullptr) {
       std::string line = node::epoch_json(rep, cfg_.robot_id);
-      line.pop_back();  // closing brace: add the truth check
+      line.pop_back();               // closing brace: add the truth check
       line += ",\"truth_inside\":";  // null: no truth at this epoch's time, nothing checked
       line += any_out ? "false" : all_checked ? "true" : "null";
       line += "}";

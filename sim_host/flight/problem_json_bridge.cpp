@@ -23,8 +23,11 @@ std::string assembler_json_text(const pipeline::AssemblerConfig& a, double epoch
   j["robots"] = nlohmann::json::array();
   for (std::size_t i = 0; i < a.n_robots; ++i) {
     const auto& r = a.robots[i];
-    j["robots"].push_back({{"id", r.robot_id}, {"uwb_node", r.uwb_node}, {"attitude_bound_rad", r.attitude_bound_rad},
-                           {"altitude", "local_up"}, {"altitude_bound_m", r.altitude_bound_m},
+    j["robots"].push_back({{"id", r.robot_id},
+                           {"uwb_node", r.uwb_node},
+                           {"attitude_bound_rad", r.attitude_bound_rad},
+                           {"altitude", "local_up"},
+                           {"altitude_bound_m", r.altitude_bound_m},
                            {"range_bound_m", r.range_bound_m}});
   }
   return j.dump();

@@ -51,11 +51,13 @@ int main(int argc, char** argv) {
   std::vector<Dev> devs;
   std::vector<std::string> specs;
   std::string scene_path, assembler_path;
-  CLI::App app{"Captures raw bytes from serial ports into an MCAP recording (one channel per device, receive "
-               "timestamps from the monotonic clock). Ports that disappear are reopened.",
-               "boundloc-record"};
+  CLI::App app{
+      "Captures raw bytes from serial ports into an MCAP recording (one channel per device, receive "
+      "timestamps from the monotonic clock). Ports that disappear are reopened.",
+      "boundloc-record"};
   app.add_option("-o", out, "the recording to write")->type_name("OUT.mcap")->required();
-  app.add_option("--device", specs, "a port to record (repeat for several; required), e.g. uwb=/dev/ttyUSB0:921600:nlink")
+  app.add_option("--device", specs,
+                 "a port to record (repeat for several; required), e.g. uwb=/dev/ttyUSB0:921600:nlink")
       ->option_text("NAME=PATH:BAUD:PROTOCOL ...")
       ->required()
       ->check(CLI::Validator(
@@ -69,14 +71,16 @@ int main(int argc, char** argv) {
             return e.empty() ? e : "'" + s + "': baud " + e;
           },
           ""));
-  app.add_option("--duration", duration, "stop after S seconds; 0 or without it: on SIGINT/SIGTERM")->type_name("S")
+  app.add_option("--duration", duration, "stop after S seconds; 0 or without it: on SIGINT/SIGTERM")
+      ->type_name("S")
       ->check(cli::real(0));
   app.add_option("--scene", scene_path, "scene problem file stored in the recording's boundloc.config metadata")
       ->type_name("FILE");
   app.add_option("--assembler", assembler_path, "assembler configuration stored beside the scene")->type_name("FILE");
   app.footer("Exit status: 0 ok; 2 bad arguments; 1 I/O failure.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
-  if (!scene_path.empty() && !read_file(scene_path, scene)) return cli::usage_error(app, "--scene: cannot read " + scene_path);
+  if (!scene_path.empty() && !read_file(scene_path, scene))
+    return cli::usage_error(app, "--scene: cannot read " + scene_path);
   if (!assembler_path.empty() && !read_file(assembler_path, assembler))
     return cli::usage_error(app, "--assembler: cannot read " + assembler_path);
   for (const std::string& s : specs) {
@@ -92,14 +96,17 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   platform::PosixClock clock;
   mcap::Writer w;
-  if (!w.open(out, "boundloc", "boundloc-record")) return std::fprintf(stderr, "boundloc-record: cannot create %s\n", out.c_str()), 1;
+  if (!w.open(out, "boundloc", "boundloc-record"))
+    return std::fprintf(stderr, "boundloc-record: cannot create %s\n", out.c_str()), 1;
   for (auto& d : devs) {
-    d.channel = w.add_channel("/serial/" + d.name, kSerialEncoding,
-                              {{"device", d.name}, {"protocol", d.protocol}, {"baud", std::to_string(d.baud)}, {"path", d.path}});
+    d.channel = w.add_channel(
+        "/serial/" + d.name, kSerialEncoding,
+        {{"device", d.name}, {"protocol", d.protocol}, {"baud", std::to_string(d.baud)}, {"path", d.path}});
     d.port = std::make_unique<platform::PosixSerialPort>(d.path, d.baud, clock, 500);
     if (!d.port->open()) std::fprintf(stderr, "boundloc-record: %s not available yet, will retry\n", d.path.c_str());
   }
-  if (!scene.empty() || !assembler.empty()) w.write_metadata("boundloc.config", {{"scene", scene}, {"assembler", assembler}});
+  if (!scene.empty() || !assembler.empty())
+    w.write_metadata("boundloc.config", {{"scene", scene}, {"assembler", assembler}});
   const std::uint64_t t_end = duration > 0 ? clock.now_us() + static_cast<std::uint64_t>(duration * 1e6) : 0;
   std::uint8_t buf[4096];
   while (!g_stop && (t_end == 0 || clock.now_us() < t_end)) {

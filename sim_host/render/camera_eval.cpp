@@ -72,8 +72,8 @@ double percentile(std::vector<double> v, double p) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
-EvalResult evaluate_rendered(const bc::CameraModel& cam, const bc::LandmarkMap& map,
-                             const pc::DetectorConfig& config, const EvalSettings& s) {
+EvalResult evaluate_rendered(const bc::CameraModel& cam, const bc::LandmarkMap& map, const pc::DetectorConfig& config,
+                             const EvalSettings& s) {
   EvalResult r;
   std::string err;
   auto detector = pc::TagDetector::create(config, err);
@@ -153,8 +153,8 @@ EvalResult evaluate_rendered(const bc::CameraModel& cam, const bc::LandmarkMap& 
       const auto it = by_id.find(bc::tag_of_landmark(p.landmark_id));
       if (it == by_id.end()) continue;  // counted as wrong_id above
       const std::int32_t k = bc::point_of_landmark(p.landmark_id);
-      const auto& tu = k == bc::kCentre ? it->second->centre_und_px
-                                        : it->second->corners_und_px[static_cast<std::size_t>(k)];
+      const auto& tu =
+          k == bc::kCentre ? it->second->centre_und_px : it->second->corners_und_px[static_cast<std::size_t>(k)];
       const double ex = std::max(interval_excess(p.u_px, tu[0]), interval_excess(p.v_px, tu[1]));
       const bool in = ex == 0.0;
       ++r.points;

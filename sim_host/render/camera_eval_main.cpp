@@ -30,29 +30,47 @@ int main(int argc, char** argv) {
   std::string map_out, calib_out, frames_out;
   namespace cli = boundloc::cli;
   int refine = cfg.refine_edges ? 1 : 0;
-  CLI::App app{"Detection and bound coverage on rendered frames of the MILUV arena: detection rate, corner error "
-               "percentiles, coverage of the bounded image points, detection time per frame. With --write-map / "
-               "--write-calibration: the scenario files only; with --write-frames: frames and truth.txt only.",
-               "boundloc-camera-eval"};
+  CLI::App app{
+      "Detection and bound coverage on rendered frames of the MILUV arena: detection rate, corner error "
+      "percentiles, coverage of the bounded image points, detection time per frame. With --write-map / "
+      "--write-calibration: the scenario files only; with --write-frames: frames and truth.txt only.",
+      "boundloc-camera-eval"};
   app.add_option("--arena", arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
-  app.add_option("--frames", s.frames, "rendered frames")->type_name("N")->transform(cli::integer(1, 1000000))
+  app.add_option("--frames", s.frames, "rendered frames")
+      ->type_name("N")
+      ->transform(cli::integer(1, 1000000))
       ->capture_default_str();
-  app.add_option("--seed", s.seed, "random seed")->type_name("S")->transform(cli::integer<std::uint64_t>(0))
+  app.add_option("--seed", s.seed, "random seed")
+      ->type_name("S")
+      ->transform(cli::integer<std::uint64_t>(0))
       ->capture_default_str();
-  app.add_option("--refine", refine, "edge refinement of the detector")->type_name("0|1")
-      ->transform(cli::integer(0, 1))->capture_default_str();
+  app.add_option("--refine", refine, "edge refinement of the detector")
+      ->type_name("0|1")
+      ->transform(cli::integer(0, 1))
+      ->capture_default_str();
   app.add_option("--bound", cfg.pixel_bound_px, "image-point bound, px; default: the validated minimum for --refine")
-      ->type_name("PX")->check(cli::positive());
-  app.add_option("--lens", lens, "lens model")->type_name("miluv|barrel")->check(CLI::IsMember({"miluv", "barrel"}))
+      ->type_name("PX")
+      ->check(cli::positive());
+  app.add_option("--lens", lens, "lens model")
+      ->type_name("miluv|barrel")
+      ->check(CLI::IsMember({"miluv", "barrel"}))
       ->capture_default_str();
-  app.add_option("--blur", s.blur_max_px, "largest blur sigma, px")->type_name("PX")->check(cli::real(0))
+  app.add_option("--blur", s.blur_max_px, "largest blur sigma, px")
+      ->type_name("PX")
+      ->check(cli::real(0))
       ->capture_default_str();
-  app.add_option("--noise", s.noise_max, "largest noise sigma, grey levels")->type_name("SIGMA")->check(cli::real(0))
+  app.add_option("--noise", s.noise_max, "largest noise sigma, grey levels")
+      ->type_name("SIGMA")
+      ->check(cli::real(0))
       ->capture_default_str();
-  app.add_option("--min-side", cfg.min_side_px, "detector's shortest accepted tag side, px")->type_name("PX")
-      ->check(cli::real(0))->capture_default_str();
-  app.add_option("--d-max", s.d_max_m, "largest camera-to-tag distance, m")->type_name("M")
-      ->check(cli::real(s.d_min_m, std::numeric_limits<double>::infinity(), true))->capture_default_str();
+  app.add_option("--min-side", cfg.min_side_px, "detector's shortest accepted tag side, px")
+      ->type_name("PX")
+      ->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--d-max", s.d_max_m, "largest camera-to-tag distance, m")
+      ->type_name("M")
+      ->check(cli::real(s.d_min_m, std::numeric_limits<double>::infinity(), true))
+      ->capture_default_str();
   app.add_option("--dump", s.dump_dir, "write the failing frames here")->type_name("DIR");
   app.add_option("--write-map", map_out, "write the landmark map (scenario files only)")->type_name("FILE");
   app.add_option("--write-calibration", calib_out, "write the camera calibration (scenario files only)")
@@ -62,8 +80,7 @@ int main(int argc, char** argv) {
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   cfg.refine_edges = refine != 0;
   bound_set = app.count("--bound") > 0;
-  if (!bound_set)
-    cfg.pixel_bound_px = cfg.refine_edges ? cfg.kMinBoundRefinePx : cfg.kMinBoundNoRefinePx;
+  if (!bound_set) cfg.pixel_bound_px = cfg.refine_edges ? cfg.kMinBoundRefinePx : cfg.kMinBoundNoRefinePx;
   bs::ArenaConfig arena;
   std::string err;
   if (!bs::load_miluv_arena(arena_dir, arena, err)) {
@@ -88,9 +105,10 @@ int main(int argc, char** argv) {
       if (!bs::arena_landmark_map(arena, "0", 0.16, 0.005, 0.02, surveyed, err)) return 2;
       std::FILE* f = std::fopen(map_out.c_str(), "w");
       if (!f) return 2;
-      const std::string text = "# MILUV arena, tag constellation 0 (../shared/data/miluv-config, MIT licence);\n"
-                               "# orientations and tag size assumed, see sim_host/arena/include/boundloc/sim/arena.hpp\n" +
-                               bs::format_landmark_map(surveyed);
+      const std::string text =
+          "# MILUV arena, tag constellation 0 (../shared/data/miluv-config, MIT licence);\n"
+          "# orientations and tag size assumed, see sim_host/arena/include/boundloc/sim/arena.hpp\n" +
+          bs::format_landmark_map(surveyed);
       std::fputs(text.c_str(), f);
       std::fclose(f);
     }
@@ -112,7 +130,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boundloc-camera-eval: cannot write %s/truth.txt\n", frames_out.c_str());
       return 2;
     }
-    std::fprintf(tf, "# t_us id in_view u0 v0 u1 v1 u2 v2 u3 v3 (distorted) u0 v0 u1 v1 u2 v2 u3 v3 uc vc (undistorted) view_angle_rad\n");
+    std::fprintf(tf,
+                 "# t_us id in_view u0 v0 u1 v1 u2 v2 u3 v3 (distorted) u0 v0 u1 v1 u2 v2 u3 v3 uc vc (undistorted) "
+                 "view_angle_rad\n");
     for (int i = 0; i < s.frames; ++i) {
       const auto tags = map.tags();
       const bc::TagSurvey& target = tags[static_cast<std::size_t>(rng() % tags.size())];

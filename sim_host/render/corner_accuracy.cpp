@@ -35,13 +35,14 @@ bool parse_reference_tags(const std::string& text, std::vector<ReferenceTag>& ou
     r.line = n;
     long id = -1;
     int used = 0;
-    const int got = std::sscanf(line.c_str(), " %ld , ( %lf %lf ) , ( %lf %lf ) , ( %lf %lf ) , ( %lf %lf ) %n", &id,
-                                &r.p[0][0], &r.p[0][1], &r.p[1][0], &r.p[1][1], &r.p[2][0], &r.p[2][1], &r.p[3][0],
-                                &r.p[3][1], &used);
+    const int got =
+        std::sscanf(line.c_str(), " %ld , ( %lf %lf ) , ( %lf %lf ) , ( %lf %lf ) , ( %lf %lf ) %n", &id, &r.p[0][0],
+                    &r.p[0][1], &r.p[1][0], &r.p[1][1], &r.p[2][0], &r.p[2][1], &r.p[3][0], &r.p[3][1], &used);
     bool finite = true;
     for (const auto& c : r.p) finite = finite && std::isfinite(c[0]) && std::isfinite(c[1]);
     if (got != 9 || static_cast<std::size_t>(used) != line.size() || id < 0 || id > 1000000 || !finite) {
-      error = "line " + std::to_string(n) + ": expected 'ID, (u v), (u v), (u v), (u v)' with a tag id >= 0 and "
+      error = "line " + std::to_string(n) +
+              ": expected 'ID, (u v), (u v), (u v), (u v)' with a tag id >= 0 and "
               "finite corners";
       return false;
     }
@@ -71,7 +72,8 @@ bool measure_image(platform::camera::TagDetector& det, const cv::Mat& gray, cons
   for (std::size_t j = 0; j < ref.size(); ++j) {
     double side = 1e300;
     for (std::size_t k = 0; k < 4; ++k)
-      side = std::min(side, std::hypot(ref[j].p[(k + 1) % 4][0] - ref[j].p[k][0], ref[j].p[(k + 1) % 4][1] - ref[j].p[k][1]));
+      side = std::min(side,
+                      std::hypot(ref[j].p[(k + 1) % 4][0] - ref[j].p[k][0], ref[j].p[(k + 1) % 4][1] - ref[j].p[k][1]));
     for (std::size_t i = 0; i < dets.size(); ++i) {
       if (dets[i].id != ref[j].id) continue;
       double e = 0.0;

@@ -42,35 +42,53 @@ int main(int argc, char** argv) {
   double min_margin = cfg.min_decision_margin;
   std::string family = "tag36h11";
   std::vector<std::string> images;
-  CLI::App app{"Detects AprilTags in each IMAGE and compares their corners with the reference corners in IMAGE's "
-               "name with the extension replaced by .txt, one tag per line: ID, (u0 v0), (u1 v1), (u2 v2), (u3 v3), "
-               "corners in the AprilTag library's order and pixel convention (top-left pixel centre at (0.5, 0.5)), "
-               "as in the library's test data; '#' lines are skipped. Prints per tag and overall the worst corner "
-               "coordinate error max(|du|, |dv|) and the angle-normalised error (times sqrt(1 - |cos corner angle|), "
-               "what pixel_bound_px bounds), and a suggested pixel_bound_px. A detection matches a reference tag of "
-               "the same id when no corner is off by more than half its side. Detector settings default to the "
-               "flight defaults of DetectorConfig.",
-               "boundloc-corner-accuracy"};
+  CLI::App app{
+      "Detects AprilTags in each IMAGE and compares their corners with the reference corners in IMAGE's "
+      "name with the extension replaced by .txt, one tag per line: ID, (u0 v0), (u1 v1), (u2 v2), (u3 v3), "
+      "corners in the AprilTag library's order and pixel convention (top-left pixel centre at (0.5, 0.5)), "
+      "as in the library's test data; '#' lines are skipped. Prints per tag and overall the worst corner "
+      "coordinate error max(|du|, |dv|) and the angle-normalised error (times sqrt(1 - |cos corner angle|), "
+      "what pixel_bound_px bounds), and a suggested pixel_bound_px. A detection matches a reference tag of "
+      "the same id when no corner is off by more than half its side. Detector settings default to the "
+      "flight defaults of DetectorConfig.",
+      "boundloc-corner-accuracy"};
   app.add_option("IMAGE", images, "images with reference corners beside them")->required()->type_name("IMAGE");
-  app.add_option("--refine", refine, "edge refinement (node key refine_edges)")->type_name("0|1")
-      ->transform(cli::integer(0, 1))->capture_default_str();
-  app.add_option("--max-hamming", cfg.max_hamming, "accepted corrected bits")->type_name("N")
-      ->transform(cli::integer(0, 2))->capture_default_str();
-  app.add_option("--min-margin", min_margin, "minimum decision margin")->type_name("X")->check(cli::real(0))
+  app.add_option("--refine", refine, "edge refinement (node key refine_edges)")
+      ->type_name("0|1")
+      ->transform(cli::integer(0, 1))
       ->capture_default_str();
-  app.add_option("--min-side", cfg.min_side_px, "minimum tag side, px")->type_name("PX")->check(cli::real(0))
+  app.add_option("--max-hamming", cfg.max_hamming, "accepted corrected bits")
+      ->type_name("N")
+      ->transform(cli::integer(0, 2))
+      ->capture_default_str();
+  app.add_option("--min-margin", min_margin, "minimum decision margin")
+      ->type_name("X")
+      ->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--min-side", cfg.min_side_px, "minimum tag side, px")
+      ->type_name("PX")
+      ->check(cli::real(0))
       ->capture_default_str();
   app.add_option("--border", cfg.border_margin_px, "minimum white-border distance to the image edge, px")
-      ->type_name("PX")->check(cli::real(0))->capture_default_str();
-  app.add_option("--family", family, "tag family")->type_name("NAME")
-      ->check(CLI::IsMember({"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"}))->capture_default_str();
+      ->type_name("PX")
+      ->check(cli::real(0))
+      ->capture_default_str();
+  app.add_option("--family", family, "tag family")
+      ->type_name("NAME")
+      ->check(CLI::IsMember({"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"}))
+      ->capture_default_str();
   app.add_flag("--reference-settings", reference_settings,
                "the settings of the library's reference files: hamming 2, margin 0, side 0, border 0, refine 0 "
                "(for the detector options not given)");
-  app.add_option("--safety", safety, "suggested bound = F x worst angle-normalised error, at least the validated "
-                 "minimum")->type_name("F")->check(cli::real(1))->capture_default_str();
+  app.add_option("--safety", safety,
+                 "suggested bound = F x worst angle-normalised error, at least the validated "
+                 "minimum")
+      ->type_name("F")
+      ->check(cli::real(1))
+      ->capture_default_str();
   app.add_option("--max-error", max_error, "exit 1 if the worst corner coordinate error exceeds PX")
-      ->type_name("PX")->check(cli::real(0));
+      ->type_name("PX")
+      ->check(cli::real(0));
   app.add_flag("--require-all", require_all, "exit 1 if a reference tag is not detected");
   app.add_flag("--quiet", quiet, "summary only");
   app.footer("Exit status: 0 done, 1 a check failed, 2 bad arguments or files.");
@@ -111,8 +129,7 @@ int main(int argc, char** argv) {
         if (t.matched)
           std::printf("%s line %zu: tag %u: worst corner error %.3f px, angle-normalised %.3f px\n", path.c_str(),
                       t.ref.line, t.ref.id, t.worst_px, t.worst_normalised_px);
-        else
-          std::printf("%s line %zu: tag %u: not detected with these settings\n", path.c_str(), t.ref.line, t.ref.id);
+        else std::printf("%s line %zu: tag %u: not detected with these settings\n", path.c_str(), t.ref.line, t.ref.id);
       }
       if (!t.matched) continue;
       ++matched;
@@ -132,15 +149,18 @@ int main(int argc, char** argv) {
   }
   const double floor = cfg.refine_edges ? cfg.kMinBoundRefinePx : cfg.kMinBoundNoRefinePx;
   const double raw = std::ceil(safety * worst_norm * 100.0) / 100.0;
-  std::printf("summary: %zu images, %zu/%zu reference tags matched (%zu not detected), %zu detections\n",
-              images.size(), n_matched, n_ref, n_ref - n_matched, n_det);
-  std::printf("worst corner coordinate error %.3f px (%s), mean per-tag worst %.3f px, worst angle-normalised %.3f px\n",
-              worst, worst_where.empty() ? "-" : worst_where.c_str(), n_matched ? sum / n_matched : 0.0, worst_norm);
-  std::printf("suggested pixel_bound_px = %.2f (%.1f x %.3f px = %.2f px; the validated minimum for refine_edges = %d "
-              "is %.1f px)\n",
-              std::max(raw, floor), safety, worst_norm, raw, cfg.refine_edges ? 1 : 0, floor);
-  std::printf("note: the references are what you compare against; this measures agreement with them, and a bound\n"
-              "      holds only for images like these (same camera, settings, tag sizes, blur, lighting).\n");
+  std::printf("summary: %zu images, %zu/%zu reference tags matched (%zu not detected), %zu detections\n", images.size(),
+              n_matched, n_ref, n_ref - n_matched, n_det);
+  std::printf(
+      "worst corner coordinate error %.3f px (%s), mean per-tag worst %.3f px, worst angle-normalised %.3f px\n", worst,
+      worst_where.empty() ? "-" : worst_where.c_str(), n_matched ? sum / n_matched : 0.0, worst_norm);
+  std::printf(
+      "suggested pixel_bound_px = %.2f (%.1f x %.3f px = %.2f px; the validated minimum for refine_edges = %d "
+      "is %.1f px)\n",
+      std::max(raw, floor), safety, worst_norm, raw, cfg.refine_edges ? 1 : 0, floor);
+  std::printf(
+      "note: the references are what you compare against; this measures agreement with them, and a bound\n"
+      "      holds only for images like these (same camera, settings, tag sizes, blur, lighting).\n");
   int rc = 0;
   if (max_error >= 0 && worst > max_error) {
     std::fprintf(stderr, "boundloc-corner-accuracy: worst corner error %.3f px exceeds --max-error %.3f px\n", worst,

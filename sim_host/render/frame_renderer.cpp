@@ -112,8 +112,8 @@ FrameRenderer::FrameRenderer(const bc::CameraModel& cam, bc::TagFamily family) :
 cv::Mat FrameRenderer::bitmap(std::uint32_t id) const {
   cv::Mat m(cells_, cells_, CV_8UC1, cv::Scalar(0));
   if (id >= ncodes_) return {};
-  std::copy_n(&bitmaps_[static_cast<std::size_t>(id) * static_cast<std::size_t>(cells_ * cells_)],
-              cells_ * cells_, m.ptr<std::uint8_t>(0));
+  std::copy_n(&bitmaps_[static_cast<std::size_t>(id) * static_cast<std::size_t>(cells_ * cells_)], cells_ * cells_,
+              m.ptr<std::uint8_t>(0));
   return m;
 }
 
@@ -195,8 +195,8 @@ void FrameRenderer::render(const CameraPose& pose, std::span<const bc::TagSurvey
       ymin = std::min(ymin, y);
       ymax = std::max(ymax, y);
       double ud = 0, vd = 0;
-      in_view = in_view && std::fabs(x) <= h && std::fabs(y) <= h && cam_.project_distorted(X, ud, vd) &&
-                ud >= 0.0 && vd >= 0.0 && ud <= W - 1.0 && vd <= H - 1.0;
+      in_view = in_view && std::fabs(x) <= h && std::fabs(y) <= h && cam_.project_distorted(X, ud, vd) && ud >= 0.0 &&
+                vd >= 0.0 && ud <= W - 1.0 && vd <= H - 1.0;
       t.border_px = std::min({t.border_px, ud + 0.5, vd + 0.5, W - 0.5 - ud, H - 0.5 - vd});
     }
     t.in_view = in_view;

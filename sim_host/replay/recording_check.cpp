@@ -48,7 +48,8 @@ std::vector<TruthAngles> truth_angles(const mcap::Reader& rec, int id) {
 
 /// The truth sample nearest t_us, if one is within 100 ms.
 const TruthAngles* nearest(const std::vector<TruthAngles>& v, std::uint64_t t_us) {
-  const auto b = std::lower_bound(v.begin(), v.end(), t_us, [](const TruthAngles& a, std::uint64_t t) { return a.t_us < t; });
+  const auto b =
+      std::lower_bound(v.begin(), v.end(), t_us, [](const TruthAngles& a, std::uint64_t t) { return a.t_us < t; });
   const TruthAngles* best = nullptr;
   auto dist = [&](const TruthAngles& a) { return a.t_us > t_us ? a.t_us - t_us : t_us - a.t_us; };
   if (b != v.end()) best = &*b;
@@ -65,8 +66,9 @@ RecordingCheck check_recording(const mcap::Reader& rec, std::uint64_t epoch_peri
     if (md.name != kConfigMetadata) continue;
     for (const char* e : {"scene", "assembler"})
       if (md.entries.find(e) == md.entries.end()) {
-        out.error = "metadata " + kConfigMetadata + ": no \"" + e +
-                    "\" entry (rule 3 of recording.hpp: both \"scene\" and \"assembler\" are needed to assemble epochs)";
+        out.error =
+            "metadata " + kConfigMetadata + ": no \"" + e +
+            "\" entry (rule 3 of recording.hpp: both \"scene\" and \"assembler\" are needed to assemble epochs)";
         return out;
       }
   }
@@ -103,9 +105,10 @@ RecordingCheck check_recording(const mcap::Reader& rec, std::uint64_t epoch_peri
       out.warnings.push_back("no serial channel: every epoch is without measurements (rule 2 of recording.hpp)");
     } else if (const std::uint64_t n = (t_serial_ns / 1000u - t0_us) / epoch_period_us; n > 0) {
       out.warnings.push_back(std::to_string(n) + " epochs before the first serial message, at " +
-                             std::to_string(t_serial_ns) + " ns (rule 2 of recording.hpp: epochs count from the first "
-                             "message of any topic, here " + origin + " at " + std::to_string(first->log_time_ns) +
-                             " ns)");
+                             std::to_string(t_serial_ns) +
+                             " ns (rule 2 of recording.hpp: epochs count from the first "
+                             "message of any topic, here " +
+                             origin + " at " + std::to_string(first->log_time_ns) + " ns)");
     }
   }
   // Rules 4 and 5, on the MAVLink channels.
@@ -146,8 +149,10 @@ RecordingCheck check_recording(const mcap::Reader& rec, std::uint64_t epoch_peri
     if (n_unconverted * 2 > n_compared)
       out.warnings.push_back("channel " + ch.topic + ": " + std::to_string(n_unconverted) + " of " +
                              std::to_string(n_compared) + " ATTITUDE messages match robot " +
-                             std::to_string(self_robot) + "'s truth better without the NED conversion, first in "
-                             "message " + std::to_string(first_unconverted) +
+                             std::to_string(self_robot) +
+                             "'s truth better without the NED conversion, first in "
+                             "message " +
+                             std::to_string(first_unconverted) +
                              " (rule 4 of recording.hpp: ATTITUDE is NED; write (roll, -pitch, -yaw) of W)");
   }
   return out;

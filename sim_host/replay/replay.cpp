@@ -65,7 +65,8 @@ bool Replayer::load(const mcap::Reader& rec, std::string& err) {
       const auto it = ch.metadata.find(k);
       return it == ch.metadata.end() ? std::string() : it->second;
     };
-    d->report.name = get("device").empty() ? ch.topic.substr(std::min(ch.topic.size(), kSerialPrefix.size())) : get("device");
+    d->report.name =
+        get("device").empty() ? ch.topic.substr(std::min(ch.topic.size(), kSerialPrefix.size())) : get("device");
     d->report.protocol = get("protocol");
     if (!known_protocol(d->report.protocol)) {
       err = "channel " + ch.topic + ": unknown protocol '" + d->report.protocol + "'";
@@ -155,8 +156,8 @@ bool Replayer::run(const ReplayOptions& opt, ReplayObserver& obs, std::string& e
       for (int tries = 0; got < piece && tries < 400; ++tries) {
         std::size_t n = 0;
         std::uint64_t t_wall = 0;
-        const hal::IoStatus st = dev->port->read(std::span<std::uint8_t>(buf, std::min(sizeof buf, piece - got)), n,
-                                                 t_wall, 5);
+        const hal::IoStatus st =
+            dev->port->read(std::span<std::uint8_t>(buf, std::min(sizeof buf, piece - got)), n, t_wall, 5);
         if (st == hal::IoStatus::Ok) {
           got += n;
           dev->report.bytes_read += n;

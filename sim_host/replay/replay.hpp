@@ -38,9 +38,9 @@ class ReplayObserver : public codec::MavlinkSink, public codec::CoopSink {
 };
 
 struct ReplayOptions {
-  bool realtime = false;             ///< pace writes at the recorded times (else as fast as possible)
-  double speed = 1.0;                ///< time scale when realtime
-  std::uint64_t epoch_period_us = 0; ///< 0: no epoch callbacks
+  bool realtime = false;              ///< pace writes at the recorded times (else as fast as possible)
+  double speed = 1.0;                 ///< time scale when realtime
+  std::uint64_t epoch_period_us = 0;  ///< 0: no epoch callbacks
 };
 
 /// Per serial channel: what was replayed and what the driver made of it.

@@ -21,16 +21,18 @@ int main(int argc, char** argv) {
   using namespace boundloc;
   std::string path, samples_path, problem_dir;
   replay::ReplayOptions opt;
-  CLI::App app{"Plays a recording back through pseudo-terminals into the real serial drivers; prints the decoded "
-               "samples (JSON lines) and/or writes one problem file per epoch. Summary on stderr.",
-               "boundloc-replay"};
+  CLI::App app{
+      "Plays a recording back through pseudo-terminals into the real serial drivers; prints the decoded "
+      "samples (JSON lines) and/or writes one problem file per epoch. Summary on stderr.",
+      "boundloc-replay"};
   app.add_option("REC.mcap", path, "the recording")->type_name("FILE")->required();
   app.add_flag("--realtime", opt.realtime, "feed the bytes at their recorded pace");
   app.add_option("--speed", opt.speed, "pace factor (implies --realtime)")->type_name("X")->check(cli::positive());
   app.add_option("--samples", samples_path, "write the samples here, - for stdout (the default without --problems)")
       ->type_name("FILE|-");
-  app.add_option("--problems", problem_dir, "write one problem file per epoch into DIR (needs the recording's "
-                                            "boundloc.config metadata)")
+  app.add_option("--problems", problem_dir,
+                 "write one problem file per epoch into DIR (needs the recording's "
+                 "boundloc.config metadata)")
       ->type_name("DIR");
   app.footer("Exit status: 0 ok; 2 bad arguments or input (unreadable recording, bad configuration); 1 failure.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
@@ -60,8 +62,8 @@ int main(int argc, char** argv) {
     }
     have_cfg = true;
   }
-  const replay::RecordingCheck check = replay::check_recording(
-      rec, have_cfg ? opt.epoch_period_us : 0, have_cfg ? cfg.robots[cfg.self_index].robot_id : -1);
+  const replay::RecordingCheck check = replay::check_recording(rec, have_cfg ? opt.epoch_period_us : 0,
+                                                               have_cfg ? cfg.robots[cfg.self_index].robot_id : -1);
   if (!check.error.empty()) {
     std::fprintf(stderr, "boundloc-replay: %s: %s\n", path.c_str(), check.error.c_str());
     return 2;
@@ -97,7 +99,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%-10s %-8s messages %llu bytes %llu frames_ok %u skipped %llu bad_crc %u samples %u\n",
                  d.name.c_str(), d.protocol.c_str(), static_cast<unsigned long long>(d.messages),
                  static_cast<unsigned long long>(d.bytes_read), d.counters.frames_ok,
-                 static_cast<unsigned long long>(d.counters.bytes_skipped), d.counters.bad_checksum, d.counters.samples);
+                 static_cast<unsigned long long>(d.counters.bytes_skipped), d.counters.bad_checksum,
+                 d.counters.samples);
   std::fprintf(stderr, "samples %llu epochs %llu problem files %llu\n", static_cast<unsigned long long>(obs.samples()),
                static_cast<unsigned long long>(obs.epochs()), static_cast<unsigned long long>(obs.problems_written()));
   return 0;

@@ -189,22 +189,42 @@ std::optional<nlohmann::json> truth_at(const std::deque<std::pair<std::uint64_t,
 }
 
 nlohmann::json sample_json(const hal::AttitudeSample& s) {
-  return {{"type", "attitude"}, {"t_rx_us", s.t_rx_us}, {"t_sample_us", s.t_sample_us}, {"device_time_us", s.device_time_us},
-          {"source", source_json(s.source)}, {"roll_rad", s.roll_rad}, {"pitch_rad", s.pitch_rad}, {"yaw_rad", s.yaw_rad},
+  return {{"type", "attitude"},
+          {"t_rx_us", s.t_rx_us},
+          {"t_sample_us", s.t_sample_us},
+          {"device_time_us", s.device_time_us},
+          {"source", source_json(s.source)},
+          {"roll_rad", s.roll_rad},
+          {"pitch_rad", s.pitch_rad},
+          {"yaw_rad", s.yaw_rad},
           {"quant_rad", s.quant_rad}};
 }
 nlohmann::json sample_json(const hal::AltitudeSample& s) {
-  return {{"type", "altitude"}, {"t_rx_us", s.t_rx_us}, {"t_sample_us", s.t_sample_us}, {"device_time_us", s.device_time_us},
-          {"source", source_json(s.source)}, {"kind", kind_name(s.kind)}, {"altitude_m", s.altitude_m}, {"quant_m", s.quant_m}};
+  return {{"type", "altitude"},
+          {"t_rx_us", s.t_rx_us},
+          {"t_sample_us", s.t_sample_us},
+          {"device_time_us", s.device_time_us},
+          {"source", source_json(s.source)},
+          {"kind", kind_name(s.kind)},
+          {"altitude_m", s.altitude_m},
+          {"quant_m", s.quant_m}};
 }
 nlohmann::json sample_json(const hal::RangeSample& s) {
-  return {{"type", "range"}, {"t_rx_us", s.t_rx_us}, {"t_sample_us", s.t_sample_us}, {"device_time_us", s.device_time_us},
-          {"source", source_json(s.source)}, {"from", s.from_node}, {"to", s.to_node}, {"range_m", s.range_m},
-          {"quant_m", s.quant_m}, {"fp_rssi_dbm", s.fp_rssi_dbm}, {"rx_rssi_dbm", s.rx_rssi_dbm}};
+  return {{"type", "range"},
+          {"t_rx_us", s.t_rx_us},
+          {"t_sample_us", s.t_sample_us},
+          {"device_time_us", s.device_time_us},
+          {"source", source_json(s.source)},
+          {"from", s.from_node},
+          {"to", s.to_node},
+          {"range_m", s.range_m},
+          {"quant_m", s.quant_m},
+          {"fp_rssi_dbm", s.fp_rssi_dbm},
+          {"rx_rssi_dbm", s.rx_rssi_dbm}};
 }
 nlohmann::json sample_json(const hal::PositionSample& s) {
   return {{"type", "position"}, {"t_rx_us", s.t_rx_us}, {"source", source_json(s.source)}, {"x_m", s.x_m},
-          {"y_m", s.y_m}, {"z_m", s.z_m}, {"quality_pct", s.quality_pct}};
+          {"y_m", s.y_m},       {"z_m", s.z_m},         {"quality_pct", s.quality_pct}};
 }
 
 PipelineObserver::PipelineObserver(std::FILE* samples_out, std::string problem_dir, const Problem* scene,
@@ -237,7 +257,11 @@ void PipelineObserver::on_range(const hal::RangeSample& s) noexcept {
 }
 void PipelineObserver::on_position(const hal::PositionSample& s) noexcept { line(sample_json(s)); }
 void PipelineObserver::on_image_point(const hal::ImagePointSample& s) noexcept {
-  line({{"type", "image_point"}, {"t_sample_us", s.t_sample_us}, {"landmark", s.landmark_id}, {"u", iv(s.u_px)}, {"v", iv(s.v_px)}});
+  line({{"type", "image_point"},
+        {"t_sample_us", s.t_sample_us},
+        {"landmark", s.landmark_id},
+        {"u", iv(s.u_px)},
+        {"v", iv(s.v_px)}});
   if (assembler_) assembler_->on_image_point(s);
 }
 void PipelineObserver::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us) noexcept {

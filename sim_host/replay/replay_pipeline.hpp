@@ -98,7 +98,7 @@ class PipelineObserver : public ReplayObserver {
   std::string dir_;
   std::unique_ptr<pipeline::EpochAssembler> assembler_;
   std::unique_ptr<Problem> work_;
-  std::deque<std::pair<std::uint64_t, nlohmann::json>> truths_;  ///< recorded truth, by time
+  std::deque<std::pair<std::uint64_t, nlohmann::json>> truths_;   ///< recorded truth, by time
   std::deque<std::pair<std::uint64_t, nlohmann::json>> pending_;  ///< epoch time, problem without truth
   std::uint64_t n_samples_ = 0, n_problems_ = 0, n_epochs_ = 0;
   std::uint64_t last_written_us_ = 0;  ///< epoch time of the last file written

@@ -17,9 +17,7 @@
 
 namespace boundloc::replay {
 
-SynthTruth synth_robot1(double t) {
-  return {2.0 + std::cos(0.2 * t), 3.0 + std::sin(0.2 * t), 1.5, 0.02, -0.01, 0.3};
-}
+SynthTruth synth_robot1(double t) { return {2.0 + std::cos(0.2 * t), 3.0 + std::sin(0.2 * t), 1.5, 0.02, -0.01, 0.3}; }
 SynthTruth synth_robot2() { return {-1.0, 2.0, 1.2, 0.0, 0.01, -0.5}; }
 
 namespace {
@@ -94,7 +92,8 @@ bool write_synthetic_recording(const std::string& path, double seconds, std::uin
     const std::uint64_t tick = (t - kSynthStartUs) / 10'000;
     {  // rangefinder every tick
       const double d = r1.z / (std::cos(r1.roll) * std::cos(r1.pitch));
-      codec::BenewakeFrame f{static_cast<std::uint16_t>(std::lround(d * 100.0)), 1500, static_cast<std::uint16_t>((25 + 256) * 8)};
+      codec::BenewakeFrame f{static_cast<std::uint16_t>(std::lround(d * 100.0)), 1500,
+                             static_cast<std::uint16_t>((25 + 256) * 8)};
       put(t + 300, ch_tf, buf, codec::encode_benewake(f, buf));
     }
     if (tick % 2 == 0) {  // 50 Hz UWB and attitude
@@ -109,15 +108,21 @@ bool write_synthetic_recording(const std::string& path, double seconds, std::uin
       nf.voltage_mv = 5000;
       nf.entries = e;
       put(t + 1000, ch_uwb, buf, codec::encode_nlink_node_frame3(nf, buf));
-      const codec::MavAttitude a{static_cast<std::uint32_t>(t / 1000), static_cast<float>(r1.roll),
-                                 static_cast<float>(-r1.pitch), static_cast<float>(-r1.yaw), 0, 0, 0};
+      const codec::MavAttitude a{static_cast<std::uint32_t>(t / 1000),
+                                 static_cast<float>(r1.roll),
+                                 static_cast<float>(-r1.pitch),
+                                 static_cast<float>(-r1.yaw),
+                                 0,
+                                 0,
+                                 0};
       put(t + 500, ch_ap, buf,
           codec::encode_mav_v2(codec::mavmsg::kAttitude, std::span(pl).first(codec::pack(a, pl)), {seq++, 1, 1}, buf));
     }
     if (tick % 100 == 0) {
       const codec::MavHeartbeat hb{0, 2, 12, 0x81, 4, 3};
       put(t + 700, ch_ap, buf,
-          codec::encode_mav_v2(codec::mavmsg::kHeartbeat, std::span(pl).first(codec::pack(hb, pl)), {seq++, 1, 1}, buf));
+          codec::encode_mav_v2(codec::mavmsg::kHeartbeat, std::span(pl).first(codec::pack(hb, pl)), {seq++, 1, 1},
+                               buf));
     }
     if (tick % 10 == 5) {  // teammate's message and the truth at 10 Hz
       codec::CoopMessage m;
@@ -144,7 +149,8 @@ bool write_synthetic_recording(const std::string& path, double seconds, std::uin
       nlohmann::json tj;
       tj["robots"] = nlohmann::json::array();
       for (const auto& [id, r] : {std::pair<int, SynthTruth>{1, r1}, std::pair<int, SynthTruth>{2, r2}})
-        tj["robots"].push_back({{"id", id}, {"x", r.x}, {"y", r.y}, {"z", r.z}, {"roll", r.roll}, {"pitch", r.pitch}, {"yaw", r.yaw}});
+        tj["robots"].push_back(
+            {{"id", id}, {"x", r.x}, {"y", r.y}, {"z", r.z}, {"roll", r.roll}, {"pitch", r.pitch}, {"yaw", r.yaw}});
       const std::string s = tj.dump();
       w.write_message(ch_truth, t * 1000u, reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
     }

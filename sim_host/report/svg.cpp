@@ -35,8 +35,14 @@ double nice_step(double span) {
 
 SvgPanel::SvgPanel(double x_min, double x_max, double y_min, double y_max, std::string title, std::string x_label,
                    std::string y_label, bool equal_aspect)
-    : x0_(x_min), x1_(x_max), y0_(y_min), y1_(y_max), title_(std::move(title)), xl_(std::move(x_label)),
-      yl_(std::move(y_label)), equal_(equal_aspect) {}
+    : x0_(x_min),
+      x1_(x_max),
+      y0_(y_min),
+      y1_(y_max),
+      title_(std::move(title)),
+      xl_(std::move(x_label)),
+      yl_(std::move(y_label)),
+      equal_(equal_aspect) {}
 
 void SvgPanel::rect(double x0, double x1, double y0, double y1, const std::string& fill, const std::string& stroke,
                     double opacity, double stroke_opacity) {
@@ -94,8 +100,7 @@ void legend_key(std::ostringstream& o, double lx, double ly, const std::string& 
   else if (kind == "o")
     o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='4' fill='none' stroke='" << color
       << "' stroke-width='1.2'/>";
-  else if (kind == ".")
-    o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='2.5' fill='" << color << "'/>";
+  else if (kind == ".") o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='2.5' fill='" << color << "'/>";
   else if (kind == "s")
     o << "<rect x='" << num(cx - 4) << "' y='" << num(cy - 4) << "' width='8' height='8' fill='" << color << "'/>";
   else if (kind == "^" || kind == "^o")
@@ -115,10 +120,9 @@ void legend_key(std::ostringstream& o, double lx, double ly, const std::string& 
   else
     o << "<line x1='" << num(lx) << "' y1='" << num(cy) << "' x2='" << num(lx + 14) << "' y2='" << num(cy)
       << "' stroke='" << color << "' stroke-width='2'"
-      << (kind == "dash" ? std::string(" stroke-dasharray='3,2'")
-                         : kind.rfind("line:", 0) == 0 && kind.size() > 5
-                               ? " stroke-dasharray='" + esc(kind.substr(5)) + "'"
-                               : std::string())
+      << (kind == "dash"                                   ? std::string(" stroke-dasharray='3,2'")
+          : kind.rfind("line:", 0) == 0 && kind.size() > 5 ? " stroke-dasharray='" + esc(kind.substr(5)) + "'"
+                                                           : std::string())
       << "/>";
 }
 }  // namespace
@@ -170,20 +174,20 @@ std::string SvgPanel::render(double ox, double oy, double w, double h) const {
   auto X = [&](double x) { return ox + ml + (x - x0_) * sx; };
   auto Y = [&](double y) { return oy + mt + ph - (y - y0_) * sy; };
   std::ostringstream o;
-  o << "<g>\n<rect x='" << num(ox + ml) << "' y='" << num(oy + mt) << "' width='" << num(pw) << "' height='"
-    << num(ph) << "' fill='#fff' stroke='#333'/>\n";
+  o << "<g>\n<rect x='" << num(ox + ml) << "' y='" << num(oy + mt) << "' width='" << num(pw) << "' height='" << num(ph)
+    << "' fill='#fff' stroke='#333'/>\n";
   o << "<text x='" << num(ox + ml + pw / 2) << "' y='" << num(oy + 18)
     << "' text-anchor='middle' font-size='13' font-weight='bold'>" << esc(title_) << "</text>\n";
   const double stx = x_step_ > 0 ? x_step_ : nice_step(x1_ - x0_), sty = y_step_ > 0 ? y_step_ : nice_step(y1_ - y0_);
   for (double t = std::ceil(x0_ / stx) * stx; t <= x1_ + 1e-9; t += stx) {
-    o << "<line x1='" << num(X(t)) << "' y1='" << num(oy + mt + ph) << "' x2='" << num(X(t)) << "' y2='"
-      << num(oy + mt) << "' stroke='#eee'/>";
+    o << "<line x1='" << num(X(t)) << "' y1='" << num(oy + mt + ph) << "' x2='" << num(X(t)) << "' y2='" << num(oy + mt)
+      << "' stroke='#eee'/>";
     o << "<text x='" << num(X(t)) << "' y='" << num(oy + mt + ph + 14) << "' text-anchor='middle' font-size='10'>"
       << esc(tick_label(t, stx)) << "</text>\n";
   }
   for (double t = std::ceil(y0_ / sty) * sty; t <= y1_ + 1e-9; t += sty) {
-    o << "<line x1='" << num(ox + ml) << "' y1='" << num(Y(t)) << "' x2='" << num(ox + ml + pw) << "' y2='"
-      << num(Y(t)) << "' stroke='#eee'/>";
+    o << "<line x1='" << num(ox + ml) << "' y1='" << num(Y(t)) << "' x2='" << num(ox + ml + pw) << "' y2='" << num(Y(t))
+      << "' stroke='#eee'/>";
     o << "<text x='" << num(ox + ml - 4) << "' y='" << num(Y(t) + 3) << "' text-anchor='end' font-size='10'>"
       << esc(tick_label(t, sty)) << "</text>\n";
   }
@@ -245,31 +249,30 @@ std::string SvgPanel::render(double ox, double oy, double w, double h) const {
       case Item::Marker: {
         const double cx = X(it.v[0]), cy = Y(it.v[1]), s = it.p;
         if (it.a == "o")
-          o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='" << num(s) << "' fill='none' stroke='"
-            << it.b << "' stroke-width='1.2'/>\n";
+          o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='" << num(s) << "' fill='none' stroke='" << it.b
+            << "' stroke-width='1.2'/>\n";
         else if (it.a == ".")
           o << "<circle cx='" << num(cx) << "' cy='" << num(cy) << "' r='" << num(s) << "' fill='" << it.b << "'/>\n";
         else if (it.a == "^" || it.a == "^o")
           o << "<path d='M" << num(cx) << "," << num(cy - s) << " L" << num(cx + s) << "," << num(cy + 0.8 * s) << " L"
             << num(cx - s) << "," << num(cy + 0.8 * s) << " Z' "
-            << (it.a == "^" ? "fill='" + it.b + "'" : "fill='none' stroke='" + it.b + "' stroke-width='1.5'")
-            << "/>\n";
+            << (it.a == "^" ? "fill='" + it.b + "'" : "fill='none' stroke='" + it.b + "' stroke-width='1.5'") << "/>\n";
         else if (it.a == "s")
           o << "<rect x='" << num(cx - s) << "' y='" << num(cy - s) << "' width='" << num(2 * s) << "' height='"
             << num(2 * s) << "' fill='" << it.b << "'/>\n";
         else if (it.a == "+")
-          o << "<path d='M" << num(cx - s) << "," << num(cy) << " L" << num(cx + s) << "," << num(cy) << " M"
-            << num(cx) << "," << num(cy - s) << " L" << num(cx) << "," << num(cy + s) << "' stroke='" << it.b
+          o << "<path d='M" << num(cx - s) << "," << num(cy) << " L" << num(cx + s) << "," << num(cy) << " M" << num(cx)
+            << "," << num(cy - s) << " L" << num(cx) << "," << num(cy + s) << "' stroke='" << it.b
             << "' stroke-width='1.2'/>\n";
         else
-          o << "<path d='M" << num(cx - s) << "," << num(cy - s) << " L" << num(cx + s) << "," << num(cy + s)
-            << " M" << num(cx - s) << "," << num(cy + s) << " L" << num(cx + s) << "," << num(cy - s)
-            << "' stroke='" << it.b << "' stroke-width='1.2'/>\n";
+          o << "<path d='M" << num(cx - s) << "," << num(cy - s) << " L" << num(cx + s) << "," << num(cy + s) << " M"
+            << num(cx - s) << "," << num(cy + s) << " L" << num(cx + s) << "," << num(cy - s) << "' stroke='" << it.b
+            << "' stroke-width='1.2'/>\n";
         break;
       }
       case Item::Text:
-        o << "<text x='" << num(X(it.v[0])) << "' y='" << num(Y(it.v[1])) << "' font-size='" << num(it.p)
-          << "' fill='" << it.b << "'";
+        o << "<text x='" << num(X(it.v[0])) << "' y='" << num(Y(it.v[1])) << "' font-size='" << num(it.p) << "' fill='"
+          << it.b << "'";
         if (!it.c.empty()) o << " text-anchor='" << it.c << "'";
         o << ">" << esc(it.a) << "</text>\n";
         break;
@@ -286,9 +289,8 @@ std::string SvgPanel::render(double ox, double oy, double w, double h) const {
   const double lx = ox + ml + pw - std::max(150.0, 26.0 + 5.8 * static_cast<double>(longest));
   double ly = legend_bottom_ ? oy + mt + ph - 6 - 14.0 * static_cast<double>(legend_.size()) + 14 : oy + mt + 14;
   if (!legend_.empty())
-    o << "<rect x='" << num(lx - 4) << "' y='" << num(ly - 12) << "' width='" << num(ox + ml + pw - lx)
-      << "' height='" << num(14.0 * static_cast<double>(legend_.size()) + 4)
-      << "' fill='#fff' fill-opacity='0.85' stroke='#ccc'/>";
+    o << "<rect x='" << num(lx - 4) << "' y='" << num(ly - 12) << "' width='" << num(ox + ml + pw - lx) << "' height='"
+      << num(14.0 * static_cast<double>(legend_.size()) + 4) << "' fill='#fff' fill-opacity='0.85' stroke='#ccc'/>";
   for (const auto& [label, ck] : legend_) {
     legend_key(o, lx, ly, ck.first, ck.second);
     o << "<text x='" << num(ck.second == "note" ? lx : lx + 18) << "' y='" << num(ly) << "' font-size='10'>"

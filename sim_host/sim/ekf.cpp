@@ -19,8 +19,11 @@ double wrap(double a) {
 }  // namespace
 
 TeamEkf::TeamEkf(const std::vector<Pose>& initial, const EkfSettings& s)
-    : s_(s), n_(initial.size()), x_(Eigen::VectorXd::Zero(kS * static_cast<Eigen::Index>(initial.size()))),
-      P_(Eigen::MatrixXd::Zero(x_.size(), x_.size())), zrp_(initial.size()) {
+    : s_(s),
+      n_(initial.size()),
+      x_(Eigen::VectorXd::Zero(kS * static_cast<Eigen::Index>(initial.size()))),
+      P_(Eigen::MatrixXd::Zero(x_.size(), x_.size())),
+      zrp_(initial.size()) {
   for (std::size_t k = 0; k < n_; ++k) {
     const Eigen::Index o = kS * static_cast<Eigen::Index>(k);
     x_(o) = initial[k][pose::kX];
@@ -76,8 +79,8 @@ Eigen::VectorXd TeamEkf::predict_measurements(const Problem& p, const Eigen::Vec
       h.push_back(v);
     }
     if (r.has_range_to_base)
-      h.push_back(std::sqrt((q[0] - b[0]) * (q[0] - b[0]) + (q[1] - b[1]) * (q[1] - b[1]) +
-                            (q[2] - b[2]) * (q[2] - b[2])));
+      h.push_back(
+          std::sqrt((q[0] - b[0]) * (q[0] - b[0]) + (q[1] - b[1]) * (q[1] - b[1]) + (q[2] - b[2]) * (q[2] - b[2])));
     h.push_back(q[pose::kYaw]);
   }
   for (std::size_t i = 0; i < p.n_inter_ranges; ++i) {

@@ -54,23 +54,33 @@ int main(int argc, char** argv) {
       {"all", "every campaign (and joint); writes <out>/README.md"}};
   app.fallthrough();  // the commands (set up next) pass the options below to the tool
   for (const auto& [name, help] : commands) app.add_subcommand(name, help)->footer("Options: see boundloc-sim --help.");
-  app.add_subcommand("export", "CAMPAIGN (single, coop, reduced or trajectory) as problem files with truth, into "
-                                "--dir; trajectory-sequence or trajectory-dropouts-sequence as one sequence file")
+  app.add_subcommand("export",
+                     "CAMPAIGN (single, coop, reduced or trajectory) as problem files with truth, into "
+                     "--dir; trajectory-sequence or trajectory-dropouts-sequence as one sequence file")
       ->footer("Options: see boundloc-sim --help.")
       ->add_option("CAMPAIGN", what, "the campaign to export")
-      ->check(CLI::IsMember({"single", "coop", "reduced", "trajectory", "trajectory-sequence",
-                             "trajectory-dropouts-sequence"}))
+      ->check(CLI::IsMember(
+          {"single", "coop", "reduced", "trajectory", "trajectory-sequence", "trajectory-dropouts-sequence"}))
       ->required();
   app.require_subcommand(1);
-  app.add_option("--positions", opt.n_positions, "test positions used, evenly picked from the 50")->type_name("N")
-      ->transform(cli::integer<std::size_t>(1, 50))->capture_default_str();
-  app.add_option("--threads", opt.threads, "worker threads, 0 = all cores")->type_name("T")
-      ->transform(cli::integer(0u, 1024u))->capture_default_str();
-  app.add_option("--seed", opt.seed, "campaign seed")->type_name("S")->transform(cli::integer<std::uint64_t>(0))
+  app.add_option("--positions", opt.n_positions, "test positions used, evenly picked from the 50")
+      ->type_name("N")
+      ->transform(cli::integer<std::size_t>(1, 50))
       ->capture_default_str();
-  app.add_option("--epochs", opt.trajectory_epochs, "trajectory epochs at 10 Hz")->type_name("N")
-      ->transform(cli::integer<std::size_t>(2, 100000))->capture_default_str();
-  app.add_option("--out", out_dir, "report folder; the committed report is --out docs/report")->type_name("D")
+  app.add_option("--threads", opt.threads, "worker threads, 0 = all cores")
+      ->type_name("T")
+      ->transform(cli::integer(0u, 1024u))
+      ->capture_default_str();
+  app.add_option("--seed", opt.seed, "campaign seed")
+      ->type_name("S")
+      ->transform(cli::integer<std::uint64_t>(0))
+      ->capture_default_str();
+  app.add_option("--epochs", opt.trajectory_epochs, "trajectory epochs at 10 Hz")
+      ->type_name("N")
+      ->transform(cli::integer<std::size_t>(2, 100000))
+      ->capture_default_str();
+  app.add_option("--out", out_dir, "report folder; the committed report is --out docs/report")
+      ->type_name("D")
       ->capture_default_str();
   app.add_option("--dir", dir, "export folder (export only)")->type_name("D");
   app.add_flag("--joint", joint, "the paper's joint SIVIA instead of the default decoupled search");
@@ -95,7 +105,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boundloc-sim: export: %s\n", err.c_str());
       return 2;
     }
-    std::printf("wrote %zu %s to %s\n", n, what.ends_with("-sequence") ? "sequence files" : "problem files", dir.c_str());
+    std::printf("wrote %zu %s to %s\n", n, what.ends_with("-sequence") ? "sequence files" : "problem files",
+                dir.c_str());
     return 0;
   }
 
@@ -129,7 +140,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "boundloc-sim: cannot write %s\n", file.c_str());
     return 2;
   }
-  std::printf("\n%zu configurations, guarantee violations: %zu, wall time %.1f s; report: %s\n",
-              study.configurations(), study.violations(), wall, file.c_str());
+  std::printf("\n%zu configurations, guarantee violations: %zu, wall time %.1f s; report: %s\n", study.configurations(),
+              study.violations(), wall, file.c_str());
   return study.violations() == 0 ? 0 : 1;
 }

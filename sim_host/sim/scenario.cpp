@@ -141,8 +141,8 @@ void add_uniform_errors(const SensorBounds& b, Rng& rng, Measurements& m) {
 Problem build_problem(const Scenario& sc, const Measurements& m) {
   Problem p;
   p.camera = sc.room.camera;
-  p.base_p_w = Box3(std::array<Interval, 3>{Interval(sc.room.base[0]), Interval(sc.room.base[1]),
-                                            Interval(sc.room.base[2])});
+  p.base_p_w =
+      Box3(std::array<Interval, 3>{Interval(sc.room.base[0]), Interval(sc.room.base[1]), Interval(sc.room.base[2])});
   for (std::size_t i = 0; i < sc.room.landmarks.size(); ++i) {
     const auto& l = sc.room.landmarks[i];
     (void)p.add_landmark(static_cast<std::int32_t>(i + 1),

@@ -44,11 +44,10 @@ constexpr Paper6 kT4[4] = {{5.39, 13.61, 167.7, 0.80, 2.59, 19.4},
 constexpr Paper6 kT5[2] = {{3.03, 6.01, 7.22, 0.58, 1.63, 3.02}, {4.2, 9.47, 20.6, 0.26, 0.66, 5.25}};
 constexpr int kNumMethods = 5;
 const char* const kMethods[kNumMethods] = {"Interval (CoB)", "Interval + LM", "LM (from truth)",
-                                           "LM (from room centre, compass heading)", "LM (from room centre, heading 0)"};
+                                           "LM (from room centre, compass heading)",
+                                           "LM (from room centre, heading 0)"};
 
-bool solved(const Outcome& o) {
-  return o.status != SolveStatus::InvalidProblem && o.status != SolveStatus::Infeasible;
-}
+bool solved(const Outcome& o) { return o.status != SolveStatus::InvalidProblem && o.status != SolveStatus::Infeasible; }
 
 /// Widths (cm, cm, deg) of robot r over the outcomes (robot -1 = every robot).
 std::array<std::vector<double>, 3> widths(const std::vector<Outcome>& out, int r) {
@@ -117,8 +116,9 @@ std::vector<std::string> error_row(const std::string& name, const std::array<std
           vs(y.max, p ? p->y_max : -1)};
 }
 
-const std::vector<std::string> kErrHeader{"method", "horiz. mean (cm)", "horiz. 95 % (cm)", "horiz. max (cm)",
-                                          "heading mean (deg)", "heading 95 % (deg)", "heading max (deg)"};
+const std::vector<std::string> kErrHeader{"method",           "horiz. mean (cm)",   "horiz. 95 % (cm)",
+                                          "horiz. max (cm)",  "heading mean (deg)", "heading 95 % (deg)",
+                                          "heading max (deg)"};
 
 report::SvgPanel room_panel(const Room& room, const std::string& title) {
   report::SvgPanel p(room.x_min - 0.3, room.x_max + 0.3, room.y_min - 0.5, room.y_max + 0.3, title, "x (m)", "y (m)",
@@ -308,11 +308,13 @@ void Study::coop() {
         if (a > 1.05 * b) ++larger;
       }
     }
-    body_.paragraph("Compared with the single-robot domain at the same position, the x width is more than 5 % "
-                    "smaller in " + std::to_string(smaller) + " of " + std::to_string(n) +
-                    " robot-configurations and more than 5 % larger in " + std::to_string(larger) +
-                    " (each campaign draws its own measurement errors, so this mixes the gain of cooperation with "
-                    "the spread of the errors, plus the epsilon effect the paper notes).");
+    body_.paragraph(
+        "Compared with the single-robot domain at the same position, the x width is more than 5 % "
+        "smaller in " +
+        std::to_string(smaller) + " of " + std::to_string(n) + " robot-configurations and more than 5 % larger in " +
+        std::to_string(larger) +
+        " (each campaign draws its own measurement errors, so this mixes the gain of cooperation with "
+        "the spread of the errors, plus the epsilon effect the paper notes).");
   }
   const Room room = paper_room();
   report::SvgFigure f(1, 1, 620, 640);
@@ -362,8 +364,8 @@ void Study::reduced() {
         const auto pos = test_positions();
         const auto& a = pos[static_cast<std::size_t>(used[static_cast<std::size_t>(cf[i].pos[0])])];
         const auto& b = pos[static_cast<std::size_t>(used[static_cast<std::size_t>(cf[i].pos[1])])];
-        examples.push_back("R1 (" + fmt(a[0], 1) + ", " + fmt(a[1], 1) + ") R2 (" + fmt(b[0], 1) + ", " +
-                           fmt(b[1], 1) + ")");
+        examples.push_back("R1 (" + fmt(a[0], 1) + ", " + fmt(a[1], 1) + ") R2 (" + fmt(b[0], 1) + ", " + fmt(b[1], 1) +
+                           ")");
       }
     }
   }
@@ -450,8 +452,7 @@ void Study::estimates() {
         xmax = std::max(xmax, 1.5 * summarize(errors(re, r, m)[static_cast<std::size_t>(q)]).p95);
       if (!(xmax > 0)) xmax = 1;
       report::SvgPanel p(0, xmax, 0, 1.02,
-                         std::string("R") + std::to_string(r + 1) + (q == 0 ? " horizontal" : " heading") +
-                             " error",
+                         std::string("R") + std::to_string(r + 1) + (q == 0 ? " horizontal" : " heading") + " error",
                          q == 0 ? "horizontal error (cm)" : "heading error (deg)", "fraction of configurations");
       p.compact_ticks(true);
       p.tick_steps(0, 0.2);
@@ -497,10 +498,11 @@ void Study::timing() {
   }
   Markdown t;
   t.table({"epsilon", "mean ms (paper)", "95 % ms", "max ms", "mean boxes", "max boxes", "mean x width (cm)"}, rows);
-  body_.paragraph("Solver time per two-robot configuration (full visibility, " + std::to_string(c30.size()) +
-                  " configurations), measured by the solver's clock (wall time) around solve() while the campaign ran on " +
-                  std::to_string(opt_.threads) +
-                  " threads (0 = all cores); the paper's times are single-threaded on a 2014 2.8 GHz Core i7.");
+  body_.paragraph(
+      "Solver time per two-robot configuration (full visibility, " + std::to_string(c30.size()) +
+      " configurations), measured by the solver's clock (wall time) around solve() while the campaign ran on " +
+      std::to_string(opt_.threads) +
+      " threads (0 = all cores); the paper's times are single-threaded on a 2014 2.8 GHz Core i7.");
   body_.paragraph(t.str().substr(1));
   std::fprintf(out_, "%s", t.str().c_str());
 }
@@ -617,11 +619,11 @@ void Study::trajectory() {
         peak = std::max(peak, a);
       }
       if (t_first >= 0)
-        off = std::string(only_ekf ? "; EKF" : "; curves") + " off scale at t = " + fmt(t_first, 1) + (t_last > t_first ? "-" + fmt(t_last, 1) : std::string()) +
-              " s (peak " + fmt(peak, 1) + " " + unit[c] + ")";
-      report::SvgPanel p(0, ep.back().t_s, -ymax, ymax,
-                         "R" + std::to_string(k + 1) + " " + comp[c] + " minus truth", "t (s)" + off,
-                         std::string(comp[c]) + " error (" + unit[c] + ")");
+        off = std::string(only_ekf ? "; EKF" : "; curves") + " off scale at t = " + fmt(t_first, 1) +
+              (t_last > t_first ? "-" + fmt(t_last, 1) : std::string()) + " s (peak " + fmt(peak, 1) + " " + unit[c] +
+              ")";
+      report::SvgPanel p(0, ep.back().t_s, -ymax, ymax, "R" + std::to_string(k + 1) + " " + comp[c] + " minus truth",
+                         "t (s)" + off, std::string(comp[c]) + " error (" + unit[c] + ")");
       p.compact_ticks(true);
       p.tick_steps(ep.back().t_s >= 15.0 ? 5.0 : 0.0, 0);  // 5 s steps on the full 30 s flight
       p.legend_below(true);
@@ -667,16 +669,17 @@ void Study::joint() {
     for (const Outcome& o : v) t.push_back(static_cast<double>(o.solve_us) / 1000.0);
     return summarize(t).mean;
   };
-  const std::vector<std::string> hdr{"width", "min dec.", "min joint", "min paper", "mean dec.", "mean joint",
-                                     "mean paper", "max dec.", "max joint", "max paper"};
+  const std::vector<std::string> hdr{"width",      "min dec.",   "min joint", "min paper", "mean dec.",
+                                     "mean joint", "mean paper", "max dec.",  "max joint", "max paper"};
   Markdown a, b;
   a.table(hdr, rows(*outcomes("coop"), cj, -1, kT1Coop));
   b.table(hdr, rows(*outcomes("reduced"), rj, 1, kT2));
-  body_.paragraph("The same configurations and measurements solved by the decoupled search (default, above) and by "
-                  "the joint SIVIA over both robots' boxes (SearchMode::Joint, the paper's algorithm), beside the "
-                  "paper. Mean solve time: full visibility " + fmt(ms(*outcomes("coop")), 2) + " ms decoupled, " +
-                  fmt(ms(cj), 2) + " ms joint; reduced visibility " + fmt(ms(*outcomes("reduced")), 2) +
-                  " ms decoupled, " + fmt(ms(rj), 2) + " ms joint.");
+  body_.paragraph(
+      "The same configurations and measurements solved by the decoupled search (default, above) and by "
+      "the joint SIVIA over both robots' boxes (SearchMode::Joint, the paper's algorithm), beside the "
+      "paper. Mean solve time: full visibility " +
+      fmt(ms(*outcomes("coop")), 2) + " ms decoupled, " + fmt(ms(cj), 2) + " ms joint; reduced visibility " +
+      fmt(ms(*outcomes("reduced")), 2) + " ms decoupled, " + fmt(ms(rj), 2) + " ms joint.");
   body_.paragraph("Table I right (both robots, full visibility):");
   body_.paragraph(a.str().substr(1));
   body_.paragraph("Table II (R2, reduced visibility):");
@@ -698,29 +701,35 @@ Markdown Study::report(const std::string& command, double wall_s) const {
   SensorBounds b;
   m.paragraph(
       "Room x in [" + fmt(room.x_min, 1) + ", " + fmt(room.x_max, 1) + "] m, y in [" + fmt(room.y_min, 1) + ", " +
-      fmt(room.y_max, 1) + "] m (the prior box of x and y). Base station at the origin (middle of the south wall), "
-      "landmarks (exactly known) at " + lms + " m on the north wall. Test positions: 5 columns x = -3, -1.5, 0, 1.5, "
-      "3 m times 10 rows y = 1.0, 1.5, ..., 5.5 m (" + std::to_string(used_positions(opt_.n_positions).size()) +
+      fmt(room.y_max, 1) +
+      "] m (the prior box of x and y). Base station at the origin (middle of the south wall), "
+      "landmarks (exactly known) at " +
+      lms +
+      " m on the north wall. Test positions: 5 columns x = -3, -1.5, 0, 1.5, "
+      "3 m times 10 rows y = 1.0, 1.5, ..., 5.5 m (" +
+      std::to_string(used_positions(opt_.n_positions).size()) +
       " used here); altitude 1.5 m +- 0.25 m, roll and pitch within +-2 deg, heading towards the middle of the "
       "landmarks' bearings +- 3 deg, drawn once per position (redrawn until the three landmarks are at least 10 px "
       "inside the image). Camera: the default forward-looking pinhole of problem-v1 (fx = fy = 550 px, "
       "640 x 480, principal point (320, 240)); every landmark a robot is said to see projects inside the image with "
-      "Z_c > 0 (checked per configuration). Error bounds: ranges (base and inter-robot) +-" + fmt(100 * b.range_m, 0) +
-      " cm, image points +-" + fmt(b.pixel_px, 1) + " px, compass heading +-" + fmt(b.yaw_rad * kRad2Deg, 0) +
-      " deg, altitude +-" + fmt(1000 * b.z_m, 0) + " mm, roll and pitch +-" + fmt(b.roll_pitch_rad * kRad2Deg, 3) +
+      "Z_c > 0 (checked per configuration). Error bounds: ranges (base and inter-robot) +-" +
+      fmt(100 * b.range_m, 0) + " cm, image points +-" + fmt(b.pixel_px, 1) + " px, compass heading +-" +
+      fmt(b.yaw_rad * kRad2Deg, 0) + " deg, altitude +-" + fmt(1000 * b.z_m, 0) + " mm, roll and pitch +-" +
+      fmt(b.roll_pitch_rad * kRad2Deg, 3) +
       " deg. Errors are drawn uniformly within 0.999 of each bound (SplitMix64, seeded per configuration), and each "
       "interval is rounded outward. Solver: boundloc::Solver with its default settings (" +
       std::string(opt_.mode == SearchMode::Joint ? "joint search (the paper's)" : "decoupled search") +
       ", polar projection contractor), epsilon 30 mm on x, y and 0.03 rad on yaw, no box budget, no deadline.");
   m.heading(2, "How to run");
-  m.code("cmake -S . -B build/sim -G Ninja -DCMAKE_BUILD_TYPE=Release\n"
-         "cmake --build build/sim -j2 --target boundloc-sim\n"
-         "build/sim/sim_host/sim/boundloc-sim all --threads 2 --out docs/report   # this report (README.md + SVGs)\n"
-         "build/sim/sim_host/sim/boundloc-sim coop --threads 2    # one campaign: single coop reduced estimates\n"
-         "                                                        #   timing trajectory (writes <out>/<name>.md;\n"
-         "                                                        #   without --out: build/sim/report)\n"
-         "build/sim/sim_host/sim/boundloc-sim export reduced --dir /tmp/reduced   # problem files with truth\n",
-         "sh");
+  m.code(
+      "cmake -S . -B build/sim -G Ninja -DCMAKE_BUILD_TYPE=Release\n"
+      "cmake --build build/sim -j2 --target boundloc-sim\n"
+      "build/sim/sim_host/sim/boundloc-sim all --threads 2 --out docs/report   # this report (README.md + SVGs)\n"
+      "build/sim/sim_host/sim/boundloc-sim coop --threads 2    # one campaign: single coop reduced estimates\n"
+      "                                                        #   timing trajectory (writes <out>/<name>.md;\n"
+      "                                                        #   without --out: build/sim/report)\n"
+      "build/sim/sim_host/sim/boundloc-sim export reduced --dir /tmp/reduced   # problem files with truth\n",
+      "sh");
   m.heading(2, "Why our numbers differ from the paper's");
   m.paragraph(
       "- The paper does not give its room, landmark or test-position coordinates, nor its camera; ours are read off "
@@ -735,7 +744,9 @@ Markdown Study::report(const std::string& command, double wall_s) const {
       "- LM here weights each residual by the inverse half-width of its interval and was not further hand-tuned "
       "as the paper's was; the room-centre start uses the compass heading (a bounded prior), so it fails far less "
       "often than the paper's bad guess, and the heading-0 start shows the paper's kind of failure.\n"
-      "- Timing: this machine (" + cpu_model() + "), shared with other jobs while the campaign ran, and a C++20 "
+      "- Timing: this machine (" +
+      cpu_model() +
+      "), shared with other jobs while the campaign ran, and a C++20 "
       "implementation with cheap polar contractors, against the paper's 2014 single-threaded implementation on a "
       "2.8 GHz Core i7.\n"
       "- Campaign 6 is a simulation in the spirit of the paper's experiment (section V-C), not its flight data.");
@@ -816,16 +827,17 @@ void Study::tracking() {
   checks_.push_back(line);
   std::fprintf(out_, "%s\n", line);
   Markdown t;
-  t.table({"trajectory", "solved", "epochs", "boxes / robot", "boxes processed", "time ms mean / max",
-           "width x cm", "width y cm", "width yaw deg", "available % (robot-epochs without camera)", "empty epochs",
+  t.table({"trajectory", "solved", "epochs", "boxes / robot", "boxes processed", "time ms mean / max", "width x cm",
+           "width y cm", "width yaw deg", "available % (robot-epochs without camera)", "empty epochs",
            "truth outside, premise holds", "truth outside, all", "violations reported"},
           rows);
   body_.paragraph(
       "The epochs of campaign 6 solved alone and with the tracker (boundloc/tracker.hpp): each robot's domain "
-      "carried from the previous epoch with motion bounds of " + fmt(motion[0].max_speed_mps, 1) +
-      " m/s horizontal, " + fmt(motion[0].max_vertical_speed_mps, 1) + " m/s vertical, " +
-      fmt(motion[0].max_yaw_rate_rps, 1) + " rad/s yaw (the truth's largest: " + fmt(rates[0], 3) + " m/s, " +
-      fmt(rates[1], 3) + " m/s, " + fmt(rates[2], 3) + " rad/s), intersected with the epoch's priors and kept to "
+      "carried from the previous epoch with motion bounds of " +
+      fmt(motion[0].max_speed_mps, 1) + " m/s horizontal, " + fmt(motion[0].max_vertical_speed_mps, 1) +
+      " m/s vertical, " + fmt(motion[0].max_yaw_rate_rps, 1) + " rad/s yaw (the truth's largest: " + fmt(rates[0], 3) +
+      " m/s, " + fmt(rates[1], 3) + " m/s, " + fmt(rates[2], 3) +
+      " rad/s), intersected with the epoch's priors and kept to "
       "the carried subpaving. `dropouts`: the same flight with each robot's camera lost for 1-3 s windows, 2-5 s "
       "apart (ranges kept). Available: robot-epochs with a domain of at most 1 m in x and y. The premise of the "
       "guarantee: every bound of the epoch holds (alone), and of every epoch since the tracker's last reset "

@@ -46,7 +46,7 @@ void trajectory_sequence(const CampaignOptions& opt, bool dropouts, std::vector<
   Rng rng(job_seed(opt.seed, 78'000'000ULL));  // its own draws: the base errors are unchanged
   const double end = epochs.empty() ? 0.0 : epochs.back().t_s;
   for (std::size_t k = 0; k < 2; ++k) {
-    for (double t0 = rng.uniform(0.5, 3.0); t0 < end; ) {
+    for (double t0 = rng.uniform(0.5, 3.0); t0 < end;) {
       const double t1 = t0 + rng.uniform(1.0, 3.0);
       for (std::size_t e = 0; e < problems.size(); ++e)
         if (epochs[e].t_s >= t0 && epochs[e].t_s < t1) {

@@ -125,25 +125,32 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string out_file, out_dir, mode = "decoupled", projection = "polar";
   Options opt;
-  CLI::App app{"Solves problem files (formats/problem-v1.md) and writes result files: PROBLEM.json -o RESULT.json, "
-               "or DIR_OR_FILES... --out-dir DIR (DIR/<name>.result.json each).",
-               "boundloc-solve"};
-  app.add_option("DIR_OR_FILES", inputs, "problem files, or folders of them (their *.json)")->type_name("PATH")
+  CLI::App app{
+      "Solves problem files (formats/problem-v1.md) and writes result files: PROBLEM.json -o RESULT.json, "
+      "or DIR_OR_FILES... --out-dir DIR (DIR/<name>.result.json each).",
+      "boundloc-solve"};
+  app.add_option("DIR_OR_FILES", inputs, "problem files, or folders of them (their *.json)")
+      ->type_name("PATH")
       ->required();
   auto* o = app.add_option("-o", out_file, "the result file of the one problem file")->type_name("RESULT.json");
   auto* d = app.add_option("--out-dir", out_dir, "the folder of the result files")->type_name("DIR");
   o->excludes(d);
-  app.add_option("--mode", mode, "search mode")->type_name("decoupled|joint")
-      ->check(CLI::IsMember({"decoupled", "joint"}))->capture_default_str();
-  app.add_option("--projection", projection, "projection contractor")->type_name("polar|chain|both")
-      ->check(CLI::IsMember({"polar", "chain", "both"}))->capture_default_str();
+  app.add_option("--mode", mode, "search mode")
+      ->type_name("decoupled|joint")
+      ->check(CLI::IsMember({"decoupled", "joint"}))
+      ->capture_default_str();
+  app.add_option("--projection", projection, "projection contractor")
+      ->type_name("polar|chain|both")
+      ->check(CLI::IsMember({"polar", "chain", "both"}))
+      ->capture_default_str();
   app.add_flag("--quiet", opt.quiet, "no line per solved file");
-  app.footer("Exit status: 0 all solved; 2 bad arguments, or some input malformed (message names file and field; "
-             "the other files are still solved); 1 I/O error.");
+  app.footer(
+      "Exit status: 0 all solved; 2 bad arguments, or some input malformed (message names file and field; "
+      "the other files are still solved); 1 I/O error.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   if (out_file.empty() && out_dir.empty()) return cli::usage_error(app, "give -o RESULT.json or --out-dir DIR");
   opt.joint = mode == "joint";
-  opt.projection = projection == "chain" ? ProjectionContractor::Chain
+  opt.projection = projection == "chain"  ? ProjectionContractor::Chain
                    : projection == "both" ? ProjectionContractor::Both
                                           : ProjectionContractor::Polar;
   auto ws = std::make_unique<SolverWorkspace<kMaxRobots>>();

@@ -152,7 +152,8 @@ std::vector<Case> parse(const std::string& text, std::vector<std::string>& error
       if (e == std::string::npos || e > close) e = close;
       const std::string stmt_raw = t.substr(s, e - s);
       const std::size_t first = std::min(stmt_raw.find_first_not_of(" \t\r\n"), stmt_raw.size());
-      const int stmt_line = line + static_cast<int>(std::count(stmt_raw.begin(), stmt_raw.begin() + static_cast<long>(first), '\n'));
+      const int stmt_line =
+          line + static_cast<int>(std::count(stmt_raw.begin(), stmt_raw.begin() + static_cast<long>(first), '\n'));
       line += static_cast<int>(std::count(stmt_raw.begin(), stmt_raw.end(), '\n'));
       s = e + 1;
       std::string stmt = trim(stmt_raw);

@@ -144,8 +144,8 @@ struct Hist {
       ++bins["unbounded"];
       return;
     }
-    const __int128 d = dir < 0 ? static_cast<__int128>(ordinal(e)) - ordinal(k)
-                               : static_cast<__int128>(ordinal(k)) - ordinal(e);
+    const __int128 d =
+        dir < 0 ? static_cast<__int128>(ordinal(e)) - ordinal(k) : static_cast<__int128>(ordinal(k)) - ordinal(e);
     const char* b = d <= 1 ? "1" : d <= 2 ? "2" : d <= 4 ? "3-4" : d <= 8 ? "5-8" : d <= 16 ? "9-16" : ">16";
     ++bins[b];
   }
@@ -221,7 +221,8 @@ TEST(Itf1788, KernelContainsEveryExpectedResult) {
       }
       std::vector<Interval> k;
       bool bad_args = false;
-      for (const Value& v : c.args) bad_args |= v.kind == Value::Kind::Number && c.op != "pown" && c.op.find("pownRev") != 0;
+      for (const Value& v : c.args)
+        bad_args |= v.kind == Value::Kind::Number && c.op != "pown" && c.op.find("pownRev") != 0;
       ASSERT_FALSE(bad_args) << c.text;
       it->second(c.args, k);
       Hist& h = per_op[c.op];
@@ -235,7 +236,8 @@ TEST(Itf1788, KernelContainsEveryExpectedResult) {
       } else {
         for (const Value& e : c.results) ok = ok && covers(k, e.x);
         // Tight when the pieces equal the expected ones (in either order).
-        tight = (k[0] == c.results[0].x && k[1] == c.results[1].x) || (k[0] == c.results[1].x && k[1] == c.results[0].x);
+        tight =
+            (k[0] == c.results[0].x && k[1] == c.results[1].x) || (k[0] == c.results[1].x && k[1] == c.results[0].x);
       }
       if (!ok) {
         ++h.fails;
@@ -291,17 +293,19 @@ TEST(Itf1788, KernelContainsEveryExpectedResult) {
   {
     std::string list;
     for (const auto& [op, k] : other_ops) list += " " + op + ":" + std::to_string(k);
-    std::printf("[itf1788] skipped, operation not in the kernel: %ld cases of %zu operations (%s )\n",
-                skipped_other_op, other_ops.size(), list.c_str());
+    std::printf("[itf1788] skipped, operation not in the kernel: %ld cases of %zu operations (%s )\n", skipped_other_op,
+                other_ops.size(), list.c_str());
   }
   EXPECT_EQ(files, 4);
   EXPECT_GE(total.cases, 2617);  // decorated cases included (their bare intervals)
   EXPECT_EQ(total.fails, 0);
   // Every operation the kernel claims must have been exercised.
-  for (const char* op : {"add", "sub", "mul", "div", "sqr", "sqrt", "pown", "exp", "log", "sin", "cos", "tan", "asin",
-                         "acos", "atan", "atan2", "abs", "min", "max", "neg", "recip", "mulRev", "mulRevTen",
-                         "mulRevToPair", "sqrRev", "sqrRevBin", "pownRev", "pownRevBin", "sinRev", "sinRevBin",
-                         "cosRev", "cosRevBin", "tanRev", "tanRevBin", "absRev", "absRevBin", "div_to_pair"})
+  for (const char* op :
+       {"add",    "sub",       "mul",     "div",        "sqr",        "sqrt",      "pown",      "exp",
+        "log",    "sin",       "cos",     "tan",        "asin",       "acos",      "atan",      "atan2",
+        "abs",    "min",       "max",     "neg",        "recip",      "mulRev",    "mulRevTen", "mulRevToPair",
+        "sqrRev", "sqrRevBin", "pownRev", "pownRevBin", "sinRev",     "sinRevBin", "cosRev",    "cosRevBin",
+        "tanRev", "tanRevBin", "absRev",  "absRevBin",  "div_to_pair"})
     EXPECT_GT(per_op[op].cases, 0) << op;
 }
 
@@ -333,7 +337,8 @@ TEST(Itf1788, ParserReadsLiteralsOutward) {
   EXPECT_FALSE(cs[2].skip);  // decorated: checked on the bare interval
   EXPECT_TRUE(cs[2].decorated);
   EXPECT_EQ(cs[2].args[0].x, Interval(1.0, 2.0));
-  const auto nai = boundloc::itl::parse("testcase t { add [nai] [1.0,2.0]_trv = [nai]; neg [empty]_ill = [empty]_ill; }", err);
+  const auto nai =
+      boundloc::itl::parse("testcase t { add [nai] [1.0,2.0]_trv = [nai]; neg [empty]_ill = [empty]_ill; }", err);
   ASSERT_TRUE(err.empty());
   ASSERT_EQ(nai.size(), 2u);
   EXPECT_TRUE(nai[0].skip);

@@ -29,7 +29,7 @@ namespace {
 using namespace boundloc;
 
 template <class T>
-constexpr bool kPlainValue = std::is_trivially_destructible_v<T> && std::is_trivially_copyable_v<T>;
+constexpr bool kPlainValue = std::is_trivially_destructible_v<T>&& std::is_trivially_copyable_v<T>;
 
 static_assert(kPlainValue<Interval> && kPlainValue<PoseBox> && kPlainValue<Problem> && kPlainValue<Result>,
               "epoch values must not own memory");
@@ -41,11 +41,13 @@ static_assert(noexcept(std::declval<Problem&>().validate()));
 static_assert(noexcept(std::declval<Problem&>().add_landmark(0, Box3{})));
 static_assert(noexcept(std::declval<Problem&>().add_robot(0, PoseBox{})));
 static_assert(noexcept(std::declval<Problem&>().add_inter_range(0, 1, Interval(1.0))));
-static_assert(noexcept(std::declval<Solver&>().start(std::declval<Problem&>(), std::declval<WorkspaceView>(), nullptr)));
+static_assert(noexcept(std::declval<Solver&>().start(std::declval<Problem&>(), std::declval<WorkspaceView>(),
+                                                     nullptr)));
 static_assert(noexcept(std::declval<Solver&>().step(1)));
 static_assert(noexcept(std::declval<Solver&>().current_enclosure(std::declval<Result&>())));
 static_assert(noexcept(std::declval<Solver&>().finish(std::declval<Result&>())));
-static_assert(noexcept(std::declval<Solver&>().solve(std::declval<Problem&>(), std::declval<WorkspaceView>(), nullptr, std::declval<Result&>())));
+static_assert(noexcept(std::declval<Solver&>().solve(std::declval<Problem&>(), std::declval<WorkspaceView>(), nullptr,
+                                                     std::declval<Result&>())));
 static_assert(noexcept(to_string(SolveStatus::Complete)) && noexcept(to_string(ProblemError::Ok)));
 static_assert(std::is_trivially_destructible_v<Tracker> && !std::is_copy_constructible_v<Tracker>,
               "the tracker is fixed storage and is not copied while it points at its epoch");

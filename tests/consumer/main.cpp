@@ -27,22 +27,16 @@ using boundloc::PoseBox;
 
 // Storage for the flight path: fixed size, allocated once (static), never on the stack.
 constexpr std::size_t kRobots = 2;
-boundloc::Problem g_problem;                        // one epoch's measurements
-boundloc::SolverWorkspace<kRobots> g_workspace;     // boxes of the search, per robot
-boundloc::Result g_result;                          // the answer, per robot
+boundloc::Problem g_problem;                     // one epoch's measurements
+boundloc::SolverWorkspace<kRobots> g_workspace;  // boxes of the search, per robot
+boundloc::Result g_result;                       // the answer, per robot
 
 // Stand-in for the drivers: the true poses the sensors see (x, y, z m; roll, pitch, yaw rad in W).
-constexpr std::array<Pose, kRobots> kTruth{{{1.0, 2.0, 1.5, 0.02, -0.01, 0.3},
-                                            {3.0, 1.0, 1.2, 0.0, 0.01, -0.4}}};
-constexpr std::array<std::array<double, 3>, 5> kLandmarksW{{{7.0, 3.0, 2.0},
-                                                            {7.5, 0.5, 1.0},
-                                                            {8.0, 2.0, 0.5},
-                                                            {6.5, 4.5, 1.8},
-                                                            {7.2, -1.0, 1.4}}};
+constexpr std::array<Pose, kRobots> kTruth{{{1.0, 2.0, 1.5, 0.02, -0.01, 0.3}, {3.0, 1.0, 1.2, 0.0, 0.01, -0.4}}};
+constexpr std::array<std::array<double, 3>, 5> kLandmarksW{
+    {{7.0, 3.0, 2.0}, {7.5, 0.5, 1.0}, {8.0, 2.0, 0.5}, {6.5, 4.5, 1.8}, {7.2, -1.0, 1.4}}};
 
-Interval around(double value, double half_width) noexcept {
-  return Interval(value - half_width, value + half_width);
-}
+Interval around(double value, double half_width) noexcept { return Interval(value - half_width, value + half_width); }
 
 double distance(const Pose& a, const std::array<double, 3>& b) noexcept {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
@@ -52,7 +46,7 @@ double distance(const Pose& a, const std::array<double, 3>& b) noexcept {
 /// One epoch as the epoch assembler hands it over: every measurement is an interval
 /// that holds the true value (the sensor's error bound, widened by rounding).
 bool fill_epoch(boundloc::Problem& p) noexcept {
-  p = boundloc::Problem{};  // camera defaults: 640 x 480, f = 550 px, forward-looking
+  p = boundloc::Problem{};                                // camera defaults: 640 x 480, f = 550 px, forward-looking
   for (std::size_t k = 0; k < kLandmarksW.size(); ++k) {  // surveyed to +-1 cm
     const auto& l = kLandmarksW[k];
     const boundloc::Box3 box(std::array<Interval, 3>{around(l[0], 0.01), around(l[1], 0.01), around(l[2], 0.01)});
@@ -63,10 +57,10 @@ bool fill_epoch(boundloc::Problem& p) noexcept {
     PoseBox prior;  // x, y: the 10 m x 10 m flight area; yaw: unknown; z, roll, pitch: sensors
     prior[boundloc::pose::kX] = Interval(-5.0, 5.0);
     prior[boundloc::pose::kY] = Interval(-5.0, 5.0);
-    prior[boundloc::pose::kZ] = around(t[2], 0.05);       // altimeter, +-5 cm
-    prior[boundloc::pose::kRoll] = around(t[3], 0.01);    // IMU, +-0.01 rad
+    prior[boundloc::pose::kZ] = around(t[2], 0.05);     // altimeter, +-5 cm
+    prior[boundloc::pose::kRoll] = around(t[3], 0.01);  // IMU, +-0.01 rad
     prior[boundloc::pose::kPitch] = around(t[4], 0.01);
-    prior[boundloc::pose::kYaw] = Interval(-3.2, 3.2);    // heading not measured
+    prior[boundloc::pose::kYaw] = Interval(-3.2, 3.2);  // heading not measured
     const std::int32_t idx = p.add_robot(static_cast<std::int32_t>(r + 1), prior);
     if (idx < 0) return false;
     boundloc::RobotInput& in = p.robots[static_cast<std::size_t>(idx)];
@@ -111,8 +105,8 @@ int main() {
   const boundloc::SolveStatus status = solver.solve(g_problem, g_workspace.view(), &clock, g_result);
   const std::uint64_t allocs = consumer::allocation_count() - allocs_before;
 
-  std::printf("epoch: status %s, %llu boxes, %llu us, %llu heap allocations in solve()\n",
-              boundloc::to_string(status), static_cast<unsigned long long>(g_result.stats.boxes_processed),
+  std::printf("epoch: status %s, %llu boxes, %llu us, %llu heap allocations in solve()\n", boundloc::to_string(status),
+              static_cast<unsigned long long>(g_result.stats.boxes_processed),
               static_cast<unsigned long long>(g_result.stats.solve_us), static_cast<unsigned long long>(allocs));
   if (status == boundloc::SolveStatus::InvalidProblem) {
     char why[96];
@@ -150,7 +144,8 @@ int main() {
     const boundloc::RobotResult& rr = g_result.robots[r];
     std::printf("  robot %d: x [%+.4f, %+.4f] y [%+.4f, %+.4f] yaw [%+.4f, %+.4f]\n", rr.id,
                 rr.hull[boundloc::pose::kX].lb(), rr.hull[boundloc::pose::kX].ub(), rr.hull[boundloc::pose::kY].lb(),
-                rr.hull[boundloc::pose::kY].ub(), rr.hull[boundloc::pose::kYaw].lb(), rr.hull[boundloc::pose::kYaw].ub());
+                rr.hull[boundloc::pose::kY].ub(), rr.hull[boundloc::pose::kYaw].lb(),
+                rr.hull[boundloc::pose::kYaw].ub());
     if (full == boundloc::SolveStatus::InvalidProblem || full == boundloc::SolveStatus::Infeasible ||
         !rr.hull.contains(kTruth[r])) {
       std::printf("epoch: FAILED robot %d without deadline: the domain does not hold the true pose\n", rr.id);

@@ -38,9 +38,8 @@ struct Decimal {
 };
 
 constexpr Decimal kDecimals[] = {
-    {"0.1", 1, 1},          {"0.2", 2, 1},       {"0.3", 3, 1},         {"1.7", 17, 1},
-    {"-3.3", -33, 1},       {"123.456", 123456, 3}, {"0.001", 1, 3},    {"2.5", 25, 1},
-    {"-0.7", -7, 1},        {"9.99", 999, 2},    {"0.123456", 123456, 6}, {"-42.42", -4242, 2},
+    {"0.1", 1, 1},   {"0.2", 2, 1},  {"0.3", 3, 1},   {"1.7", 17, 1},   {"-3.3", -33, 1},        {"123.456", 123456, 3},
+    {"0.001", 1, 3}, {"2.5", 25, 1}, {"-0.7", -7, 1}, {"9.99", 999, 2}, {"0.123456", 123456, 6}, {"-42.42", -4242, 2},
 };
 
 i128 pow10(int k) noexcept {
@@ -127,7 +126,7 @@ void check_decimals() noexcept {
 double next_double(std::uint64_t& state) noexcept {
   state = state * 6364136223846793005ull + 1442695040888963407ull;
   const double m = static_cast<double>(state >> 11) * 0x1p-53;  // [0, 1)
-  const int e = static_cast<int>((state >> 3) % 41u) - 20;     // 2^-20 .. 2^20
+  const int e = static_cast<int>((state >> 3) % 41u) - 20;      // 2^-20 .. 2^20
   return ((state & 1u) ? -1.0 : 1.0) * std::ldexp(0.5 + 0.5 * m, e);
 }
 
@@ -168,8 +167,8 @@ void check_error_free() noexcept {
 }
 
 void check_elementary() noexcept {
-  const char* inputs[] = {"0.1", "0.5", "1", "1.5707963267948966", "3.14159", "-2.7", "10.25",
-                          "100.1", "-1000.5", "0.001", "6.283185307179586", "25"};
+  const char* inputs[] = {"0.1",   "0.5",     "1",     "1.5707963267948966", "3.14159", "-2.7", "10.25",
+                          "100.1", "-1000.5", "0.001", "6.283185307179586",  "25"};
   for (const char* text : inputs) {
     const double x = std::strtod(text, nullptr);
     const auto xl = static_cast<long double>(x);
@@ -190,8 +189,8 @@ void check_elementary() noexcept {
     const Interval xd = from_text(text), sd = sin(xd);
     const long double r_lo = std::sin(static_cast<long double>(xd.lb()));
     const long double r_hi = std::sin(static_cast<long double>(xd.ub()));
-    expect(sd.lb() <= r_lo && r_lo <= sd.ub() && sd.lb() <= r_hi && r_hi <= sd.ub(),
-           "sin of a decimal enclosure", x, sd.diam());
+    expect(sd.lb() <= r_lo && r_lo <= sd.ub() && sd.lb() <= r_hi && r_hi <= sd.ub(), "sin of a decimal enclosure", x,
+           sd.diam());
   }
   const Interval sp = sin(boundloc::kPi), cp = cos(boundloc::kPi), s2 = sin(Interval(0.0, 7.0));
   expect(sp.contains(0.0), "sin(pi) contains 0", sp.lb(), sp.ub());

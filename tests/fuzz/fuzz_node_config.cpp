@@ -16,6 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (std::size_t i = 0; i < 6; ++i) FUZZ_CHECK(c.prior[2 * i] <= c.prior[2 * i + 1]);
   for (const auto& b : c.base_position_box) FUZZ_CHECK(!b.is_empty());
-  FUZZ_CHECK(c.base_bound_m >= 0 && c.sensors.range_bound_m >= 0 && c.sensors.attitude_bound_rad >= 0 && c.pixel_bound_px > 0);
+  FUZZ_CHECK(c.base_bound_m >= 0 && c.sensors.range_bound_m >= 0 && c.sensors.attitude_bound_rad >= 0 &&
+             c.pixel_bound_px > 0);
   return 0;
 }

@@ -21,7 +21,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     for (const boundloc::MotionBounds& m : seq.motion)
       FUZZ_CHECK(std::isfinite(m.max_speed_mps) && m.max_speed_mps >= 0.0 && std::isfinite(m.max_yaw_rate_rps) &&
-                 m.max_yaw_rate_rps >= 0.0 && std::isfinite(m.max_vertical_speed_mps) && m.max_vertical_speed_mps >= 0.0);
+                 m.max_yaw_rate_rps >= 0.0 && std::isfinite(m.max_vertical_speed_mps) &&
+                 m.max_vertical_speed_mps >= 0.0);
     return 0;
   }
   const std::string m = err.text();

@@ -31,7 +31,7 @@
 namespace boundloc {
 namespace {
 
-constexpr double kVz = 0.5, kV = 1.0, kW = 0.5;          // rate bounds: m/s, m/s, rad/s
+constexpr double kVz = 0.5, kV = 1.0, kW = 0.5;             // rate bounds: m/s, m/s, rad/s
 constexpr double kAttB = 0.01, kAltB = 0.02, kRngB = 0.03;  // error bounds
 constexpr std::array<double, 3> kBase{0.0, 0.0, 0.2};
 
@@ -202,10 +202,11 @@ Run run(double offset_s, double drift, double seconds) {
       EXPECT_EQ(port_a.write(std::span<const std::uint8_t>(buf, n), w, 50), hal::IoStatus::Ok);
     }
   }
-  std::printf("offset %+.1f s, drift %+.0f ppm: %d epochs, robot 2 used in %d (from epoch %d), truth outside in %d; "
-              "robot 1: clock transfers %u, samples without a clock offset %u\n",
-              offset_s, drift * 1e6, out.epochs, out.used, out.first_used, out.misses, a.counters().clock_transfers,
-              a.counters().clock_unknown);
+  std::printf(
+      "offset %+.1f s, drift %+.0f ppm: %d epochs, robot 2 used in %d (from epoch %d), truth outside in %d; "
+      "robot 1: clock transfers %u, samples without a clock offset %u\n",
+      offset_s, drift * 1e6, out.epochs, out.used, out.first_used, out.misses, a.counters().clock_transfers,
+      a.counters().clock_unknown);
   EXPECT_EQ(dec_a.old_versions() + dec_b.old_versions(), 0u);
   EXPECT_GT(a.counters().clock_transfers, 0u);
   // Robot 2's first message (at 0.05 s) normally comes before it heard robot 1: no offset, not used.

@@ -107,7 +107,8 @@ std::vector<std::uint8_t> truth_json(double pitch, double yaw) {
 
 TEST(RecordingRules, Rule1LogTimeGoingBackWithinASerialChannelIsRefused) {
   // GIVEN one ATTITUDE frame written in two reads, the second logged before the first
-  const std::vector<std::uint8_t> f = mav(codec::mavmsg::kAttitude, codec::MavAttitude{10, 0.01f, 0.02f, 0.3f, 0, 0, 0}, 0);
+  const std::vector<std::uint8_t> f =
+      mav(codec::mavmsg::kAttitude, codec::MavAttitude{10, 0.01f, 0.02f, 0.3f, 0, 0, 0}, 0);
   const std::vector<std::uint8_t> a(f.begin(), f.begin() + 10), b(f.begin() + 10, f.end());
   const fs::path bad = write("rule1.mcap", {{1, 2'000'000, a}, {1, 1'000'000, b}}, {});
   // WHEN it is replayed THEN it is refused, naming the channel and the message

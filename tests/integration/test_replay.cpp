@@ -147,10 +147,10 @@ TEST(ReplayIntegration, SyntheticFlightThroughPtys) {
 
 TEST(ReplayIntegration, CapturedLinkTrackFrameAndGarbageThroughAPty) {
   // GIVEN the real captured NodeFrame3 repeated, with garbage reads in between
-  const std::vector<std::uint8_t> real = {
-      0x55, 0x05, 0x32, 0x00, 0x02, 0x01, 0xF8, 0x11, 0x07, 0x00, 0x6F, 0xD0, 0x6E, 0x00, 0x00, 0x00, 0x01,
-      0x02, 0x5A, 0x13, 0x04, 0x01, 0x00, 0x22, 0x0B, 0x00, 0xB5, 0x9F, 0x01, 0x01, 0xA3, 0x17, 0x00, 0xB6,
-      0xA0, 0x01, 0x02, 0x88, 0x1C, 0x00, 0xAA, 0x9F, 0x01, 0x03, 0xE6, 0x14, 0x00, 0xB8, 0xA0, 0x9A};
+  const std::vector<std::uint8_t> real = {0x55, 0x05, 0x32, 0x00, 0x02, 0x01, 0xF8, 0x11, 0x07, 0x00, 0x6F, 0xD0, 0x6E,
+                                          0x00, 0x00, 0x00, 0x01, 0x02, 0x5A, 0x13, 0x04, 0x01, 0x00, 0x22, 0x0B, 0x00,
+                                          0xB5, 0x9F, 0x01, 0x01, 0xA3, 0x17, 0x00, 0xB6, 0xA0, 0x01, 0x02, 0x88, 0x1C,
+                                          0x00, 0xAA, 0x9F, 0x01, 0x03, 0xE6, 0x14, 0x00, 0xB8, 0xA0, 0x9A};
   const std::string p = tmp("real.mcap");
   {
     mcap::Writer w;
@@ -226,8 +226,8 @@ std::vector<std::pair<std::uint64_t, std::optional<std::array<double, 6>>>> read
 /// Writes a recording of truth messages only, at t0 + k * step (k < n), and replays it
 /// into problem files; returns what the files say.
 std::vector<std::pair<std::uint64_t, std::optional<std::array<double, 6>>>> replay_truth(const std::string& tag,
-                                                                                          std::uint64_t t0,
-                                                                                          std::uint64_t step, int n) {
+                                                                                         std::uint64_t t0,
+                                                                                         std::uint64_t step, int n) {
   const std::string p = tmp(tag + ".mcap"), dir = tmp(tag + "-problems");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -239,8 +239,9 @@ std::vector<std::pair<std::uint64_t, std::optional<std::array<double, 6>>>> repl
     for (int k = 0; k < n; ++k) {
       const std::uint64_t t = t0 + step * static_cast<std::uint64_t>(k);
       const auto q = moving_truth(static_cast<double>(t - t0) * 1e-6);
-      const nlohmann::json tj = {{"robots", {{{"id", 1}, {"x", q[0]}, {"y", q[1]}, {"z", q[2]}, {"roll", q[3]},
-                                               {"pitch", q[4]}, {"yaw", q[5]}}}}};
+      const nlohmann::json tj = {
+          {"robots",
+           {{{"id", 1}, {"x", q[0]}, {"y", q[1]}, {"z", q[2]}, {"roll", q[3]}, {"pitch", q[4]}, {"yaw", q[5]}}}}};
       const std::string s = tj.dump();
       w.write_message(ch, t * 1000u, reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
     }
@@ -357,7 +358,8 @@ std::string load_error(const std::string& tag, const mcap::StringMap& md) {
 }
 
 TEST(ReplayIntegration, BadRecordingConfigurationIsReported) {
-  EXPECT_NE(load_error("badproto", {{"protocol", "nmea"}, {"baud", "9600"}}).find("unknown protocol"), std::string::npos);
+  EXPECT_NE(load_error("badproto", {{"protocol", "nmea"}, {"baud", "9600"}}).find("unknown protocol"),
+            std::string::npos);
   const std::string e = load_error("badnode", {{"protocol", "dwm1001"}, {"self_node", "tag7"}});
   EXPECT_NE(e.find("self_node 'tag7'"), std::string::npos) << e;
 }

@@ -35,29 +35,39 @@ json fields(std::uint32_t msgid, const MavFrame& f) {
   switch (msgid) {
     case mavmsg::kHeartbeat: {
       const auto m = unpack_heartbeat(f);
-      j = {{"customMode", m.custom_mode}, {"type", m.type}, {"autopilot", m.autopilot}, {"baseMode", m.base_mode},
+      j = {{"customMode", m.custom_mode},     {"type", m.type},
+           {"autopilot", m.autopilot},        {"baseMode", m.base_mode},
            {"systemStatus", m.system_status}, {"mavlinkVersion", m.mavlink_version}};
       break;
     }
     case mavmsg::kAttitude: {
       const auto m = unpack_attitude(f);
-      j = {{"timeBootMs", m.time_boot_ms}, {"roll", fl(m.roll)}, {"pitch", fl(m.pitch)}, {"yaw", fl(m.yaw)},
-           {"rollspeed", fl(m.rollspeed)}, {"pitchspeed", fl(m.pitchspeed)}, {"yawspeed", fl(m.yawspeed)}};
+      j = {{"timeBootMs", m.time_boot_ms}, {"roll", fl(m.roll)},
+           {"pitch", fl(m.pitch)},         {"yaw", fl(m.yaw)},
+           {"rollspeed", fl(m.rollspeed)}, {"pitchspeed", fl(m.pitchspeed)},
+           {"yawspeed", fl(m.yawspeed)}};
       break;
     }
     case mavmsg::kDistanceSensor: {
       const auto m = unpack_distance_sensor(f);
-      j = {{"timeBootMs", m.time_boot_ms}, {"minDistance", m.min_distance}, {"maxDistance", m.max_distance},
-           {"currentDistance", m.current_distance}, {"type", m.type}, {"id", m.id}, {"orientation", m.orientation},
-           {"covariance", m.covariance}, {"horizontalFov", fl(m.horizontal_fov)}, {"verticalFov", fl(m.vertical_fov)},
+      j = {{"timeBootMs", m.time_boot_ms},
+           {"minDistance", m.min_distance},
+           {"maxDistance", m.max_distance},
+           {"currentDistance", m.current_distance},
+           {"type", m.type},
+           {"id", m.id},
+           {"orientation", m.orientation},
+           {"covariance", m.covariance},
+           {"horizontalFov", fl(m.horizontal_fov)},
+           {"verticalFov", fl(m.vertical_fov)},
            {"quaternion", {fl(m.quaternion[0]), fl(m.quaternion[1]), fl(m.quaternion[2]), fl(m.quaternion[3])}},
            {"signalQuality", m.signal_quality}};
       break;
     }
     case mavmsg::kAltitude: {
       const auto m = unpack_altitude(f);
-      j = {{"timeUsec", std::to_string(m.time_usec)}, {"altitudeMonotonic", fl(m.altitude_monotonic)},
-           {"altitudeAmsl", fl(m.altitude_amsl)}, {"altitudeLocal", fl(m.altitude_local)},
+      j = {{"timeUsec", std::to_string(m.time_usec)},     {"altitudeMonotonic", fl(m.altitude_monotonic)},
+           {"altitudeAmsl", fl(m.altitude_amsl)},         {"altitudeLocal", fl(m.altitude_local)},
            {"altitudeRelative", fl(m.altitude_relative)}, {"altitudeTerrain", fl(m.altitude_terrain)},
            {"bottomClearance", fl(m.bottom_clearance)}};
       break;
@@ -66,8 +76,15 @@ json fields(std::uint32_t msgid, const MavFrame& f) {
       const auto m = unpack_vision_position_estimate(f);
       json cov = json::array();
       for (float c : m.covariance) cov.push_back(fl(c));
-      j = {{"usec", std::to_string(m.usec)}, {"x", fl(m.x)}, {"y", fl(m.y)}, {"z", fl(m.z)}, {"roll", fl(m.roll)},
-           {"pitch", fl(m.pitch)}, {"yaw", fl(m.yaw)}, {"covariance", cov}, {"resetCounter", m.reset_counter}};
+      j = {{"usec", std::to_string(m.usec)},
+           {"x", fl(m.x)},
+           {"y", fl(m.y)},
+           {"z", fl(m.z)},
+           {"roll", fl(m.roll)},
+           {"pitch", fl(m.pitch)},
+           {"yaw", fl(m.yaw)},
+           {"covariance", cov},
+           {"resetCounter", m.reset_counter}};
       break;
     }
     default: break;
@@ -76,8 +93,8 @@ json fields(std::uint32_t msgid, const MavFrame& f) {
 }
 
 json describe(const MavFrame& f) {
-  return {{"msgid", f.msgid}, {"version", f.version}, {"signed", f.is_signed}, {"seq", f.seq}, {"sysid", f.sysid},
-          {"compid", f.compid}, {"fields", fields(f.msgid, f)}};
+  return {{"msgid", f.msgid}, {"version", f.version}, {"signed", f.is_signed},       {"seq", f.seq},
+          {"sysid", f.sysid}, {"compid", f.compid},   {"fields", fields(f.msgid, f)}};
 }
 
 struct Sink : MavlinkSink {
@@ -102,7 +119,7 @@ int encode(const std::string& bin, const std::string& js, unsigned seed) {
   sg.link_id = 3;
   auto emit = [&](std::uint32_t id, std::size_t n, int kind) {
     const MavHeader h{seq++, 1, 197};
-    std::size_t len = kind == 1 ? encode_mav_v1(id, std::span(p).first(n), h, out)
+    std::size_t len = kind == 1   ? encode_mav_v1(id, std::span(p).first(n), h, out)
                       : kind == 2 ? encode_mav_v2_signed(id, std::span(p).first(n), h, sg, out)
                                   : encode_mav_v2(id, std::span(p).first(n), h, out);
     MavlinkConfig cfg;
@@ -113,9 +130,11 @@ int encode(const std::string& bin, const std::string& js, unsigned seed) {
     bytes.insert(bytes.end(), out, out + len);
   };
   for (int i = 0; i < 40; ++i) {
-    emit(mavmsg::kHeartbeat, pack(MavHeartbeat{static_cast<std::uint32_t>(rng()), 18, 8, static_cast<std::uint8_t>(rng()), 4, 3}, p),
+    emit(mavmsg::kHeartbeat,
+         pack(MavHeartbeat{static_cast<std::uint32_t>(rng()), 18, 8, static_cast<std::uint8_t>(rng()), 4, 3}, p),
          i % 5 == 0 ? 2 : 0);
-    emit(mavmsg::kAttitude, pack(MavAttitude{static_cast<std::uint32_t>(rng()), u(rng), u(rng), u(rng), i % 2 ? 0.0f : u(rng), 0, 0}, p),
+    emit(mavmsg::kAttitude,
+         pack(MavAttitude{static_cast<std::uint32_t>(rng()), u(rng), u(rng), u(rng), i % 2 ? 0.0f : u(rng), 0, 0}, p),
          i % 4 == 0 ? 1 : 0);
     MavDistanceSensor ds;
     ds.time_boot_ms = static_cast<std::uint32_t>(rng());
@@ -128,15 +147,20 @@ int encode(const std::string& bin, const std::string& js, unsigned seed) {
     ds.quaternion = {1, 0, 0, 0};
     ds.signal_quality = static_cast<std::uint8_t>(i % 3 ? 0 : 90);
     emit(mavmsg::kDistanceSensor, pack(ds, p), 0);
-    emit(mavmsg::kAltitude, pack(MavAltitude{static_cast<std::uint64_t>(rng()) * 1000u, u(rng), u(rng), u(rng), u(rng), -1001.0f, u(rng)}, p), 0);
+    emit(mavmsg::kAltitude,
+         pack(MavAltitude{static_cast<std::uint64_t>(rng()) * 1000u, u(rng), u(rng), u(rng), u(rng), -1001.0f, u(rng)},
+              p),
+         0);
     const double c = u(rng);
-    const std::array<Interval, 6> hull = {Interval(c, c + 0.3), Interval(-c, -c + 0.1), Interval(1.4, 1.6),
-                                          Interval(-0.02, 0.02), Interval(-0.01, 0.03), Interval(0.5, 0.9)};
-    auto v = vision_position_from_domain(hull, 1'000'000u + static_cast<std::uint64_t>(i), static_cast<std::uint8_t>(i));
+    const std::array<Interval, 6> hull = {Interval(c, c + 0.3),  Interval(-c, -c + 0.1), Interval(1.4, 1.6),
+                                          Interval(-0.02, 0.02), Interval(-0.01, 0.03),  Interval(0.5, 0.9)};
+    auto v =
+        vision_position_from_domain(hull, 1'000'000u + static_cast<std::uint64_t>(i), static_cast<std::uint8_t>(i));
     if (i % 7 == 0) v.covariance[0] = std::nanf("");
     emit(mavmsg::kVisionPositionEstimate, pack(v, p), 0);
   }
-  std::ofstream(bin, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(bin, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   std::ofstream(js) << exp.dump(1) << "\n";
   return 0;
 }
@@ -152,8 +176,11 @@ int decode(const std::string& bin, const std::string& js) {
   for (std::size_t i = 0; i < b.size(); i += 17)  // arbitrary chunking
     d.feed(std::span<const std::uint8_t>(b.data() + i, std::min<std::size_t>(17, b.size() - i)), 0, s);
   json out = {{"frames", s.out},
-              {"counters", {{"frames_ok", d.counters().frames_ok}, {"bad_checksum", d.counters().bad_checksum},
-                            {"bad_signature", d.bad_signature()}, {"bytes_skipped", d.counters().bytes_skipped}}}};
+              {"counters",
+               {{"frames_ok", d.counters().frames_ok},
+                {"bad_checksum", d.counters().bad_checksum},
+                {"bad_signature", d.bad_signature()},
+                {"bytes_skipped", d.counters().bytes_skipped}}}};
   std::ofstream(js) << out.dump(1) << "\n";
   return 0;
 }
@@ -161,7 +188,8 @@ int decode(const std::string& bin, const std::string& js) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 4 && std::string(argv[1]) == "encode") return encode(argv[2], argv[3], argc > 4 ? static_cast<unsigned>(std::atoi(argv[4])) : 1);
+  if (argc >= 4 && std::string(argv[1]) == "encode")
+    return encode(argv[2], argv[3], argc > 4 ? static_cast<unsigned>(std::atoi(argv[4])) : 1);
   if (argc == 4 && std::string(argv[1]) == "decode") return decode(argv[2], argv[3]);
   std::fprintf(stderr, "usage: mavlink_interop_tool encode OUT.bin OUT.json [SEED] | decode IN.bin OUT.json\n");
   return 2;

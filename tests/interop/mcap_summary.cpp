@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
   nlohmann::json j;
   j["channels"] = nlohmann::json::object();
   for (const auto& [id, ch] : r.channels()) j["channels"][ch.topic] = 0;
-  for (const auto& m : r.messages()) j["channels"][r.channels().at(m.channel_id).topic] = j["channels"][r.channels().at(m.channel_id).topic].get<int>() + 1;
+  for (const auto& m : r.messages())
+    j["channels"][r.channels().at(m.channel_id).topic] =
+        j["channels"][r.channels().at(m.channel_id).topic].get<int>() + 1;
   j["metadata"] = nlohmann::json::array();
   for (const auto& md : r.metadata()) j["metadata"].push_back(md.name);
   std::printf("%s\n", j.dump().c_str());

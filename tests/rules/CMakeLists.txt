@@ -18,3 +18,7 @@ add_test(NAME CMakeFolders.CatchesOmissions
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/test_check_cmake_folders.py
           ${CMAKE_CURRENT_SOURCE_DIR}/check_cmake_folders.py)
 set_tests_properties(CMakeFolders.Tree CMakeFolders.CatchesOmissions PROPERTIES LABELS "host-only")
+# The C++ layout is .clang-format's (bash toolchain/format.sh rewrites the files).
+find_program(BOUNDLOC_CLANG_FORMAT NAMES clang-format-14 clang-format)
+add_test(NAME Format.Tree COMMAND bash ${PROJECT_SOURCE_DIR}/toolchain/format.sh --check)
+set_tests_properties(Format.Tree PROPERTIES LABELS "host-only")

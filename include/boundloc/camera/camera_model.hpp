@@ -44,16 +44,15 @@
 namespace boundloc::camera {
 
 /// Why a camera model was refused.
-enum class CameraError : std::uint8_t {
-  Ok, BadIntrinsics, BadDistortion, BadSize, NotInjective
-};
+enum class CameraError : std::uint8_t { Ok, BadIntrinsics, BadDistortion, BadSize, NotInjective };
 /// Short English text of a CameraError.
 [[nodiscard]] std::string_view camera_error_text(CameraError e) noexcept;
 
 /// Intrinsics and plumb-bob distortion (k1, k2, p1, p2, k3: OpenCV's order).
 struct CameraModel {
-  double fx = 0 /**< focal length along x (columns), pixels */, fy = 0 /**< focal length along y (rows), pixels */, cx = 0 /**< principal point column, pixels */, cy = 0;  ///< principal point row, pixels
-  std::array<double, 5> dist{};  ///< k1, k2, p1, p2, k3
+  double fx = 0 /**< focal length along x (columns), pixels */, fy = 0 /**< focal length along y (rows), pixels */,
+         cx = 0 /**< principal point column, pixels */, cy = 0;     ///< principal point row, pixels
+  std::array<double, 5> dist{};                                     ///< k1, k2, p1, p2, k3
   std::uint32_t width = 0 /**< image width, pixels */, height = 0;  ///< image height, pixels
   /// Half-width, in normalised undistorted coordinates, of the square on which
   /// D is proved injective; set by check_injective(), 0 before.

@@ -51,17 +51,25 @@ enum class TagFamily : std::uint8_t { Tag36h11, Tag25h9, Tag16h5, TagStandard41h
 
 /// One surveyed tag.
 struct TagSurvey {
-  std::uint32_t id = 0;                         ///< tag id within the map's family
-  double size_m = 0.0;                          ///< side of the black square
-  std::array<double, 3> p_w{};                  ///< centre in W
+  std::uint32_t id = 0;                            ///< tag id within the map's family
+  double size_m = 0.0;                             ///< side of the black square
+  std::array<double, 3> p_w{};                     ///< centre in W
   std::array<std::array<double, 3>, 3> R_w_tag{};  ///< rotation tag frame T -> W, row-major
-  double pos_bound_m = 0.0;                     ///< per-axis half-width of the centre's box
-  double rot_bound_rad = 0.0;                   ///< bound on the orientation error angle
+  double pos_bound_m = 0.0;                        ///< per-axis half-width of the centre's box
+  double rot_bound_rad = 0.0;                      ///< bound on the orientation error angle
 };
 
 /// Why a map file or record was refused.
 enum class MapError : std::uint8_t {
-  Ok, BadHeader, BadFamily, BadRecord, BadNumber, BadValue, UnknownTagId, DuplicateTagId, CapacityFull
+  Ok,
+  BadHeader,
+  BadFamily,
+  BadRecord,
+  BadNumber,
+  BadValue,
+  UnknownTagId,
+  DuplicateTagId,
+  CapacityFull
 };
 /// Short English text of a MapError.
 [[nodiscard]] std::string_view map_error_text(MapError e) noexcept;
@@ -97,8 +105,7 @@ class LandmarkMap {
 
 /// Builds the tag frame rotation from the facing and up directions (see file
 /// format); false if either is zero, not finite, or they are parallel.
-[[nodiscard]] bool rotation_from_facing_up(const std::array<double, 3>& facing,
-                                           const std::array<double, 3>& up,
+[[nodiscard]] bool rotation_from_facing_up(const std::array<double, 3>& facing, const std::array<double, 3>& up,
                                            std::array<std::array<double, 3>, 3>& R_w_tag) noexcept;
 
 /// Parses a `boundloc-landmarks 1` text into `out` (cleared first). On error

@@ -26,7 +26,7 @@ namespace boundloc::camera {
 /// (pixel centres at integers: the AprilTag library's p[i] minus 0.5 when
 /// quad_decimate <= 1), in the library's corner order.
 struct TagCorners {
-  std::uint32_t tag_id = 0;  ///< decoded tag id
+  std::uint32_t tag_id = 0;                           ///< decoded tag id
   std::array<std::array<double, 2>, 4> corners_px{};  ///< four corners (u column, v row), distorted pixels
 };
 

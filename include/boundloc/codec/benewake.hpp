@@ -39,7 +39,7 @@ struct BenewakeConfig {
 struct BenewakeFrame {
   std::uint16_t distance_cm = 0;  ///< measured distance, centimetres
   std::uint16_t strength = 0;     ///< signal strength, device units
-  std::uint16_t extra = 0;  ///< temperature raw (Plus) or mode byte (TFmini)
+  std::uint16_t extra = 0;        ///< temperature raw (Plus) or mode byte (TFmini)
 };
 
 /// Byte-fed decoder; emits an AltitudeSample of kind RangeDown (raw distance) per valid reading.

@@ -23,8 +23,8 @@ inline constexpr std::uint16_t kCrc16Init = 0xFFFF;
 [[nodiscard]] constexpr std::uint16_t crc16_accumulate(std::uint8_t b, std::uint16_t crc) noexcept {
   std::uint8_t t = static_cast<std::uint8_t>(b ^ static_cast<std::uint8_t>(crc & 0xFFu));
   t = static_cast<std::uint8_t>(t ^ static_cast<std::uint8_t>(t << 4));
-  return static_cast<std::uint16_t>((crc >> 8) ^ (static_cast<unsigned>(t) << 8) ^
-                                    (static_cast<unsigned>(t) << 3) ^ (static_cast<unsigned>(t) >> 4));
+  return static_cast<std::uint16_t>((crc >> 8) ^ (static_cast<unsigned>(t) << 8) ^ (static_cast<unsigned>(t) << 3) ^
+                                    (static_cast<unsigned>(t) >> 4));
 }
 
 /// CRC-16/MCRF4XX over bytes, starting from crc.

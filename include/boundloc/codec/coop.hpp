@@ -64,9 +64,9 @@ inline constexpr std::size_t kCoopMaxFrame =
 
 /// One landmark seen in the robot's image: pixel intervals containing the true projection.
 struct CoopImagePoint {
-  std::uint16_t landmark_id = 0;  ///< landmark id in the shared scene
+  std::uint16_t landmark_id = 0;                     ///< landmark id in the shared scene
   Interval u_px /**< image column, pixels */, v_px;  ///< image row, pixels
-  std::int32_t dt_us = 0;  ///< earliest possible capture time minus t_epoch_us, µs
+  std::int32_t dt_us = 0;                            ///< earliest possible capture time minus t_epoch_us, µs
   /// Member-wise equality.
   friend constexpr bool operator==(const CoopImagePoint&, const CoopImagePoint&) = default;
 };
@@ -96,18 +96,20 @@ struct CoopMessage {
   std::uint64_t t_epoch_us = 0;  ///< epoch time, µs of the sender's host clock
   /// The sender's clock no later than the frame left it (set just before encoding), µs.
   std::uint64_t t_send_us = 0;
-  bool has_attitude = false /**< roll_rad, pitch_rad, yaw_rad are set */, has_altitude = false /**< z_m is set */, has_base_range = false;  ///< base_range_m is set
-  Interval roll_rad /**< roll of R in W, rad */, pitch_rad /**< pitch of R in W, rad */, yaw_rad;  ///< yaw of R in W, rad
-  std::int32_t attitude_dt_us = 0;  ///< earliest possible attitude capture minus t_epoch_us, µs
-  Interval z_m;                     ///< z of R in W (up), metres
-  std::int32_t altitude_dt_us = 0;  ///< earliest possible altitude capture minus t_epoch_us, µs
-  Interval base_range_m;            ///< UWB range to the base station, metres
+  bool has_attitude = false /**< roll_rad, pitch_rad, yaw_rad are set */, has_altitude = false /**< z_m is set */,
+       has_base_range = false;  ///< base_range_m is set
+  Interval roll_rad /**< roll of R in W, rad */, pitch_rad /**< pitch of R in W, rad */,
+      yaw_rad;                        ///< yaw of R in W, rad
+  std::int32_t attitude_dt_us = 0;    ///< earliest possible attitude capture minus t_epoch_us, µs
+  Interval z_m;                       ///< z of R in W (up), metres
+  std::int32_t altitude_dt_us = 0;    ///< earliest possible altitude capture minus t_epoch_us, µs
+  Interval base_range_m;              ///< UWB range to the base station, metres
   std::int32_t base_range_dt_us = 0;  ///< earliest possible base range capture minus t_epoch_us, µs
-  std::uint8_t n_image_points = 0;  ///< used entries of image_points
+  std::uint8_t n_image_points = 0;    ///< used entries of image_points
   std::array<CoopImagePoint, kCoopMaxImagePoints> image_points{};  ///< landmarks seen, first n_image_points valid
-  std::uint8_t n_ranges = 0;  ///< used entries of ranges
-  std::array<CoopRange, kCoopMaxRanges> ranges{};  ///< ranges to teammates, first n_ranges valid
-  std::uint8_t n_echoes = 0;  ///< used entries of echoes
+  std::uint8_t n_ranges = 0;                                       ///< used entries of ranges
+  std::array<CoopRange, kCoopMaxRanges> ranges{};                  ///< ranges to teammates, first n_ranges valid
+  std::uint8_t n_echoes = 0;                                       ///< used entries of echoes
   std::array<CoopEcho, kCoopMaxEchoes> echoes{};  ///< last message heard from each teammate, first n_echoes valid
 };
 

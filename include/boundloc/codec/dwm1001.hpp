@@ -97,7 +97,8 @@ struct DwmAnchorEntry {
   std::uint16_t address = 0;            ///< anchor's 16-bit UWB address
   std::uint32_t distance_mm = 0;        ///< tag-to-anchor distance, mm (0 = no measurement)
   std::uint8_t distance_quality = 100;  ///< distance quality factor, 0..100
-  std::int32_t x_mm = 0 /**< anchor x in the DWM network frame, mm */, y_mm = 0 /**< anchor y, mm */, z_mm = 0;  ///< anchor z, mm
+  std::int32_t x_mm = 0 /**< anchor x in the DWM network frame, mm */, y_mm = 0 /**< anchor y, mm */,
+               z_mm = 0;                ///< anchor z, mm
   std::uint8_t position_quality = 100;  ///< anchor position quality factor, 0..100
 };
 

@@ -24,8 +24,8 @@ inline constexpr double kDwmShellQuantM = 0.005;
 /// Decoder identity and limits.
 struct DwmShellConfig {
   hal::SourceId source{hal::SourceKind::Uwb, 1};  ///< source written into each sample
-  std::uint32_t self_node = 0;  ///< node id written as from_node of each range (the tag itself)
-  double max_range_m = 500.0;   ///< distances above this (metres) are rejected as bad values
+  std::uint32_t self_node = 0;                    ///< node id written as from_node of each range (the tag itself)
+  double max_range_m = 500.0;                     ///< distances above this (metres) are rejected as bad values
 };
 
 /// Byte-fed shell-mode decoder; emits a RangeSample per anchor group and a PositionSample per POS.

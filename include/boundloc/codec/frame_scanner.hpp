@@ -45,7 +45,7 @@ struct Verdict {
   ///@{
   enum class Kind : std::uint8_t { NeedMore, Frame, Bad } kind = Kind::NeedMore;
   ///@}
-  std::size_t length = 0;         ///< frame length when kind == Frame
+  std::size_t length = 0;                ///< frame length when kind == Frame
   DropReason reason = DropReason::None;  ///< when kind == Bad
   /// The buffer is a valid prefix: wait for more bytes.
   [[nodiscard]] static constexpr Verdict need_more() noexcept { return {}; }

@@ -25,25 +25,25 @@ inline constexpr std::size_t kMavSignatureLen = 13;
 
 /// MAVLink message ids (common dialect).
 namespace mavmsg {
-inline constexpr std::uint32_t kHeartbeat = 0;                ///< HEARTBEAT
-inline constexpr std::uint32_t kSystemTime = 2;               ///< SYSTEM_TIME
-inline constexpr std::uint32_t kAttitude = 30;                ///< ATTITUDE
-inline constexpr std::uint32_t kLocalPositionNed = 32;        ///< LOCAL_POSITION_NED
-inline constexpr std::uint32_t kCommandLong = 76;             ///< COMMAND_LONG
-inline constexpr std::uint32_t kCommandAck = 77;              ///< COMMAND_ACK
+inline constexpr std::uint32_t kHeartbeat = 0;                 ///< HEARTBEAT
+inline constexpr std::uint32_t kSystemTime = 2;                ///< SYSTEM_TIME
+inline constexpr std::uint32_t kAttitude = 30;                 ///< ATTITUDE
+inline constexpr std::uint32_t kLocalPositionNed = 32;         ///< LOCAL_POSITION_NED
+inline constexpr std::uint32_t kCommandLong = 76;              ///< COMMAND_LONG
+inline constexpr std::uint32_t kCommandAck = 77;               ///< COMMAND_ACK
 inline constexpr std::uint32_t kVisionPositionEstimate = 102;  ///< VISION_POSITION_ESTIMATE
-inline constexpr std::uint32_t kTimesync = 111;               ///< TIMESYNC
-inline constexpr std::uint32_t kDistanceSensor = 132;         ///< DISTANCE_SENSOR
-inline constexpr std::uint32_t kAltitude = 141;               ///< ALTITUDE
-inline constexpr std::uint32_t kOdometry = 331;               ///< ODOMETRY
+inline constexpr std::uint32_t kTimesync = 111;                ///< TIMESYNC
+inline constexpr std::uint32_t kDistanceSensor = 132;          ///< DISTANCE_SENSOR
+inline constexpr std::uint32_t kAltitude = 141;                ///< ALTITUDE
+inline constexpr std::uint32_t kOdometry = 331;                ///< ODOMETRY
 }  // namespace mavmsg
 
 /// What the framing layer knows about a message id.
 struct MavMessageInfo {
   std::uint32_t msgid;     ///< message id
-  std::uint8_t crc_extra;   ///< CRC_EXTRA seed byte of the message definition
-  std::uint8_t min_len;  ///< length without extensions (the v1 length)
-  std::uint8_t max_len;  ///< length with extensions
+  std::uint8_t crc_extra;  ///< CRC_EXTRA seed byte of the message definition
+  std::uint8_t min_len;    ///< length without extensions (the v1 length)
+  std::uint8_t max_len;    ///< length with extensions
 };
 
 /// Info for a known message id, or nullptr for an id we cannot CRC-check.
@@ -51,36 +51,43 @@ struct MavMessageInfo {
 
 /// One CRC-valid frame; payload zero-filled to the message's full length.
 struct MavFrame {
-  std::uint8_t version = 2;  ///< 1 or 2
+  std::uint8_t version = 2;         ///< 1 or 2
   bool is_signed = false;           ///< v2 frame carrying a signature (incompat flag 0x01)
   bool signature_verified = false;  ///< signed and its signature checked against the configured key
-  std::uint8_t seq = 0 /**< sequence number */, sysid = 0 /**< sender system id */, compid = 0;  ///< sender component id
-  std::uint32_t msgid = 0;          ///< message id
-  std::uint8_t wire_len = 0;  ///< payload bytes on the wire (after truncation)
-  std::uint8_t link_id = 0;  ///< signature link id (0 when unsigned)
-  std::uint64_t sig_timestamp = 0;  ///< 10 µs units since 2015-01-01
+  std::uint8_t seq = 0 /**< sequence number */, sysid = 0 /**< sender system id */,
+               compid = 0;                             ///< sender component id
+  std::uint32_t msgid = 0;                             ///< message id
+  std::uint8_t wire_len = 0;                           ///< payload bytes on the wire (after truncation)
+  std::uint8_t link_id = 0;                            ///< signature link id (0 when unsigned)
+  std::uint64_t sig_timestamp = 0;                     ///< 10 µs units since 2015-01-01
   std::array<std::uint8_t, kMavMaxPayload> payload{};  ///< payload, zero-filled past wire_len
 };
 
 /// HEARTBEAT (#0) fields, MAVLink wire units.
 struct MavHeartbeat {
   std::uint32_t custom_mode = 0;  ///< autopilot-specific mode
-  std::uint8_t type = 0 /**< MAV_TYPE */, autopilot = 0 /**< MAV_AUTOPILOT */, base_mode = 0 /**< MAV_MODE_FLAG bits */, system_status = 0 /**< MAV_STATE */, mavlink_version = 3;  ///< MAVLink protocol version (3)
+  std::uint8_t type = 0 /**< MAV_TYPE */, autopilot = 0 /**< MAV_AUTOPILOT */, base_mode = 0 /**< MAV_MODE_FLAG bits */,
+               system_status = 0 /**< MAV_STATE */, mavlink_version = 3;  ///< MAVLink protocol version (3)
   /// Member-wise equality.
   friend constexpr bool operator==(const MavHeartbeat&, const MavHeartbeat&) = default;
 };
 /// ATTITUDE (#30) fields: body frame in local NED (x North, y East, z Down).
 struct MavAttitude {
   std::uint32_t time_boot_ms = 0;  ///< autopilot time since boot, ms
-  float roll = 0 /**< roll, rad */, pitch = 0 /**< pitch, rad */, yaw = 0 /**< yaw from North, rad */, rollspeed = 0 /**< roll rate, rad/s */, pitchspeed = 0 /**< pitch rate, rad/s */, yawspeed = 0;  ///< yaw rate, rad/s
+  float roll = 0 /**< roll, rad */, pitch = 0 /**< pitch, rad */, yaw = 0 /**< yaw from North, rad */,
+        rollspeed = 0 /**< roll rate, rad/s */, pitchspeed = 0 /**< pitch rate, rad/s */,
+        yawspeed = 0;  ///< yaw rate, rad/s
   /// Member-wise equality.
   friend constexpr bool operator==(const MavAttitude&, const MavAttitude&) = default;
 };
 /// DISTANCE_SENSOR (#132) fields, MAVLink wire units.
 struct MavDistanceSensor {
   std::uint32_t time_boot_ms = 0;  ///< autopilot time since boot, ms
-  std::uint16_t min_distance = 0 /**< minimum measurable distance, cm */, max_distance = 0 /**< maximum measurable distance, cm */, current_distance = 0;  ///< the reading, cm
-  std::uint8_t type = 0 /**< MAV_DISTANCE_SENSOR */, id = 0 /**< sensor id */, orientation = 0 /**< MAV_SENSOR_ORIENTATION (25 = downward) */, covariance = 255;  ///< measurement variance, cm² (255 = unknown)
+  std::uint16_t min_distance = 0 /**< minimum measurable distance, cm */,
+                max_distance = 0 /**< maximum measurable distance, cm */, current_distance = 0;  ///< the reading, cm
+  std::uint8_t type = 0 /**< MAV_DISTANCE_SENSOR */, id = 0 /**< sensor id */,
+               orientation = 0 /**< MAV_SENSOR_ORIENTATION (25 = downward) */,
+               covariance = 255;  ///< measurement variance, cm² (255 = unknown)
   float horizontal_fov = 0 /**< horizontal field of view, rad */, vertical_fov = 0;  ///< vertical field of view, rad
   std::array<float, 4> quaternion{};  ///< sensor orientation (w, x, y, z) when orientation is CUSTOM, else zero
   std::uint8_t signal_quality = 0;    ///< 0 = unknown, 1 = invalid .. 100 = perfect signal
@@ -90,17 +97,21 @@ struct MavDistanceSensor {
 /// ALTITUDE (#141) fields, metres (up positive).
 struct MavAltitude {
   std::uint64_t time_usec = 0;  ///< autopilot time stamp, µs
-  float altitude_monotonic = 0 /**< monotonic altitude (may drift), m */, altitude_amsl = 0 /**< above mean sea level, m */, altitude_local = 0 /**< z up in the local frame, m */, altitude_relative = 0 /**< above the home position, m */,
-        altitude_terrain = 0 /**< above terrain, m */, bottom_clearance = 0;  ///< distance to the ground below, m
+  float altitude_monotonic = 0 /**< monotonic altitude (may drift), m */,
+        altitude_amsl = 0 /**< above mean sea level, m */, altitude_local = 0 /**< z up in the local frame, m */,
+        altitude_relative = 0 /**< above the home position, m */, altitude_terrain = 0 /**< above terrain, m */,
+        bottom_clearance = 0;  ///< distance to the ground below, m
   /// Member-wise equality.
   friend constexpr bool operator==(const MavAltitude&, const MavAltitude&) = default;
 };
 /// VISION_POSITION_ESTIMATE (#102) fields: pose in local NED (x North, y East, z Down).
 struct MavVisionPositionEstimate {
   std::uint64_t usec = 0;  ///< time stamp, µs
-  float x = 0 /**< North, m */, y = 0 /**< East, m */, z = 0 /**< Down, m */, roll = 0 /**< roll, rad */, pitch = 0 /**< pitch, rad */, yaw = 0;  ///< yaw from North, rad
-  std::array<float, 21> covariance{};  ///< upper triangle of the 6x6 (x y z roll pitch yaw) covariance, row-major, m² / rad²; NaN first = unknown
-  std::uint8_t reset_counter = 0;      ///< incremented when the estimate jumps (loop closure, reset)
+  float x = 0 /**< North, m */, y = 0 /**< East, m */, z = 0 /**< Down, m */, roll = 0 /**< roll, rad */,
+        pitch = 0 /**< pitch, rad */, yaw = 0;  ///< yaw from North, rad
+  std::array<float, 21>
+      covariance{};  ///< upper triangle of the 6x6 (x y z roll pitch yaw) covariance, row-major, m² / rad²; NaN first = unknown
+  std::uint8_t reset_counter = 0;  ///< incremented when the estimate jumps (loop closure, reset)
 };
 
 // Payload packing (full length, zero-filled): return the message's max length.
@@ -128,27 +139,28 @@ std::size_t pack(const MavVisionPositionEstimate& m, std::span<std::uint8_t, kMa
 
 /// Header fields of a frame to send.
 struct MavHeader {
-  std::uint8_t seq = 0 /**< sequence number */, sysid = 1 /**< our system id */, compid = 191;  ///< our component id (191 = MAV_COMP_ID_ONBOARD_COMPUTER)
+  std::uint8_t seq = 0 /**< sequence number */, sysid = 1 /**< our system id */,
+               compid = 191;  ///< our component id (191 = MAV_COMP_ID_ONBOARD_COMPUTER)
 };
 /// Signing parameters of a frame to send.
 struct MavSigning {
   std::array<std::uint8_t, 32> key{};  ///< 32-byte secret key
   std::uint8_t link_id = 0;            ///< link id written into the signature
-  std::uint64_t timestamp = 0;  ///< 10 µs units since 2015-01-01T00:00:00Z
+  std::uint64_t timestamp = 0;         ///< 10 µs units since 2015-01-01T00:00:00Z
 };
 
 /// Encodes a v2 frame of a known message from its full payload (trailing zeros are
 /// truncated, one byte kept). Returns the frame length, 0 for an unknown id or a too
 /// small out (kMavMaxFrame is always enough).
-[[nodiscard]] std::size_t encode_mav_v2(std::uint32_t msgid, std::span<const std::uint8_t> payload,
-                                        const MavHeader& h, std::span<std::uint8_t> out) noexcept;
+[[nodiscard]] std::size_t encode_mav_v2(std::uint32_t msgid, std::span<const std::uint8_t> payload, const MavHeader& h,
+                                        std::span<std::uint8_t> out) noexcept;
 /// Same, signed (incompat flag 0x01 and a 13-byte signature).
 [[nodiscard]] std::size_t encode_mav_v2_signed(std::uint32_t msgid, std::span<const std::uint8_t> payload,
                                                const MavHeader& h, const MavSigning& s,
                                                std::span<std::uint8_t> out) noexcept;
 /// Encodes a v1 frame (no truncation, base length only).
-[[nodiscard]] std::size_t encode_mav_v1(std::uint32_t msgid, std::span<const std::uint8_t> payload,
-                                        const MavHeader& h, std::span<std::uint8_t> out) noexcept;
+[[nodiscard]] std::size_t encode_mav_v1(std::uint32_t msgid, std::span<const std::uint8_t> payload, const MavHeader& h,
+                                        std::span<std::uint8_t> out) noexcept;
 
 /// Pose domain hull in W (x North, y West, z Up; roll, pitch, yaw of R in W), order
 /// x, y, z, roll, pitch, yaw. Converted to local NED (PROTOCOLS.md §6, heading offset
@@ -168,9 +180,9 @@ struct MavlinkConfig {
   /// When has_key, signed frames must carry a valid signature; when also
   /// require_signature, unsigned frames are rejected.
   bool has_key = false;
-  bool require_signature = false;  ///< with has_key: reject unsigned v2 frames
+  bool require_signature = false;      ///< with has_key: reject unsigned v2 frames
   std::array<std::uint8_t, 32> key{};  ///< 32-byte signing key (used when has_key)
-  bool accept_v1 = true;  ///< also decode MAVLink v1 frames (0xFE)
+  bool accept_v1 = true;               ///< also decode MAVLink v1 frames (0xFE)
   /// World heading offset h0 (rad): yaw_W = h0 - yaw_NED.
   double heading_offset_rad = 0.0;
 };

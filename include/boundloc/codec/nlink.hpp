@@ -58,20 +58,20 @@ class NlinkDecoder {
 
 /// One node entry of a NodeFrame3 (for the encoder).
 struct NlinkNodeEntry {
-  std::uint8_t role = 1;    ///< role code of the remote node (0 node, 1 anchor, 2 tag, ...)
-  std::uint8_t id = 0;      ///< node id of the remote node
-  std::int32_t dis_mm = 0;  ///< distance, millimetres (24-bit signed on the wire)
+  std::uint8_t role = 1;         ///< role code of the remote node (0 node, 1 anchor, 2 tag, ...)
+  std::uint8_t id = 0;           ///< node id of the remote node
+  std::int32_t dis_mm = 0;       ///< distance, millimetres (24-bit signed on the wire)
   std::uint8_t fp_rssi_raw = 0;  ///< dBm = raw / -2
   std::uint8_t rx_rssi_raw = 0;  ///< dBm = raw / -2
 };
 
 /// NodeFrame3 header fields (for the encoder).
 struct NlinkNodeFrame3 {
-  std::uint8_t role = 2;              ///< role code of this node (0 node, 1 anchor, 2 tag, ...)
-  std::uint8_t id = 0;                ///< node id of this node
-  std::uint32_t local_time_ms = 0;    ///< module time, milliseconds
-  std::uint32_t system_time_ms = 0;   ///< network-synchronised time, milliseconds
-  std::uint16_t voltage_mv = 0;       ///< supply voltage, millivolts
+  std::uint8_t role = 2;                    ///< role code of this node (0 node, 1 anchor, 2 tag, ...)
+  std::uint8_t id = 0;                      ///< node id of this node
+  std::uint32_t local_time_ms = 0;          ///< module time, milliseconds
+  std::uint32_t system_time_ms = 0;         ///< network-synchronised time, milliseconds
+  std::uint16_t voltage_mv = 0;             ///< supply voltage, millivolts
   std::span<const NlinkNodeEntry> entries;  ///< node entries (at most 255)
 };
 

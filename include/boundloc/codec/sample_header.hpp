@@ -15,11 +15,16 @@ namespace boundloc::codec {
 
 /// Sample types whose rounding bound is `quant_m` (metres) or `quant_rad` (radians).
 template <class S>
-concept QuantizedSample = requires(S s) { s.quant_m; } || requires(S s) { s.quant_rad; };
+concept QuantizedSample = requires(S s) {
+  s.quant_m;
+}
+|| requires(S s) { s.quant_rad; };
 
 /// Sample types that carry the device's own time stamp `device_time_us`.
 template <class S>
-concept DeviceTimedSample = QuantizedSample<S> && requires(S s) { s.device_time_us; };
+concept DeviceTimedSample = QuantizedSample<S> && requires(S s) {
+  s.device_time_us;
+};
 
 /// A default sample of type S with its header filled: t_sample_us = t_rx_us = the
 /// arrival time t_rx_us (µs of the host clock), source, and the rounding bound quant

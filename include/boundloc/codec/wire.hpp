@@ -28,9 +28,7 @@ namespace boundloc::codec::wire {
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
 }
 /// Signed 32-bit two's complement little-endian value at p (4 bytes).
-[[nodiscard]] constexpr std::int32_t i32(const std::uint8_t* p) noexcept {
-  return static_cast<std::int32_t>(u32(p));
-}
+[[nodiscard]] constexpr std::int32_t i32(const std::uint8_t* p) noexcept { return static_cast<std::int32_t>(u32(p)); }
 /// Unsigned 64-bit little-endian value at p (8 bytes).
 [[nodiscard]] constexpr std::uint64_t u64(const std::uint8_t* p) noexcept {
   return static_cast<std::uint64_t>(u32(p)) | (static_cast<std::uint64_t>(u32(p + 4)) << 32);

@@ -25,8 +25,8 @@ class ByteStream {
   /// Copies up to buf.size() pending bytes into buf, waiting at most timeout_ms for the
   /// first one; n_read is the count copied, t_rx_us the monotonic time (µs) at which all
   /// of them had arrived (the time of the read). Returns Ok only when n_read > 0.
-  [[nodiscard]] virtual IoStatus read(std::span<std::uint8_t> buf, std::size_t& n_read,
-                                      std::uint64_t& t_rx_us, std::uint32_t timeout_ms) noexcept = 0;
+  [[nodiscard]] virtual IoStatus read(std::span<std::uint8_t> buf, std::size_t& n_read, std::uint64_t& t_rx_us,
+                                      std::uint32_t timeout_ms) noexcept = 0;
   /// Writes up to bytes.size() bytes, waiting at most timeout_ms for room; n_written
   /// is the count accepted by the device.
   [[nodiscard]] virtual IoStatus write(std::span<const std::uint8_t> bytes, std::size_t& n_written,

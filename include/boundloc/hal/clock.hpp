@@ -19,7 +19,9 @@ class ManualClock final : public Clock {
   explicit ManualClock(std::uint64_t t_us = 0) noexcept : t_us_(t_us) {}
   [[nodiscard]] std::uint64_t now_us() const noexcept override { return t_us_; }
   /// Sets the time; a value earlier than the current one is ignored (monotonic).
-  void set_us(std::uint64_t t_us) noexcept { if (t_us > t_us_) t_us_ = t_us; }
+  void set_us(std::uint64_t t_us) noexcept {
+    if (t_us > t_us_) t_us_ = t_us;
+  }
   /// Moves the time forward by dt_us.
   void advance_us(std::uint64_t dt_us) noexcept { t_us_ += dt_us; }
 

@@ -45,9 +45,9 @@ struct AttitudeSample {
   std::uint64_t t_rx_us = 0;         ///< arrival time of the frame, µs of the host clock
   std::uint64_t device_time_us = 0;  ///< the device's own time stamp, µs (0 when the protocol has none)
   SourceId source{};                 ///< the device that produced it
-  double roll_rad = 0.0;   ///< roll of R in W, radians
-  double pitch_rad = 0.0;  ///< pitch of R in W, radians
-  double yaw_rad = 0.0;    ///< yaw of R in W, radians
+  double roll_rad = 0.0;             ///< roll of R in W, radians
+  double pitch_rad = 0.0;            ///< pitch of R in W, radians
+  double yaw_rad = 0.0;              ///< yaw of R in W, radians
   /// Half-width of the wire rounding of each angle (float32: a few ulp).
   double quant_rad = 0.0;
   /// Member-wise equality.
@@ -64,12 +64,12 @@ enum class AltitudeKind : std::uint8_t {
 
 /// One altitude reading in metres.
 struct AltitudeSample {
-  std::uint64_t t_sample_us = 0;     ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
-  std::uint64_t t_rx_us = 0;         ///< arrival time of the frame, µs of the host clock
-  std::uint64_t device_time_us = 0;  ///< the device's own time stamp, µs (0 when the protocol has none)
-  SourceId source{};                 ///< the device that produced it
+  std::uint64_t t_sample_us = 0;              ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
+  std::uint64_t t_rx_us = 0;                  ///< arrival time of the frame, µs of the host clock
+  std::uint64_t device_time_us = 0;           ///< the device's own time stamp, µs (0 when the protocol has none)
+  SourceId source{};                          ///< the device that produced it
   AltitudeKind kind = AltitudeKind::LocalUp;  ///< what altitude_m measures
-  double altitude_m = 0.0;  ///< the reading, metres (meaning per kind)
+  double altitude_m = 0.0;                    ///< the reading, metres (meaning per kind)
   /// Half-width of the wire rounding (e.g. 0.005 m for a centimetre field).
   double quant_m = 0.0;
   /// Member-wise equality.
@@ -86,8 +86,8 @@ struct RangeSample {
   SourceId source{};                 ///< the device that produced it
   std::uint32_t from_node = 0;  ///< id of the measuring module (from the wire, else the decoder's configured own id)
   std::uint32_t to_node = 0;    ///< id of the other module
-  double range_m = 0.0;  ///< antenna-to-antenna distance, metres
-  double quant_m = 0.0;  ///< half-width of the wire rounding of range_m, metres
+  double range_m = 0.0;         ///< antenna-to-antenna distance, metres
+  double quant_m = 0.0;         ///< half-width of the wire rounding of range_m, metres
   /// Signal levels in dBm (first path and total received power); 0 when not reported.
   ///@{
   float fp_rssi_dbm = 0.0f;
@@ -102,7 +102,7 @@ struct RangeSample {
 struct ImagePointSample {
   std::uint64_t t_sample_us = 0;  ///< frame exposure time (host clock)
   std::uint64_t t_rx_us = 0;      ///< when the detection became available
-  SourceId source{};                 ///< the device that produced it
+  SourceId source{};              ///< the device that produced it
   std::uint16_t landmark_id = 0;  ///< which landmark (id in the scene)
   Interval u_px;                  ///< undistorted column, pixels
   Interval v_px;                  ///< undistorted row, pixels
@@ -113,9 +113,9 @@ struct ImagePointSample {
 /// Position reported by a positioning device itself (DWM1001 tag), metres in the
 /// device's frame; quality 0..100 %.
 struct PositionSample {
-  std::uint64_t t_sample_us = 0;     ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
-  std::uint64_t t_rx_us = 0;         ///< arrival time of the frame, µs of the host clock
-  SourceId source{};                 ///< the device that produced it
+  std::uint64_t t_sample_us = 0;  ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
+  std::uint64_t t_rx_us = 0;      ///< arrival time of the frame, µs of the host clock
+  SourceId source{};              ///< the device that produced it
   /// Position in the device's frame, metres.
   ///@{
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;

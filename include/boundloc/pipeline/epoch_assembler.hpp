@@ -55,26 +55,26 @@ struct RobotSensorConfig {
   std::uint32_t uwb_node = 0;  ///< its UWB module's node id
   /// Prior box (x, y, yaw usually wide; z, roll, pitch are intersected with measurements).
   PoseBox prior;
-  double attitude_bound_rad = 0.02;  ///< |roll, pitch error| of the autopilot estimate
-  bool use_yaw = false;              ///< intersect the prior yaw with the autopilot yaw
-  double yaw_bound_rad = 0.2;        ///< |yaw error| of the autopilot estimate, rad
+  double attitude_bound_rad = 0.02;                                ///< |roll, pitch error| of the autopilot estimate
+  bool use_yaw = false;                                            ///< intersect the prior yaw with the autopilot yaw
+  double yaw_bound_rad = 0.2;                                      ///< |yaw error| of the autopilot estimate, rad
   hal::AltitudeKind altitude_kind = hal::AltitudeKind::RangeDown;  ///< which altitude samples are used
-  double altitude_bound_m = 0.05;   ///< altimeter error bound
+  double altitude_bound_m = 0.05;                                  ///< altimeter error bound
   /// Height of the altimeter above the robot origin along the robot's z axis, m (sensor
   /// below the origin: < 0). It is rotated with the tilt: z of R = altitude -
   /// offset cos(roll) cos(pitch), over the attitude interval at the sample's capture
   /// (over all tilts in (-90, 90) deg before the first attitude sample).
   double altitude_offset_m = 0.0;
-  double range_bound_m = 0.10;      ///< UWB range error bound
+  double range_bound_m = 0.10;  ///< UWB range error bound
 };
 
 /// Team, timing and rate bounds of an EpochAssembler.
 struct AssemblerConfig {
   std::array<RobotSensorConfig, kMaxRobots> robots{};  ///< the team's robots, first n_robots valid
-  std::size_t n_robots = 0;         ///< used entries of robots
-  std::size_t self_index = 0;       ///< which robot this assembler runs on
-  std::uint32_t base_node = 0;      ///< UWB node id of the base station
-  std::uint64_t max_age_us = 200'000;      ///< samples older (or newer) than this are dropped
+  std::size_t n_robots = 0;                            ///< used entries of robots
+  std::size_t self_index = 0;                          ///< which robot this assembler runs on
+  std::uint32_t base_node = 0;                         ///< UWB node id of the base station
+  std::uint64_t max_age_us = 200'000;                  ///< samples older (or newer) than this are dropped
   /// Transport latency bound (capture before arrival) of attitude, altitude and ranges;
   /// team-wide: also the window of teammates' samples of those kinds (see the file comment).
   std::uint64_t max_latency_us = 5'000;
@@ -82,7 +82,7 @@ struct AssemblerConfig {
   /// t] (0: the stamp is the exposure time, e.g. replayed frames). Team-wide like
   /// max_latency_us: also the window of teammates' image points.
   std::uint64_t camera_latency_us = 0;
-  double max_speed_mps = 2.0;       ///< horizontal + vertical speed bound of any robot
+  double max_speed_mps = 2.0;           ///< horizontal + vertical speed bound of any robot
   double max_vertical_speed_mps = 1.0;  ///< vertical speed bound (widens altitude), m/s
   /// Bound W on the norm of the body angular velocity |(p, q, r)|, rad/s (the same W bounds
   /// the camera's rotation in image_rate_bound()). Attitude samples are moved over their age
@@ -90,7 +90,7 @@ struct AssemblerConfig {
   /// pitch interval widened by W a (|roll'|, |yaw'| <= W / cos pitch, both reached); roll
   /// and yaw are not narrowed when that pitch interval may reach +-90 deg.
   double max_angular_rate_rps = 1.0;
-  double image_bound_px = 0.0;      ///< extra widening of image intervals (the camera path sizes them)
+  double image_bound_px = 0.0;  ///< extra widening of image intervals (the camera path sizes them)
   /// Bound on |du/dt| and |dv/dt| of the undistorted pixel coordinates of any landmark in
   /// view of any robot's camera whose points this assembler uses (own and teammates'),
   /// pixels per second, valid over max_age_us (see image_rate_bound()). An image point of
@@ -186,13 +186,22 @@ class EpochAssembler {
  private:
   struct Timed {
     bool valid = false;
-    std::uint64_t t_us = 0;     ///< latest possible capture time (host clock)
-    std::uint64_t slack_us = 0; ///< capture in [t_us - slack_us, t_us]
+    std::uint64_t t_us = 0;      ///< latest possible capture time (host clock)
+    std::uint64_t slack_us = 0;  ///< capture in [t_us - slack_us, t_us]
   };
-  struct Att : Timed { Interval roll, pitch, yaw; };
-  struct Alt : Timed { Interval z; };
-  struct Rng : Timed { Interval r; };
-  struct Img : Timed { std::int32_t landmark; Interval u, v; };
+  struct Att : Timed {
+    Interval roll, pitch, yaw;
+  };
+  struct Alt : Timed {
+    Interval z;
+  };
+  struct Rng : Timed {
+    Interval r;
+  };
+  struct Img : Timed {
+    std::int32_t landmark;
+    Interval u, v;
+  };
   struct RobotState {
     Att att;
     Alt alt;
@@ -232,7 +241,7 @@ class EpochAssembler {
   std::array<ClockOffset, kMaxRobots> clock_{};  ///< per robot index; the own entry is unused
   std::array<Heard, kMaxRobots> heard_{};
   std::uint64_t clock_start_us_ = 0;  ///< echoed send times before it are rejected
-  hal::AttitudeSample last_att_{};  ///< raw own attitude for the rangefinder projection
+  hal::AttitudeSample last_att_{};    ///< raw own attitude for the rangefinder projection
   bool has_last_att_ = false;
   AssemblerCounters counters_;
 };

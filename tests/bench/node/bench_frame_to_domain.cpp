@@ -186,7 +186,8 @@ void feed(pipeline::EpochAssembler& a, const Event& e) {
   if (const auto* s = std::get_if<hal::AttitudeSample>(&e)) a.on_attitude(*s);
   else if (const auto* s2 = std::get_if<hal::AltitudeSample>(&e)) a.on_altitude(*s2);
   else if (const auto* s3 = std::get_if<hal::RangeSample>(&e)) a.on_range(*s3);
-  else if (const auto* c = std::get_if<std::pair<codec::CoopMessage, std::uint64_t>>(&e)) a.on_coop(c->first, c->second);
+  else if (const auto* c = std::get_if<std::pair<codec::CoopMessage, std::uint64_t>>(&e))
+    a.on_coop(c->first, c->second);
 }
 
 /// Plays the flight into a: the sensor samples untimed, `on_frame(frame)` at each frame.

@@ -90,14 +90,18 @@ void register_all() {
       // Joint reference search with the same contractor (isolates the decomposition).
       // Three robots jointly take ~2 min per problem at 0.03: see compare_modes instead.
       if (s.sc != test::Scenario::ThreeOneBlind)
-        benchmark::RegisterBenchmark((std::string("JointPolar/") + s.name + e).c_str(), [=](benchmark::State& st) {
-        run(st, s.sc, eps, SearchMode::Joint, ProjectionContractor::Polar, 16);
-      })->Unit(benchmark::kMillisecond)->Iterations(16);
+        benchmark::RegisterBenchmark(
+            (std::string("JointPolar/") + s.name + e).c_str(),
+            [=](benchmark::State& st) { run(st, s.sc, eps, SearchMode::Joint, ProjectionContractor::Polar, 16); })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(16);
       // Paper-style joint search with the forward-backward chain contractor only.
       if (s.sc == test::Scenario::OneRobot || s.sc == test::Scenario::TwoFull)
-        benchmark::RegisterBenchmark((std::string("JointChain/") + s.name + e).c_str(), [=](benchmark::State& st) {
-          run(st, s.sc, eps, SearchMode::Joint, ProjectionContractor::Chain, 8);
-        })->Unit(benchmark::kMillisecond)->Iterations(8);
+        benchmark::RegisterBenchmark(
+            (std::string("JointChain/") + s.name + e).c_str(),
+            [=](benchmark::State& st) { run(st, s.sc, eps, SearchMode::Joint, ProjectionContractor::Chain, 8); })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(8);
     }
 }
 

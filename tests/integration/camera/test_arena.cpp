@@ -44,7 +44,8 @@ TEST(Arena, LandmarkMapRoundTrip) {
     ASSERT_TRUE(bs::arena_landmark_map(a, name, 0.16, 0.005, 0.02, m, err)) << err;
     ASSERT_EQ(m.tags().size(), 48u);
     bc::MapParseError pe;
-    ASSERT_TRUE(bc::parse_landmark_map(bs::format_landmark_map(m), back, pe)) << bc::map_error_text(pe.error) << pe.line;
+    ASSERT_TRUE(bc::parse_landmark_map(bs::format_landmark_map(m), back, pe))
+        << bc::map_error_text(pe.error) << pe.line;
     ASSERT_EQ(back.tags().size(), 48u);
     for (const bc::TagSurvey& t : m.tags()) {
       const bc::TagSurvey* u = back.find(t.id);
@@ -57,9 +58,9 @@ TEST(Arena, LandmarkMapRoundTrip) {
   // Floor tags face up, wall tags face the arena axis.
   ASSERT_TRUE(bs::arena_landmark_map(a, "0", 0.16, 0, 0, m, err));
   EXPECT_NEAR(m.find(14)->R_w_tag[2][2], -1.0, 1e-12);  // z_T = -facing = down
-  const auto& t5 = *m.find(5);  // wall at x = +3.2
-  EXPECT_GT(t5.R_w_tag[0][2], 0.9);  // z_T points into the wall (+x)
-  EXPECT_NEAR(t5.R_w_tag[2][1], -1.0, 1e-12);  // y_T = down
+  const auto& t5 = *m.find(5);                          // wall at x = +3.2
+  EXPECT_GT(t5.R_w_tag[0][2], 0.9);                     // z_T points into the wall (+x)
+  EXPECT_NEAR(t5.R_w_tag[2][1], -1.0, 1e-12);           // y_T = down
   EXPECT_FALSE(bs::arena_landmark_map(a, "9", 0.16, 0, 0, m, err));
   // The shipped test map is this constellation.
   static bc::LandmarkMap shipped;
@@ -71,8 +72,8 @@ TEST(Arena, LandmarkMapRoundTrip) {
 TEST(Arena, YamlSubset) {
   bs::YamlNode n;
   std::string err;
-  ASSERT_TRUE(bs::parse_yaml("a:\n  'b': \"[1, 2]\"  # c\n  c: x\nd:\n  - [1, 2]\n  - [3]\ne: 'quoted # not a comment'\n",
-                             n, err))
+  ASSERT_TRUE(bs::parse_yaml(
+      "a:\n  'b': \"[1, 2]\"  # c\n  c: x\nd:\n  - [1, 2]\n  - [3]\ne: 'quoted # not a comment'\n", n, err))
       << err;
   EXPECT_EQ(n.map.at("a").map.at("b").scalar, "[1, 2]");
   EXPECT_EQ(n.map.at("d").map.at("1").scalar, "[3]");

@@ -156,8 +156,9 @@ TEST(BadInputs, CalibrationFiles) {
   EXPECT_FALSE(err.empty());
   EXPECT_FALSE(pc::load_calibration(write_file("nomatrix.yaml", "%YAML:1.0\nimage_width: 640\n"), cam, err));
   EXPECT_TRUE(contains(err, "camera_matrix")) << err;
-  const std::string K = "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
-                        "  data: [500., 0., 320., 0., 500., 240., 0., 0., 1.]\n";
+  const std::string K =
+      "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
+      "  data: [500., 0., 320., 0., 500., 240., 0., 0., 1.]\n";
   const std::string size = "image_width: 640\nimage_height: 480\n";
   auto D = [](const std::string& data, int n) {
     return "distortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: " + std::to_string(n) +
@@ -177,17 +178,22 @@ TEST(BadInputs, CalibrationFiles) {
   EXPECT_TRUE(contains(err, "not supported")) << err;
   EXPECT_FALSE(pc::load_calibration(write_file("nosize.yaml", "%YAML:1.0\n" + K + D("0, 0, 0, 0", 4)), cam, err));
   EXPECT_TRUE(contains(err, "image_width")) << err;
-  const std::string skewK = "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
-                            "  data: [500., 2., 320., 0., 500., 240., 0., 0., 1.]\n";
-  EXPECT_FALSE(pc::load_calibration(write_file("skew.yaml", "%YAML:1.0\n" + size + skewK + D("0, 0, 0, 0", 4)), cam, err));
+  const std::string skewK =
+      "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
+      "  data: [500., 2., 320., 0., 500., 240., 0., 0., 1.]\n";
+  EXPECT_FALSE(
+      pc::load_calibration(write_file("skew.yaml", "%YAML:1.0\n" + size + skewK + D("0, 0, 0, 0", 4)), cam, err));
   EXPECT_TRUE(contains(err, "skew")) << err;
-  const std::string negK = "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
-                           "  data: [-500., 0., 320., 0., 500., 240., 0., 0., 1.]\n";
-  EXPECT_FALSE(pc::load_calibration(write_file("neg.yaml", "%YAML:1.0\n" + size + negK + D("0, 0, 0, 0", 4)), cam, err));
+  const std::string negK =
+      "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
+      "  data: [-500., 0., 320., 0., 500., 240., 0., 0., 1.]\n";
+  EXPECT_FALSE(
+      pc::load_calibration(write_file("neg.yaml", "%YAML:1.0\n" + size + negK + D("0, 0, 0, 0", 4)), cam, err));
   EXPECT_TRUE(contains(err, "fx, fy > 0")) << err;
   // A lens that folds over inside the image.
-  const std::string wideK = "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
-                            "  data: [250., 0., 320., 0., 250., 240., 0., 0., 1.]\n";
+  const std::string wideK =
+      "camera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n"
+      "  data: [250., 0., 320., 0., 250., 240., 0., 0., 1.]\n";
   EXPECT_FALSE(pc::load_calibration(write_file("fold.yaml", "%YAML:1.0\n" + size + wideK + D("-0.35, 0, 0, 0, 0", 5)),
                                     cam, err));
   EXPECT_TRUE(contains(err, "injective") || contains(err, "invertible")) << err;
@@ -209,7 +215,8 @@ TEST(BadInputs, LandmarkMapFiles) {
   EXPECT_FALSE(pc::load_landmark_map(temp_dir() + "/none.txt", *map, err));
   EXPECT_TRUE(contains(err, "no such file")) << err;
   EXPECT_FALSE(pc::load_landmark_map(
-      write_file("unknown_id.txt", "boundloc-landmarks 1\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\ntag 600 0.1 0 0 0 0 0 1 1 0 0 0 0\n"),
+      write_file("unknown_id.txt",
+                 "boundloc-landmarks 1\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\ntag 600 0.1 0 0 0 0 0 1 1 0 0 0 0\n"),
       *map, err));
   EXPECT_TRUE(contains(err, "line 3") && contains(err, "tag id not in the family")) << err;
   EXPECT_TRUE(map->tags().empty());

@@ -47,8 +47,8 @@ TEST(CalibrationText, ReadsWhatOpenCvWritesInEachFormatExactly) {
   std::uniform_real_distribution<double> f(420, 900), k(-0.02, 0.02), p(-0.001, 0.001);
   int checked = 0;
   for (int n = 0; n < 40; ++n) {
-    bc::CameraModel a = model(f(rng), f(rng), 424 + k(rng) * 100, 240 + k(rng) * 100,
-                                    {k(rng), k(rng), p(rng), p(rng), k(rng) * 0.1});
+    bc::CameraModel a =
+        model(f(rng), f(rng), 424 + k(rng) * 100, 240 + k(rng) * 100, {k(rng), k(rng), p(rng), p(rng), k(rng) * 0.1});
     ASSERT_EQ(a.check_injective(), bc::CameraError::Ok) << n;
     for (const char* ext : {".yaml", ".xml", ".json"}) {
       const std::string text = opencv_text(a, ext);
@@ -69,9 +69,9 @@ TEST(CalibrationText, ReadsWhatOpenCvWritesInEachFormatExactly) {
 }
 
 TEST(CalibrationText, OurTextIsReadBackByOpenCvAndByUsExactly) {
-  const bc::CameraModel a = model(426.88250360402361, 429.44382200390550, 424.99696244351532, 245.66951373382361,
-                                  {5.4832401049058898e-05, -4.3854069355583028e-05, -2.0332907329503183e-04,
-                                   1.6572677706572472e-04, 0.});
+  const bc::CameraModel a =
+      model(426.88250360402361, 429.44382200390550, 424.99696244351532, 245.66951373382361,
+            {5.4832401049058898e-05, -4.3854069355583028e-05, -2.0332907329503183e-04, 1.6572677706572472e-04, 0.});
   const std::string text = pc::format_calibration(a);
   bc::CameraModel b;
   std::string err;

@@ -34,8 +34,10 @@ std::string slurp(const fs::path& p) {
 
 ToolRun run(const std::string& args) {
   const std::string tag = std::to_string(::getpid());
-  const fs::path o = fs::temp_directory_path() / ("boundloc_ca_out_" + tag), e = fs::temp_directory_path() / ("boundloc_ca_err_" + tag);
-  const std::string cmd = std::string(BOUNDLOC_CORNER_ACCURACY_EXE) + " " + args + " > " + o.string() + " 2> " + e.string();
+  const fs::path o = fs::temp_directory_path() / ("boundloc_ca_out_" + tag),
+                 e = fs::temp_directory_path() / ("boundloc_ca_err_" + tag);
+  const std::string cmd =
+      std::string(BOUNDLOC_CORNER_ACCURACY_EXE) + " " + args + " > " + o.string() + " 2> " + e.string();
   const int rc = std::system(cmd.c_str());
   ToolRun r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(o), slurp(e)};
   fs::remove(o);
@@ -53,9 +55,10 @@ std::string photos() {
 TEST(CornerAccuracy, ParsesReferenceLines) {
   std::vector<bs::ReferenceTag> ref;
   std::string err;
-  ASSERT_TRUE(bs::parse_reference_tags("# comment\n\n0, (277.9247 327.4884), (250.3570 329.7265), (251.6721 357.3356), "
-                                       "(279.4720 354.6839)\r\n12,(1 2),(3 4),(5 6),(7 8)\n",
-                                       ref, err))
+  ASSERT_TRUE(
+      bs::parse_reference_tags("# comment\n\n0, (277.9247 327.4884), (250.3570 329.7265), (251.6721 357.3356), "
+                               "(279.4720 354.6839)\r\n12,(1 2),(3 4),(5 6),(7 8)\n",
+                               ref, err))
       << err;
   ASSERT_EQ(ref.size(), 2u);
   EXPECT_EQ(ref[0].id, 0u);
@@ -93,7 +96,8 @@ TEST(CornerAccuracy, ChecksAndExitStatuses) {
   r = run("--help");
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("Usage: boundloc-corner-accuracy"), std::string::npos) << r.out;
-  for (const char* bad : {"", "--bogus x.jpg", "--refine 2 x.jpg", "--safety 0.5 x.jpg", "--max-error", "--family nope x.jpg"}) {
+  for (const char* bad :
+       {"", "--bogus x.jpg", "--refine 2 x.jpg", "--safety 0.5 x.jpg", "--max-error", "--family nope x.jpg"}) {
     r = run(bad);
     EXPECT_EQ(r.status, 2) << bad;
     EXPECT_FALSE(r.err.empty()) << bad;

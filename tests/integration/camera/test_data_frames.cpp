@@ -71,8 +71,10 @@ void check_folder(const std::string& name, const std::string& calibration, bool 
       if (key.first != f.t_sample_us) continue;
       double side = 1e9, edge = 1e9;
       for (int k = 0; k < 4; ++k) {
-        side = std::min(side, std::hypot(tr.dist[k][0] - tr.dist[(k + 1) % 4][0], tr.dist[k][1] - tr.dist[(k + 1) % 4][1]));
-        edge = std::min({edge, tr.dist[k][0], tr.dist[k][1], cam.width - 1.0 - tr.dist[k][0], cam.height - 1.0 - tr.dist[k][1]});
+        side = std::min(side,
+                        std::hypot(tr.dist[k][0] - tr.dist[(k + 1) % 4][0], tr.dist[k][1] - tr.dist[(k + 1) % 4][1]));
+        edge = std::min(
+            {edge, tr.dist[k][0], tr.dist[k][1], cam.width - 1.0 - tr.dist[k][0], cam.height - 1.0 - tr.dist[k][1]});
       }
       // The criterion of the rendered campaigns (EvalSettings): side >= 24 px, within 60 degrees of frontal.
       if (side < 24 || edge < 0.4 * side || tr.view_angle_rad > 1.05) continue;

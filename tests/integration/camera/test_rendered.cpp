@@ -57,11 +57,11 @@ void expect_campaign(const bc::CameraModel& cam, bool refine, std::uint64_t seed
   s.frames = frames_for_test();
   s.seed = seed;
   const bs::EvalResult r = bs::evaluate_rendered(cam, map, cfg, s);
-  std::printf("refine %d: frames %d must %d found %d detections %d wrong %d corner err p95 %.3f max %.3f, "
-              "points %d covered %d, detect %.1f ms/frame\n",
-              refine, r.frames, r.must_detect, r.must_detected, r.detected, r.wrong_id,
-              bs::percentile(r.corner_err_px, 95), bs::percentile(r.corner_err_px, 100), r.points, r.points_covered,
-              r.detect_ms_total / std::max(1, r.frames));
+  std::printf(
+      "refine %d: frames %d must %d found %d detections %d wrong %d corner err p95 %.3f max %.3f, "
+      "points %d covered %d, detect %.1f ms/frame\n",
+      refine, r.frames, r.must_detect, r.must_detected, r.detected, r.wrong_id, bs::percentile(r.corner_err_px, 95),
+      bs::percentile(r.corner_err_px, 100), r.points, r.points_covered, r.detect_ms_total / std::max(1, r.frames));
   for (const auto& f : r.failures) ADD_FAILURE() << f;
   EXPECT_EQ(r.frames, s.frames);
   EXPECT_GE(r.must_detect, s.frames);  // every frame targets one tag

@@ -45,7 +45,7 @@ TEST(FrameSources, FolderInTimeOrderWithBadFrames) {
   ASSERT_TRUE(cv::imwrite(d + "/100.png", pattern(10)));
   ASSERT_TRUE(cv::imwrite(d + "/cam_200.jpg", pattern(20)));
   write_pgm(d + "/250.pgm", pattern(25));
-  std::ofstream(d + "/150.png") << "this is not a png";                      // corrupt
+  std::ofstream(d + "/150.png") << "this is not a png";                        // corrupt
   std::ofstream(d + "/275.pgm", std::ios::binary) << "P5\n64 48\n255\nshort";  // truncated
   std::ofstream(d + "/notes.txt") << "ignored";
   ASSERT_TRUE(cv::imwrite(d + "/no_stamp.png", pattern(0)));  // skipped: no timestamp

@@ -85,8 +85,8 @@ void write_truth_shifted(const std::string& out, std::int64_t shift_us, double s
   for (const auto& m : r.messages()) {
     if (m.log_time_ns >= t0 + static_cast<std::uint64_t>(seconds * 1e9)) continue;
     const bool truth = r.channels().at(m.channel_id).topic == "/truth";
-    const std::uint64_t t = truth ? static_cast<std::uint64_t>(static_cast<std::int64_t>(m.log_time_ns) + shift_us * 1000)
-                                  : m.log_time_ns;
+    const std::uint64_t t =
+        truth ? static_cast<std::uint64_t>(static_cast<std::int64_t>(m.log_time_ns) + shift_us * 1000) : m.log_time_ns;
     w.write_message(id[m.channel_id], t, m.data.data(), m.data.size());
   }
   for (const auto& md : r.metadata()) w.write_metadata(md.name, md.entries);

@@ -82,8 +82,8 @@ void write_frame(const fs::path& base, const std::vector<std::uint8_t>& jpeg) {
     f.write(reinterpret_cast<const char*>(jpeg.data()), static_cast<std::streamsize>(jpeg.size()));
     return;
   }
-  const cv::Mat img = cv::imdecode(cv::Mat(1, static_cast<int>(jpeg.size()), CV_8U, const_cast<std::uint8_t*>(jpeg.data())),
-                                   cv::IMREAD_GRAYSCALE);
+  const cv::Mat img = cv::imdecode(
+      cv::Mat(1, static_cast<int>(jpeg.size()), CV_8U, const_cast<std::uint8_t*>(jpeg.data())), cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(img.empty());
   std::ofstream f(base.string() + ".pgm", std::ios::binary);
   f << "P5\n" << img.cols << " " << img.rows << "\n255\n";
@@ -93,11 +93,11 @@ void write_frame(const fs::path& base, const std::vector<std::uint8_t>& jpeg) {
 struct Outcome {
   int status = -1;
   std::string log, err;
-  std::vector<std::string> truth;  ///< truth JSON at each frame written to the folder
+  std::vector<std::string> truth;                     ///< truth JSON at each frame written to the folder
   std::vector<std::uint64_t> truth_t_us, frame_t_us;  ///< recorded times of the truth samples and of the frames
-  std::size_t vpe = 0;              ///< VISION_POSITION_ESTIMATE frames the node sent to the autopilot
+  std::size_t vpe = 0;                          ///< VISION_POSITION_ESTIMATE frames the node sent to the autopilot
   double vpe_first_x = NAN, vpe_first_y = NAN;  ///< first estimate, NED (x north = W x, y east = -W y)
-  std::size_t coop_out = 0;         ///< cooperative messages the node broadcast
+  std::size_t coop_out = 0;                     ///< cooperative messages the node broadcast
 };
 
 struct VpeSink final : boundloc::codec::MavlinkSink {
@@ -179,7 +179,8 @@ Outcome run_node(const NodeSetup& su, double seconds) {
     if (m.channel_id != ch["/camera/front"]) continue;
     o.frame_t_us.push_back(m.log_time_ns / 1000);
     const fs::path base = dir / "frames" / std::to_string(t0 + stretched(m.log_time_ns / 1000));
-    if (su.corrupt_frame && k == 3) std::ofstream(base.string() + (pgm_frames() ? ".pgm" : ".jpg")) << "this is not an image";
+    if (su.corrupt_frame && k == 3)
+      std::ofstream(base.string() + (pgm_frames() ? ".pgm" : ".jpg")) << "this is not an image";
     else write_frame(base, m.data);
     ++k;
   }
@@ -195,7 +196,8 @@ Outcome run_node(const NodeSetup& su, double seconds) {
   set("uwb_port", uwb.slave_path() + " 921600");
   set("autopilot_port", ap.slave_path() + " 921600");
   set("coop_port", coop.slave_path() + " 115200");
-  set("camera", su.missing_camera ? "folder:" + (dir / "no-such-folder").string() : "folder:" + (dir / "frames").string());
+  set("camera",
+      su.missing_camera ? "folder:" + (dir / "no-such-folder").string() : "folder:" + (dir / "frames").string());
   set("camera_time", "aligned");
   set("calibration", su.bad_calibration ? (dir / "calibration.yaml").string() : kData + "/calibration.yaml");
   set("landmarks", su.empty_map ? (dir / "landmarks.txt").string() : kData + "/landmarks.txt");
@@ -395,11 +397,12 @@ TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
     }
   }
   EXPECT_EQ(guaranteed_epochs, frames) << o.log;  // the bounds hold in the recording: no epoch is empty
-  EXPECT_EQ(checked, 2 * frames);  // both robots of every frame epoch
+  EXPECT_EQ(checked, 2 * frames);                 // both robots of every frame epoch
   EXPECT_GE(with_tags, frames - frames / 10) << o.log;
-  std::printf("whole flight: %zu frame epochs, %zu with tags, %zu robot domains checked in 6 components; "
-              "robot 1 mean width x %.3f m, y %.3f m; mean detection %.1f ms, solving %.1f ms\n",
-              frames, with_tags, checked, wx, wy, detect_ms, solve_ms);
+  std::printf(
+      "whole flight: %zu frame epochs, %zu with tags, %zu robot domains checked in 6 components; "
+      "robot 1 mean width x %.3f m, y %.3f m; mean detection %.1f ms, solving %.1f ms\n",
+      frames, with_tags, checked, wx, wy, detect_ms, solve_ms);
 }
 
 TEST(NodeEpochLog, BoundsAreWrittenOutward) {

@@ -77,11 +77,12 @@ TEST(SimCampaign, AllCampaignsOnFivePositionsKeepTheGuaranteeAndWriteTheReport) 
   }
   // AND the report holds every table and figure, with the paper's numbers beside ours
   const std::string md = slurp(dir / "README.md");
-  for (const char* s : {"Campaign 1", "Campaign 2", "Campaign 3", "Campaign 4", "Campaign 5", "Campaign 6",
-                        "(15.80)", "(357.30)", "Table III", "Table IV", "(3.03)", "total guarantee violations: 0",
+  for (const char* s : {"Campaign 1", "Campaign 2", "Campaign 3", "Campaign 4", "Campaign 5", "Campaign 6", "(15.80)",
+                        "(357.30)", "Table III", "Table IV", "(3.03)", "total guarantee violations: 0",
                         "fig3_single.svg", "fig8_trajectory.svg", "Two-part domains", "joint SIVIA"})
     EXPECT_NE(md.find(s), std::string::npos) << s;
-  for (const char* f : {"fig3_single.svg", "fig4_coop.svg", "fig5_reduced.svg", "fig6_cdf.svg", "fig8_trajectory.svg"}) {
+  for (const char* f :
+       {"fig3_single.svg", "fig4_coop.svg", "fig5_reduced.svg", "fig6_cdf.svg", "fig8_trajectory.svg"}) {
     const std::string svg = slurp(dir / f);
     EXPECT_EQ(svg.rfind("<svg", 0), 0u) << f;
     EXPECT_NE(svg.find("</svg>"), std::string::npos) << f;
@@ -176,7 +177,8 @@ TEST(SimCampaign, ExportedProblemsReadBackExactlyWithTheirTruth) {
         EXPECT_EQ(p.robots[k].has_range_to_base, q.robots[k].has_range_to_base);
         expect_same(p.robots[k].range_to_base_m, q.robots[k].range_to_base_m, "range_to_base");
       }
-      for (std::size_t j = 0; j < p.n_inter_ranges; ++j) expect_same(p.inter_ranges[j].range_m, q.inter_ranges[j].range_m, "inter");
+      for (std::size_t j = 0; j < p.n_inter_ranges; ++j)
+        expect_same(p.inter_ranges[j].range_m, q.inter_ranges[j].range_m, "inter");
       // the truth in the file satisfies the file's constraints
       const auto doc = nlohmann::json::parse(slurp(dir / what / name));
       std::array<Pose, kMaxRobots> truth{};

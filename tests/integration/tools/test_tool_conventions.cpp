@@ -73,7 +73,10 @@ void PrintTo(const Tool& t, std::ostream* os) { *os << t.name; }  // test names 
 std::vector<Tool> tools() {
   std::vector<Tool> t;
 #ifdef BOUNDLOC_NODE_EXE
-  t.push_back({"boundloc-node", BOUNDLOC_NODE_EXE, {"CONFIG", "--max-epochs"}, "node.conf",
+  t.push_back({"boundloc-node",
+               BOUNDLOC_NODE_EXE,
+               {"CONFIG", "--max-epochs"},
+               "node.conf",
                {{"node.conf --max-epochs abc", "--max-epochs"},
                 {"node.conf --max-epochs 0", "--max-epochs"},
                 {"node.conf --max-epochs -3", "--max-epochs"},
@@ -84,14 +87,17 @@ std::vector<Tool> tools() {
   t.push_back({"boundloc-demo", BOUNDLOC_DEMO_EXE, {"--help"}, "", {}});
 #endif
 #ifdef BOUNDLOC_SOLVE_EXE
-  t.push_back({"boundloc-solve", BOUNDLOC_SOLVE_EXE, {"-o", "--out-dir", "--mode", "--projection", "--quiet"},
+  t.push_back({"boundloc-solve",
+               BOUNDLOC_SOLVE_EXE,
+               {"-o", "--out-dir", "--mode", "--projection", "--quiet"},
                "p.json -o r.json",
                {{"p.json -o r.json --mode fast", "--mode"}, {"p.json -o r.json --projection 3", "--projection"}}});
 #endif
 #ifdef BOUNDLOC_SIM_EXE
-  t.push_back({"boundloc-sim", BOUNDLOC_SIM_EXE,
-               {"--positions", "--threads", "--seed", "--epochs", "--out", "--dir", "--joint", "--no-progress", "single",
-                "coop", "reduced", "estimates", "timing", "trajectory", "joint", "all", "export"},
+  t.push_back({"boundloc-sim",
+               BOUNDLOC_SIM_EXE,
+               {"--positions", "--threads", "--seed", "--epochs", "--out", "--dir", "--joint", "--no-progress",
+                "single", "coop", "reduced", "estimates", "timing", "trajectory", "joint", "all", "export"},
                "single",
                {{"single --positions 0", "--positions"},
                 {"single --positions 51", "--positions"},
@@ -101,37 +107,51 @@ std::vector<Tool> tools() {
                 {"single --seed", "--seed"}}});
 #endif
 #ifdef BOUNDLOC_REPLAY_EXE
-  t.push_back({"boundloc-replay", BOUNDLOC_REPLAY_EXE, {"REC.mcap", "--realtime", "--speed", "--samples", "--problems"},
-               "r.mcap", {{"r.mcap --speed 0", "--speed"}, {"r.mcap --speed fast", "--speed"}}});
+  t.push_back({"boundloc-replay",
+               BOUNDLOC_REPLAY_EXE,
+               {"REC.mcap", "--realtime", "--speed", "--samples", "--problems"},
+               "r.mcap",
+               {{"r.mcap --speed 0", "--speed"}, {"r.mcap --speed fast", "--speed"}}});
 #endif
 #ifdef BOUNDLOC_SYNTH_RECORDING_EXE
-  t.push_back({"boundloc-synth-recording", BOUNDLOC_SYNTH_RECORDING_EXE, {"OUT.mcap", "--seconds", "--seed"}, "o.mcap",
+  t.push_back({"boundloc-synth-recording",
+               BOUNDLOC_SYNTH_RECORDING_EXE,
+               {"OUT.mcap", "--seconds", "--seed"},
+               "o.mcap",
                {{"o.mcap --seconds 0", "--seconds"},
                 {"o.mcap --seconds 3600", "--seconds"},
                 {"o.mcap --seconds nan", "--seconds"},
                 {"o.mcap --seed -1", "--seed"}}});
 #endif
 #ifdef BOUNDLOC_RECORD_EXE
-  t.push_back({"boundloc-record", BOUNDLOC_RECORD_EXE, {"-o", "--device", "--duration", "--scene", "--assembler"},
+  t.push_back({"boundloc-record",
+               BOUNDLOC_RECORD_EXE,
+               {"-o", "--device", "--duration", "--scene", "--assembler"},
                "-o o.mcap --device uwb=/dev/null:921600:nlink",
                {{"-o o.mcap --device uwb=/dev/null:fast:nlink", "--device"},
                 {"-o o.mcap --device uwb=/dev/null:921600:nlink --duration -1", "--duration"},
                 {"-o o.mcap --device uwb=/dev/null:921600:nlink --duration x", "--duration"}}});
 #endif
 #ifdef BOUNDLOC_FLIGHT_GEN_EXE
-  t.push_back({"boundloc-flight-gen", BOUNDLOC_FLIGHT_GEN_EXE,
-               {"OUT.mcap", "--data-dir", "--seed", "--seconds", "--frame-period", "--jpeg-quality", "--arena"}, "o.mcap",
+  t.push_back({"boundloc-flight-gen",
+               BOUNDLOC_FLIGHT_GEN_EXE,
+               {"OUT.mcap", "--data-dir", "--seed", "--seconds", "--frame-period", "--jpeg-quality", "--arena"},
+               "o.mcap",
                {{"o.mcap --seconds 0", "--seconds"},
                 {"o.mcap --frame-period 0.01", "--frame-period"},
                 {"o.mcap --jpeg-quality 101", "--jpeg-quality"},
                 {"o.mcap --seed 1x", "--seed"}}});
 #endif
 #ifdef BOUNDLOC_FLIGHT_REPLAY_EXE
-  t.push_back({"boundloc-flight-replay", BOUNDLOC_FLIGHT_REPLAY_EXE,
-               {"REC.mcap", "--svg", "--epochs", "--quiet", "--no-deadline"}, "r.mcap", {{"r.mcap --svg", "--svg"}}});
+  t.push_back({"boundloc-flight-replay",
+               BOUNDLOC_FLIGHT_REPLAY_EXE,
+               {"REC.mcap", "--svg", "--epochs", "--quiet", "--no-deadline"},
+               "r.mcap",
+               {{"r.mcap --svg", "--svg"}}});
 #endif
 #ifdef BOUNDLOC_CAMERA_EVAL_EXE
-  t.push_back({"boundloc-camera-eval", BOUNDLOC_CAMERA_EVAL_EXE,
+  t.push_back({"boundloc-camera-eval",
+               BOUNDLOC_CAMERA_EVAL_EXE,
                {"--arena", "--frames", "--seed", "--refine", "--bound", "--lens", "--blur", "--noise", "--min-side",
                 "--d-max", "--dump", "--write-map", "--write-calibration", "--write-frames"},
                "",
@@ -142,7 +162,8 @@ std::vector<Tool> tools() {
                 {"--lens fisheye", "--lens"}}});
 #endif
 #ifdef BOUNDLOC_CORNER_ACCURACY_EXE
-  t.push_back({"boundloc-corner-accuracy", BOUNDLOC_CORNER_ACCURACY_EXE,
+  t.push_back({"boundloc-corner-accuracy",
+               BOUNDLOC_CORNER_ACCURACY_EXE,
                {"IMAGE", "--refine", "--max-hamming", "--min-margin", "--min-side", "--border", "--family",
                 "--reference-settings", "--safety", "--max-error", "--require-all", "--quiet"},
                "x.jpg",
@@ -168,7 +189,8 @@ TEST_P(ToolConvention, HelpPrintsTheOptionsAndExitsZero) {
     EXPECT_EQ(r.status, 0) << t.name << " " << h << "\n" << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     EXPECT_NE(r.out.find("Usage: " + t.name), std::string::npos) << r.out;
-    for (const std::string& o : t.options) EXPECT_NE(r.out.find(o), std::string::npos) << t.name << ": " << o << "\n" << r.out;
+    for (const std::string& o : t.options)
+      EXPECT_NE(r.out.find(o), std::string::npos) << t.name << ": " << o << "\n" << r.out;
   }
   EXPECT_TRUE(fs::is_empty(d));
   fs::remove_all(d);
@@ -221,13 +243,15 @@ void expect_whole_lines(const std::string& log, const std::vector<std::string>& 
     for (std::size_t k = 0; k < summary_starts.size(); ++k) seen[k] = seen[k] || l.rfind(summary_starts[k], 0) == 0;
   }
   EXPECT_GE(json, min_json);
-  for (std::size_t k = 0; k < summary_starts.size(); ++k) EXPECT_TRUE(seen[k]) << "no line starting " << summary_starts[k];
+  for (std::size_t k = 0; k < summary_starts.size(); ++k)
+    EXPECT_TRUE(seen[k]) << "no line starting " << summary_starts[k];
 }
 
 #ifdef BOUNDLOC_REPLAY_EXE
 TEST(ToolStreams, ReplaySamplesAndSummaryInOneFileKeepWholeLines) {
   const fs::path d = fresh_dir("replay_log");
-  const ToolRun r = run(BOUNDLOC_REPLAY_EXE, std::string("'") + BOUNDLOC_TEST_DATA_DIR + "/flight/flight.mcap' --samples -", d, true);
+  const ToolRun r =
+      run(BOUNDLOC_REPLAY_EXE, std::string("'") + BOUNDLOC_TEST_DATA_DIR + "/flight/flight.mcap' --samples -", d, true);
   ASSERT_EQ(r.status, 0) << r.out.substr(0, 2000);
   expect_whole_lines(r.out, {"samples ", "uwb "}, 1000);
   fs::remove_all(d);

@@ -22,7 +22,7 @@
 
 namespace boundloc::prop {
 
-inline constexpr mpfr_prec_t kPrec = 256;  ///< oracle precision for direct MPFI calls
+inline constexpr mpfr_prec_t kPrec = 256;      ///< oracle precision for direct MPFI calls
 inline constexpr mpfr_prec_t kPoolPrec = 128;  ///< precision of per-point pool enclosures
 inline constexpr double kMax = std::numeric_limits<double>::max();
 inline constexpr double kDenorm = std::numeric_limits<double>::denorm_min();
@@ -117,9 +117,9 @@ class Gen {
     return 0.0;
   }
   double special(bool allow_inf) {
-    static constexpr double s[] = {0.0,  -0.0,    kDenorm, -kDenorm, 0x1p-1022, -0x1p-1022, 0x1.8p-1050,
-                                   1.0,  -1.0,    0.5,     2.0,      kMax,      -kMax,      1e300,
-                                   -1e-300, 1e22, 0x1p1023, 0x1.fffffffffffffp-1};
+    static constexpr double s[] = {0.0,         -0.0,  kDenorm, -kDenorm, 0x1p-1022, -0x1p-1022,
+                                   0x1.8p-1050, 1.0,   -1.0,    0.5,      2.0,       kMax,
+                                   -kMax,       1e300, -1e-300, 1e22,     0x1p1023,  0x1.fffffffffffffp-1};
     if (allow_inf && coin(0.25)) return coin(0.5) ? kInf : -kInf;
     return s[irange(0, static_cast<int>(std::size(s)) - 1)];
   }
@@ -132,7 +132,8 @@ class Gen {
     else if (c == 2) k = std::ldexp(uni(1.0, 2.0), irange(20, 40));
     else k = std::floor(std::ldexp(uni(1.0, 2.0), irange(40, 1000)));
     double x = k * 1.5707963267948966;
-    for (int i = irange(-3, 3); i != 0; i += (i > 0 ? -1 : 1)) x = i > 0 ? std::nextafter(x, kInf) : std::nextafter(x, -kInf);
+    for (int i = irange(-3, 3); i != 0; i += (i > 0 ? -1 : 1))
+      x = i > 0 ? std::nextafter(x, kInf) : std::nextafter(x, -kInf);
     return x;
   }
   /// A random non-empty interval: points, ulp-thin, moderate, wide, unbounded ends.
@@ -179,7 +180,7 @@ struct Mi {
   void set(const Interval& x) {
     mpfr_set_d(&v->left, x.lb(), MPFR_RNDD);
     mpfr_set_d(&v->right, x.ub(), MPFR_RNDU);
-    if (mpfr_zero_p(&v->left)) mpfr_set_zero(&v->left, 1);    // MPFI wants [+0, ...]
+    if (mpfr_zero_p(&v->left)) mpfr_set_zero(&v->left, 1);     // MPFI wants [+0, ...]
     if (mpfr_zero_p(&v->right)) mpfr_set_zero(&v->right, -1);  // and [..., -0]
   }
   mpfr_ptr lo() { return &v->left; }
@@ -224,8 +225,8 @@ class Stats {
     if (!ok) {
       ++fail_;
       if (fail_ <= 10)
-        ADD_FAILURE() << name_ << ": kernel [" << hex(k.lb()) << ", " << hex(k.ub()) << "] misses oracle ["
-                      << hex(o.lo) << ", " << hex(o.hi) << "] for " << what();
+        ADD_FAILURE() << name_ << ": kernel [" << hex(k.lb()) << ", " << hex(k.ub()) << "] misses oracle [" << hex(o.lo)
+                      << ", " << hex(o.hi) << "] for " << what();
       return false;
     }
     side(k.lb(), o.lo, -1);
@@ -241,10 +242,11 @@ class Stats {
     auto frac = [sides](long v) { return sides ? static_cast<double>(v) / static_cast<double>(sides) : 0.0; };
     const long near = finite_sides_ - loose_;
     const double mean = near ? static_cast<double>(sum_ulps_) / static_cast<double>(near) : 0.0;
-    std::printf("[tightness] %-6s n=%8ld fail=%ld oracle-empty=%ld | bound sides: tight %.4f, <=1ulp %.4f, <=4ulp %.4f, "
-                "<=16ulp %.4f, >16ulp %.2e, unbounded-for-finite %.2e | mean %.3f ulp, max %lld ulp (over <=16ulp)\n",
-                name_.c_str(), n_, fail_, empty_, frac(tight_), frac(le1_), frac(le4_), frac(le16_), frac(loose_),
-                frac(inf_sides_), mean, static_cast<long long>(max_ulps_));
+    std::printf(
+        "[tightness] %-6s n=%8ld fail=%ld oracle-empty=%ld | bound sides: tight %.4f, <=1ulp %.4f, <=4ulp %.4f, "
+        "<=16ulp %.4f, >16ulp %.2e, unbounded-for-finite %.2e | mean %.3f ulp, max %lld ulp (over <=16ulp)\n",
+        name_.c_str(), n_, fail_, empty_, frac(tight_), frac(le1_), frac(le4_), frac(le16_), frac(loose_),
+        frac(inf_sides_), mean, static_cast<long long>(max_ulps_));
   }
 
   static std::string hex(double x) {
@@ -264,8 +266,8 @@ class Stats {
       ++inf_sides_;
       return;
     }
-    const __int128 d128 = dir < 0 ? static_cast<__int128>(ordinal(o)) - ordinal(k)
-                                  : static_cast<__int128>(ordinal(k)) - ordinal(o);
+    const __int128 d128 =
+        dir < 0 ? static_cast<__int128>(ordinal(o)) - ordinal(k) : static_cast<__int128>(ordinal(k)) - ordinal(o);
     const std::int64_t d = d128 > 1000000 ? 1000000 : static_cast<std::int64_t>(d128);
     ++finite_sides_;
     if (d > 16) {

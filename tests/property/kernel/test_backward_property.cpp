@@ -63,8 +63,8 @@ void run_bwd2(const char* name, Fwd2 f, Bwd2 b, Profile p, long n) {
     // A solution exists unless f is undefined at both samples (z empty).
     const bool need0 = !f(Interval(x0), Interval(y0)).is_empty(), need1 = !f(Interval(x1), Interval(y1)).is_empty();
     auto what = [&] {
-      return "z=" + str(z) + " x=" + str(x) + " y=" + str(y) + " -> " + str(cx) + " , " + str(cy) +
-             " samples " + Stats::hex(x0) + "," + Stats::hex(y0) + " " + Stats::hex(x1) + "," + Stats::hex(y1);
+      return "z=" + str(z) + " x=" + str(x) + " y=" + str(y) + " -> " + str(cx) + " , " + str(cy) + " samples " +
+             Stats::hex(x0) + "," + Stats::hex(y0) + " " + Stats::hex(x1) + "," + Stats::hex(y1);
     };
     if (need0) s.keep(ok && cx.contains(x0) && cy.contains(y0), what);
     if (need1) s.keep(ok && cx.contains(x1) && cy.contains(y1), what);
@@ -226,7 +226,8 @@ TEST(KernelBackward, MulRevAndPairs) {
     ++s.n;
     const Interval r = mul_rev(b, c, x);
     if (!(r == x)) ++s.contracted;
-    s.keep(r.contains(v), [&] { return "mul_rev b=" + str(b) + " c=" + str(c) + " x=" + str(x) + " v=" + Stats::hex(v); });
+    s.keep(r.contains(v),
+           [&] { return "mul_rev b=" + str(b) + " c=" + str(c) + " x=" + str(x) + " v=" + Stats::hex(v); });
     Interval r1, r2;
     mul_rev_to_pair(b, c, r1, r2);
     s.keep(r1.contains(v) || r2.contains(v), [&] { return "mul_rev_to_pair b=" + str(b) + " c=" + str(c); });
@@ -295,14 +296,30 @@ TEST(LibmErrors, BelowTheKernelMargin) {
   const long n = boundloc::prop::count(100000);
   const double m = boundloc::rnd::kLibmUlps;
   const std::uint64_t s = boundloc::prop::seed();
-  EXPECT_LT(max_err("exp", [](double v) { return std::exp(v); }, mpfr_exp, Profile::Exp, n, s + 1), m);
-  EXPECT_LT(max_err("log", [](double v) { return std::log(v); }, mpfr_log, Profile::Positive, n, s + 2), m);
-  EXPECT_LT(max_err("sin", [](double v) { return std::sin(v); }, mpfr_sin, Profile::Trig, n, s + 3), m);
-  EXPECT_LT(max_err("cos", [](double v) { return std::cos(v); }, mpfr_cos, Profile::Trig, n, s + 4), m);
-  EXPECT_LT(max_err("tan", [](double v) { return std::tan(v); }, mpfr_tan, Profile::Trig, n, s + 5), m);
-  EXPECT_LT(max_err("asin", [](double v) { return std::asin(v); }, mpfr_asin, Profile::Unit, n, s + 6), m);
-  EXPECT_LT(max_err("acos", [](double v) { return std::acos(v); }, mpfr_acos, Profile::Unit, n, s + 7), m);
-  EXPECT_LT(max_err("atan", [](double v) { return std::atan(v); }, mpfr_atan, Profile::General, n, s + 8), m);
+  EXPECT_LT(max_err(
+                "exp", [](double v) { return std::exp(v); }, mpfr_exp, Profile::Exp, n, s + 1),
+            m);
+  EXPECT_LT(max_err(
+                "log", [](double v) { return std::log(v); }, mpfr_log, Profile::Positive, n, s + 2),
+            m);
+  EXPECT_LT(max_err(
+                "sin", [](double v) { return std::sin(v); }, mpfr_sin, Profile::Trig, n, s + 3),
+            m);
+  EXPECT_LT(max_err(
+                "cos", [](double v) { return std::cos(v); }, mpfr_cos, Profile::Trig, n, s + 4),
+            m);
+  EXPECT_LT(max_err(
+                "tan", [](double v) { return std::tan(v); }, mpfr_tan, Profile::Trig, n, s + 5),
+            m);
+  EXPECT_LT(max_err(
+                "asin", [](double v) { return std::asin(v); }, mpfr_asin, Profile::Unit, n, s + 6),
+            m);
+  EXPECT_LT(max_err(
+                "acos", [](double v) { return std::acos(v); }, mpfr_acos, Profile::Unit, n, s + 7),
+            m);
+  EXPECT_LT(max_err(
+                "atan", [](double v) { return std::atan(v); }, mpfr_atan, Profile::General, n, s + 8),
+            m);
   // atan2 over random pairs
   Gen g(s + 9);
   mpfr_t a, b, y;

@@ -45,12 +45,42 @@ using namespace boundloc::prop;
 // ------------------------------------------------------------------ edge inputs
 
 std::vector<double> edge_values() {
-  std::vector<double> v = {0.0,        -0.0,       kDenorm, -kDenorm,  0x1.8p-1050, -0x1.8p-1050, 0x1p-1022,
-                           -0x1p-1022, 1e-300,     -1e-300, 0x1p-30,   0.5,         -0.5,         1.0,
-                           -1.0,       0x1.fffffffffffffp-1, -0x1.fffffffffffffp-1, 0x1.0000000000001p0, 2.0,
-                           -2.0,       3.0,        10.0,    -10.0,     700.0,       709.78,       710.0,
-                           -745.0,     -746.0,     1e22,    -1e22,     1e300,       -1e300,       kMax,
-                           -kMax,      kInf,       -kInf};
+  std::vector<double> v = {0.0,
+                           -0.0,
+                           kDenorm,
+                           -kDenorm,
+                           0x1.8p-1050,
+                           -0x1.8p-1050,
+                           0x1p-1022,
+                           -0x1p-1022,
+                           1e-300,
+                           -1e-300,
+                           0x1p-30,
+                           0.5,
+                           -0.5,
+                           1.0,
+                           -1.0,
+                           0x1.fffffffffffffp-1,
+                           -0x1.fffffffffffffp-1,
+                           0x1.0000000000001p0,
+                           2.0,
+                           -2.0,
+                           3.0,
+                           10.0,
+                           -10.0,
+                           700.0,
+                           709.78,
+                           710.0,
+                           -745.0,
+                           -746.0,
+                           1e22,
+                           -1e22,
+                           1e300,
+                           -1e300,
+                           kMax,
+                           -kMax,
+                           kInf,
+                           -kInf};
   for (int k : {1, 2, 3, 4, 5, 7, 100, 1000000}) {  // near k * pi/2, both signs
     const double x = k * 1.5707963267948966;
     for (double y : {x, std::nextafter(x, 0.0), std::nextafter(x, kInf)}) {
@@ -180,7 +210,9 @@ void run_binary(const char* name, const BinK& k, const BinO& o, Profile p, long 
   for (long i = 0; i < count(100000); ++i) {
     const Interval& a = e[static_cast<std::size_t>(g.irange(0, static_cast<int>(e.size()) - 1))];
     const Interval& b = e[static_cast<std::size_t>(g.irange(0, static_cast<int>(e.size()) - 1))];
-    if (!st.check(k(a, b), o(a, b), [&] { return std::string("edge " + str(a) + " , " + str(b)); }) && st.failures() > 50) break;
+    if (!st.check(k(a, b), o(a, b), [&] { return std::string("edge " + str(a) + " , " + str(b)); }) &&
+        st.failures() > 50)
+      break;
   }
   EXPECT_EQ(st.failures(), 0);
   EXPECT_GE(st.checked(), n);
@@ -195,18 +227,21 @@ Oracle mpfi2(const Interval& a, const Interval& b) {
 
 TEST(KERNEL_SUITE, Add) {
   NO_PRODUCTS();
-  run_binary("add", [](const Interval& a, const Interval& b) { return a + b; }, mpfi2<mpfi_add>, Profile::General,
-             count(1000000));
+  run_binary(
+      "add", [](const Interval& a, const Interval& b) { return a + b; }, mpfi2<mpfi_add>, Profile::General,
+      count(1000000));
 }
 TEST(KERNEL_SUITE, Sub) {
   NO_PRODUCTS();
-  run_binary("sub", [](const Interval& a, const Interval& b) { return a - b; }, mpfi2<mpfi_sub>, Profile::General,
-             count(1000000));
+  run_binary(
+      "sub", [](const Interval& a, const Interval& b) { return a - b; }, mpfi2<mpfi_sub>, Profile::General,
+      count(1000000));
 }
 TEST(KERNEL_SUITE, Mul) {
   USES_PRODUCTS();
-  run_binary("mul", [](const Interval& a, const Interval& b) { return a * b; }, mpfi2<mpfi_mul>, Profile::General,
-             count(1000000));
+  run_binary(
+      "mul", [](const Interval& a, const Interval& b) { return a * b; }, mpfi2<mpfi_mul>, Profile::General,
+      count(1000000));
 }
 TEST(KERNEL_SUITE, Div) {
   USES_PRODUCTS();
@@ -220,19 +255,21 @@ TEST(KERNEL_SUITE, Div) {
 }
 TEST(KERNEL_SUITE, Min) {
   NO_PRODUCTS();
-  run_binary("min", [](const Interval& a, const Interval& b) { return min(a, b); },
-             [](const Interval& a, const Interval& b) {
-               return Oracle::of(std::min(a.lb(), b.lb()), std::min(a.ub(), b.ub()));
-             },
-             Profile::General, count(1000000));
+  run_binary(
+      "min", [](const Interval& a, const Interval& b) { return min(a, b); },
+      [](const Interval& a, const Interval& b) {
+        return Oracle::of(std::min(a.lb(), b.lb()), std::min(a.ub(), b.ub()));
+      },
+      Profile::General, count(1000000));
 }
 TEST(KERNEL_SUITE, Max) {
   NO_PRODUCTS();
-  run_binary("max", [](const Interval& a, const Interval& b) { return max(a, b); },
-             [](const Interval& a, const Interval& b) {
-               return Oracle::of(std::max(a.lb(), b.lb()), std::max(a.ub(), b.ub()));
-             },
-             Profile::General, count(1000000));
+  run_binary(
+      "max", [](const Interval& a, const Interval& b) { return max(a, b); },
+      [](const Interval& a, const Interval& b) {
+        return Oracle::of(std::max(a.lb(), b.lb()), std::max(a.ub(), b.ub()));
+      },
+      Profile::General, count(1000000));
 }
 
 // --------------------------------------------------------------- unary, direct
@@ -273,32 +310,34 @@ UnO mpfi1(double dlo = -kInf, double dhi = kInf, bool open_lo_zero = false) {
 
 TEST(KERNEL_SUITE, Neg) {
   NO_PRODUCTS();
-  run_unary_direct("neg", [](const Interval& a) { return -a; }, mpfi1<mpfi_neg>(), Profile::General,
-                   count(1000000));
+  run_unary_direct(
+      "neg", [](const Interval& a) { return -a; }, mpfi1<mpfi_neg>(), Profile::General, count(1000000));
 }
 TEST(KERNEL_SUITE, Sqr) {
   USES_PRODUCTS();
-  run_unary_direct("sqr", [](const Interval& a) { return sqr(a); }, mpfi1<mpfi_sqr>(), Profile::General,
-                   count(1000000));
+  run_unary_direct(
+      "sqr", [](const Interval& a) { return sqr(a); }, mpfi1<mpfi_sqr>(), Profile::General, count(1000000));
 }
 TEST(KERNEL_SUITE, Sqrt) {
   USES_PRODUCTS();
-  run_unary_direct("sqrt", [](const Interval& a) { return sqrt(a); }, mpfi1<mpfi_sqrt>(0.0, kInf),
-                   Profile::Positive, count(1000000));
+  run_unary_direct(
+      "sqrt", [](const Interval& a) { return sqrt(a); }, mpfi1<mpfi_sqrt>(0.0, kInf), Profile::Positive,
+      count(1000000));
 }
 TEST(KERNEL_SUITE, Abs) {
   NO_PRODUCTS();
-  run_unary_direct("abs", [](const Interval& a) { return abs(a); }, mpfi1<mpfi_abs>(), Profile::General,
-                   count(1000000));
+  run_unary_direct(
+      "abs", [](const Interval& a) { return abs(a); }, mpfi1<mpfi_abs>(), Profile::General, count(1000000));
 }
 TEST(KERNEL_SUITE, Recip) {
   USES_PRODUCTS();
-  run_unary_direct("recip", [](const Interval& a) { return recip(a); },
-                   [](const Interval& a) {
-                     Mi one(Interval(1.0)), x(a);
-                     return div_oracle(one, x);
-                   },
-                   Profile::General, count(1000000));
+  run_unary_direct(
+      "recip", [](const Interval& a) { return recip(a); },
+      [](const Interval& a) {
+        Mi one(Interval(1.0)), x(a);
+        return div_oracle(one, x);
+      },
+      Profile::General, count(1000000));
 }
 TEST(KERNEL_SUITE, PowInt) {
   USES_PRODUCTS();
@@ -309,11 +348,14 @@ TEST(KERNEL_SUITE, PowInt) {
   for (long i = 0; i < n; ++i) {
     const Interval a = g.interval(g.coin(0.5) ? Profile::General : Profile::Trig);
     const int e = ns[g.irange(0, static_cast<int>(std::size(ns)) - 1)];
-    if (!st.check(pow(a, e), pow_oracle(a, e), [&] { return std::string(str(a) + " ^ " + std::to_string(e)); }) && st.failures() > 50) break;
+    if (!st.check(pow(a, e), pow_oracle(a, e), [&] { return std::string(str(a) + " ^ " + std::to_string(e)); }) &&
+        st.failures() > 50)
+      break;
   }
   for (const Interval& a : edge_intervals())
     for (int e : ns)
-      if (!st.check(pow(a, e), pow_oracle(a, e), [&] { return std::string("edge " + str(a) + " ^ " + std::to_string(e)); }) &&
+      if (!st.check(pow(a, e), pow_oracle(a, e),
+                    [&] { return std::string("edge " + str(a) + " ^ " + std::to_string(e)); }) &&
           st.failures() > 50)
         break;
   EXPECT_EQ(st.failures(), 0);
@@ -401,10 +443,8 @@ Oracle pool_oracle(const Pool& p, std::size_t i, std::size_t j, Shape s, double 
   b = p.x[j];
   if (dlo == 0.0 && b == 0.0) return Oracle::none();  // log({0}) is empty
   switch (s) {
-    case Shape::Increasing:
-      return Oracle::of(p.dn[i], p.up[j]);
-    case Shape::Decreasing:
-      return Oracle::of(p.dn[j], p.up[i]);
+    case Shape::Increasing: return Oracle::of(p.dn[i], p.up[j]);
+    case Shape::Decreasing: return Oracle::of(p.dn[j], p.up[i]);
     case Shape::Tan:
       if (!std::isfinite(a) || !std::isfinite(b) || mpz_cmp(&p.c[i], &p.c[j]) != 0) return Oracle::of(-kInf, kInf);
       return Oracle::of(p.dn[i], p.up[j]);
@@ -466,10 +506,11 @@ void run_pool(const char* name, const UnK& k, int (*f)(mpfi_ptr, mpfi_srcptr), S
     if (s == Shape::Cos) periods(fp, 0);
     Stats sf(std::string(name) + "/fresh");
     const long n_iv = check_each_point(fp, k, s, dlo, dhi, gf, sf, fresh);
-    std::printf("[fresh] %-5s %zu fresh points (seed %llu: replay with BOUNDLOC_PROPERTY_SEED=%llu), %ld intervals, "
-                "fail %ld\n",
-                name, fp.x.size(), static_cast<unsigned long long>(fresh), static_cast<unsigned long long>(fresh), n_iv,
-                sf.failures());
+    std::printf(
+        "[fresh] %-5s %zu fresh points (seed %llu: replay with BOUNDLOC_PROPERTY_SEED=%llu), %ld intervals, "
+        "fail %ld\n",
+        name, fp.x.size(), static_cast<unsigned long long>(fresh), static_cast<unsigned long long>(fresh), n_iv,
+        sf.failures());
     EXPECT_GE(fp.x.size(), n_fresh);
     EXPECT_EQ(sf.failures(), 0) << "replay with BOUNDLOC_PROPERTY_SEED=" << fresh;
   }
@@ -484,11 +525,14 @@ void run_pool(const char* name, const UnK& k, int (*f)(mpfi_ptr, mpfi_srcptr), S
   for (long t = 0; t < n; ++t) {
     std::size_t i = static_cast<std::size_t>(g.irange(0, m - 1));
     std::size_t j = g.coin(0.1) ? i : static_cast<std::size_t>(g.irange(0, m - 1));
-    if (g.coin(0.2)) j = std::min<std::size_t>(static_cast<std::size_t>(m - 1), i + static_cast<std::size_t>(g.irange(0, 3)));
+    if (g.coin(0.2))
+      j = std::min<std::size_t>(static_cast<std::size_t>(m - 1), i + static_cast<std::size_t>(g.irange(0, 3)));
     if (j < i) std::swap(i, j);
     const Interval a(pool.x[i], pool.x[j]);
     if (a.is_empty()) continue;  // [inf, inf] or [-inf, -inf]
-    if (!st.check(k(a), pool_oracle(pool, i, j, s, dlo, dhi), [&] { return std::string(str(a)); }) && st.failures() > 50) break;
+    if (!st.check(k(a), pool_oracle(pool, i, j, s, dlo, dhi), [&] { return std::string(str(a)); }) &&
+        st.failures() > 50)
+      break;
   }
   EXPECT_EQ(st.failures(), 0);
   // A further random set and all edge inputs through MPFI's own interval function.
@@ -497,43 +541,51 @@ void run_pool(const char* name, const UnK& k, int (*f)(mpfi_ptr, mpfi_srcptr), S
 
 TEST(KERNEL_SUITE, Exp) {
   NO_PRODUCTS();
-  run_pool("exp", [](const Interval& a) { return exp(a); }, mpfi_exp, Shape::Increasing, Profile::Exp, -kInf, kInf,
-           mpfi1<mpfi_exp>());
+  run_pool(
+      "exp", [](const Interval& a) { return exp(a); }, mpfi_exp, Shape::Increasing, Profile::Exp, -kInf, kInf,
+      mpfi1<mpfi_exp>());
 }
 TEST(KERNEL_SUITE, Log) {
   NO_PRODUCTS();
-  run_pool("log", [](const Interval& a) { return log(a); }, mpfi_log, Shape::Increasing, Profile::Positive, 0.0, kInf,
-           mpfi1<mpfi_log>(0.0, kInf, true));
+  run_pool(
+      "log", [](const Interval& a) { return log(a); }, mpfi_log, Shape::Increasing, Profile::Positive, 0.0, kInf,
+      mpfi1<mpfi_log>(0.0, kInf, true));
 }
 TEST(KERNEL_SUITE, Sin) {
   NO_PRODUCTS();
-  run_pool("sin", [](const Interval& a) { return sin(a); }, mpfi_sin, Shape::Sin, Profile::Trig, -kInf, kInf,
-           mpfi1<mpfi_sin>());
+  run_pool(
+      "sin", [](const Interval& a) { return sin(a); }, mpfi_sin, Shape::Sin, Profile::Trig, -kInf, kInf,
+      mpfi1<mpfi_sin>());
 }
 TEST(KERNEL_SUITE, Cos) {
   NO_PRODUCTS();
-  run_pool("cos", [](const Interval& a) { return cos(a); }, mpfi_cos, Shape::Cos, Profile::Trig, -kInf, kInf,
-           mpfi1<mpfi_cos>());
+  run_pool(
+      "cos", [](const Interval& a) { return cos(a); }, mpfi_cos, Shape::Cos, Profile::Trig, -kInf, kInf,
+      mpfi1<mpfi_cos>());
 }
 TEST(KERNEL_SUITE, Tan) {
   NO_PRODUCTS();
-  run_pool("tan", [](const Interval& a) { return tan(a); }, mpfi_tan, Shape::Tan, Profile::Trig, -kInf, kInf,
-           mpfi1<mpfi_tan>());
+  run_pool(
+      "tan", [](const Interval& a) { return tan(a); }, mpfi_tan, Shape::Tan, Profile::Trig, -kInf, kInf,
+      mpfi1<mpfi_tan>());
 }
 TEST(KERNEL_SUITE, Asin) {
   NO_PRODUCTS();
-  run_pool("asin", [](const Interval& a) { return asin(a); }, mpfi_asin, Shape::Increasing, Profile::Unit, -1.0, 1.0,
-           mpfi1<mpfi_asin>(-1.0, 1.0));
+  run_pool(
+      "asin", [](const Interval& a) { return asin(a); }, mpfi_asin, Shape::Increasing, Profile::Unit, -1.0, 1.0,
+      mpfi1<mpfi_asin>(-1.0, 1.0));
 }
 TEST(KERNEL_SUITE, Acos) {
   NO_PRODUCTS();
-  run_pool("acos", [](const Interval& a) { return acos(a); }, mpfi_acos, Shape::Decreasing, Profile::Unit, -1.0, 1.0,
-           mpfi1<mpfi_acos>(-1.0, 1.0));
+  run_pool(
+      "acos", [](const Interval& a) { return acos(a); }, mpfi_acos, Shape::Decreasing, Profile::Unit, -1.0, 1.0,
+      mpfi1<mpfi_acos>(-1.0, 1.0));
 }
 TEST(KERNEL_SUITE, Atan) {
   NO_PRODUCTS();
-  run_pool("atan", [](const Interval& a) { return atan(a); }, mpfi_atan, Shape::Increasing, Profile::General, -kInf,
-           kInf, mpfi1<mpfi_atan>());
+  run_pool(
+      "atan", [](const Interval& a) { return atan(a); }, mpfi_atan, Shape::Increasing, Profile::General, -kInf, kInf,
+      mpfi1<mpfi_atan>());
 }
 
 // ------------------------------------------------------------------- atan2
@@ -643,11 +695,10 @@ TEST(KERNEL_SUITE, Atan2) {
       for (std::size_t j = 0; j < nx; ++j) {
         const std::size_t ir = static_cast<std::size_t>(gf.irange(0, static_cast<int>(ny) - 1));
         const std::size_t jr = static_cast<std::size_t>(gf.irange(0, static_cast<int>(nx) - 1));
-        const std::size_t boxes[3][4] = {
-            {i, i, j, j},
-            {i, std::min(ny - 1, i + static_cast<std::size_t>(gf.irange(0, 2))), j,
-             std::min(nx - 1, j + static_cast<std::size_t>(gf.irange(0, 2)))},
-            {std::min(i, ir), std::max(i, ir), std::min(j, jr), std::max(j, jr)}};
+        const std::size_t boxes[3][4] = {{i, i, j, j},
+                                         {i, std::min(ny - 1, i + static_cast<std::size_t>(gf.irange(0, 2))), j,
+                                          std::min(nx - 1, j + static_cast<std::size_t>(gf.irange(0, 2)))},
+                                         {std::min(i, ir), std::max(i, ir), std::min(j, jr), std::max(j, jr)}};
         for (const auto& b : boxes) {
           const Interval y(fg.py.x[b[0]], fg.py.x[b[1]]), x(fg.px.x[b[2]], fg.px.x[b[3]]);
           if (y.is_empty() || x.is_empty()) continue;
@@ -657,10 +708,10 @@ TEST(KERNEL_SUITE, Atan2) {
           });
         }
       }
-    std::printf("[fresh] atan2 %zu fresh (y, x) points (seed %llu: replay with BOUNDLOC_PROPERTY_SEED=%llu), %ld boxes, "
-                "fail %ld\n",
-                ny * nx, static_cast<unsigned long long>(fresh), static_cast<unsigned long long>(fresh), n_box,
-                sf.failures());
+    std::printf(
+        "[fresh] atan2 %zu fresh (y, x) points (seed %llu: replay with BOUNDLOC_PROPERTY_SEED=%llu), %ld boxes, "
+        "fail %ld\n",
+        ny * nx, static_cast<unsigned long long>(fresh), static_cast<unsigned long long>(fresh), n_box, sf.failures());
     EXPECT_GE(static_cast<long>(ny * nx), n_fresh);
     EXPECT_EQ(sf.failures(), 0) << "replay with BOUNDLOC_PROPERTY_SEED=" << fresh;
   }
@@ -688,13 +739,17 @@ TEST(KERNEL_SUITE, Atan2) {
   // Random boxes and edge boxes through mpfi_atan2 itself.
   for (long t = 0; t < count(40000); ++t) {
     const Interval y = g.interval(Profile::General), x = g.interval(Profile::General);
-    if (!st.check(atan2(y, x), atan2_direct(y, x), [&] { return std::string(str(y) + " , " + str(x)); }) && st.failures() > 50) break;
+    if (!st.check(atan2(y, x), atan2_direct(y, x), [&] { return std::string(str(y) + " , " + str(x)); }) &&
+        st.failures() > 50)
+      break;
   }
   const std::vector<Interval> e = edge_intervals();
   for (long t = 0; t < count(60000); ++t) {
     const Interval& y = e[static_cast<std::size_t>(g.irange(0, static_cast<int>(e.size()) - 1))];
     const Interval& x = e[static_cast<std::size_t>(g.irange(0, static_cast<int>(e.size()) - 1))];
-    if (!st.check(atan2(y, x), atan2_direct(y, x), [&] { return std::string("edge " + str(y) + " , " + str(x)); }) && st.failures() > 50) break;
+    if (!st.check(atan2(y, x), atan2_direct(y, x), [&] { return std::string("edge " + str(y) + " , " + str(x)); }) &&
+        st.failures() > 50)
+      break;
   }
   EXPECT_EQ(st.failures(), 0);
 }

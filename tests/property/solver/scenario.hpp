@@ -32,8 +32,8 @@ enum class ErrorMode { Inside, OnBounds, Zero, Gross, GrossShift };
 enum class Corrupt { Any, Range, Pixel };
 enum class Scenario { OneRobot, TwoFull, TwoOneLandmark, ThreeOneBlind };
 
-inline constexpr double kRangeErr = 0.05, kPixErr = 0.5, kYawErr = 20.0 * 3.14159265358979323846 / 180.0,
-                        kZErr = 0.01, kAttErr = 0.01;
+inline constexpr double kRangeErr = 0.05, kPixErr = 0.5, kYawErr = 20.0 * 3.14159265358979323846 / 180.0, kZErr = 0.01,
+                        kAttErr = 0.01;
 
 struct Truth {
   std::array<Pose, kMaxRobots> pose{};
@@ -106,7 +106,8 @@ class ScenarioGen {
         cand[n_cand++] = MeasurementId{MeasurementId::Kind::InterRange, 0, 0, p.inter_ranges[i].a, p.inter_ranges[i].b};
     std::size_t done = 0;
     for (; done < n && done < n_cand; ++done) {
-      const std::size_t j = done + static_cast<std::size_t>(uni(0.0, 1.0) * static_cast<double>(n_cand - done)) % (n_cand - done);
+      const std::size_t j =
+          done + static_cast<std::size_t>(uni(0.0, 1.0) * static_cast<double>(n_cand - done)) % (n_cand - done);
       std::swap(cand[done], cand[j]);
       const MeasurementId& m = cand[done];
       ids[done] = m;
@@ -149,7 +150,7 @@ class ScenarioGen {
       const auto& l = lms[static_cast<std::size_t>(i)];
       const double lerr = 0.001;
       (void)p.add_landmark(10 + i, Box3(std::array<Interval, 3>{meas(mode, l[0], lerr), meas(mode, l[1], lerr),
-                                                                   meas(mode, l[2], lerr)}));
+                                                                meas(mode, l[2], lerr)}));
     }
     const std::size_t n = sc == Scenario::OneRobot ? 1 : sc == Scenario::ThreeOneBlind ? 3 : 2;
     truth.n = n;
@@ -157,8 +158,8 @@ class ScenarioGen {
       Pose t{};
       bool found = false;
       for (int attempt = 0; attempt < 200 && !found; ++attempt) {
-        t = {uni(-3.0, 3.0), uni(1.0, 6.0), uni(1.3, 1.7), uni(-0.05, 0.05), uni(-0.05, 0.05),
-             1.5707963267948966 + uni(-0.3, 0.3)};
+        t = {uni(-3.0, 3.0),   uni(1.0, 6.0),    uni(1.3, 1.7),
+             uni(-0.05, 0.05), uni(-0.05, 0.05), 1.5707963267948966 + uni(-0.3, 0.3)};
         turn(q, t[0], t[1]);
         if (q != 0) {
           t[5] += 1.5707963267948966 * q;
@@ -198,7 +199,8 @@ class ScenarioGen {
         const std::size_t li = first + o;
         double u = 0, v = 0;
         (void)project_point(p.camera, t, lms[li], u, v);
-        (void)ro.add_image_point(static_cast<std::int32_t>(10 + li), meas(mode, u, kPixErr, true), meas(mode, v, kPixErr, true));
+        (void)ro.add_image_point(static_cast<std::int32_t>(10 + li), meas(mode, u, kPixErr, true),
+                                 meas(mode, v, kPixErr, true));
       }
       const double d = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
       ro.set_range_to_base(meas(mode, d, kRangeErr, true));
@@ -207,7 +209,8 @@ class ScenarioGen {
       for (std::size_t b = a + 1; b < n; ++b) {
         const auto& A = truth.pose[a];
         const auto& B = truth.pose[b];
-        const double d = std::sqrt((A[0] - B[0]) * (A[0] - B[0]) + (A[1] - B[1]) * (A[1] - B[1]) + (A[2] - B[2]) * (A[2] - B[2]));
+        const double d =
+            std::sqrt((A[0] - B[0]) * (A[0] - B[0]) + (A[1] - B[1]) * (A[1] - B[1]) + (A[2] - B[2]) * (A[2] - B[2]));
         (void)p.add_inter_range(static_cast<std::int32_t>(a + 1), static_cast<std::int32_t>(b + 1),
                                 meas(mode, d, kRangeErr, true));
       }

@@ -44,7 +44,8 @@ void expect_estimates_on_the_circle(const Result& res, const test::Truth& truth,
     if (rr.refined_valid) {
       EXPECT_LE(w, kYawAmbiguousRad) << what << " problem " << i << " robot " << r << ": valid with yaw hull " << w;
       EXPECT_LE(yaw_distance(rr.refined[pose::kYaw], ty), w + 1e-9)
-          << what << " problem " << i << " robot " << r << ": refined yaw " << rr.refined[pose::kYaw] << " truth " << ty;
+          << what << " problem " << i << " robot " << r << ": refined yaw " << rr.refined[pose::kYaw] << " truth "
+          << ty;
     }
     EXPECT_EQ(rr.yaw_ambiguous, !(w <= kYawAmbiguousRad)) << what << " problem " << i << " robot " << r;
     if (!rr.yaw_ambiguous) {
@@ -117,17 +118,16 @@ TEST_P(Guarantee, TruthInsideHullAndOneBox) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Scenarios, Guarantee,
-    ::testing::Values(Case{Scenario::OneRobot, ErrorMode::Inside, "one_inside"},
-                      Case{Scenario::OneRobot, ErrorMode::OnBounds, "one_bounds"},
-                      Case{Scenario::TwoFull, ErrorMode::Inside, "two_inside"},
-                      Case{Scenario::TwoFull, ErrorMode::OnBounds, "two_bounds"},
-                      Case{Scenario::TwoOneLandmark, ErrorMode::Inside, "two1lm_inside"},
-                      Case{Scenario::TwoOneLandmark, ErrorMode::OnBounds, "two1lm_bounds"},
-                      Case{Scenario::ThreeOneBlind, ErrorMode::Inside, "three_inside"},
-                      Case{Scenario::ThreeOneBlind, ErrorMode::OnBounds, "three_bounds"}),
-    [](const ::testing::TestParamInfo<Case>& pi) { return std::string(pi.param.name); });
+INSTANTIATE_TEST_SUITE_P(Scenarios, Guarantee,
+                         ::testing::Values(Case{Scenario::OneRobot, ErrorMode::Inside, "one_inside"},
+                                           Case{Scenario::OneRobot, ErrorMode::OnBounds, "one_bounds"},
+                                           Case{Scenario::TwoFull, ErrorMode::Inside, "two_inside"},
+                                           Case{Scenario::TwoFull, ErrorMode::OnBounds, "two_bounds"},
+                                           Case{Scenario::TwoOneLandmark, ErrorMode::Inside, "two1lm_inside"},
+                                           Case{Scenario::TwoOneLandmark, ErrorMode::OnBounds, "two1lm_bounds"},
+                                           Case{Scenario::ThreeOneBlind, ErrorMode::Inside, "three_inside"},
+                                           Case{Scenario::ThreeOneBlind, ErrorMode::OnBounds, "three_bounds"}),
+                         [](const ::testing::TestParamInfo<Case>& pi) { return std::string(pi.param.name); });
 
 TEST(GuaranteeAnyTime, StoppedAfterKStepsStillEncloses) {
   // The paper's room (errors on the bounds), then the room turned so that headings are
@@ -172,8 +172,8 @@ TEST(GuaranteeJoint, JointModeEncloses) {
 TEST(GuaranteeCameras, OffsetTiltedCameraAndWideYawPrior) {
   test::ScenarioGen gen(123);
   // Camera 10 cm ahead, 5 cm up, pitched down by 0.1 rad.
-  gen.camera.R_cam_robot = {0, -1, 0, 0.09983341664682815, 0, -0.9950041652780258, 0.9950041652780258, 0,
-                            0.09983341664682815};
+  gen.camera.R_cam_robot = {
+      0, -1, 0, 0.09983341664682815, 0, -0.9950041652780258, 0.9950041652780258, 0, 0.09983341664682815};
   gen.camera.t_cam_robot = {0.0, 0.05, -0.1};
   Problem p;
   test::Truth truth;
@@ -193,8 +193,8 @@ TEST(GuaranteeCameras, RotationOrthonormalOnlyToTheValidateTolerance) {
   // validate() accepts R_cam_robot orthonormal to 1e-6: rows scaled by 1 +- 3e-7 (the model
   // X_c = R X_r + t holds with R as given; the polar form must use its exact inverse).
   test::ScenarioGen gen(321);
-  const std::array<double, 9> tilted{0, -1, 0, 0.09983341664682815, 0, -0.9950041652780258, 0.9950041652780258, 0,
-                                     0.09983341664682815};
+  const std::array<double, 9> tilted{
+      0, -1, 0, 0.09983341664682815, 0, -0.9950041652780258, 0.9950041652780258, 0, 0.09983341664682815};
   Problem p;
   test::Truth truth;
   const Scenario scs[4] = {Scenario::OneRobot, Scenario::TwoFull, Scenario::TwoOneLandmark, Scenario::ThreeOneBlind};
@@ -243,14 +243,16 @@ TEST_P(GuaranteeYaw, TruthNearPiInsideHullAndOneBox) {
               c.name, n, crossing);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    NearPi, GuaranteeYaw,
-    ::testing::Values(YawCase{ErrorMode::Inside, 0, "measured_inside"}, YawCase{ErrorMode::OnBounds, 0, "measured_bounds"},
-                      YawCase{ErrorMode::Inside, 1, "turn_up_inside"}, YawCase{ErrorMode::OnBounds, 1, "turn_up_bounds"},
-                      YawCase{ErrorMode::Inside, 2, "turns_down_inside"},
-                      YawCase{ErrorMode::OnBounds, 2, "turns_down_bounds"},
-                      YawCase{ErrorMode::Inside, 3, "circle_inside"}, YawCase{ErrorMode::OnBounds, 3, "circle_bounds"}),
-    [](const ::testing::TestParamInfo<YawCase>& pi) { return std::string(pi.param.name); });
+INSTANTIATE_TEST_SUITE_P(NearPi, GuaranteeYaw,
+                         ::testing::Values(YawCase{ErrorMode::Inside, 0, "measured_inside"},
+                                           YawCase{ErrorMode::OnBounds, 0, "measured_bounds"},
+                                           YawCase{ErrorMode::Inside, 1, "turn_up_inside"},
+                                           YawCase{ErrorMode::OnBounds, 1, "turn_up_bounds"},
+                                           YawCase{ErrorMode::Inside, 2, "turns_down_inside"},
+                                           YawCase{ErrorMode::OnBounds, 2, "turns_down_bounds"},
+                                           YawCase{ErrorMode::Inside, 3, "circle_inside"},
+                                           YawCase{ErrorMode::OnBounds, 3, "circle_bounds"}),
+                         [](const ::testing::TestParamInfo<YawCase>& pi) { return std::string(pi.param.name); });
 
 class Infeasible : public ::testing::TestWithParam<ErrorMode> {};
 

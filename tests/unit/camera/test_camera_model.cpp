@@ -208,8 +208,8 @@ double dense_border_extent(const bc::CameraModel& c, int n, int& failed) {
   failed = 0;
   for (int i = 0; i <= n; ++i) {
     const double t = static_cast<double>(i) / n;
-    const double pts[4][2] = {{u0 + t * (u1 - u0), v0}, {u0 + t * (u1 - u0), v1},
-                              {u0, v0 + t * (v1 - v0)}, {u1, v0 + t * (v1 - v0)}};
+    const double pts[4][2] = {
+        {u0 + t * (u1 - u0), v0}, {u0 + t * (u1 - u0), v1}, {u0, v0 + t * (v1 - v0)}, {u1, v0 + t * (v1 - v0)}};
     for (const auto& p : pts) {
       double x = 0, y = 0;
       if (!c.undistort_normalized(p[0], p[1], x, y)) {

@@ -123,12 +123,14 @@ TEST(LandmarkMap, RejectsBadFiles) {
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 1 1 0 0 0 1.6\n"), bc::MapError::BadValue);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 1 0 0 2 0 0\n"), bc::MapError::BadValue);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 0 1 0 0 0 0\n"), bc::MapError::BadValue);
-  EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 587 0.1 0 0 0 0 0 1 1 0 0 0 0\n", &line), bc::MapError::UnknownTagId);
+  EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 587 0.1 0 0 0 0 0 1 1 0 0 0 0\n", &line),
+            bc::MapError::UnknownTagId);
   EXPECT_EQ(line, 2u);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\nfamily tag16h5\ntag 30 0.1 0 0 0 0 0 1 1 0 0 0 0\n"),
             bc::MapError::UnknownTagId);
-  EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\n", &line),
-            bc::MapError::DuplicateTagId);
+  EXPECT_EQ(
+      parse_error("boundloc-landmarks 1\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\n", &line),
+      bc::MapError::DuplicateTagId);
   EXPECT_EQ(line, 3u);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 3 0.1 0 0 0 0 0 1 1 0 0 0 0\nfamily tag36h11\n"),
             bc::MapError::BadRecord);

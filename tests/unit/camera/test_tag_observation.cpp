@@ -150,8 +150,8 @@ TEST(TagObservation, PointsContainTruth) {
       }
     }
     std::printf("%s: tags=%d points=%d covered=%d no_centre=%d mean u width corner=%.3f centre=%.3f px\n",
-                distorted ? "barrel" : "pinhole", tags, points, covered, no_centre,
-                corner_w / (4.0 * tags), centre_w / std::max(1, tags - no_centre));
+                distorted ? "barrel" : "pinhole", tags, points, covered, no_centre, corner_w / (4.0 * tags),
+                centre_w / std::max(1, tags - no_centre));
     EXPECT_GT(tags, 1000);
     EXPECT_EQ(covered, points);
     EXPECT_LT(no_centre, tags / 100);
@@ -291,8 +291,8 @@ TEST(TagObservation, SagittaBoundCoversDenseSamples) {
       for (std::size_t k = 0; k < 4; ++k) {
         const double a = a0 + 0.5 * M_PI * static_cast<double>(k) + 0.3 * (U(rng) - 0.5);
         d.corners_px[k] = {cu + r * std::cos(a), cv + r * std::sin(a)};
-        inside &= d.corners_px[k][0] > 0 && d.corners_px[k][0] < 639 && d.corners_px[k][1] > 0 &&
-                  d.corners_px[k][1] < 479;
+        inside &=
+            d.corners_px[k][0] > 0 && d.corners_px[k][0] < 639 && d.corners_px[k][1] > 0 && d.corners_px[k][1] < 479;
       }
       if (!inside) continue;
       for (std::size_t k = 0; k < 4; ++k) {
@@ -316,9 +316,10 @@ TEST(TagObservation, SagittaBoundCoversDenseSamples) {
       }
     }
   }
-  std::printf("%d edges, %d points each: %d bounds below the dense sagitta; bound / dense mean %.4f worst %.4f "
-              "(worst excess %.4f px); bound / 8-sample value mean %.4f worst %.4f\n",
-              edges, n_dense, missed, sum_ratio / edges, worst_ratio, worst_abs, sum_vs_old / edges, worst_vs_old);
+  std::printf(
+      "%d edges, %d points each: %d bounds below the dense sagitta; bound / dense mean %.4f worst %.4f "
+      "(worst excess %.4f px); bound / 8-sample value mean %.4f worst %.4f\n",
+      edges, n_dense, missed, sum_ratio / edges, worst_ratio, worst_abs, sum_vs_old / edges, worst_vs_old);
   EXPECT_GT(edges, 200);
   EXPECT_EQ(missed, 0);
   EXPECT_LT(worst_ratio, 1.5);

@@ -22,8 +22,8 @@ inline std::vector<std::uint8_t> hex(const std::string& s) {
   return out;
 }
 
-using AnySample = std::variant<hal::AttitudeSample, hal::AltitudeSample, hal::RangeSample, hal::PositionSample,
-                               codec::MavHeartbeat>;
+using AnySample =
+    std::variant<hal::AttitudeSample, hal::AltitudeSample, hal::RangeSample, hal::PositionSample, codec::MavHeartbeat>;
 
 /// Collects every sample, ignoring t_rx (chunking changes arrival times, not values).
 class Collect : public codec::MavlinkSink, public codec::CoopSink {
@@ -106,7 +106,7 @@ void feed_chunked(Decoder& d, const std::vector<std::uint8_t>& bytes, Sink& sink
 /// A stream built from valid frames with faults between and inside them.
 struct FaultyStream {
   std::vector<std::uint8_t> bytes;
-  std::vector<bool> frame_intact;  // per input frame: true if it was sent unmodified
+  std::vector<bool> frame_intact;         // per input frame: true if it was sent unmodified
   std::vector<std::size_t> frame_offset;  // per input frame: where it starts in bytes
   std::size_t intact_bytes = 0;
 };

@@ -65,8 +65,8 @@ TEST(Benewake, FaultInjectionAndChunking) {
   std::mt19937 rng(11);
   for (int i = 0; i < 2000; ++i) {
     std::vector<std::uint8_t> f(9);
-    (void)encode_benewake({static_cast<std::uint16_t>(10 + rng() % 1100), static_cast<std::uint16_t>(200 + rng() % 3000),
-                           static_cast<std::uint16_t>(rng())},
+    (void)encode_benewake({static_cast<std::uint16_t>(10 + rng() % 1100),
+                           static_cast<std::uint16_t>(200 + rng() % 3000), static_cast<std::uint16_t>(rng())},
                           f);
     frames.push_back(f);
   }

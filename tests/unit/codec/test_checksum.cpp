@@ -63,7 +63,8 @@ TEST(Sha256, ChunkingDoesNotMatter) {
   a.update(bytes_of(s));
   const auto da = a.finish();
   Sha256 b;
-  for (std::size_t i = 0; i < s.size(); i += 7) b.update(bytes_of(s).subspan(i, std::min<std::size_t>(7, s.size() - i)));
+  for (std::size_t i = 0; i < s.size(); i += 7)
+    b.update(bytes_of(s).subspan(i, std::min<std::size_t>(7, s.size() - i)));
   EXPECT_EQ(da, b.finish());
 }
 

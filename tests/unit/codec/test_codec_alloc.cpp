@@ -32,7 +32,8 @@ TEST(CodecAlloc, NoHeapInDecodersAndEncoders) {
   const auto nlink = test::hex(
       "55 05 32 00 02 01 F8 11 07 00 6F D0 6E 00 00 00 01 02 5A 13 04 01 00 22 0B 00 B5 9F 01 01 A3 17 00 B6 A0 01 02 "
       "88 1C 00 AA 9F 01 03 E6 14 00 B8 A0 9A");
-  const auto mav = test::hex("FD 09 01 00 05 01 01 00 00 00 00 00 00 00 02 0C 81 04 03 F6 D2 07 00 B0 07 95 B4 1C EE CB C5 C8 91 AA");
+  const auto mav = test::hex(
+      "FD 09 01 00 05 01 01 00 00 00 00 00 00 00 02 0C 81 04 03 F6 D2 07 00 B0 07 95 B4 1C EE CB C5 C8 91 AA");
   const auto tf = test::hex("59 59 99 00 10 02 C8 08 2D");
   const auto dwm = test::hex("40 01 00 41 0D D2 04 00 00 29 09 00 00 C2 01 00 00 55");
   NlinkDecoder nd;

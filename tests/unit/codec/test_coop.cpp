@@ -121,9 +121,9 @@ using Bytes = std::vector<std::uint8_t>;
 Bytes v1_frame(std::uint16_t seq) {
   Bytes f = {0xB1, 0x0C, 1, 2, static_cast<std::uint8_t>(seq), static_cast<std::uint8_t>(seq >> 8), 24, 0};
   for (int i = 0; i < 8; ++i) f.push_back(static_cast<std::uint8_t>(0x10 + i));  // t_epoch_us
-  const Bytes rest = {0x02, 0, 0, 0,  // flags altitude, no points, no ranges, reserved
+  const Bytes rest = {0x02, 0,    0,    0,                             // flags altitude, no points, no ranges, reserved
                       0x00, 0x00, 0xC0, 0x3F, 0x9A, 0x99, 0xD9, 0x3F,  // z [1.5, 1.7] f32
-                      0xF0, 0xD8, 0xFF, 0xFF};                        // dt -10000
+                      0xF0, 0xD8, 0xFF, 0xFF};                         // dt -10000
   f.insert(f.end(), rest.begin(), rest.end());
   const std::uint16_t crc = crc16(std::span<const std::uint8_t>(f.data() + 2, f.size() - 2));
   f.push_back(static_cast<std::uint8_t>(crc));
@@ -150,7 +150,8 @@ TEST(Coop, OldVersionIsRejectedAndCounted) {
   v3[2] = 3;
   Bytes stream = v1;
   stream.insert(stream.end(), buf, buf + n);
-  for (const Bytes* b : {&v1, static_cast<const Bytes*>(&bad_crc), static_cast<const Bytes*>(&v3)}) stream.insert(stream.end(), b->begin(), b->end());
+  for (const Bytes* b : {&v1, static_cast<const Bytes*>(&bad_crc), static_cast<const Bytes*>(&v3)})
+    stream.insert(stream.end(), b->begin(), b->end());
   // WHEN it is decoded
   CoopDecoder d;
   test::Collect c;

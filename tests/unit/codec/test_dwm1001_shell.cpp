@@ -48,7 +48,8 @@ TEST(Dwm1001Shell, GarbledGroupsAreDroppedOneByOne) {
   Dwm1001ShellDecoder d;
   test::Collect c;
   // Group AN0 lost its distance, AN1 has a broken id, AN2 is fine; no POS.
-  d.feed(text("DIST,3,AN0,1A2B,0.00,0.00,2.00,AN1,3CZZ,5.00,0.00,2.00,4.57,AN2,0042,1.00,1.00,1.00,-1.00,AN3,0043,1,1,1,7.5\n"),
+  d.feed(text("DIST,3,AN0,1A2B,0.00,0.00,2.00,AN1,3CZZ,5.00,0.00,2.00,4.57,AN2,0042,1.00,1.00,1.00,-1.00,AN3,0043,1,1,"
+              "1,7.5\n"),
          1, c);
   const auto r = c.of<hal::RangeSample>();
   ASSERT_EQ(r.size(), 1u);  // AN3 only: AN2 has a negative distance
@@ -59,7 +60,8 @@ TEST(Dwm1001Shell, GarbledGroupsAreDroppedOneByOne) {
 
 TEST(Dwm1001Shell, ChunkingDoesNotMatterAndLongLinesAreDropped) {
   std::string s;
-  for (int i = 0; i < 20; ++i) s += "DIST,1,AN0,00" + std::to_string(10 + i) + ",0.00,0.00,2.00," + std::to_string(i + 1) + ".25\r\n";
+  for (int i = 0; i < 20; ++i)
+    s += "DIST,1,AN0,00" + std::to_string(10 + i) + ",0.00,0.00,2.00," + std::to_string(i + 1) + ".25\r\n";
   s += std::string(1000, 'x') + "\r\n";
   s += "POS,1,2,3,50\n";
   const auto b = text(s);

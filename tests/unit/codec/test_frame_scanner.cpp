@@ -97,7 +97,8 @@ TEST(FrameScannerTime, NlinkFramesBehindALongFalseHeaderKeepTheirReadTimes) {
   // Frame type 0x07 claiming 1000 bytes: plausible until its checksum fails.
   const Bytes fh = test::hex("55 07 E8 03 02 01");
   NlinkDecoder d;
-  expect_times(d, script(fh, 1000, {{nlink_frame(1, 2500), 1}, {nlink_frame(1, 2600), 1}, {nlink_frame(1, 2700), 1}}), "nlink");
+  expect_times(d, script(fh, 1000, {{nlink_frame(1, 2500), 1}, {nlink_frame(1, 2600), 1}, {nlink_frame(1, 2700), 1}}),
+               "nlink");
   EXPECT_EQ(d.counters().frames_ok, 3u);
 }
 

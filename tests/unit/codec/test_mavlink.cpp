@@ -53,8 +53,8 @@ test::Collect decode(const std::vector<std::uint8_t>& b, MavlinkDecoder& d) {
 }
 
 TEST(Mavlink, EveryProtocolVectorPassesItsCrc) {
-  for (const char* v : {kHeartbeat, kAttitude, kDistance, kAltitude, kLocalPos, kVision, kCommandLong, kTimesync,
-                        kOdometry}) {
+  for (const char* v :
+       {kHeartbeat, kAttitude, kDistance, kAltitude, kLocalPos, kVision, kCommandLong, kTimesync, kOdometry}) {
     MavlinkDecoder d;
     const auto c = decode(test::hex(v), d);
     ASSERT_EQ(c.frames.size(), 1u) << v;
@@ -342,12 +342,12 @@ TEST(Mavlink, BadIncompatFlagAndLengthRejected) {
 }
 
 TEST(Mavlink, VisionPositionFromDomain) {
-  const std::array<Interval, 6> hull = {Interval(1.0, 1.2), Interval(-2.1, -1.9), Interval(1.4, 1.6),
-                                        Interval(-0.01, 0.01), Interval(0.0, 0.02), Interval(0.4, 0.6)};
+  const std::array<Interval, 6> hull = {Interval(1.0, 1.2),    Interval(-2.1, -1.9), Interval(1.4, 1.6),
+                                        Interval(-0.01, 0.01), Interval(0.0, 0.02),  Interval(0.4, 0.6)};
   const auto v = vision_position_from_domain(hull, 5, 3);
   EXPECT_FLOAT_EQ(v.x, 1.1f);
-  EXPECT_FLOAT_EQ(v.y, 2.0f);    // east = -y_W
-  EXPECT_FLOAT_EQ(v.z, -1.5f);   // down = -z_W
+  EXPECT_FLOAT_EQ(v.y, 2.0f);   // east = -y_W
+  EXPECT_FLOAT_EQ(v.z, -1.5f);  // down = -z_W
   EXPECT_FLOAT_EQ(v.pitch, -0.01f);
   EXPECT_FLOAT_EQ(v.yaw, -0.5f);
   EXPECT_FLOAT_EQ(v.covariance[0], static_cast<float>(0.04 / 12));
@@ -384,8 +384,8 @@ TEST(Mavlink, FaultInjectionAndChunking) {
         break;
       }
       default:
-        len = encode_mav_v1(mavmsg::kAltitude, std::span(p).first(pack(MavAltitude{1, u(), u(), u(), u(), -2000, -1}, p)),
-                            h, out);
+        len = encode_mav_v1(mavmsg::kAltitude,
+                            std::span(p).first(pack(MavAltitude{1, u(), u(), u(), u(), -2000, -1}, p)), h, out);
     }
     frames.emplace_back(out, out + len);
   }

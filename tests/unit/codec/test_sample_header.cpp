@@ -156,8 +156,8 @@ TEST(SampleHeader, MavlinkSamples) {
   ASSERT_EQ(k.att.size(), 1u);
   expect_header(k.att[0], 1000, cfg.source, "attitude");
   EXPECT_EQ(k.att[0].quant_rad, std::ldexp(1.0, -22));  // float32 angle within pi: 2^-22 rad
-  EXPECT_EQ(k.att[0].device_time_us, 123'456'000u);   // time_boot_ms 123456
-  ASSERT_EQ(k.alt.size(), 4u);                        // DISTANCE_SENSOR, then ALTITUDE local, relative, clearance
+  EXPECT_EQ(k.att[0].device_time_us, 123'456'000u);     // time_boot_ms 123456
+  ASSERT_EQ(k.alt.size(), 4u);                          // DISTANCE_SENSOR, then ALTITUDE local, relative, clearance
   expect_header(k.alt[0], 2000, cfg.source, "distance sensor");
   EXPECT_EQ(k.alt[0].quant_m, 0.005);              // centimetre field
   EXPECT_EQ(k.alt[0].device_time_us, 5'000'000u);  // time_boot_ms 5000
@@ -165,7 +165,7 @@ TEST(SampleHeader, MavlinkSamples) {
   for (std::size_t i = 1; i < 4; ++i) {
     expect_header(k.alt[i], 3000, cfg.source, "altitude");
     EXPECT_EQ(k.alt[i].quant_m, std::ldexp(static_cast<double>(v[i - 1]), -23));  // float32 half-ulp bound
-    EXPECT_EQ(k.alt[i].device_time_us, 10'000'000u);  // time_usec
+    EXPECT_EQ(k.alt[i].device_time_us, 10'000'000u);                              // time_usec
   }
 }
 

@@ -273,8 +273,8 @@ double defect(const Mat& m) {
       for (std::size_t k = 0; k < 3; ++k) dot += m[3 * i + k] * m[3 * j + k];
       d = std::max(d, std::fabs(dot - (i == j ? 1.0 : 0.0)));
     }
-  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
-                     m[2] * (m[3] * m[7] - m[4] * m[6]);
+  const double det =
+      m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
   return std::max(d, std::fabs(det - 1.0));
 }
 
@@ -312,12 +312,18 @@ Mat camera_rotation(std::mt19937_64& rng, Perturb p, bool aligned) {
 
 /// The true pixel of landmark l seen from pose t, enclosed by the interval kernel.
 void true_pixel(const Camera& cam, const Pose& t, const std::array<double, 3>& l, Interval& u, Interval& v) {
-  const Interval cr = cos(Interval(t[3])), sr = sin(Interval(t[3])), cp = cos(Interval(t[4])),
-                 sp = sin(Interval(t[4])), cy = cos(Interval(t[5])), sy = sin(Interval(t[5]));
+  const Interval cr = cos(Interval(t[3])), sr = sin(Interval(t[3])), cp = cos(Interval(t[4])), sp = sin(Interval(t[4])),
+                 cy = cos(Interval(t[5])), sy = sin(Interval(t[5]));
   // R_W_R = Rz Ry Rx (an exact rotation: its transpose is its inverse).
-  const Interval R[9] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-                         sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-                         -sp,     cp * sr,                cp * cr};
+  const Interval R[9] = {cy * cp,
+                         cy * sp * sr - sy * cr,
+                         cy * sp * cr + sy * sr,
+                         sy * cp,
+                         sy * sp * sr + cy * cr,
+                         sy * sp * cr - cy * sr,
+                         -sp,
+                         cp * sr,
+                         cp * cr};
   const Interval d[3] = {Interval(l[0]) - Interval(t[0]), Interval(l[1]) - Interval(t[1]),
                          Interval(l[2]) - Interval(t[2])};
   Interval xr[3], xc[3];
@@ -393,9 +399,9 @@ TEST(EncloseInverse, HoldsTheExactInverse) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int i = 0; i < 2000; ++i) {
-    const near_rotation::Mat a = i % 2 == 0 ? near_rotation::camera_rotation(rng, near_rotation::Perturb::AtTolerance, false)
-                                            : near_rotation::Mat{U(rng), U(rng), U(rng), U(rng), U(rng), U(rng),
-                                                                 U(rng), U(rng), U(rng)};
+    const near_rotation::Mat a =
+        i % 2 == 0 ? near_rotation::camera_rotation(rng, near_rotation::Perturb::AtTolerance, false)
+                   : near_rotation::Mat{U(rng), U(rng), U(rng), U(rng), U(rng), U(rng), U(rng), U(rng), U(rng)};
     std::array<Interval, 9> inv;
     if (!enclose_inverse(a, inv)) continue;
     // a * inv contains the identity (it holds a * a^-1 = I exactly).

@@ -103,8 +103,8 @@ TEST(Decimal, UnderflowAndSubnormals) {
 
 TEST(Decimal, RejectsWhatIsNotADecimalOrTooLarge) {
   Interval a;
-  for (const char* s : {"", "+", "-", ".", "1e", "1e+", "inf", "nan", "0x1p3", " 1", "1 ", "1..2", "--1", "1e5.5", "e5",
-                        "1,5", "\xff"})
+  for (const char* s :
+       {"", "+", "-", ".", "1e", "1e+", "inf", "nan", "0x1p3", " 1", "1 ", "1..2", "--1", "1e5.5", "e5", "1,5", "\xff"})
     EXPECT_EQ(boundloc::decimal_enclosure(s, a), DecimalError::Syntax) << s;
   for (const char* s : {"1e999", "-1e309", "1.8e308", "1e99999999999999999999"})
     EXPECT_EQ(boundloc::decimal_enclosure(s, a), DecimalError::OutOfRange) << s;

@@ -15,7 +15,9 @@ boundloc::SolverWorkspace<2> boundloc_probe_workspace;
 std::array<boundloc::PoseBox, 512> boundloc_probe_control;
 
 namespace {
-bool entire(const boundloc::Interval& x) { return std::isinf(x.lb()) && x.lb() < 0 && std::isinf(x.ub()) && x.ub() > 0; }
+bool entire(const boundloc::Interval& x) {
+  return std::isinf(x.lb()) && x.lb() < 0 && std::isinf(x.ub()) && x.ub() > 0;
+}
 }  // namespace
 
 int main() {
@@ -26,8 +28,8 @@ int main() {
   const bool ok = p.camera.fx == 550.0 && p.camera.R_cam_robot[1] == -1.0 && p.solver.epsilon_m == 0.03 &&
                   p.solver.refine && p.n_robots == 0 && entire(p.landmarks[kMaxLandmarks - 1].p_w[2]) &&
                   entire(p.robots[kMaxRobots - 1].prior[pose::kYaw]) &&
-                  entire(p.robots[0].image_points[kMaxObservationsPerRobot - 1].v_px) &&
-                  p.base_p_w[0].lb() == 0.0 && r.status == SolveStatus::Running && r.check.index == -1 &&
+                  entire(p.robots[0].image_points[kMaxObservationsPerRobot - 1].v_px) && p.base_p_w[0].lb() == 0.0 &&
+                  r.status == SolveStatus::Running && r.check.index == -1 &&
                   entire(r.robots[kMaxRobots - 1].boxes[kMaxSubpavingBoxes - 1][2]) &&
                   entire(w.stack[kStackCapacity - 1][pose::kX]) && entire(w.accepted[0][pose::kYaw]) &&
                   w.n_stack == 0 && entire(boundloc_probe_control[511][0]);

@@ -88,8 +88,8 @@ TEST(IntersectYaw, RandomArcsAgainstADenseCircle) {
       // Every angle surely in both (1e-9 inside) must be kept.
       if (in_arc(a, t, -1e-9) && in_arc(b, t, -1e-9)) {
         ++checked;
-        ASSERT_TRUE(contains_yaw(r, t)) << "a [" << a.lb() << ", " << a.ub() << "] b [" << b.lb() << ", "
-                                        << b.ub() << "] r [" << r.lb() << ", " << r.ub() << "] t " << t;
+        ASSERT_TRUE(contains_yaw(r, t)) << "a [" << a.lb() << ", " << a.ub() << "] b [" << b.lb() << ", " << b.ub()
+                                        << "] r [" << r.lb() << ", " << r.ub() << "] t " << t;
       }
     }
   }

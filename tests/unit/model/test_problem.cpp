@@ -38,8 +38,8 @@ TEST(Problem, ValidProblemIsOk) {
 
 TEST(Problem, YawPriorsAnywhereOnTheRealLineAreValid) {
   // formats/problem-v1.md, conventions: angles. Crossing +-pi, beyond it, wider than a turn.
-  for (const Interval yaw : {Interval(2.8, 3.6), Interval(-3.48, -2.68), Interval(100.0, 101.0),
-                             Interval(-10.0, 10.0), Interval(-3.1416, 3.1416), Interval(6.0, 6.0)}) {
+  for (const Interval yaw : {Interval(2.8, 3.6), Interval(-3.48, -2.68), Interval(100.0, 101.0), Interval(-10.0, 10.0),
+                             Interval(-3.1416, 3.1416), Interval(6.0, 6.0)}) {
     Problem p = valid();
     p.robots[0].prior[pose::kYaw] = yaw;
     EXPECT_TRUE(p.validate().ok()) << yaw.lb() << " " << yaw.ub();
@@ -67,12 +67,13 @@ TEST(Problem, EachErrorNamesItsField) {
        ProblemError::NonRotationExtrinsic, ProblemField::CameraRotation, -1, -1},
       {[](Problem& p) { p.landmarks[0].p_w[1] = Interval(2.0, 1.0); }, ProblemError::BadInterval,
        ProblemField::LandmarkPosition, 0, 1},
-      {[](Problem& p) { p.base_p_w[2] = Interval(0.0, kInf); }, ProblemError::BadInterval, ProblemField::BaseStation, 0, 2},
+      {[](Problem& p) { p.base_p_w[2] = Interval(0.0, kInf); }, ProblemError::BadInterval, ProblemField::BaseStation, 0,
+       2},
       {[](Problem& p) { (void)p.add_landmark(7, p.landmarks[0].p_w); }, ProblemError::DuplicateLandmark,
        ProblemField::LandmarkPosition, 1, -1},
       {[](Problem& p) { p.robots[1].id = 1; }, ProblemError::DuplicateRobot, ProblemField::RobotPrior, 1, -1},
-      {[](Problem& p) { p.robots[1].prior[pose::kYaw] = Interval(std::numeric_limits<double>::quiet_NaN(), 1.0); }, ProblemError::UnboundedPrior,
-       ProblemField::RobotPrior, 1, 5},
+      {[](Problem& p) { p.robots[1].prior[pose::kYaw] = Interval(std::numeric_limits<double>::quiet_NaN(), 1.0); },
+       ProblemError::UnboundedPrior, ProblemField::RobotPrior, 1, 5},
       {[](Problem& p) { p.robots[0].image_points[0].landmark_id = 99; }, ProblemError::UnknownLandmark,
        ProblemField::ImagePoint, 0, 0},
       {[](Problem& p) { p.robots[0].image_points[0].u_px = Interval(3.0, 2.0); }, ProblemError::BadInterval,
@@ -83,12 +84,14 @@ TEST(Problem, EachErrorNamesItsField) {
       {[](Problem& p) { p.inter_ranges[0].b = 1; }, ProblemError::SelfRange, ProblemField::InterRange, 0, -1},
       {[](Problem& p) { (void)p.add_inter_range(2, 1, Interval(1.0, 2.0)); }, ProblemError::DuplicateRange,
        ProblemField::InterRange, 1, -1},
-      {[](Problem& p) { p.n_landmarks = kMaxLandmarks + 1; }, ProblemError::TooMany, ProblemField::LandmarkCount, -1, -1},
+      {[](Problem& p) { p.n_landmarks = kMaxLandmarks + 1; }, ProblemError::TooMany, ProblemField::LandmarkCount, -1,
+       -1},
       {[](Problem& p) { p.robots[0].n_image_points = kMaxObservationsPerRobot + 1; }, ProblemError::TooMany,
        ProblemField::ImagePointCount, 0, -1},
       {[](Problem& p) { p.n_robots = 0; }, ProblemError::NoRobot, ProblemField::RobotCount, -1, -1},
       {[](Problem& p) { p.solver.epsilon_m = -1.0; }, ProblemError::BadSettings, ProblemField::Solver, -1, -1},
-      {[](Problem& p) { p.solver.epsilon_yaw_rad = std::numeric_limits<double>::quiet_NaN(); }, ProblemError::BadSettings, ProblemField::Solver, -1, -1},
+      {[](Problem& p) { p.solver.epsilon_yaw_rad = std::numeric_limits<double>::quiet_NaN(); },
+       ProblemError::BadSettings, ProblemField::Solver, -1, -1},
   };
   for (const C& c : cases) {
     Problem p = valid();

@@ -86,7 +86,8 @@ TEST(CameraMount, LeverArmIsTheOpticalCentreInTheRobotFrame) {
   cam.mount(forward, {0.10, -0.02, 0.05});  // 10 cm ahead, 2 cm right, 5 cm up
   // X_c of the lever arm point is zero.
   for (std::size_t i = 0; i < 3; ++i) {
-    const double xc = forward[3 * i] * 0.10 + forward[3 * i + 1] * -0.02 + forward[3 * i + 2] * 0.05 + cam.t_cam_robot[i];
+    const double xc =
+        forward[3 * i] * 0.10 + forward[3 * i + 1] * -0.02 + forward[3 * i + 2] * 0.05 + cam.t_cam_robot[i];
     EXPECT_EQ(xc, 0.0) << i;
   }
   // A point 2 m ahead of the camera along the robot's x axis is on the optical axis.
@@ -103,7 +104,9 @@ TEST(CameraMount, LeverArmIsTheOpticalCentreInTheRobotFrame) {
 
 // A plain number is not a measurement: the setters take intervals only.
 template <class T>
-concept RangeSettable = requires(boundloc::RobotInput r, T v) { r.set_range_to_base(v); };
+concept RangeSettable = requires(boundloc::RobotInput r, T v) {
+  r.set_range_to_base(v);
+};
 static_assert(RangeSettable<Interval>);
 static_assert(!RangeSettable<double>);
 static_assert(!RangeSettable<int>);

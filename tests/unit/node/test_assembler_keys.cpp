@@ -17,7 +17,8 @@ namespace {
 
 const char* kNodeHead =
     "boundloc-node 1\nrobot_id = 1\nteammate = 2 2\nbase_position = 0 0 0\nuwb_port = /dev/null\n"
-    "autopilot_port = /dev/null\ncalibration = c.yaml\nlandmarks = m.txt\nprior = -3 3 -3 3 0 2 -0.3 0.3 -0.3 0.3 -3 3\n";
+    "autopilot_port = /dev/null\ncalibration = c.yaml\nlandmarks = m.txt\nprior = -3 3 -3 3 0 2 -0.3 0.3 -0.3 0.3 -3 "
+    "3\n";
 
 /// The assembler configuration the node builds from kNodeHead + extra, and its scene.
 pipeline::AssemblerConfig node_assembler(const std::string& extra, Problem& scene) {
@@ -144,16 +145,16 @@ TEST(AssemblerKeys, BadValuesNameTheKeyInBothFormats) {
                                               scene, a, period, err));
   EXPECT_EQ(err, "assembler.robots[].range_bound_m: must be >= 0");
   // Unknown keys, a team key in a robot entry, a value of the wrong type
-  EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "max_agee_ms": 3, "robots": [{"id": 1}]})", scene,
-                                              a, period, err));
+  EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "max_agee_ms": 3, "robots": [{"id": 1}]})", scene, a,
+                                              period, err));
   EXPECT_EQ(err, "assembler.max_agee_ms: unknown key");
-  EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "robots": [{"id": 1, "max_age_ms": 3}]})", scene,
-                                              a, period, err));
+  EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "robots": [{"id": 1, "max_age_ms": 3}]})", scene, a,
+                                              period, err));
   EXPECT_EQ(err, "assembler.robots[].max_age_ms: a team key (give it at the top level)");
   EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "max_age_ms": [3], "robots": [{"id": 1}]})", scene,
                                               a, period, err));
   EXPECT_EQ(err, "assembler.max_age_ms: expected a number, true/false or a name");
-  EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "max_age_ms": 1e12, "robots": [{"id": 1}]})",
-                                              scene, a, period, err));
+  EXPECT_FALSE(replay::parse_assembler_config(R"({"self_robot": 1, "max_age_ms": 1e12, "robots": [{"id": 1}]})", scene,
+                                              a, period, err));
   EXPECT_EQ(err, "assembler.max_age_ms: at most 86400000 (a day)");
 }

@@ -39,7 +39,8 @@ class MemoryStream final : public hal::ByteStream {
     std::lock_guard<std::mutex> g(m_);
     return out_;
   }
-  hal::IoStatus read(std::span<std::uint8_t> buf, std::size_t& n, std::uint64_t& t, std::uint32_t timeout_ms) noexcept override {
+  hal::IoStatus read(std::span<std::uint8_t> buf, std::size_t& n, std::uint64_t& t,
+                     std::uint32_t timeout_ms) noexcept override {
     n = 0;
     {
       std::lock_guard<std::mutex> g(m_);
@@ -95,7 +96,9 @@ std::vector<std::uint8_t> coop_frame(std::uint8_t robot, double z) {
 
 struct MavCount final : codec::MavlinkSink {
   std::size_t vpe = 0;
-  void on_frame(const codec::MavFrame& f) noexcept override { vpe += f.msgid == codec::mavmsg::kVisionPositionEstimate; }
+  void on_frame(const codec::MavFrame& f) noexcept override {
+    vpe += f.msgid == codec::mavmsg::kVisionPositionEstimate;
+  }
 };
 struct CoopCount final : codec::CoopSink {
   std::size_t own = 0, other = 0;
@@ -209,10 +212,10 @@ TEST(ChunkRing, KeepsOrderWrapsAndCountsWhatItRefuses) {
   std::uint64_t t_last = 0;
   std::uint8_t last_byte = 0;
   EXPECT_EQ(r.drain([&](const auto& c) {
-              take(c);
-              t_last = c.t_us;
-              if (c.n > 0) last_byte = c.view().back();
-            }),
+    take(c);
+    t_last = c.t_us;
+    if (c.n > 0) last_byte = c.view().back();
+  }),
             2u);
   const std::uint64_t news = guard.count();
   // THEN chunks come out oldest first with their bytes, refusals are counted, and

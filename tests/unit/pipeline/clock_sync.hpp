@@ -11,7 +11,8 @@ namespace boundloc::test {
 /// Gives a (robot self_id) a transfer with teammate_id stamped t_us on both clocks (all four
 /// stamps equal: zero delays): the offset interval is then [-1, 1] µs (the stamps' reading
 /// slack) plus the drift bound over the time from t_us. The message carries no samples.
-inline void sync_clocks(pipeline::EpochAssembler& a, std::uint8_t teammate_id, std::uint8_t self_id, std::uint64_t t_us) {
+inline void sync_clocks(pipeline::EpochAssembler& a, std::uint8_t teammate_id, std::uint8_t self_id,
+                        std::uint64_t t_us) {
   codec::CoopMessage m;
   m.robot_id = teammate_id;
   m.t_epoch_us = t_us;

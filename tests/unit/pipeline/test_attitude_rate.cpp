@@ -18,9 +18,9 @@
 namespace boundloc::pipeline {
 namespace {
 
-constexpr double kW = 1.0;       // body rate bound, rad/s
-constexpr double kAttB = 1e-3;   // attitude bound, rad
-constexpr double kAltB = 0.01;   // altimeter bound, m
+constexpr double kW = 1.0;      // body rate bound, rad/s
+constexpr double kAttB = 1e-3;  // attitude bound, rad
+constexpr double kAltB = 0.01;  // altimeter bound, m
 constexpr std::uint64_t kT0 = 10'000'000;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
@@ -58,18 +58,17 @@ std::array<double, 3> body_rate(std::mt19937_64& g, const Euler& e, int kind, do
 AssemblerConfig one_robot(hal::AltitudeKind kind, double offset_m) {
   AssemblerConfig c;
   c.n_robots = 1;
-  c.robots[0] = RobotSensorConfig{
-      .robot_id = 1,
-      .uwb_node = 1,
-      .prior = PoseBox(std::array<Interval, 6>{Interval(-10, 10), Interval(-10, 10), Interval(-1, 20),
-                                               Interval(-1.5707, 1.5707), Interval(-1.5707, 1.5707),
-                                               Interval(-3.1, 3.1)}),
-      .attitude_bound_rad = kAttB,
-      .use_yaw = true,
-      .yaw_bound_rad = kAttB,
-      .altitude_kind = kind,
-      .altitude_bound_m = kAltB,
-      .altitude_offset_m = offset_m};
+  c.robots[0] = RobotSensorConfig{.robot_id = 1,
+                                  .uwb_node = 1,
+                                  .prior = PoseBox(std::array<Interval, 6>{
+                                      Interval(-10, 10), Interval(-10, 10), Interval(-1, 20), Interval(-1.5707, 1.5707),
+                                      Interval(-1.5707, 1.5707), Interval(-3.1, 3.1)}),
+                                  .attitude_bound_rad = kAttB,
+                                  .use_yaw = true,
+                                  .yaw_bound_rad = kAttB,
+                                  .altitude_kind = kind,
+                                  .altitude_bound_m = kAltB,
+                                  .altitude_offset_m = offset_m};
   c.max_age_us = 200'000;
   c.max_latency_us = 0;
   c.max_angular_rate_rps = kW;

@@ -84,8 +84,10 @@ TEST(ClockOffset, TrueOffsetInsideForAsymmetricDelaysAndDriftAtTheBound) {
       a = static_cast<double>(x.t4_us) + (U(rng) < 0.3 ? 1e8 * U(rng) : 1e5 * U(rng));
     }
   }
-  std::printf("clock offset: %d draws (%d with the drift exactly at +-%.0f ppm), %d checks, widest interval at a "
-              "transfer %.0f us\n", kDraws, at_bound, ppm, checks, max_width_us);
+  std::printf(
+      "clock offset: %d draws (%d with the drift exactly at +-%.0f ppm), %d checks, widest interval at a "
+      "transfer %.0f us\n",
+      kDraws, at_bound, ppm, checks, max_width_us);
 }
 
 TEST(ClockOffset, IntervalIsTheRoundTripLessTheHold) {

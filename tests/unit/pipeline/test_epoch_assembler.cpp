@@ -117,7 +117,7 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   EXPECT_EQ(a.counters().image_aged, 0u);
   EXPECT_TRUE(p.robots[1].prior[pose::kZ].is_subset(Interval(1.2 - 0.06, 1.3 + 0.06)));
   ASSERT_EQ(p.n_inter_ranges, 1u);
-  EXPECT_GE(p.inter_ranges[0].range_m.lb(), 2.45 - 0.2 - 1e-9);  // teammate's (widened 2 x 2 m/s x 50 ms)
+  EXPECT_GE(p.inter_ranges[0].range_m.lb(), 2.45 - 0.2 - 1e-9);         // teammate's (widened 2 x 2 m/s x 50 ms)
   EXPECT_LE(p.inter_ranges[0].range_m.ub(), 2.5 + 0.1 + 0.024 + 1e-9);  // own, widened for 6 ms
   EXPECT_EQ(a.counters().unknown_node, 1u);
   EXPECT_EQ(a.counters().unknown_landmark, 1u);
@@ -391,7 +391,8 @@ TEST(EpochAssembler, AgingImagePointsNeedNoHeap) {
     a.on_image_point(image_point(t));
     in.t_epoch_us = t;
     a.on_coop(in, t);
-    if (a.assemble(t + 30'000, p) == AssembleStatus::Ok) used += p.robots[0].n_image_points + p.robots[1].n_image_points;
+    if (a.assemble(t + 30'000, p) == AssembleStatus::Ok)
+      used += p.robots[0].n_image_points + p.robots[1].n_image_points;
     const codec::CoopMessage m = a.own_message(t + 30'000, static_cast<std::uint16_t>(k));
     used += m.n_image_points;
   }

@@ -79,8 +79,8 @@ TEST(EpochAssemblerYaw, RandomPriorsAndAutopilotYawsInAnyRepresentation) {
   int on_bound = 0;
   for (int i = 0; i < 5000; ++i) {
     // Truth near +-pi half the time.
-    const double truth = i % 2 ? (uni(rng) < 0.5 ? -1.0 : 1.0) * (3.141592653589793 - 0.2 * uni(rng))
-                               : -3.14 + 6.28 * uni(rng);
+    const double truth =
+        i % 2 ? (uni(rng) < 0.5 ? -1.0 : 1.0) * (3.141592653589793 - 0.2 * uni(rng)) : -3.14 + 6.28 * uni(rng);
     const double wp = 0.05 + 7.0 * uni(rng), off = uni(rng);
     const Interval prior = shift_turns(Interval(truth - off * wp, truth + (1.0 - off) * wp), turns(rng));
     const double bound = 0.01 + 0.5 * uni(rng);
@@ -94,9 +94,9 @@ TEST(EpochAssemblerYaw, RandomPriorsAndAutopilotYawsInAnyRepresentation) {
     Problem p;
     ASSERT_EQ(a.assemble(1'000'000, p), AssembleStatus::Ok) << i;
     const Interval y = p.robots[0].prior[pose::kYaw];
-    ASSERT_TRUE(contains_yaw(y, truth)) << i << " truth " << truth << " prior [" << prior.lb() << ", "
-                                        << prior.ub() << "] yaw " << yaw << " +- " << bound << " -> ["
-                                        << y.lb() << ", " << y.ub() << "]";
+    ASSERT_TRUE(contains_yaw(y, truth)) << i << " truth " << truth << " prior [" << prior.lb() << ", " << prior.ub()
+                                        << "] yaw " << yaw << " +- " << bound << " -> [" << y.lb() << ", " << y.ub()
+                                        << "]";
     EXPECT_LE(y.diam(), std::min(prior.diam(), 2.0 * bound + 1e-9) + 1e-9) << i;
   }
   std::printf("5000 epochs, %d with the autopilot error on its bound\n", on_bound);

@@ -15,8 +15,8 @@
 namespace boundloc::pipeline {
 namespace {
 
-constexpr std::uint64_t kLat = 30'000;     // transport latency bound, us
-constexpr std::uint64_t kCam = 40'000;     // camera latency bound, us
+constexpr std::uint64_t kLat = 30'000;  // transport latency bound, us
+constexpr std::uint64_t kCam = 40'000;  // camera latency bound, us
 constexpr std::uint64_t kMaxAge = 200'000;
 constexpr double kV = 1.0, kVz = 0.5, kW = 0.5, kRate = 300.0;  // m/s, m/s, rad/s, px/s
 constexpr double kAttB = 0.02, kAltB = 0.05, kRngB = 0.10, kPx = 1.5;
@@ -237,7 +237,8 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
     if (a.assemble(t_e, p, kCam) != AssembleStatus::Ok) ++y.inconsistent;
     // THEN every interval holds the truth at e*, and the frame's own points are not widened
     check_robot(p.robots[0], own, e_star, y, k, true);
-    if (p.robots[0].n_image_points == 1 && p.robots[0].image_points[0].u_px.diam() <= 2 * kPx * (1 + 1e-12)) ++y.frame_exact;
+    if (p.robots[0].n_image_points == 1 && p.robots[0].image_points[0].u_px.diam() <= 2 * kPx * (1 + 1e-12))
+      ++y.frame_exact;
     check_robot(p.robots[1], mate, e_star, y, k, false);
     if (p.n_inter_ranges == 1) y.check(p.inter_ranges[0].range_m, dist.at(e_star), "inter range", k);
     else ++y.dropped;
@@ -253,11 +254,11 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
   EXPECT_EQ(g.count(), 0u);
   EXPECT_EQ(y.missed, 0u) << y.first_miss;
   EXPECT_EQ(y.inconsistent, 0u);
-  EXPECT_EQ(y.frame_exact, kDraws);  // the frame of the epoch is used as detected, every time
+  EXPECT_EQ(y.frame_exact, kDraws);    // the frame of the epoch is used as detected, every time
   EXPECT_GT(y.checked, 20u * kDraws);  // most samples are in their max_age
   EXPECT_GT(y.ends, 3u * kDraws);      // many instants exactly on window ends
-  std::printf("[ timing   ] %u draws, %u intervals checked, %u samples stale/aged, %u instants on window ends\n", kDraws,
-              y.checked, y.dropped, y.ends);
+  std::printf("[ timing   ] %u draws, %u intervals checked, %u samples stale/aged, %u instants on window ends\n",
+              kDraws, y.checked, y.dropped, y.ends);
 }
 
 TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
@@ -299,7 +300,7 @@ TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
   ASSERT_EQ(a.assemble(t_after, p), AssembleStatus::Ok);
   const double w_after = p.robots[1].prior[pose::kRoll].diam();
   EXPECT_NEAR(w_after, 2 * (kAttB + roll_drift(0.070001)), 1e-7);  // 40 ms + the 30 ms window (float32 on the wire)
-  ASSERT_EQ(a.assemble(t_rx - kLat / 2, p), AssembleStatus::Ok);  // inside it: the farther end, 15 ms
+  ASSERT_EQ(a.assemble(t_rx - kLat / 2, p), AssembleStatus::Ok);   // inside it: the farther end, 15 ms
   EXPECT_NEAR(p.robots[1].prior[pose::kRoll].diam(), 2 * (kAttB + roll_drift(0.015002)), 1e-7);
 }
 

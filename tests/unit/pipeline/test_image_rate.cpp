@@ -102,8 +102,8 @@ TEST(ImageRate, RefusesBadInputs) {
   for (int field = 0; field < 8; ++field) {
     for (double bad : {nan, kInf, -1.0}) {
       ImageRateInput in = ok;
-      double* f[8] = {&in.fx_px, &in.fy_px, &in.x_max, &in.y_max, &in.angular_rate_rps, &in.speed_mps,
-                      &in.min_depth_m, &in.max_age_s};
+      double* f[8] = {&in.fx_px,     &in.fy_px,       &in.x_max,    &in.y_max, &in.angular_rate_rps,
+                      &in.speed_mps, &in.min_depth_m, &in.max_age_s};
       *f[field] = bad;
       EXPECT_FALSE(image_rate_bound(in).has_value()) << "field " << field << " = " << bad;
     }
@@ -226,10 +226,11 @@ TEST(ImageRate, WidenedPointContainsTheTruthAtTheEpochForAnyMotionWithinTheBound
     const Vec3 P_w(Z0 * x0, Z0 * y0, Z0);  // W = camera frame at the frame time
     // The epoch: anywhere in [-A, A], sometimes exactly +-A.
     const double a_pick = u01(rng);
-    std::int64_t a_us = a_pick < 0.15   ? static_cast<std::int64_t>(max_age_us)
-                        : a_pick < 0.3  ? -static_cast<std::int64_t>(max_age_us)
-                        : a_pick < 0.35 ? 0
-                                        : static_cast<std::int64_t>((2 * u01(rng) - 1) * static_cast<double>(max_age_us));
+    std::int64_t a_us = a_pick < 0.15  ? static_cast<std::int64_t>(max_age_us)
+                        : a_pick < 0.3 ? -static_cast<std::int64_t>(max_age_us)
+                        : a_pick < 0.35
+                            ? 0
+                            : static_cast<std::int64_t>((2 * u01(rng) - 1) * static_cast<double>(max_age_us));
     if (mode == 0) a_us = sx > 0 ? static_cast<std::int64_t>(max_age_us) : -static_cast<std::int64_t>(max_age_us);
     const double a_s = static_cast<double>(a_us) * 1e-6;
     // The motion: constant, or piecewise constant in 2..8 pieces.
@@ -291,9 +292,10 @@ TEST(ImageRate, WidenedPointContainsTheTruthAtTheEpochForAnyMotionWithinTheBound
     }
     ++used;
   }
-  std::printf("draws %d, with a bound %d (none %d), on the bounds %d, negative ages %d, at |age| = A %d, "
-              "unwidened interval misses %d, worst |motion| / (rate x age) %.3f\n",
-              kDraws, used, no_bound, on_bounds, negative, at_max, misses_unwidened, worst_ratio);
+  std::printf(
+      "draws %d, with a bound %d (none %d), on the bounds %d, negative ages %d, at |age| = A %d, "
+      "unwidened interval misses %d, worst |motion| / (rate x age) %.3f\n",
+      kDraws, used, no_bound, on_bounds, negative, at_max, misses_unwidened, worst_ratio);
   EXPECT_GE(used, kDraws / 2);
   EXPECT_GT(on_bounds, kDraws / 3);
   EXPECT_GT(negative, kDraws / 4);
@@ -382,8 +384,9 @@ TEST(ImageRate, TeammatesPointsHoldTheTruthAtTheReceiversEpoch) {
     // clock offset interval, which the receiver adds to the age).
     const std::int64_t end_us = static_cast<std::int64_t>(max_age_us) - 10;
     const std::int64_t a_us = n % 5 == 0 ? end_us
-                              : n % 5 == 1 ? -end_us
-                                           : static_cast<std::int64_t>((2 * u01(rng) - 1) * static_cast<double>(max_age_us));
+                              : n % 5 == 1
+                                  ? -end_us
+                                  : static_cast<std::int64_t>((2 * u01(rng) - 1) * static_cast<double>(max_age_us));
     Mat3 R = Mat3::Identity();
     Vec3 c = Vec3::Zero();
     Vec3 w, v;

@@ -25,7 +25,8 @@ TEST(Stats, SummaryOfKnownValues) {
 TEST(Parallel, ResultsDoNotDependOnThreadCount) {
   auto run = [](unsigned threads) {
     std::vector<double> out(1000);
-    parallel_for(out.size(), [&](std::size_t i) { out[i] = std::sin(static_cast<double>(i)); }, threads);
+    parallel_for(
+        out.size(), [&](std::size_t i) { out[i] = std::sin(static_cast<double>(i)); }, threads);
     return out;
   };
   EXPECT_EQ(run(1), run(3));
@@ -76,10 +77,10 @@ TEST(Svg, CompactTicksTitleRowHeightsAndBand) {
   EXPECT_NE(s.find("height='648.00'"), std::string::npos);  // 48 header + 400 + 200
   EXPECT_NE(s.find(">A full title<"), std::string::npos);
   EXPECT_NE(s.find(">and its subtitle<"), std::string::npos);
-  EXPECT_NE(s.find(">10</text>"), std::string::npos);     // compact: step 2 shows no decimals
-  EXPECT_NE(s.find(">-0.5</text>"), std::string::npos);   // step 0.5 on y: one decimal
+  EXPECT_NE(s.find(">10</text>"), std::string::npos);    // compact: step 2 shows no decimals
+  EXPECT_NE(s.find(">-0.5</text>"), std::string::npos);  // step 0.5 on y: one decimal
   EXPECT_EQ(s.find(">-0.50</text>"), std::string::npos);
-  EXPECT_NE(s.find(">0.25</text>"), std::string::npos);   // second panel: legacy two decimals, step 0.25
+  EXPECT_NE(s.find(">0.25</text>"), std::string::npos);    // second panel: legacy two decimals, step 0.25
   EXPECT_NE(s.find("Z' fill='#36c'"), std::string::npos);  // the band is a closed filled path
 }
 
@@ -93,7 +94,8 @@ TEST(Svg, LegendKeyCarriesTheCurvesDashPattern) {
   const std::string s = p.render(0, 0, 400, 300);
   // the curve and its key: two dash arrays 6,3; the plain and bare keys have none
   std::size_t n = 0;
-  for (auto at = s.find("stroke-dasharray='6,3'"); at != std::string::npos; at = s.find("stroke-dasharray='6,3'", at + 1))
+  for (auto at = s.find("stroke-dasharray='6,3'"); at != std::string::npos;
+       at = s.find("stroke-dasharray='6,3'", at + 1))
     ++n;
   EXPECT_EQ(n, 2u);
   EXPECT_EQ(s.find("stroke-dasharray=''"), std::string::npos);

@@ -49,7 +49,8 @@ TEST(SerialPort, RawBytesPassUnchanged) {
   PosixSerialPort port(pty.slave_path(), 921600, clock);
   ASSERT_TRUE(port.open());
   std::vector<std::uint8_t> all(256);
-  for (int i = 0; i < 256; ++i) all[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i);  // incl. XON/XOFF, CR, LF, ^C
+  for (int i = 0; i < 256; ++i)
+    all[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(i);  // incl. XON/XOFF, CR, LF, ^C
   ASSERT_TRUE(pty.write_all(all.data(), all.size()));
   std::vector<std::uint8_t> got;
   std::uint8_t buf[64];

@@ -28,8 +28,8 @@ struct Text {
   std::string attrs, body;
   double y = -1;  // -1: no y attribute (the rotated y-axis label)
   double x = -1;
-  double size = 0;      // font size, px
-  std::string anchor;   // "start", "middle" or "end"
+  double size = 0;     // font size, px
+  std::string anchor;  // "start", "middle" or "end"
   /// Horizontal extent, estimated at 0.6 em a character (DejaVu Sans averages ~0.56 em).
   [[nodiscard]] double left() const { return x - (anchor == "end" ? 1.0 : anchor == "middle" ? 0.5 : 0.0) * width(); }
   [[nodiscard]] double right() const { return left() + width(); }

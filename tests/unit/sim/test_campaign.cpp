@@ -32,8 +32,8 @@ TEST(Campaign, Errors) {
 TEST(Campaign, ConnectedParts) {
   EXPECT_EQ(count_components({}), 0);
   EXPECT_EQ(count_components({xy(0, 1, 0, 1)}), 1);
-  EXPECT_EQ(count_components({xy(0, 1, 0, 1), xy(1, 2, 0, 1)}), 1);         // touching
-  EXPECT_EQ(count_components({xy(0, 1, 0, 1), xy(1.5, 2, 0, 1)}), 2);       // gap in x
+  EXPECT_EQ(count_components({xy(0, 1, 0, 1), xy(1, 2, 0, 1)}), 1);                  // touching
+  EXPECT_EQ(count_components({xy(0, 1, 0, 1), xy(1.5, 2, 0, 1)}), 2);                // gap in x
   EXPECT_EQ(count_components({xy(0, 1, 0, 1), xy(0, 1, 2, 3), xy(0, 1, 1, 2)}), 1);  // chained
   EXPECT_EQ(count_components({xy(0, 1, 0, 1), xy(3, 4, 3, 4), xy(6, 7, 6, 7)}), 3);
 }

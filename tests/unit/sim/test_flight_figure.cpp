@@ -23,8 +23,8 @@ FigureScene bundled_scene(bool deadline) {
   FigureScene s;
   boundloc::camera::LandmarkMap map;
   std::string err;
-  EXPECT_TRUE(boundloc::platform::camera::load_landmark_map(std::string(BOUNDLOC_TEST_DATA_DIR) + "/flight/landmarks.txt",
-                                                            map, err))
+  EXPECT_TRUE(boundloc::platform::camera::load_landmark_map(
+      std::string(BOUNDLOC_TEST_DATA_DIR) + "/flight/landmarks.txt", map, err))
       << err;
   for (const auto& t : map.tags()) s.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
   s.base_x = 3.27382739, s.base_y = 3.46404736;  // tests/data/flight/node.conf
@@ -75,8 +75,7 @@ std::vector<EpochRecord> flight(const FigureScene& s) {
     if (i == 0) {
       e.robots = {whole_arena(1, s), whole_arena(2, s)};
     } else {
-      e.robots = {i == 5 ? empty(1) : box(1, 1.0 + 0.02 * t, -0.5 + 0.1 * t, 0.15),
-                  box(2, -1.0, 0.5 + 0.05 * t, 1.2)};
+      e.robots = {i == 5 ? empty(1) : box(1, 1.0 + 0.02 * t, -0.5 + 0.1 * t, 0.15), box(2, -1.0, 0.5 + 0.05 * t, 1.2)};
     }
     ep.push_back(e);
   }

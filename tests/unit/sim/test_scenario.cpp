@@ -52,7 +52,8 @@ int check_all_constraints(const Problem& p, const std::vector<Pose>& tr, const R
   for (std::size_t k = 0; k < p.n_robots; ++k) {
     const RobotInput& r = p.robots[k];
     const Pose& t = tr[k];
-    for (std::size_t c = 0; c < 6; ++c, ++checked) EXPECT_TRUE(r.prior[c].contains(t[c])) << "robot " << k << " prior " << c;
+    for (std::size_t c = 0; c < 6; ++c, ++checked)
+      EXPECT_TRUE(r.prior[c].contains(t[c])) << "robot " << k << " prior " << c;
     if (r.has_range_to_base) {
       EXPECT_TRUE(inside(r.range_to_base_m, dist(t, room.base)));
       ++checked;

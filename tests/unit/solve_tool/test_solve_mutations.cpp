@@ -58,8 +58,9 @@ std::string mutate(std::string s, std::mt19937_64& g) {
       break;
     }
     case 5: {  // a number out of range or with too many digits
-      static const char* kNums[] = {"1e999", "-1e999", "1e-999", "123456789012345678901234567890", "1e309",
-                                    "0.1e99999999999", "-0", "4.9e-324", "9007199254740993"};
+      static const char* kNums[] = {"1e999",           "-1e999",          "1e-999", "123456789012345678901234567890",
+                                    "1e309",           "0.1e99999999999", "-0",     "4.9e-324",
+                                    "9007199254740993"};
       const std::size_t a = s.find_first_of("0123456789", pos());
       if (a != std::string::npos) s.replace(a, 1, kNums[g() % (sizeof kNums / sizeof kNums[0])]);
       break;
@@ -106,7 +107,8 @@ TEST(SolveToolRobustness, MutatedProblemFilesExitZeroOrTwoNeverASignal) {
   for (int i = 0; i < n_files; ++i) {
     std::string text = bases[static_cast<std::size_t>(i) % bases.size()];
     for (int k = 0, n = 1 + static_cast<int>(g() % 3); k < n; ++k) text = mutate(text, g);
-    const fs::path in = dir / ("m" + std::to_string(i) + ".json"), out = dir / ("m" + std::to_string(i) + ".result.json");
+    const fs::path in = dir / ("m" + std::to_string(i) + ".json"),
+                   out = dir / ("m" + std::to_string(i) + ".result.json");
     std::ofstream(in, std::ios::binary) << text;
     const std::string cmd =
         std::string(BOUNDLOC_SOLVE_EXE) + " " + in.string() + " -o " + out.string() + " --quiet 2>/dev/null";

@@ -47,7 +47,8 @@ nlohmann::json load(const fs::path& p) {
 }
 
 fs::path tmpdir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / (std::string("boundloc_solve_") + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / (std::string("boundloc_solve_") + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -117,9 +118,10 @@ TEST(SolveTool, MaxOutliersToleratesAndNamesABiasedRange) {
 TEST(SolveTool, BatchGoesOnAfterABadFileAndExitsTwo) {
   const fs::path d = tmpdir("batch");
   const ToolRun r = run(kData + "/bad/reversed_interval.json " + kData + "/one_robot.json " + kData +
-                    "/bad/unknown_landmark.json --out-dir " + d.string());
+                        "/bad/unknown_landmark.json --out-dir " + d.string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("reversed_interval.json: robots[1].image_points[0].u: reversed interval"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("reversed_interval.json: robots[1].image_points[0].u: reversed interval"), std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("unknown_landmark.json: robots[0].image_points[1].landmark: unknown landmark id 99"),
             std::string::npos)
       << r.err;
@@ -150,7 +152,8 @@ TEST(SolveTool, DirectoryBatchSolvesAll) {
   const fs::path d = tmpdir("dir");
   const ToolRun r = run(kData + " --out-dir " + d.string());
   EXPECT_EQ(r.status, 0) << r.err;
-  for (const char* n : {"one_robot", "two_robots", "two_robots_one_landmark", "three_robots_one_blind", "minimal_defaults"})
+  for (const char* n :
+       {"one_robot", "two_robots", "two_robots_one_landmark", "three_robots_one_blind", "minimal_defaults"})
     EXPECT_TRUE(fs::exists(d / (std::string(n) + ".result.json"))) << n;
   fs::remove_all(d);
 }
@@ -337,13 +340,16 @@ Problem awkward_problem() {
   const double c = std::cos(0.1), s = std::sin(0.1);  // camera tilted down 0.1 rad
   p.camera.R_cam_robot = {0, -1, 0, s, 0, -c, c, 0, s};
   p.camera.t_cam_robot = {0.01, -0.02, 1e-17};
-  p.base_p_w = Box3{std::array<Interval, 3>{Interval(0.1, 0.30000000000000004), Interval(-5e-324, 5e-324), Interval(1.8)}};
+  p.base_p_w =
+      Box3{std::array<Interval, 3>{Interval(0.1, 0.30000000000000004), Interval(-5e-324, 5e-324), Interval(1.8)}};
   EXPECT_TRUE(p.add_landmark(10, Box3{std::array<Interval, 3>{Interval(-2.8289765417109995, -2.814451058309405),
-                                                            Interval(3.6, 3.6157795687186436), Interval(1.1, 1.2)}}));
-  EXPECT_TRUE(p.add_landmark(-7, Box3{std::array<Interval, 3>{Interval(1e-300, 2e-300), Interval(8.0), Interval(0.5, 0.7)}}));
+                                                              Interval(3.6, 3.6157795687186436), Interval(1.1, 1.2)}}));
+  EXPECT_TRUE(
+      p.add_landmark(-7, Box3{std::array<Interval, 3>{Interval(1e-300, 2e-300), Interval(8.0), Interval(0.5, 0.7)}}));
   PoseBox prior;
-  const Interval comp[6] = {Interval(-4, 4), Interval(0.5, 7), Interval(1.49, 1.51),
-                            Interval(-0.01, 0.01), Interval(-0.01, 0.01), Interval(-3.141592653589793, 3.141592653589793)};
+  const Interval comp[6] = {Interval(-4, 4),       Interval(0.5, 7),
+                            Interval(1.49, 1.51),  Interval(-0.01, 0.01),
+                            Interval(-0.01, 0.01), Interval(-3.141592653589793, 3.141592653589793)};
   for (std::size_t k = 0; k < 6; ++k) prior[k] = comp[k];
   const std::int32_t r0 = p.add_robot(1, prior);
   const std::int32_t r1 = p.add_robot(2, prior);
@@ -388,7 +394,8 @@ TEST(ProblemJson, WriterRoundTripGivesTheIdenticalProblem) {
 
 TEST(ProblemJson, WriterDeadlineRoundTrips) {
   // deadline_ms is written as a floating-point number of ms; the reader takes ceil(ms * 1000) µs.
-  for (const std::uint64_t us : {0ull, 1ull, 999ull, 1000ull, 1500ull, 33333ull, 100000ull, 1234567ull, 86400000000ull}) {
+  for (const std::uint64_t us :
+       {0ull, 1ull, 999ull, 1000ull, 1500ull, 33333ull, 100000ull, 1234567ull, 86400000000ull}) {
     Problem p = awkward_problem();
     p.solver.deadline_us = us;
     Problem q;
@@ -480,7 +487,8 @@ TEST(ProblemJson, DamagedTextGivesAPrintableErrorNeverAnException) {
 /// at rest); robot 2 sees no landmark in the last epoch.
 nlohmann::json two_robot_sequence() {
   const nlohmann::json base = load(kData + "/two_robots.json");
-  nlohmann::json seq = {{"format", "boundloc-sequence/1"}, {"motion", nlohmann::json::array()}, {"epochs", nlohmann::json::array()}};
+  nlohmann::json seq = {
+      {"format", "boundloc-sequence/1"}, {"motion", nlohmann::json::array()}, {"epochs", nlohmann::json::array()}};
   for (int id : {1, 2})
     seq["motion"].push_back(
         {{"id", id}, {"max_speed_mps", 1.5}, {"max_vertical_speed_mps", 0.5}, {"max_yaw_rate_rps", 0.8}});
@@ -543,13 +551,16 @@ TEST(SequenceJson, BadSequencesNameTheirField) {
       {[](nlohmann::json& s) { s["epochs"][1]["t_s"] = 10.0; }, "epochs[1].t_s", "not after epochs[0].t_s"},
       {[](nlohmann::json& s) { s["epochs"][2].erase("t_s"); }, "epochs[2].t_s", "missing field"},
       {[](nlohmann::json& s) { s["motion"][0]["max_speed_mps"] = -1.0; }, "motion[0].max_speed_mps", "must be >= 0"},
-      {[](nlohmann::json& s) { s["motion"][1].erase("max_yaw_rate_rps"); }, "motion[1].max_yaw_rate_rps", "missing field"},
+      {[](nlohmann::json& s) { s["motion"][1].erase("max_yaw_rate_rps"); }, "motion[1].max_yaw_rate_rps",
+       "missing field"},
       {[](nlohmann::json& s) { s["motion"][1]["id"] = 1; }, "motion[1].id", "duplicate robot id 1"},
       {[](nlohmann::json& s) { s["epochs"][1]["robots"][0]["prior"].erase("yaw"); }, "epochs[1].robots[0].prior.yaw",
        "missing field"},
       {[](nlohmann::json& s) { s["epochs"][2]["format"] = "x"; }, "epochs[2].format", "expected"},
-      {[](nlohmann::json& s) { s["epochs"][0]["robots"][0]["prior"]["x"] = {3, 2}; }, "epochs[0].robots[0].prior.x",
-       "reversed interval"},
+      {[](nlohmann::json& s) {
+         s["epochs"][0]["robots"][0]["prior"]["x"] = {3, 2};
+       },
+       "epochs[0].robots[0].prior.x", "reversed interval"},
       {[](nlohmann::json& s) { s["epochs"] = 3; }, "epochs", "expected an array"},
   };
   for (const Case& c : cases) {

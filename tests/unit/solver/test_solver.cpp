@@ -144,8 +144,7 @@ TEST(Solver, BlindRobotYawIsNotBisected) {
   (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const RobotResult& blind = g_res.robots[2];
   ASSERT_GT(blind.n_boxes, 0u);
-  for (std::size_t i = 0; i < blind.n_boxes; ++i)
-    EXPECT_EQ(blind.boxes[i][2], p.robots[2].prior[pose::kYaw]);
+  for (std::size_t i = 0; i < blind.n_boxes; ++i) EXPECT_EQ(blind.boxes[i][2], p.robots[2].prior[pose::kYaw]);
   EXPECT_TRUE(blind.contains(t.pose[2]));
 }
 
@@ -297,7 +296,8 @@ TEST(SolverYaw, HeadingNearPiWithAWholeCirclePriorIsNotAValid180DegreeError) {
 
 TEST(SolverYaw, PriorsCrossingPiGiveTheSameDomainUpToTwoPi) {
   // [2.8, 3.6] and [-3.48, -2.68] say the same (formats/problem-v1.md, angles); truth -3.0.
-  const Interval priors[4] = {Interval(2.8, 3.6), Interval(-3.48, -2.68), Interval(2.8 + 4 * 6.283185307179586, 3.6 + 4 * 6.283185307179586),
+  const Interval priors[4] = {Interval(2.8, 3.6), Interval(-3.48, -2.68),
+                              Interval(2.8 + 4 * 6.283185307179586, 3.6 + 4 * 6.283185307179586),
                               Interval(-3.48 - 6.283185307179586, -2.68 - 6.283185307179586)};
   PoseBox hull[4];
   for (int i = 0; i < 4; ++i) {

@@ -83,7 +83,12 @@ void build(test::ScenarioGen& g, ErrorMode mode, int q, const Team& team, Proble
     const Pose& t = team.pose[r];
     PoseBox prior;
     double x0 = -4.0, x1 = 4.0, y0 = 0.0, y1 = 8.0;
-    if (q == 1) { x0 = -8.0; x1 = 0.0; y0 = -4.0; y1 = 4.0; }
+    if (q == 1) {
+      x0 = -8.0;
+      x1 = 0.0;
+      y0 = -4.0;
+      y1 = 4.0;
+    }
     prior[pose::kX] = Interval(x0, x1);
     prior[pose::kY] = Interval(y0, y1);
     prior[pose::kZ] = g.meas(mode, t[2], test::kZErr);
@@ -102,7 +107,8 @@ void build(test::ScenarioGen& g, ErrorMode mode, int q, const Team& team, Proble
   }
   if (team.n == 2 && !team.blind[0] && !team.blind[1]) {
     const Pose &A = team.pose[0], &B = team.pose[1];
-    const double d = std::sqrt((A[0] - B[0]) * (A[0] - B[0]) + (A[1] - B[1]) * (A[1] - B[1]) + (A[2] - B[2]) * (A[2] - B[2]));
+    const double d =
+        std::sqrt((A[0] - B[0]) * (A[0] - B[0]) + (A[1] - B[1]) * (A[1] - B[1]) + (A[2] - B[2]) * (A[2] - B[2]));
     (void)p.add_inter_range(1, 2, g.meas(mode, d, test::kRangeErr, true));
   }
   p.solver.epsilon_m = kEps;
@@ -143,8 +149,8 @@ Team start_team(test::ScenarioGen& g, int q) {
   for (std::size_t r = 0; r < 2; ++r) {
     double x = r == 0 ? g.uni(-2.0, -0.5) : g.uni(0.5, 2.0), y = g.uni(2.0, 5.0);
     turn(q, x, y);
-    team.pose[r] = {x, y, g.uni(1.4, 1.6), g.uni(-0.03, 0.03), g.uni(-0.03, 0.03),
-                    kPi / 2 + q * kPi / 2 + g.uni(-0.2, 0.2)};
+    team.pose[r] = {
+        x, y, g.uni(1.4, 1.6), g.uni(-0.03, 0.03), g.uni(-0.03, 0.03), kPi / 2 + q * kPi / 2 + g.uni(-0.2, 0.2)};
   }
   return team;
 }
@@ -153,7 +159,8 @@ void expect_contains(const Result& res, const Team& team, const char* what, int 
   ASSERT_NE(res.status, SolveStatus::Infeasible) << what << " trajectory " << traj << " epoch " << k;
   ASSERT_EQ(res.n_robots, team.n);
   for (std::size_t r = 0; r < team.n; ++r) {
-    EXPECT_TRUE(contains_pose(res.robots[r].hull, team.pose[r])) << what << " traj " << traj << " epoch " << k << " robot " << r;
+    EXPECT_TRUE(contains_pose(res.robots[r].hull, team.pose[r]))
+        << what << " traj " << traj << " epoch " << k << " robot " << r;
     EXPECT_TRUE(res.robots[r].contains(team.pose[r])) << what << " traj " << traj << " epoch " << k << " robot " << r;
   }
 }
@@ -204,8 +211,10 @@ void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* 
             EXPECT_LE(wt, wa + 2 * kEps) << what << " traj " << traj << " epoch " << k << " robot " << r;
             continue;
           }
-          EXPECT_GE(ht.lb(), ha.lb() - 2 * kEps) << what << " traj " << traj << " epoch " << k << " robot " << r << " c " << c;
-          EXPECT_LE(ht.ub(), ha.ub() + 2 * kEps) << what << " traj " << traj << " epoch " << k << " robot " << r << " c " << c;
+          EXPECT_GE(ht.lb(), ha.lb() - 2 * kEps)
+              << what << " traj " << traj << " epoch " << k << " robot " << r << " c " << c;
+          EXPECT_LE(ht.ub(), ha.ub() + 2 * kEps)
+              << what << " traj " << traj << " epoch " << k << " robot " << r << " c " << c;
           w.extra_max = std::max(w.extra_max, wt - wa);
           w.side_max = std::max({w.side_max, ha.lb() - ht.lb(), ht.ub() - ha.ub()});
           w.ratio_sum += wa > 0 ? wt / wa : 1.0;
@@ -218,8 +227,9 @@ void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* 
 TEST(Tracker, TruthInsideEveryTrackedDomainErrorsInsideBounds) {
   Widths w;
   run(ErrorMode::Inside, false, 0, 1301, "inside", w);
-  std::printf("inside: %d trajectories x %d epochs; tracked/alone width mean %.3f, max excess %.4f m, per side %.4f m\n",
-              kTrajectories, kEpochs, w.ratio_sum / w.n, w.extra_max, w.side_max);
+  std::printf(
+      "inside: %d trajectories x %d epochs; tracked/alone width mean %.3f, max excess %.4f m, per side %.4f m\n",
+      kTrajectories, kEpochs, w.ratio_sum / w.n, w.extra_max, w.side_max);
 }
 
 TEST(Tracker, TruthInsideEveryTrackedDomainErrorsOnBounds) {
@@ -336,7 +346,8 @@ TEST(Tracker, CarriedSetOverflowMergesAndKeepsTheTruth) {
     p.solver.epsilon_yaw_rad = 0.01;
     (void)g_tracker.solve(static_cast<std::uint64_t>(k) * kDtUs, p, m, g_ws.view(), nullptr, g_res);
     expect_contains(g_res, team, "overflow", 0, k);
-    for (std::size_t r = 0; r < 2; ++r) ASSERT_LE(g_tracker.track(static_cast<std::int32_t>(r + 1))->n_boxes, kMaxTrackBoxes);
+    for (std::size_t r = 0; r < 2; ++r)
+      ASSERT_LE(g_tracker.track(static_cast<std::int32_t>(r + 1))->n_boxes, kMaxTrackBoxes);
   }
   EXPECT_GT(g_tracker.stats().boxes_merged, merged_before) << "the test should overflow the carried set";
 }
@@ -397,7 +408,8 @@ TEST(Tracker, VelocityIntervalsNarrowTheCarriedSet) {
   ASSERT_EQ(g_tracker.solve(0, p, m, g_ws.view(), nullptr, g_res), TrackPath::Alone);
   const double w0 = g_res.robots[0].hull[pose::kX].diam();
   m[0].has_velocity = true;
-  m[0].velocity_w_mps = Box3(std::array<Interval, 3>{Interval(0.45, 0.55), Interval(-0.05, 0.05), Interval(-0.05, 0.05)});
+  m[0].velocity_w_mps =
+      Box3(std::array<Interval, 3>{Interval(0.45, 0.55), Interval(-0.05, 0.05), Interval(-0.05, 0.05)});
   team.pose[0][0] += 0.5 * 0.2;
   team.blind[0] = true;  // the carried set alone bounds it
   build(g, ErrorMode::Inside, 0, team, p);

@@ -29,8 +29,8 @@ inline constexpr int kExitUsage = 2;  ///< bad command line (or bad input, per t
 template <class T>
 CLI::Validator integer(T lo, T hi = std::numeric_limits<T>::max()) {
   static_assert(std::is_integral_v<T>);
-  const std::string range = hi == std::numeric_limits<T>::max() ? ">= " + std::to_string(lo)
-                                                                : std::to_string(lo) + ".." + std::to_string(hi);
+  const std::string range =
+      hi == std::numeric_limits<T>::max() ? ">= " + std::to_string(lo) : std::to_string(lo) + ".." + std::to_string(hi);
   return CLI::Validator(
       [lo, hi, range](std::string& s) -> std::string {
         const std::string bad = "'" + s + "' is not an integer " + range;
@@ -105,7 +105,8 @@ class Formatter : public CLI::Formatter {
       notes += (notes.empty() ? "" : "; ") + full.substr(p + 1, q == std::string::npos ? q : q - p - 1);
       p = q;
     }
-    if (opt->get_required() && opt->get_type_size() != 0) notes += (notes.empty() ? "" : "; ") + std::string("required");
+    if (opt->get_required() && opt->get_type_size() != 0)
+      notes += (notes.empty() ? "" : "; ") + std::string("required");
     if (!opt->get_default_str().empty()) notes += (notes.empty() ? "" : "; ") + ("default " + opt->get_default_str());
     return opt->get_description() + (notes.empty() ? "" : " (" + notes + ")");
   }

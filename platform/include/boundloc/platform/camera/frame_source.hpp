@@ -13,10 +13,10 @@ namespace boundloc::platform::camera {
 
 /// One frame and its capture time.
 struct Frame {
-  cv::Mat image;                ///< CV_8UC1 grey or CV_8UC3 BGR; owned by the source until the next read
+  cv::Mat image;                  ///< CV_8UC1 grey or CV_8UC3 BGR; owned by the source until the next read
   std::uint64_t t_sample_us = 0;  ///< capture time, microseconds (see each source for the clock)
-  std::uint64_t index = 0;      ///< 0-based frame number in this source
-  std::string name;             ///< file name, or empty
+  std::uint64_t index = 0;        ///< 0-based frame number in this source
+  std::string name;               ///< file name, or empty
 };
 
 /// Result of FrameSource::read().

@@ -24,15 +24,15 @@ namespace boundloc::platform::camera {
 /// side); LandmarkObserver refuses a detector whose settings fail it.
 struct DetectorConfig {
   boundloc::camera::TagFamily family = boundloc::camera::TagFamily::Tag36h11;  ///< tag family to decode
-  int nthreads = 1;              ///< detector worker threads (1..8)
-  float quad_decimate = 1.0f;    ///< must be <= 1 (no decimation)
-  float quad_sigma = 0.0f;       ///< must be 0 (no in-place blur or sharpening)
-  bool refine_edges = false;     ///< library edge refinement
-  double decode_sharpening = 0.25;  ///< library sharpening of the decoded tag image, 0..1 (helps small tags)
-  int max_hamming = 0;           ///< accepted corrected bits (0..2); 0 keeps only exact codes
+  int nthreads = 1;                                                            ///< detector worker threads (1..8)
+  float quad_decimate = 1.0f;                                                  ///< must be <= 1 (no decimation)
+  float quad_sigma = 0.0f;            ///< must be 0 (no in-place blur or sharpening)
+  bool refine_edges = false;          ///< library edge refinement
+  double decode_sharpening = 0.25;    ///< library sharpening of the decoded tag image, 0..1 (helps small tags)
+  int max_hamming = 0;                ///< accepted corrected bits (0..2); 0 keeps only exact codes
   float min_decision_margin = 30.0f;  ///< reject weak decodes
-  double min_side_px = 20.0;     ///< reject tags whose shortest side is shorter (pixels)
-  double border_margin_px = 2.0; ///< reject tags whose white border comes closer than this to the image edge
+  double min_side_px = 20.0;          ///< reject tags whose shortest side is shorter (pixels)
+  double border_margin_px = 2.0;      ///< reject tags whose white border comes closer than this to the image edge
   /// Half-width of each corner's pixel box in the distorted image (pixels), at a
   /// right-angled corner: the detector's corner accuracy. A modelling
   /// assumption, measured, not proved; every guarantee downstream holds only
@@ -49,8 +49,9 @@ struct DetectorConfig {
   /// (docs/integration-guide.md, section 10).
   double pixel_bound_px = 1.5;
 
-  static constexpr double kMinBoundNoRefinePx = 1.5;  ///< validated minimum pixel_bound_px without edge refinement, pixels
-  static constexpr double kMinBoundRefinePx = 1.0;    ///< validated minimum pixel_bound_px with refine_edges, pixels
+  static constexpr double kMinBoundNoRefinePx =
+      1.5;  ///< validated minimum pixel_bound_px without edge refinement, pixels
+  static constexpr double kMinBoundRefinePx = 1.0;  ///< validated minimum pixel_bound_px with refine_edges, pixels
   /// Smallest tag side (pixels) for which the bounds above were validated.
   static constexpr double kMinValidatedSidePx = 20.0;
 
@@ -64,17 +65,20 @@ struct DetectorConfig {
 /// One detected tag, in the distorted image, OpenCV pixel convention (pixel
 /// centres at integers): the library's p[i] - 0.5 and c - 0.5.
 struct TagDetection {
-  std::uint32_t id = 0;          ///< decoded tag id
-  int hamming = 0;               ///< bits corrected in the decode
-  float decision_margin = 0.0f;  ///< library decode quality (higher is more certain)
+  std::uint32_t id = 0;                               ///< decoded tag id
+  int hamming = 0;                                    ///< bits corrected in the decode
+  float decision_margin = 0.0f;                       ///< library decode quality (higher is more certain)
   std::array<std::array<double, 2>, 4> corners_px{};  ///< library order: (-1,+1), (+1,+1), (+1,-1), (-1,-1)
-  std::array<double, 2> centre_px{};  ///< tag centre (u column, v row), pixels
-  double min_side_px = 0.0;           ///< shortest side of the corner quad, pixels
+  std::array<double, 2> centre_px{};                  ///< tag centre (u column, v row), pixels
+  double min_side_px = 0.0;                           ///< shortest side of the corner quad, pixels
 };
 
 /// Counts of detections dropped by the filters of DetectorConfig (since creation).
 struct DetectorCounters {
-  std::uint64_t frames = 0 /**< images processed by detect() */, detections = 0 /**< raw library detections, before the filters */, dropped_hamming = 0 /**< over max_hamming */, dropped_margin = 0 /**< under min_decision_margin */, dropped_small = 0 /**< shortest side under min_side_px */,
+  std::uint64_t frames = 0 /**< images processed by detect() */,
+                detections = 0 /**< raw library detections, before the filters */,
+                dropped_hamming = 0 /**< over max_hamming */, dropped_margin = 0 /**< under min_decision_margin */,
+                dropped_small = 0 /**< shortest side under min_side_px */,
                 dropped_border = 0;  ///< white border closer than border_margin_px to the image edge
 };
 

@@ -19,10 +19,10 @@ class ChunkRing {
  public:
   /// One queued chunk: `n` bytes of `bytes` from (or to) port `port`, at time t_us.
   struct Chunk {
-    std::uint8_t port = 0;                      ///< which port (the caller's numbering)
-    std::uint64_t t_us = 0;                     ///< receive (or send) time, µs
-    std::size_t n = 0;                          ///< bytes used in `bytes`
-    std::array<std::uint8_t, kBytes> bytes{};   ///< the chunk's bytes, first n valid
+    std::uint8_t port = 0;                     ///< which port (the caller's numbering)
+    std::uint64_t t_us = 0;                    ///< receive (or send) time, µs
+    std::size_t n = 0;                         ///< bytes used in `bytes`
+    std::array<std::uint8_t, kBytes> bytes{};  ///< the chunk's bytes, first n valid
     /// The n bytes of the chunk.
     [[nodiscard]] std::span<const std::uint8_t> view() const noexcept { return {bytes.data(), n}; }
   };

@@ -35,16 +35,16 @@ struct NodePorts {
 
 /// What Node::run() did.
 struct NodeStats {
-  long epochs = 0;      ///< epochs run
-  long guaranteed = 0;  ///< epochs with a domain (neither infeasible nor an invalid problem)
-  long empty = 0;       ///< epochs proved empty (some bound violated) or invalid
-  long frames = 0;      ///< camera frames read
-  long bad_frames = 0;  ///< camera frames that could not be read
+  long epochs = 0;                      ///< epochs run
+  long guaranteed = 0;                  ///< epochs with a domain (neither infeasible nor an invalid problem)
+  long empty = 0;                       ///< epochs proved empty (some bound violated) or invalid
+  long frames = 0;                      ///< camera frames read
+  long bad_frames = 0;                  ///< camera frames that could not be read
   std::uint64_t uwb_samples = 0;        ///< ranges decoded from the UWB port
   std::uint64_t autopilot_samples = 0;  ///< attitude and altitude samples decoded from the autopilot port
-  std::uint64_t coop_messages = 0;  ///< teammates' messages (own echoes not counted)
-  std::uint64_t rx_dropped = 0;     ///< received chunks dropped: the receive ring was full
-  std::uint64_t tx_dropped = 0;     ///< frames not sent: the send ring was full
+  std::uint64_t coop_messages = 0;      ///< teammates' messages (own echoes not counted)
+  std::uint64_t rx_dropped = 0;         ///< received chunks dropped: the receive ring was full
+  std::uint64_t tx_dropped = 0;         ///< frames not sent: the send ring was full
 };
 
 /// The placeholder camera of a node whose calibration does not load: an undistorted VGA
@@ -63,8 +63,8 @@ class Node {
   /// Receive ring: number of reads that may wait for the loop to decode them (then chunks are dropped, counted).
   static constexpr std::size_t kRxChunks = 1024;
   /// Send ring: one encoded frame (VISION_POSITION_ESTIMATE or cooperative message) per chunk.
-  static constexpr std::size_t kTxChunkBytes = codec::kCoopMaxFrame > codec::kMavMaxFrame ? codec::kCoopMaxFrame
-                                                                                          : codec::kMavMaxFrame;
+  static constexpr std::size_t kTxChunkBytes =
+      codec::kCoopMaxFrame > codec::kMavMaxFrame ? codec::kCoopMaxFrame : codec::kMavMaxFrame;
   /// Send ring: number of frames waiting for the reader thread (two per epoch).
   static constexpr std::size_t kTxChunks = 64;
   static constexpr std::uint32_t kReadTimeoutMs = 1;   ///< per port and reader pass

@@ -26,15 +26,15 @@ namespace boundloc::node {
 /// What one epoch produced.
 struct EpochReport {
   std::uint64_t t_us = 0;
-  bool have_image = false;              ///< a frame was processed (else: other sensors only)
-  std::string image_error;              ///< why the frame gave no points (bad frame, bad image)
+  bool have_image = false;  ///< a frame was processed (else: other sensors only)
+  std::string image_error;  ///< why the frame gave no points (bad frame, bad image)
   platform::camera::ObserveStats observe{};
   std::size_t image_points = 0;
   pipeline::AssembleStatus assemble = pipeline::AssembleStatus::Ok;
   SolveStatus status = SolveStatus::Running;
   double detect_ms = 0.0, solve_ms = 0.0;
-  const Result* result = nullptr;       ///< valid until the next epoch
-  const Problem* problem = nullptr;     ///< the assembled problem
+  const Result* result = nullptr;    ///< valid until the next epoch
+  const Problem* problem = nullptr;  ///< the assembled problem
 };
 
 class FramePipeline {

@@ -114,7 +114,7 @@ struct NodeConfig {
   /// are set by build_scene()).
   pipeline::RobotSensorConfig sensors;
   double min_landmark_depth_m = 0.3;
-  bool image_rate_set = false;   ///< image_rate_px_s given: used instead of the derived bound
+  bool image_rate_set = false;  ///< image_rate_px_s given: used instead of the derived bound
   double image_rate_px_s = 0.0;
   double frame_period_ms = 200, budget_fraction = 0.5;
   double epsilon_m = 0.05, epsilon_yaw_rad = 0.02;

@@ -25,8 +25,8 @@ namespace boundloc::sim {
 /// 'single' or "double" quoted), flow lists [a, b], block lists (- item),
 /// comments. Enough for the MILUV files; anything else is an error.
 struct YamlNode {
-  std::string scalar;                    ///< value when a scalar or flow list (text as written)
-  std::map<std::string, YamlNode> map;   ///< children when a mapping; block list items are "0", "1", ...
+  std::string scalar;                   ///< value when a scalar or flow list (text as written)
+  std::map<std::string, YamlNode> map;  ///< children when a mapping; block list items are "0", "1", ...
   bool is_map = false;
 };
 /// Parses `text`; false with `error` ("line N: ...") on anything outside the subset.
@@ -41,7 +41,7 @@ struct ArenaConfig {
   std::map<std::string, std::map<int, Vec3d>> tag_constellations;     ///< constellation -> tag id -> centre (W)
   std::map<std::string, std::map<int, Vec3d>> anchor_constellations;  ///< constellation -> anchor id -> position
   std::map<std::string, std::map<int, Vec3d>> uwb_tag_arms;           ///< robot -> UWB tag id -> arm (robot frame)
-  boundloc::camera::CameraModel camera;                                ///< cam0 (checked)
+  boundloc::camera::CameraModel camera;                               ///< cam0 (checked)
 };
 
 /// Height below which a tag is taken to be on the floor (m).

@@ -40,16 +40,16 @@ struct EvalSettings {
 /// Campaign outcome.
 struct EvalResult {
   int frames = 0;
-  int must_detect = 0, must_detected = 0;   ///< visible tags that must be found, and how many were
-  int detected = 0;                         ///< detections kept by the detector (any size)
-  int wrong_id = 0;                         ///< detections whose id was not rendered in view
-  std::vector<double> corner_err_px;        ///< |detected - true| per corner of matched detections
-  int points = 0, points_covered = 0;       ///< observer points and how many contain the truth
+  int must_detect = 0, must_detected = 0;  ///< visible tags that must be found, and how many were
+  int detected = 0;                        ///< detections kept by the detector (any size)
+  int wrong_id = 0;                        ///< detections whose id was not rendered in view
+  std::vector<double> corner_err_px;       ///< |detected - true| per corner of matched detections
+  int points = 0, points_covered = 0;      ///< observer points and how many contain the truth
   int corner_points = 0, corner_covered = 0, centre_points = 0, centre_covered = 0;
-  std::vector<double> worst_excess_px;      ///< per uncovered point: distance outside its interval
+  std::vector<double> worst_excess_px;                    ///< per uncovered point: distance outside its interval
   double corner_width_sum = 0.0, centre_width_sum = 0.0;  ///< sums of the u-interval widths, pixels
   double detect_ms_total = 0.0, render_ms_total = 0.0;
-  std::vector<std::string> failures;        ///< first few misses, for messages
+  std::vector<std::string> failures;  ///< first few misses, for messages
 };
 
 /// Renders `settings.frames` views of random tags of `map` through `cam` and

@@ -30,9 +30,9 @@ namespace boundloc::sim {
 
 /// One reference tag.
 struct ReferenceTag {
-  std::uint32_t id = 0;                          ///< tag id
-  std::array<std::array<double, 2>, 4> p{};      ///< corners, library convention (pixel centres at +0.5)
-  std::size_t line = 0;                          ///< 1-based line in its file
+  std::uint32_t id = 0;                      ///< tag id
+  std::array<std::array<double, 2>, 4> p{};  ///< corners, library convention (pixel centres at +0.5)
+  std::size_t line = 0;                      ///< 1-based line in its file
 };
 
 /// Parses a reference text; false with `error` naming the line on a malformed one.
@@ -40,17 +40,17 @@ bool parse_reference_tags(const std::string& text, std::vector<ReferenceTag>& ou
 
 /// The match of one reference tag.
 struct TagAccuracy {
-  ReferenceTag ref;                 ///< the reference
-  bool matched = false;             ///< a detection of the same id was found
-  double worst_px = 0.0;            ///< largest corner coordinate error
-  double worst_normalised_px = 0.0; ///< largest angle-normalised corner error
+  ReferenceTag ref;                  ///< the reference
+  bool matched = false;              ///< a detection of the same id was found
+  double worst_px = 0.0;             ///< largest corner coordinate error
+  double worst_normalised_px = 0.0;  ///< largest angle-normalised corner error
 };
 
 /// Accuracy of one image.
 struct ImageAccuracy {
-  std::string name;                 ///< image path as given
-  std::size_t detections = 0;       ///< tags the detector kept
-  std::vector<TagAccuracy> tags;    ///< one per reference tag
+  std::string name;               ///< image path as given
+  std::size_t detections = 0;     ///< tags the detector kept
+  std::vector<TagAccuracy> tags;  ///< one per reference tag
 };
 
 /// Detects the tags of `gray` and matches reference tags to detections of the

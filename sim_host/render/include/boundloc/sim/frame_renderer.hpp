@@ -36,28 +36,28 @@ struct CameraPose {
 
 /// Image formation settings.
 struct RenderSettings {
-  int supersample = 4;          ///< samples per pixel side (1..8)
-  double black = 25.0;          ///< albedo of the black cells (0..255 scale)
-  double white = 225.0;         ///< albedo of the white cells
-  double gain = 1.0;            ///< lighting gain
-  double offset = 0.0;          ///< lighting offset (grey levels)
-  double gradient = 0.0;        ///< relative gain change across the image width (e.g. 0.3)
+  int supersample = 4;    ///< samples per pixel side (1..8)
+  double black = 25.0;    ///< albedo of the black cells (0..255 scale)
+  double white = 225.0;   ///< albedo of the white cells
+  double gain = 1.0;      ///< lighting gain
+  double offset = 0.0;    ///< lighting offset (grey levels)
+  double gradient = 0.0;  ///< relative gain change across the image width (e.g. 0.3)
   double gradient_angle_rad = 0.0;
-  double blur_sigma_px = 0.0;   ///< optical blur (Gaussian), 0 = none
-  double noise_sigma = 0.0;     ///< sensor noise, grey levels
-  std::uint64_t seed = 1;       ///< noise seed
+  double blur_sigma_px = 0.0;  ///< optical blur (Gaussian), 0 = none
+  double noise_sigma = 0.0;    ///< sensor noise, grey levels
+  std::uint64_t seed = 1;      ///< noise seed
 };
 
 /// The truth for one tag of a frame.
 struct TagTruth {
   std::uint32_t id = 0;
-  std::array<std::array<double, 2>, 4> corners_px{};       ///< distorted image, library corner order
-  std::array<std::array<double, 2>, 4> corners_und_px{};   ///< undistorted pinhole image
+  std::array<std::array<double, 2>, 4> corners_px{};      ///< distorted image, library corner order
+  std::array<std::array<double, 2>, 4> corners_und_px{};  ///< undistorted pinhole image
   std::array<double, 2> centre_und_px{};
   bool front_facing = false;
-  bool in_view = false;       ///< the whole tag, white border included, is inside the image
-  double border_px = 0.0;     ///< distance of the white border's corners to the image edge (if in_view)
-  double min_side_px = 0.0;   ///< shortest side of the black square (distorted image)
+  bool in_view = false;         ///< the whole tag, white border included, is inside the image
+  double border_px = 0.0;       ///< distance of the white border's corners to the image edge (if in_view)
+  double min_side_px = 0.0;     ///< shortest side of the black square (distorted image)
   double view_angle_rad = 0.0;  ///< angle between the tag normal and the ray to the camera
 };
 
@@ -82,8 +82,8 @@ class FrameRenderer {
 
  private:
   boundloc::camera::CameraModel cam_;
-  int cells_ = 10;          // total width in cells
-  int black_cells_ = 8;     // width at the black border (tag size)
+  int cells_ = 10;                     // total width in cells
+  int black_cells_ = 8;                // width at the black border (tag size)
   std::vector<std::uint8_t> bitmaps_;  // ncodes * cells * cells
   std::uint32_t ncodes_ = 0;
   cv::Mat lattice_x_, lattice_y_;  // undistorted normalised coords at pixel corners, (H+1) x (W+1)

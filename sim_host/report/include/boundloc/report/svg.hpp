@@ -19,8 +19,8 @@ class SvgPanel {
   void band(const std::vector<double>& xs, const std::vector<double>& lo, const std::vector<double>& hi,
             const std::string& fill, double opacity = 0.3);
   /// Polyline through the points (NaN breaks the line).
-  void line(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& stroke,
-            double width = 1.5, const std::string& dash = "");
+  void line(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& stroke, double width = 1.5,
+            const std::string& dash = "");
   /// Marker: "o" circle, "." filled dot, "x" cross, "+" plus, "s" square, "^" triangle,
   /// "^o" triangle outline (what it surrounds stays visible).
   void marker(double x, double y, const std::string& shape, const std::string& color, double size = 4.0);

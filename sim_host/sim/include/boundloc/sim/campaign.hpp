@@ -22,7 +22,7 @@ struct CampaignOptions {
   bool progress = true;
   double epsilon_m = 0.03;
   double epsilon_yaw_rad = 0.03;
-  std::size_t trajectory_epochs = 301;  ///< epochs of the trajectory campaign (10 Hz)
+  std::size_t trajectory_epochs = 301;      ///< epochs of the trajectory campaign (10 Hz)
   SearchMode mode = SearchMode::Decoupled;  ///< solver search; Joint is the paper's joint SIVIA
 };
 
@@ -50,14 +50,14 @@ struct Config {
 struct RobotOutcome {
   PoseBox hull;
   std::size_t n_boxes = 0;
-  int components = 0;     ///< connected parts of the subpaving's (x, y) projection
-  bool contained = false; ///< truth in the hull and in one box of the subpaving
+  int components = 0;      ///< connected parts of the subpaving's (x, y) projection
+  bool contained = false;  ///< truth in the hull and in one box of the subpaving
   Pose truth{};
-  Pose center{};     ///< centre of the hull (CoB)
-  Pose interval_lm{};///< LM from the CoB, clamped to the hull
-  Pose lm_truth{};   ///< LM from the truth, unconstrained
-  Pose lm_centre{};  ///< LM from the room centre (prior-box centre), unconstrained
-  Pose lm_centre_yaw0{};  ///< LM from the room centre with heading 0 (facing +x), unconstrained
+  Pose center{};                ///< centre of the hull (CoB)
+  Pose interval_lm{};           ///< LM from the CoB, clamped to the hull
+  Pose lm_truth{};              ///< LM from the truth, unconstrained
+  Pose lm_centre{};             ///< LM from the room centre (prior-box centre), unconstrained
+  Pose lm_centre_yaw0{};        ///< LM from the room centre with heading 0 (facing +x), unconstrained
   std::vector<XyYawBox> boxes;  ///< kept only when asked
 };
 
@@ -93,9 +93,9 @@ struct Outcome {
 /// One epoch of the trajectory campaign.
 struct TrajectoryEpoch {
   double t_s = 0;
-  int bound_violations = 0;  ///< > 0 at the tracking-failure epochs
-  Outcome interval;          ///< the interval method, each epoch alone
-  std::array<Pose, 2> ekf{}; ///< EKF estimate after the epoch's update
+  int bound_violations = 0;   ///< > 0 at the tracking-failure epochs
+  Outcome interval;           ///< the interval method, each epoch alone
+  std::array<Pose, 2> ekf{};  ///< EKF estimate after the epoch's update
   std::array<Pose, 2> truth{};
 };
 

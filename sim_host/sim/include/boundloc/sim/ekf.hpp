@@ -15,11 +15,11 @@ namespace boundloc::sim {
 
 /// Process noise and initial uncertainty of the EKF.
 struct EkfSettings {
-  double accel_sigma = 0.3;       ///< white acceleration, m/s^2 per sqrt(s)
-  double yaw_rate_sigma = 0.05;   ///< yaw random walk, rad per sqrt(s)
-  double init_pos_sigma = 0.02;   ///< initial position standard deviation, m
-  double init_yaw_sigma = 0.01;   ///< initial heading standard deviation, rad
-  double init_vel_sigma = 0.1;    ///< initial velocity standard deviation, m/s
+  double accel_sigma = 0.3;      ///< white acceleration, m/s^2 per sqrt(s)
+  double yaw_rate_sigma = 0.05;  ///< yaw random walk, rad per sqrt(s)
+  double init_pos_sigma = 0.02;  ///< initial position standard deviation, m
+  double init_yaw_sigma = 0.01;  ///< initial heading standard deviation, rad
+  double init_vel_sigma = 0.1;   ///< initial velocity standard deviation, m/s
 };
 
 /// The filter. Host code (allocates).

@@ -54,11 +54,11 @@ struct Room {
 
 /// Half-widths of the measurement error bounds (paper section V-A).
 struct SensorBounds {
-  double range_m = 0.05;          ///< base and inter-robot UWB ranges
-  double pixel_px = 0.5;          ///< image points, u and v
+  double range_m = 0.05;                                   ///< base and inter-robot UWB ranges
+  double pixel_px = 0.5;                                   ///< image points, u and v
   double yaw_rad = 20.0 * 3.14159265358979323846 / 180.0;  ///< compass heading
-  double z_m = 0.002;             ///< altimeter
-  double roll_pitch_rad = 0.001;  ///< IMU roll and pitch
+  double z_m = 0.002;                                      ///< altimeter
+  double roll_pitch_rad = 0.001;                           ///< IMU roll and pitch
 };
 
 /// One robot of a scenario: its true pose and what it measures.

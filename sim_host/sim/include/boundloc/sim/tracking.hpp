@@ -33,9 +33,9 @@ struct TrackedRobot {
 /// One epoch, alone and tracked.
 struct TrackingEpoch {
   double t_s = 0;
-  bool bounds_hold = true;    ///< every measurement interval of the epoch holds its truth
-  bool premise_alone = true;  ///< the epoch alone is guaranteed (bounds_hold)
-  bool premise_tracked = true;///< every epoch since the tracker's last reset has bounds_hold
+  bool bounds_hold = true;      ///< every measurement interval of the epoch holds its truth
+  bool premise_alone = true;    ///< the epoch alone is guaranteed (bounds_hold)
+  bool premise_tracked = true;  ///< every epoch since the tracker's last reset has bounds_hold
   TrackPath path = TrackPath::Alone;
   std::array<bool, 2> camera_lost{};
   std::array<TrackedRobot, 2> alone{}, tracked{};
