@@ -8,6 +8,11 @@
 // Every loop advances the position by at least one character, nesting is limited
 // to kMaxDepth and the document to kMaxNodes nodes, so any input ends in bounded
 // time with either a model or a message naming the line.
+// GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3 on AArch64
+// (GCC bug 105329); the messages built here are ordinary string sums.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 #include <algorithm>
 #include <charconv>
 #include <cmath>
