@@ -2,15 +2,18 @@
 #include "boundloc/codec/coop.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "boundloc/codec/checksum.hpp"
+#include "boundloc/codec/sha256.hpp"
 #include "boundloc/codec/wire.hpp"
 
 namespace boundloc::codec {
 namespace {
 
-constexpr std::uint8_t kFlagAttitude = 0x01, kFlagAltitude = 0x02, kFlagBaseRange = 0x04;
+constexpr std::uint8_t kFlagAttitude = 0x01, kFlagAltitude = 0x02, kFlagBaseRange = 0x04, kFlagSigned = 0x80;
+constexpr std::uint8_t kSectionFlags = 0x07;
 constexpr double kTwoPi = 6.283185307179586;
 
 std::size_t body_len(std::uint8_t flags, std::size_t n_img, std::size_t n_rng, std::size_t n_echo) noexcept {
@@ -50,9 +53,32 @@ bool get_interval(const std::uint8_t*& p, Interval& out) noexcept {
   return true;
 }
 
+// First 6 bytes of HMAC-SHA-256(key, frame through CRC ‖ link id ‖ timestamp): signed_part holds
+// all of these, the 7 signature bytes before the MAC included.
+std::array<std::uint8_t, 6> coop_mac(const std::array<std::uint8_t, 32>& key,
+                                     std::span<const std::uint8_t> signed_part) noexcept {
+  HmacSha256 h(key);
+  h.update(signed_part);
+  const auto d = h.finish();
+  std::array<std::uint8_t, 6> s{};
+  std::memcpy(s.data(), d.data(), s.size());
+  return s;
+}
+
+std::size_t encode_impl(const CoopMessage& m, const CoopSigning* sign, std::span<std::uint8_t> out) noexcept;
+
 }  // namespace
 
 std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept {
+  return encode_impl(m, nullptr, out);
+}
+std::size_t encode_coop_signed(const CoopMessage& m, const CoopSigning& s, std::span<std::uint8_t> out) noexcept {
+  if (s.timestamp > kSignTimestampMax) return 0;
+  return encode_impl(m, &s, out);
+}
+
+namespace {
+std::size_t encode_impl(const CoopMessage& m, const CoopSigning* sign, std::span<std::uint8_t> out) noexcept {
   if (m.n_image_points > kCoopMaxImagePoints || m.n_ranges > kCoopMaxRanges || m.n_echoes > kCoopMaxEchoes) return 0;
   const std::uint8_t flags =
       static_cast<std::uint8_t>((m.has_attitude ? kFlagAttitude : 0) | (m.has_altitude ? kFlagAltitude : 0) |
@@ -65,7 +91,7 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
   for (std::size_t k = 0; k < m.n_ranges; ++k)
     if (!valid(m.ranges[k].range_m)) return 0;
   const std::size_t blen = body_len(flags, m.n_image_points, m.n_ranges, m.n_echoes);
-  const std::size_t total = 8 + blen + 2;
+  const std::size_t total = 8 + blen + 2 + (sign != nullptr ? kCoopSignatureLen : 0);
   if (out.size() < total) return 0;
   std::uint8_t* o = out.data();
   o[0] = 0xB1;
@@ -75,7 +101,7 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
   wire::put_u16(&o[4], m.seq);
   wire::put_u16(&o[6], static_cast<std::uint16_t>(blen));
   wire::put_u64(&o[8], m.t_epoch_us);
-  o[16] = flags;
+  o[16] = static_cast<std::uint8_t>(flags | (sign != nullptr ? kFlagSigned : 0));
   o[17] = m.n_image_points;
   o[18] = m.n_ranges;
   o[19] = m.n_echoes;
@@ -122,8 +148,17 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
     p += 19;
   }
   wire::put_u16(p, crc16(std::span<const std::uint8_t>(o + 2, 6 + blen)));
+  if (sign != nullptr) {
+    p += 2;
+    p[0] = sign->link_id;
+    wire::put_u32(p + 1, static_cast<std::uint32_t>(sign->timestamp));
+    wire::put_u16(p + 5, static_cast<std::uint16_t>(sign->timestamp >> 32));
+    const auto mac = coop_mac(sign->key, std::span<const std::uint8_t>(o, total - 6));
+    std::memcpy(p + 7, mac.data(), mac.size());
+  }
   return total;
 }
+}  // namespace
 
 Verdict CoopDecoder::check(std::span<const std::uint8_t> buf) noexcept {
   if (buf.size() < 2) return Verdict::need_more();
@@ -132,18 +167,26 @@ Verdict CoopDecoder::check(std::span<const std::uint8_t> buf) noexcept {
   if (buf[2] != kCoopVersion && buf[2] != kVersion1) return Verdict::bad(DropReason::BadHeader);
   if (buf.size() < 8) return Verdict::need_more();
   const std::size_t blen = wire::u16(&buf[6]);
-  const std::size_t total = 8 + blen + 2;
+  std::size_t total = 8 + blen + 2;
   if (buf[2] == kVersion1) {  // same length and checksum fields: checked whole, then skipped by on_frame()
     if (blen < kV1HeaderLen - 8 || total > kV1MaxFrame) return Verdict::bad(DropReason::BadLength);
   } else {
     if (blen < kCoopHeaderLen - 8 || total > kCoopMaxFrame) return Verdict::bad(DropReason::BadLength);
     if (buf.size() < kCoopHeaderLen) return Verdict::need_more();
-    if (buf[17] > kCoopMaxImagePoints || buf[18] > kCoopMaxRanges || buf[19] > kCoopMaxEchoes || buf[16] > 0x07 ||
-        body_len(buf[16], buf[17], buf[18], buf[19]) != blen)
+    if (buf[17] > kCoopMaxImagePoints || buf[18] > kCoopMaxRanges || buf[19] > kCoopMaxEchoes ||
+        (buf[16] & ~(kSectionFlags | kFlagSigned)) != 0 || body_len(buf[16], buf[17], buf[18], buf[19]) != blen)
       return Verdict::bad(DropReason::BadLength);
+    if (buf[16] & kFlagSigned) total += kCoopSignatureLen;
   }
   if (buf.size() < total) return Verdict::need_more();
   if (crc16(buf.subspan(2, 6 + blen)) != wire::u16(&buf[8 + blen])) return Verdict::bad(DropReason::BadChecksum);
+  if (buf[2] == kCoopVersion && (buf[16] & kFlagSigned) && auth_.has_key) {
+    const auto mac = coop_mac(auth_.key, buf.first(total - 6));
+    if (std::memcmp(mac.data(), &buf[total - 6], mac.size()) != 0) {
+      ++forged_;
+      return Verdict::bad(DropReason::BadChecksum);
+    }
+  }
   return Verdict::frame(total);
 }
 
@@ -153,12 +196,28 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     ++counters_.frames_ignored;
     return;
   }
+  const bool is_signed = (f[16] & kFlagSigned) != 0;
+  if (auth_.has_key) {
+    if (is_signed) {
+      const std::size_t s = f.size() - kCoopSignatureLen;
+      const std::uint64_t ts = wire::u32(&f[s + 1]) | (static_cast<std::uint64_t>(wire::u16(&f[s + 5])) << 32);
+      if (streams_.accept(f[3], 0, f[s], ts) != StreamVerdict::Accepted) {
+        ++replayed_;
+        ++counters_.frames_ignored;
+        return;
+      }
+    } else if (auth_.require_signed) {
+      ++unsigned_rejected_;
+      ++counters_.frames_ignored;
+      return;
+    }
+  }
   CoopMessage& m = msg_;
   m = CoopMessage{};
   m.robot_id = f[3];
   m.seq = wire::u16(&f[4]);
   m.t_epoch_us = wire::u64(&f[8]);
-  const std::uint8_t flags = f[16];
+  const std::uint8_t flags = f[16] & kSectionFlags;
   m.n_image_points = f[17];
   m.n_ranges = f[18];
   m.n_echoes = f[19];
@@ -215,6 +274,7 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
   }
   ++counters_.frames_ok;
   ++counters_.samples;
+  if (is_signed) ++signed_frames_;
   sink.on_coop(m, t_rx_us);
 }
 

@@ -153,11 +153,8 @@ void MavlinkDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_r
     ++counters_.frames_ignored;
     return;
   }
-  ++counters_.frames_ok;
-  if (!v2) ++v1_frames_;
   m.signature_verified = m.is_signed && cfg_.has_key;
   if (m.is_signed) {
-    ++signed_frames_;
     const std::size_t s = f.size() - kMavSignatureLen;
     m.link_id = f[s];
     m.sig_timestamp = wire::u32(&f[s + 1]) | (static_cast<std::uint64_t>(wire::u16(&f[s + 5])) << 32);
@@ -165,6 +162,15 @@ void MavlinkDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_r
     m.link_id = 0;
     m.sig_timestamp = 0;
   }
+  // The signature was checked in check(): only authentic frames reach the stream table.
+  if (m.signature_verified && streams_.accept(m.sysid, m.compid, m.link_id, m.sig_timestamp) != StreamVerdict::Accepted) {
+    ++replayed_;
+    ++counters_.frames_ignored;
+    return;
+  }
+  ++counters_.frames_ok;
+  if (!v2) ++v1_frames_;
+  if (m.is_signed) ++signed_frames_;
   m.payload.fill(0);
   std::memcpy(m.payload.data(), &f[v2 ? kV2Header : kV1Header], m.wire_len);
   sink.on_frame(m);

@@ -89,4 +89,30 @@ std::array<std::uint8_t, 32> Sha256::finish() noexcept {
   return out;
 }
 
+HmacSha256::HmacSha256(std::span<const std::uint8_t> key) noexcept {
+  std::uint8_t k[64] = {};
+  if (key.size() > 64) {
+    Sha256 h;
+    h.update(key);
+    const auto d = h.finish();
+    std::memcpy(k, d.data(), d.size());
+  } else if (!key.empty()) {
+    std::memcpy(k, key.data(), key.size());
+  }
+  std::uint8_t ipad[64];
+  for (int i = 0; i < 64; ++i) {
+    ipad[i] = static_cast<std::uint8_t>(k[i] ^ 0x36);
+    opad_key_[i] = static_cast<std::uint8_t>(k[i] ^ 0x5c);
+  }
+  inner_.update(ipad);
+}
+
+std::array<std::uint8_t, 32> HmacSha256::finish() noexcept {
+  const auto inner = inner_.finish();
+  Sha256 outer;
+  outer.update(opad_key_);
+  outer.update(inner);
+  return outer.finish();
+}
+
 }  // namespace boundloc::codec

@@ -11,6 +11,7 @@
 
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/mavlink.hpp"
+#include "boundloc/codec/sha256.hpp"
 #include "boundloc/hal/samples.hpp"
 
 #define FUZZ_CHECK(c)       \
@@ -19,6 +20,13 @@
   } while (0)
 
 namespace fuzz {
+
+/// The key of the signed seeds (corpus/*/signed-replay): SHA-256("boundloc-test"), PROTOCOLS.md 3.5.
+inline std::array<std::uint8_t, 32> seed_key() {
+  boundloc::codec::Sha256 h;
+  h.update(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>("boundloc-test"), 13));
+  return h.finish();
+}
 
 struct Record : boundloc::codec::MavlinkSink, boundloc::codec::CoopSink {
   std::vector<double> v;  // a flat trace of every value delivered

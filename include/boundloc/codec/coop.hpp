@@ -12,7 +12,7 @@
 ///  4  seq u16
 ///  6  body_len u16 (bytes from offset 8 up to, not including, the CRC)
 ///  8  t_epoch_us u64
-/// 16  flags u8 (bit0 attitude, bit1 altitude, bit2 base range)
+/// 16  flags u8 (bit0 attitude, bit1 altitude, bit2 base range, bit7 signed)
 /// 17  n_image_points u8 (<= kCoopMaxImagePoints)
 /// 18  n_ranges u8 (<= kCoopMaxRanges)
 /// 19  n_echoes u8 (<= kCoopMaxEchoes)
@@ -24,7 +24,17 @@
 ///     range × n: peer robot u8 · f32 lo, hi · dt_us i32
 ///     echo × n: robot u8 · seq u16 · t_send_us u64 · t_rx_us u64
 ///  .. crc u16: CRC-16/MCRF4XX over bytes 2 .. end of body
+///  [signed] link_id u8 · timestamp u48 · sig 6 bytes
 /// ```
+/// A signed frame (flag bit 7, covered by the CRC) ends with a MAVLink-v2-style signature:
+/// `sig` is the first 6 bytes of HMAC-SHA-256(team key, frame bytes from the magic through
+/// the CRC ‖ link_id ‖ timestamp) (RFC 2104; MAVLink's own construction is the plain
+/// SHA-256 of key ‖ bytes). The timestamp is the sender's choice of a strictly increasing
+/// count of 10 µs (boundloc-node: 10 µs since 2015-01-01 of its real-time clock, as MAVLink);
+/// a receiver with the key accepts a (robot_id, link_id) stream's frame only when its
+/// timestamp is greater than the stream's last one (signing.hpp), so a replayed frame is
+/// dropped. Receivers without a key read signed frames unchecked; unsigned frames stay
+/// valid for receivers that do not require signatures, so signing is opt-in.
 /// Times are µs of the sender's monotonic clock, except an echo's t_send_us (the echoed
 /// robot's clock). dt_us is the sample time minus t_epoch_us. An echo repeats the last
 /// message the sender received from that robot: its seq and t_send_us as received, and
@@ -44,6 +54,7 @@
 #include <span>
 
 #include "boundloc/codec/frame_scanner.hpp"
+#include "boundloc/codec/signing.hpp"
 #include "boundloc/interval.hpp"
 
 namespace boundloc::codec {
@@ -61,6 +72,25 @@ inline constexpr std::size_t kCoopHeaderLen = 28;
 /// Largest frame (all sections, full counts, CRC), bytes.
 inline constexpr std::size_t kCoopMaxFrame =
     kCoopHeaderLen + 28 + 12 + 12 + 22 * kCoopMaxImagePoints + 13 * kCoopMaxRanges + 19 * kCoopMaxEchoes + 2;
+
+/// Length of the signature of a signed frame (link id, 48-bit timestamp, 48-bit signature), bytes.
+inline constexpr std::size_t kCoopSignatureLen = 13;
+/// Largest signed frame, bytes.
+inline constexpr std::size_t kCoopMaxSignedFrame = kCoopMaxFrame + kCoopSignatureLen;
+
+/// Signing parameters of a frame to send.
+struct CoopSigning {
+  std::array<std::uint8_t, 32> key{};  ///< the team key
+  std::uint8_t link_id = 0;            ///< link id written into the signature
+  std::uint64_t timestamp = 0;         ///< 48 bits, 10 µs units, strictly increasing per link
+};
+
+/// A receiver's authentication settings.
+struct CoopAuth {
+  bool has_key = false;                ///< signatures are checked (and timestamps) with key
+  bool require_signed = true;          ///< with has_key: unsigned frames are dropped (counted)
+  std::array<std::uint8_t, 32> key{};  ///< the team key (used when has_key)
+};
 
 /// One landmark seen in the robot's image: pixel intervals containing the true projection.
 struct CoopImagePoint {
@@ -116,6 +146,9 @@ struct CoopMessage {
 /// Encodes m; returns the frame length, or 0 when out is too small or a count exceeds
 /// its capacity, or an interval is empty/NaN.
 [[nodiscard]] std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept;
+/// Same, signed with s (flag bit 7 and a 13-byte signature); 0 also when s.timestamp exceeds 48 bits.
+[[nodiscard]] std::size_t encode_coop_signed(const CoopMessage& m, const CoopSigning& s,
+                                             std::span<std::uint8_t> out) noexcept;
 
 /// Receiver of decoded cooperative messages.
 class CoopSink {
@@ -127,9 +160,17 @@ class CoopSink {
 
 /// Byte-fed decoder. Rejects bad CRC, unknown versions, impossible lengths and values
 /// (NaN or reversed intervals, negative ranges, angles beyond ±2π, counts over capacity);
-/// skips and counts whole version-1 frames (old_versions(), also in frames_ignored).
+/// skips and counts whole version-1 frames (old_versions(), also in frames_ignored). With a
+/// key it rejects forged frames (bad signature: forged(), also in bad_checksum, rescanned
+/// like a bad CRC), replayed ones (replayed(), whole) and, when required, unsigned ones
+/// (unsigned_rejected(), whole); the last two also count in frames_ignored.
 class CoopDecoder {
  public:
+  /// A decoder with authentication settings auth (copied; default: no key, nothing checked).
+  explicit CoopDecoder(const CoopAuth& auth = {}) noexcept : auth_(auth) {}
+  /// Raises the local signing timestamp (10 µs units since 2015-01-01; see signing.hpp) that a
+  /// new stream's first timestamp is checked against.
+  void set_local_timestamp(std::uint64_t ts) noexcept { streams_.raise_local(ts); }
   /// Decodes bytes received at t_rx_us (µs, host clock); messages go to sink. Work O(bytes.size()).
   void feed(std::span<const std::uint8_t> bytes, std::uint64_t t_rx_us, CoopSink& sink) noexcept {
     scanner_.feed(*this, bytes, t_rx_us, sink, counters_);
@@ -138,6 +179,14 @@ class CoopDecoder {
   [[nodiscard]] const DecoderCounters& counters() const noexcept { return counters_; }
   /// Checksum-valid frames of an older version (1), skipped whole.
   [[nodiscard]] std::uint32_t old_versions() const noexcept { return old_versions_; }
+  /// Unsigned frames dropped because a signature is required.
+  [[nodiscard]] std::uint32_t unsigned_rejected() const noexcept { return unsigned_rejected_; }
+  /// Signed frames whose signature did not match the key.
+  [[nodiscard]] std::uint32_t forged() const noexcept { return forged_; }
+  /// Authentic frames dropped by the timestamp rule (replayed, or a new stream too old, or the stream table full).
+  [[nodiscard]] std::uint32_t replayed() const noexcept { return replayed_; }
+  /// Signed frames delivered (verified when a key is set).
+  [[nodiscard]] std::uint32_t signed_frames() const noexcept { return signed_frames_; }
   /// Bytes buffered towards the next frame.
   [[nodiscard]] std::size_t pending() const noexcept { return scanner_.pending(); }
 
@@ -149,10 +198,12 @@ class CoopDecoder {
   void on_frame(std::span<const std::uint8_t> frame, std::uint64_t t_rx_us, CoopSink& sink) noexcept;
 
  private:
+  CoopAuth auth_;
   DecoderCounters counters_;
-  std::uint32_t old_versions_ = 0;
+  std::uint32_t old_versions_ = 0, unsigned_rejected_ = 0, forged_ = 0, replayed_ = 0, signed_frames_ = 0;
+  SignStreams streams_;
   CoopMessage msg_;
-  FrameScanner<kCoopMaxFrame> scanner_;
+  FrameScanner<kCoopMaxSignedFrame> scanner_;
 };
 
 }  // namespace boundloc::codec

@@ -11,6 +11,7 @@
 #include <span>
 
 #include "boundloc/codec/frame_scanner.hpp"
+#include "boundloc/codec/signing.hpp"
 #include "boundloc/hal/samples.hpp"
 #include "boundloc/interval.hpp"
 
@@ -177,8 +178,8 @@ struct MavlinkConfig {
   /// Samples are taken only from this system/component (0 = any).
   std::uint8_t autopilot_sysid = 0;
   std::uint8_t autopilot_compid = 0;  ///< samples only from this component id (0 = any)
-  /// When has_key, signed frames must carry a valid signature; when also
-  /// require_signature, unsigned frames are rejected.
+  /// When has_key, signed frames must carry a valid signature and pass the timestamp rule
+  /// of MAVLink signing (signing.hpp); when also require_signature, unsigned frames are rejected.
   bool has_key = false;
   bool require_signature = false;      ///< with has_key: reject unsigned v2 frames
   std::array<std::uint8_t, 32> key{};  ///< 32-byte signing key (used when has_key)
@@ -211,6 +212,12 @@ class MavlinkDecoder {
   [[nodiscard]] std::size_t pending() const noexcept { return scanner_.pending(); }
   /// Frames rejected for a wrong signature, or unsigned when a signature is required.
   [[nodiscard]] std::uint32_t bad_signature() const noexcept { return bad_signature_; }
+  /// Correctly signed frames dropped by the timestamp rule (not newer than their stream's
+  /// last, a new stream over a minute behind the local timestamp, or the stream table full).
+  [[nodiscard]] std::uint32_t replayed() const noexcept { return replayed_; }
+  /// Raises the local signing timestamp (10 µs units since 2015-01-01) that a new stream's
+  /// first timestamp is checked against (signing.hpp; accepted timestamps raise it too).
+  void set_local_timestamp(std::uint64_t ts) noexcept { streams_.raise_local(ts); }
   /// Frames of a message id we cannot CRC-check (skipped).
   [[nodiscard]] std::uint32_t unknown_msgid() const noexcept { return unknown_msgid_; }
   /// Valid MAVLink v1 frames decoded.
@@ -230,7 +237,8 @@ class MavlinkDecoder {
   void emit(const MavFrame& f, std::uint64_t t_rx_us, MavlinkSink& sink) noexcept;
   MavlinkConfig cfg_;
   DecoderCounters counters_;
-  std::uint32_t bad_signature_ = 0, unknown_msgid_ = 0, v1_frames_ = 0, signed_frames_ = 0;
+  std::uint32_t bad_signature_ = 0, replayed_ = 0, unknown_msgid_ = 0, v1_frames_ = 0, signed_frames_ = 0;
+  SignStreams streams_;
   MavFrame frame_;
   FrameScanner<kMavMaxFrame> scanner_;
 };

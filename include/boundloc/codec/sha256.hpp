@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// \file
-/// SHA-256 (FIPS 180-4), incremental, no heap; used to check MAVLink v2 signatures.
+/// SHA-256 (FIPS 180-4) and HMAC-SHA-256 (RFC 2104), incremental, no heap: MAVLink v2
+/// signatures (SHA-256 of key and frame) and the cooperative link's (HMAC-SHA-256).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +27,21 @@ class Sha256 {
   std::uint8_t buf_[64] = {};
   std::size_t n_ = 0;
   std::uint64_t total_ = 0;
+};
+
+/// HMAC-SHA-256 (RFC 2104 over SHA-256, the construction RFC 4231 tests), incremental, no heap.
+class HmacSha256 {
+ public:
+  /// Starts a MAC under key (any length; a key over 64 bytes is hashed first, as RFC 2104 says).
+  explicit HmacSha256(std::span<const std::uint8_t> key) noexcept;
+  /// Adds message bytes; work O(bytes.size()).
+  void update(std::span<const std::uint8_t> bytes) noexcept { inner_.update(bytes); }
+  /// Finishes and returns the 32-byte MAC; the object is then used up.
+  [[nodiscard]] std::array<std::uint8_t, 32> finish() noexcept;
+
+ private:
+  std::uint8_t opad_key_[64] = {};
+  Sha256 inner_;
 };
 
 }  // namespace boundloc::codec
