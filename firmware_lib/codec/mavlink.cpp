@@ -302,6 +302,53 @@ std::size_t pack(const MavVisionPositionEstimate& m, std::span<std::uint8_t, kMa
   return 117;
 }
 
+std::size_t pack(const MavOdometry& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept {
+  std::fill(p.begin(), p.end(), std::uint8_t{0});
+  wire::put_u64(&p[0], m.time_usec);
+  wire::put_f32(&p[8], m.x);
+  wire::put_f32(&p[12], m.y);
+  wire::put_f32(&p[16], m.z);
+  for (std::size_t i = 0; i < 4; ++i) wire::put_f32(&p[20 + 4 * i], m.q[i]);
+  wire::put_f32(&p[36], m.vx);
+  wire::put_f32(&p[40], m.vy);
+  wire::put_f32(&p[44], m.vz);
+  wire::put_f32(&p[48], m.rollspeed);
+  wire::put_f32(&p[52], m.pitchspeed);
+  wire::put_f32(&p[56], m.yawspeed);
+  for (std::size_t i = 0; i < 21; ++i) wire::put_f32(&p[60 + 4 * i], m.pose_covariance[i]);
+  for (std::size_t i = 0; i < 21; ++i) wire::put_f32(&p[144 + 4 * i], m.velocity_covariance[i]);
+  p[228] = m.frame_id;
+  p[229] = m.child_frame_id;
+  p[230] = m.reset_counter;
+  p[231] = m.estimator_type;
+  p[232] = static_cast<std::uint8_t>(m.quality);
+  return 233;
+}
+
+MavOdometry unpack_odometry(const MavFrame& f) noexcept {
+  const std::uint8_t* p = f.payload.data();
+  MavOdometry m;
+  m.time_usec = wire::u64(&p[0]);
+  m.x = wire::f32(&p[8]);
+  m.y = wire::f32(&p[12]);
+  m.z = wire::f32(&p[16]);
+  for (std::size_t i = 0; i < 4; ++i) m.q[i] = wire::f32(&p[20 + 4 * i]);
+  m.vx = wire::f32(&p[36]);
+  m.vy = wire::f32(&p[40]);
+  m.vz = wire::f32(&p[44]);
+  m.rollspeed = wire::f32(&p[48]);
+  m.pitchspeed = wire::f32(&p[52]);
+  m.yawspeed = wire::f32(&p[56]);
+  for (std::size_t i = 0; i < 21; ++i) m.pose_covariance[i] = wire::f32(&p[60 + 4 * i]);
+  for (std::size_t i = 0; i < 21; ++i) m.velocity_covariance[i] = wire::f32(&p[144 + 4 * i]);
+  m.frame_id = p[228];
+  m.child_frame_id = p[229];
+  m.reset_counter = p[230];
+  m.estimator_type = p[231];
+  m.quality = static_cast<std::int8_t>(p[232]);
+  return m;
+}
+
 MavHeartbeat unpack_heartbeat(const MavFrame& f) noexcept {
   const std::uint8_t* p = f.payload.data();
   return {wire::u32(&p[0]), p[4], p[5], p[6], p[7], p[8]};
@@ -438,6 +485,71 @@ MavVisionPositionEstimate vision_position_from_domain(std::span<const Interval, 
     v.covariance[kDiag[k]] = static_cast<float>(w * w / 12.0);
   }
   return v;
+}
+
+namespace {
+// A double rounded up to a float (variances must not shrink on the wire).
+float float_up(double v) noexcept {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+// The diagonal of the 21-element upper triangle from the containing variances (NaN first when unknown).
+void put_variances(const Integrity& in, std::array<float, 21>& cov) noexcept {
+  cov.fill(0.0f);
+  const std::array<double, 6> v = containing_variances(in);
+  bool known = !in.empty;
+  for (double x : v) known = known && std::isfinite(x);
+  if (!known) {
+    cov[0] = std::numeric_limits<float>::quiet_NaN();
+    return;
+  }
+  constexpr std::size_t kDiag[6] = {0, 6, 11, 15, 18, 20};
+  for (std::size_t k = 0; k < 6; ++k) cov[kDiag[k]] = float_up(v[k]);
+}
+}  // namespace
+
+MavVisionPositionEstimate vision_position_from_integrity(const Pose& est_w, const Integrity& in, std::uint64_t usec,
+                                                         std::uint8_t reset_counter) noexcept {
+  MavVisionPositionEstimate v;
+  v.usec = usec;
+  v.reset_counter = reset_counter;
+  // W (x North, y West, z Up) to NED: n = x, e = -y, d = -z; roll, -pitch, -yaw.
+  v.x = static_cast<float>(est_w[0]);
+  v.y = static_cast<float>(-est_w[1]);
+  v.z = static_cast<float>(-est_w[2]);
+  v.roll = static_cast<float>(est_w[3]);
+  v.pitch = static_cast<float>(-est_w[4]);
+  v.yaw = static_cast<float>(wrap_pi(-est_w[5]));
+  put_variances(in, v.covariance);
+  return v;
+}
+
+MavOdometry odometry_from_integrity(const Pose& est_w, const Integrity& in, std::uint64_t usec,
+                                   std::uint8_t reset_counter) noexcept {
+  const MavVisionPositionEstimate v = vision_position_from_integrity(est_w, in, usec, reset_counter);
+  MavOdometry o;
+  o.time_usec = usec;
+  o.x = v.x;
+  o.y = v.y;
+  o.z = v.z;
+  const double r = static_cast<double>(v.roll) / 2.0, p = static_cast<double>(v.pitch) / 2.0,
+               y = static_cast<double>(v.yaw) / 2.0;
+  const double cr = std::cos(r), sr = std::sin(r), cp = std::cos(p), sp = std::sin(p), cy = std::cos(y),
+               sy = std::sin(y);
+  o.q = {static_cast<float>(cr * cp * cy + sr * sp * sy), static_cast<float>(sr * cp * cy - cr * sp * sy),
+         static_cast<float>(cr * sp * cy + sr * cp * sy), static_cast<float>(cr * cp * sy - sr * sp * cy)};
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  o.vx = o.vy = o.vz = o.rollspeed = o.pitchspeed = o.yawspeed = nan;
+  o.pose_covariance = v.covariance;
+  o.velocity_covariance.fill(0.0f);
+  o.velocity_covariance[0] = nan;
+  o.frame_id = 20;
+  o.child_frame_id = 12;
+  o.reset_counter = reset_counter;
+  o.estimator_type = 2;
+  o.quality = in.empty || in.flag ? std::int8_t{-1} : in.quality;
+  return o;
 }
 
 }  // namespace boundloc::codec

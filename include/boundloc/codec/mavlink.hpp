@@ -13,6 +13,7 @@
 #include "boundloc/codec/frame_scanner.hpp"
 #include "boundloc/codec/signing.hpp"
 #include "boundloc/hal/samples.hpp"
+#include "boundloc/integrity.hpp"
 #include "boundloc/interval.hpp"
 
 namespace boundloc::codec {
@@ -115,6 +116,22 @@ struct MavVisionPositionEstimate {
   std::uint8_t reset_counter = 0;  ///< incremented when the estimate jumps (loop closure, reset)
 };
 
+/// ODOMETRY (#331) fields (common.xml; quality is the extension added after estimator_type).
+struct MavOdometry {
+  std::uint64_t time_usec = 0;  ///< time stamp, µs
+  float x = 0 /**< m */, y = 0 /**< m */, z = 0;  ///< position in frame_id, m
+  std::array<float, 4> q{1, 0, 0, 0};             ///< attitude quaternion w, x, y, z
+  float vx = 0 /**< m/s */, vy = 0 /**< m/s */, vz = 0 /**< m/s */, rollspeed = 0 /**< rad/s */,
+        pitchspeed = 0 /**< rad/s */, yawspeed = 0;  ///< rad/s
+  std::array<float, 21> pose_covariance{};  ///< upper triangle of the 6x6 pose covariance, row-major; NaN first = unknown
+  std::array<float, 21> velocity_covariance{};  ///< same for the velocities; NaN first = unknown
+  std::uint8_t frame_id = 20;                   ///< MAV_FRAME of the pose (20 = LOCAL_FRD)
+  std::uint8_t child_frame_id = 12;             ///< MAV_FRAME of the velocities (12 = BODY_FRD)
+  std::uint8_t reset_counter = 0;               ///< incremented when the estimate jumps
+  std::uint8_t estimator_type = 2;              ///< MAV_ESTIMATOR_TYPE (2 = vision)
+  std::int8_t quality = 0;                      ///< -1 failed, 0 unknown, 1..100 worst..best
+};
+
 // Payload packing (full length, zero-filled): return the message's max length.
 /// Packs m into p (full length, zero-filled); returns the message's max length, bytes.
 std::size_t pack(const MavHeartbeat& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
@@ -126,6 +143,8 @@ std::size_t pack(const MavDistanceSensor& m, std::span<std::uint8_t, kMavMaxPayl
 std::size_t pack(const MavAltitude& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
 /// Packs m into p (full length, zero-filled); returns the message's max length, bytes.
 std::size_t pack(const MavVisionPositionEstimate& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
+/// Packs m into p (full length, zero-filled); returns the message's max length, bytes.
+std::size_t pack(const MavOdometry& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
 // Unpacking from a decoded frame's zero-filled payload.
 /// HEARTBEAT fields of a decoded frame's zero-filled payload (msgid not checked).
 [[nodiscard]] MavHeartbeat unpack_heartbeat(const MavFrame& f) noexcept;
@@ -137,6 +156,8 @@ std::size_t pack(const MavVisionPositionEstimate& m, std::span<std::uint8_t, kMa
 [[nodiscard]] MavAltitude unpack_altitude(const MavFrame& f) noexcept;
 /// VISION_POSITION_ESTIMATE fields of a decoded frame's zero-filled payload (msgid not checked).
 [[nodiscard]] MavVisionPositionEstimate unpack_vision_position_estimate(const MavFrame& f) noexcept;
+/// ODOMETRY fields of a decoded frame's zero-filled payload (msgid not checked).
+[[nodiscard]] MavOdometry unpack_odometry(const MavFrame& f) noexcept;
 
 /// Header fields of a frame to send.
 struct MavHeader {
@@ -171,6 +192,20 @@ struct MavSigning {
 [[nodiscard]] MavVisionPositionEstimate vision_position_from_domain(std::span<const Interval, 6> hull_w,
                                                                     std::uint64_t usec,
                                                                     std::uint8_t reset_counter) noexcept;
+
+/// VISION_POSITION_ESTIMATE of the published estimate est_w (a pose in W) with a covariance
+/// whose 3-sigma ellipsoid holds the domain (containing_variances(), integrity.hpp; the
+/// position and attitude blocks each), converted to local NED as vision_position_from_domain();
+/// an empty domain gives an unknown covariance (covariance[0] = NaN).
+[[nodiscard]] MavVisionPositionEstimate vision_position_from_integrity(const Pose& est_w, const Integrity& in,
+                                                                       std::uint64_t usec,
+                                                                       std::uint8_t reset_counter) noexcept;
+/// ODOMETRY of the same estimate and covariance, pose in local FRD (frame_id 20; W's x axis
+/// North with heading offset 0, as above), quaternion from roll, pitch, yaw (NED, ZYX),
+/// velocities unknown (NaN, velocity_covariance[0] NaN), estimator vision, quality from
+/// in.quality (-1 when flagged or empty).
+[[nodiscard]] MavOdometry odometry_from_integrity(const Pose& est_w, const Integrity& in, std::uint64_t usec,
+                                                  std::uint8_t reset_counter) noexcept;
 
 /// Decoder configuration.
 struct MavlinkConfig {

@@ -171,6 +171,66 @@ TEST(Mavlink, VisionPositionEstimateVectorEncodesByteForByte) {
   EXPECT_EQ(u.covariance[1], 0.0f);
 }
 
+TEST(Mavlink, OdometryVectorEncodesByteForByteAndRoundTrips) {
+  MavOdometry o;
+  o.time_usec = 2'000'000;
+  o.x = 1, o.y = 2, o.z = -1.5f;
+  o.q = {1, 0, 0, 0};
+  const float nan = std::nanf("");
+  o.vx = o.vy = o.vz = o.rollspeed = o.pitchspeed = o.yawspeed = nan;
+  o.pose_covariance.fill(0.0f);
+  o.pose_covariance[0] = o.pose_covariance[6] = o.pose_covariance[11] = 0.01f;
+  o.pose_covariance[15] = o.pose_covariance[18] = 0.001f;
+  o.pose_covariance[20] = 0.004f;
+  o.velocity_covariance.fill(0.0f);
+  o.velocity_covariance[0] = nan;
+  o.frame_id = 20, o.child_frame_id = 12, o.reset_counter = 0, o.estimator_type = 2, o.quality = 0;
+  std::array<std::uint8_t, kMavMaxPayload> p{};
+  ASSERT_EQ(pack(o, p), 233u);
+  std::uint8_t out[kMavMaxFrame];
+  const std::size_t n = encode_mav_v2(mavmsg::kOdometry, std::span(p).first(233), {9, 1, 197}, out);
+  EXPECT_EQ(std::vector<std::uint8_t>(out, out + n), test::hex(kOdometry));  // quality 0 truncated: len 232
+  // quality -1 is sent (0xFF), and decodes back with every field.
+  o.quality = -1;
+  o.reset_counter = 3;
+  const std::size_t n2 = encode_mav_v2(mavmsg::kOdometry, std::span(p).first(pack(o, p)), {10, 1, 197}, out);
+  EXPECT_EQ(out[1], 233);
+  MavlinkDecoder d;
+  auto c = decode(std::vector<std::uint8_t>(out, out + n2), d);
+  ASSERT_EQ(c.frames.size(), 1u);
+  const MavOdometry b = unpack_odometry(c.frames[0]);
+  EXPECT_EQ(b.quality, -1);
+  EXPECT_EQ(b.reset_counter, 3);
+  EXPECT_EQ(b.frame_id, 20);
+  EXPECT_EQ(b.child_frame_id, 12);
+  EXPECT_EQ(b.pose_covariance[20], 0.004f);
+  EXPECT_TRUE(std::isnan(b.vx) && std::isnan(b.velocity_covariance[0]));
+  EXPECT_EQ(b.z, -1.5f);
+}
+
+TEST(Mavlink, OdometryFromIntegrityCarriesQualityAndConvertsFrames) {
+  RobotResult r;
+  r.hull = PoseBox(std::array<Interval, 6>{Interval(0.9, 1.1), Interval(1.8, 2.2), Interval(1.4, 1.6),
+                                            Interval(-0.01, 0.01), Interval(-0.02, 0.02), Interval(0.4, 0.6)});
+  const Pose est{1, 2, 1.5, 0, 0, 0.5};
+  Integrity in = integrity_of(r, est, AlertLimits{1.0, 1.0, 1.0}, true);
+  MavOdometry o = odometry_from_integrity(est, in, 7, 1);
+  EXPECT_EQ(o.x, 1.0f);
+  EXPECT_EQ(o.y, -2.0f);  // W y West -> NED East
+  EXPECT_EQ(o.z, -1.5f);  // up -> down
+  EXPECT_NEAR(o.q[0], std::cos(0.25), 1e-6);  // yaw_NED = -0.5
+  EXPECT_NEAR(o.q[3], -std::sin(0.25), 1e-6);
+  EXPECT_GT(o.quality, 50);
+  EXPECT_GE(static_cast<double>(o.pose_covariance[0]), in.radius[0] * in.radius[0] / 3.0);
+  in = integrity_of(r, est, AlertLimits{0.1, 1.0, 1.0}, true);  // HPL ~0.22 > 0.1
+  o = odometry_from_integrity(est, in, 7, 1);
+  EXPECT_EQ(o.quality, -1);
+  in = integrity_of(r, est, AlertLimits{}, false);
+  o = odometry_from_integrity(est, in, 7, 1);
+  EXPECT_EQ(o.quality, -1);
+  EXPECT_TRUE(std::isnan(o.pose_covariance[0]));
+}
+
 TEST(Mavlink, HeartbeatEncodesByteForByte) {
   std::array<std::uint8_t, kMavMaxPayload> p{};
   const std::size_t n = pack(MavHeartbeat{0, 2, 12, 0x81, 4, 3}, p);
