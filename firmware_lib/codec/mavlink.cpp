@@ -163,7 +163,8 @@ void MavlinkDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_r
     m.sig_timestamp = 0;
   }
   // The signature was checked in check(): only authentic frames reach the stream table.
-  if (m.signature_verified && streams_.accept(m.sysid, m.compid, m.link_id, m.sig_timestamp) != StreamVerdict::Accepted) {
+  if (m.signature_verified &&
+      streams_.accept(m.sysid, m.compid, m.link_id, m.sig_timestamp) != StreamVerdict::Accepted) {
     ++replayed_;
     ++counters_.frames_ignored;
     return;
@@ -526,7 +527,7 @@ MavVisionPositionEstimate vision_position_from_integrity(const Pose& est_w, cons
 }
 
 MavOdometry odometry_from_integrity(const Pose& est_w, const Integrity& in, std::uint64_t usec,
-                                   std::uint8_t reset_counter) noexcept {
+                                    std::uint8_t reset_counter) noexcept {
   const MavVisionPositionEstimate v = vision_position_from_integrity(est_w, in, usec, reset_counter);
   MavOdometry o;
   o.time_usec = usec;

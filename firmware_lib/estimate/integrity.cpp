@@ -7,10 +7,10 @@
 namespace boundloc {
 namespace {
 
-constexpr double kPi = 3.141592653589793;        // below pi
-constexpr double kPiUp = 3.1415926535897936;     // above pi
-constexpr double kTwoPi = 6.283185307179586;     // below 2 pi
-constexpr double kTwoPiErr = 2.5e-16;            // 2 pi - kTwoPi < this
+constexpr double kPi = 3.141592653589793;     // below pi
+constexpr double kPiUp = 3.1415926535897936;  // above pi
+constexpr double kTwoPi = 6.283185307179586;  // below 2 pi
+constexpr double kTwoPiErr = 2.5e-16;         // 2 pi - kTwoPi < this
 constexpr double kInfD = std::numeric_limits<double>::infinity();
 
 // Largest |v - e| over v in i, rounded up (i non-empty).

@@ -57,6 +57,28 @@ std::string resolve(const std::string& base, const std::string& p) {
   return base + "/" + p;
 }
 
+// 64 hex digits (blanks around them allowed) into a 32-byte key.
+bool parse_key(const std::string& text, std::array<std::uint8_t, 32>& key) {
+  std::string h;
+  for (char ch : text)
+    if (ch != ' ' && ch != '\t' && ch != '\r' && ch != '\n') h += ch;
+  if (h.size() != 64) return false;
+  for (std::size_t i = 0; i < 32; ++i) {
+    unsigned v = 0;
+    for (std::size_t j = 0; j < 2; ++j) {
+      const char ch = h[2 * i + j];
+      const int d = ch >= '0' && ch <= '9'   ? ch - '0'
+                    : ch >= 'a' && ch <= 'f' ? ch - 'a' + 10
+                    : ch >= 'A' && ch <= 'F' ? ch - 'A' + 10
+                                             : -1;
+      if (d < 0) return false;
+      v = v * 16 + static_cast<unsigned>(d);
+    }
+    key[i] = static_cast<std::uint8_t>(v);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool parse_node_config(const std::string& text, const std::string& base_dir, NodeConfig& c, std::string& error) {
@@ -192,6 +214,33 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     else if (key == "heading_offset_rad") {
       ok = num(1, "one number");
       if (ok) c.heading_offset_rad = v[0];
+    } else if (key == "coop_key" || key == "mavlink_key") {
+      auto& k = key == "coop_key" ? c.coop_key : c.mavlink_key;
+      if (!parse_key(val, k)) return fail(key + ": expected 64 hex digits (32 bytes)");
+      (key == "coop_key" ? c.coop_key_set : c.mavlink_key_set) = true;
+    } else if (key == "coop_key_file" || key == "mavlink_key_file") {
+      const std::string path = resolve(base_dir, val);
+      std::ifstream kf(path);
+      std::stringstream key_text;
+      if (kf) key_text << kf.rdbuf();
+      auto& k = key == "coop_key_file" ? c.coop_key : c.mavlink_key;
+      if (!kf) return fail(key + ": " + path + ": cannot read");
+      if (!parse_key(key_text.str(), k)) return fail(key + ": " + path + ": expected 64 hex digits (32 bytes)");
+      (key == "coop_key_file" ? c.coop_key_set : c.mavlink_key_set) = true;
+    } else if (key == "coop_require_signed" || key == "mavlink_require_signed") {
+      if (!num(1, "0 or 1") || !(v[0] == 0 || v[0] == 1)) return fail(key + ": expected 0 or 1");
+      (key == "coop_require_signed" ? c.coop_require_signed : c.mavlink_require_signed) = v[0] == 1;
+    } else if (key == "coop_link_id" || key == "mavlink_link_id") {
+      ok = ids(1, "a link id", 255.0);
+      if (ok) (key == "coop_link_id" ? c.coop_link_id : c.mavlink_link_id) = static_cast<std::uint8_t>(v[0]);
+    } else if (key == "horizontal_alert_limit_m") ok = positive(c.alert_limits.horizontal_m, Round::Down);
+    else if (key == "vertical_alert_limit_m") ok = positive(c.alert_limits.vertical_m, Round::Down);
+    else if (key == "yaw_alert_limit_rad") ok = positive(c.alert_limits.yaw_rad, Round::Down);
+    else if (key == "autopilot_out") {
+      if (val == "both") c.send_vision_position = c.send_odometry = true;
+      else if (val == "vision_position_estimate") c.send_vision_position = true, c.send_odometry = false;
+      else if (val == "odometry") c.send_vision_position = false, c.send_odometry = true;
+      else return fail("autopilot_out: expected both, vision_position_estimate or odometry");
     } else return fail("unknown key '" + key + "'");
     if (!ok) return error.empty() ? fail(key + ": bad value") : false;
     // Times are held in whole microseconds: at most a day.

@@ -109,7 +109,20 @@ void iv(std::string& s, const Interval& i) {
 }
 }  // namespace
 
-std::string epoch_json(const EpochReport& r, std::int32_t self_id) {
+Pose published_estimate(const EpochReport& r, std::size_t i) noexcept {
+  if (r.result == nullptr || i >= r.result->n_robots) return Pose{};
+  const RobotResult& rr = r.result->robots[i];
+  return rr.refined_valid ? rr.refined : rr.center;
+}
+
+Integrity own_integrity(const EpochReport& r, const AlertLimits& limits, Pose& est) noexcept {
+  est = published_estimate(r, 0);
+  const bool has = r.result != nullptr && r.result->n_robots > 0 && r.status != SolveStatus::Infeasible &&
+                   r.status != SolveStatus::InvalidProblem;
+  return integrity_of(has ? r.result->robots[0] : RobotResult{}, est, limits, has);
+}
+
+std::string epoch_json(const EpochReport& r, std::int32_t self_id, const AlertLimits* limits) {
   std::string s;
   app(s, "{\"t_us\":%llu,\"self\":%d,\"status\":\"%s\",\"assembled\":\"%s\",\"image\":%s",
       static_cast<unsigned long long>(r.t_us), self_id, to_string(r.status),
@@ -134,13 +147,28 @@ std::string epoch_json(const EpochReport& r, std::int32_t self_id) {
           app(s, "%s\"%s\":", k ? "," : "", names[k]);
           iv(s, rr.hull[k]);
         }
-        const Pose& p = rr.refined_valid ? rr.refined : rr.center;
+        const Pose p = published_estimate(r, i);
         app(s, "},\"estimate\":[%.4f,%.4f,%.4f,%.4f,%.4f,%.4f]", p[0], p[1], p[2], p[3], p[4], p[5]);
       }
       app(s, "}");
     }
   }
-  app(s, "]}");
+  app(s, "]");
+  if (limits != nullptr) {
+    Pose est{};
+    const Integrity in = own_integrity(r, *limits, est);
+    auto up = [&](const char* sep, const char* name, double v) {
+      app(s, "%s\"%s\":", sep, name);
+      if (in.empty || !std::isfinite(v)) app(s, "null");
+      else bound(s, v, false);
+    };
+    app(s, ",\"integrity\":{");
+    up("", "hpl_m", in.hpl_m);
+    up(",", "vpl_m", in.vpl_m);
+    up(",", "yaw_bound_rad", in.yaw_bound_rad);
+    app(s, ",\"flag\":%s,\"quality\":%d}", in.flag ? "true" : "false", static_cast<int>(in.quality));
+  }
+  app(s, "}");
   return s;
 }
 

@@ -100,5 +100,11 @@ int main(int argc, char** argv) {
                "uwb samples %llu, autopilot samples %llu, coop messages %llu\n",
                s.epochs, s.guaranteed, s.empty, s.frames, s.bad_frames, static_cast<unsigned long long>(s.uwb_samples),
                static_cast<unsigned long long>(s.autopilot_samples), static_cast<unsigned long long>(s.coop_messages));
+  std::fprintf(stderr,
+               "boundloc-node: links: coop unsigned %llu, forged %llu, replayed %llu; autopilot bad signature %llu, "
+               "replayed %llu; integrity flags %ld\n",
+               static_cast<unsigned long long>(s.coop_unsigned), static_cast<unsigned long long>(s.coop_forged),
+               static_cast<unsigned long long>(s.coop_replayed), static_cast<unsigned long long>(s.mav_bad_signature),
+               static_cast<unsigned long long>(s.mav_replayed), s.integrity_flags);
   return 0;
 }

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -6,6 +7,7 @@
 #include <thread>
 
 #include "boundloc/codec/nlink.hpp"
+#include "boundloc/integrity.hpp"
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/platform/camera/frame_source.hpp"
 #include "boundloc/platform/node/chunk_ring.hpp"
@@ -40,6 +42,28 @@ class Inputs final : public codec::MavlinkSink, public codec::CoopSink {
   pipeline::AssemblerSink& s_;
   std::int32_t self_;
   NodeStats& st_;
+};
+
+/// Signing timestamps: 10 µs units since 2015-01-01 of the real-time clock, strictly
+/// increasing per link (MAVLink message signing).
+class SignClock {
+ public:
+  enum Link : std::uint8_t { kMav = 0, kCoop = 1 };
+  [[nodiscard]] static std::uint64_t wall_now() noexcept {
+    const auto us =
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
+    const std::int64_t since = us / 10 - static_cast<std::int64_t>(codec::kSignEpochUnixS) * 100'000;
+    return since > 0 ? static_cast<std::uint64_t>(since) : 0;
+  }
+  [[nodiscard]] std::uint64_t next(Link l) noexcept {
+    const std::uint64_t t = std::max(wall_now(), last_[l] + 1);
+    last_[l] = t;
+    return t;
+  }
+
+ private:
+  std::array<std::uint64_t, 2> last_{};
 };
 
 }  // namespace
@@ -102,8 +126,16 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
   codec::NlinkDecoder uwb_dec;
   codec::MavlinkConfig mc;
   mc.heading_offset_rad = cfg_.heading_offset_rad;
+  mc.has_key = cfg_.mavlink_key_set;
+  mc.require_signature = cfg_.mavlink_require_signed;
+  mc.key = cfg_.mavlink_key;
   codec::MavlinkDecoder ap_dec(mc);
-  codec::CoopDecoder coop_dec;
+  codec::CoopAuth ca;
+  ca.has_key = cfg_.coop_key_set;
+  ca.require_signed = cfg_.coop_require_signed;
+  ca.key = cfg_.coop_key;
+  codec::CoopDecoder coop_dec(ca);
+  SignClock sign_clock;
   Inputs inputs(*sink_, cfg_.robot_id, st);
   std::string e;
 
@@ -160,12 +192,20 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
 
   std::uint64_t first_rx_us = 0;  // first serial byte (aligned camera time)
   auto drain = [&]() {
+    const std::uint64_t now_ts = SignClock::wall_now();
+    ap_dec.set_local_timestamp(now_ts);
+    coop_dec.set_local_timestamp(now_ts);
     rx.drain([&](const auto& c) {
       if (c.port == kUwb) uwb_dec.feed(c.view(), c.t_us, inputs);
       else if (c.port == kAutopilot) ap_dec.feed(c.view(), c.t_us, inputs);
       else coop_dec.feed(c.view(), c.t_us, inputs);
     });
     if (first_rx_us == 0) first_rx_us = first_rx.load();
+    st.coop_unsigned = coop_dec.unsigned_rejected();
+    st.coop_forged = coop_dec.forged();
+    st.coop_replayed = coop_dec.replayed();
+    st.mav_bad_signature = ap_dec.bad_signature();
+    st.mav_replayed = ap_dec.replayed();
   };
 
   std::array<std::uint8_t, kTxChunkBytes> out{};
@@ -182,23 +222,39 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
     const bool feasible = r.status != SolveStatus::Infeasible && r.status != SolveStatus::InvalidProblem;
     if (feasible) ++st.guaranteed;
     else ++st.empty;
+    // Own robot is index 0; the estimate published is the log's (published_estimate()).
+    const bool have_own = feasible && r.n_robots > 0;
+    Pose est{};
+    const Integrity in = own_integrity(rep, cfg_.alert_limits, est);
+    if (in.flag) ++st.integrity_flags;
     if (log != nullptr) {
-      std::fprintf(log, "%s\n", epoch_json(rep, cfg_.robot_id).c_str());
+      std::fprintf(log, "%s\n", epoch_json(rep, cfg_.robot_id, &cfg_.alert_limits).c_str());
       std::fflush(log);
     }
-    if (feasible && r.n_robots > 0) {  // own robot is index 0
-      const auto& h = r.robots[0].hull;
-      const std::array<Interval, 6> hull{h[0], h[1], h[2], h[3], h[4], h[5]};
-      const codec::MavVisionPositionEstimate vpe =
-          codec::vision_position_from_domain(std::span<const Interval, 6>(hull), t_us, 0);
-      const std::size_t n = codec::encode_mav_v2(codec::mavmsg::kVisionPositionEstimate,
-                                                 std::span(pl).first(codec::pack(vpe, pl)), {mav_seq++, 1, 197}, out);
-      if (!tx.push(kAutopilot, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
+    auto send_mav = [&](std::uint32_t id, std::size_t len) {
+      const codec::MavHeader hd{mav_seq++, 1, 197};
+      const std::span<const std::uint8_t> payload = std::span(pl).first(len);
+      const std::size_t n =
+          cfg_.mavlink_key_set
+              ? codec::encode_mav_v2_signed(
+                    id, payload, hd, {cfg_.mavlink_key, cfg_.mavlink_link_id, sign_clock.next(SignClock::kMav)}, out)
+              : codec::encode_mav_v2(id, payload, hd, out);
+      if (n > 0 && !tx.push(kAutopilot, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
+    };
+    if (have_own) {  // an empty domain is not sent as a position; ODOMETRY says it failed
+      if (cfg_.send_vision_position)
+        send_mav(codec::mavmsg::kVisionPositionEstimate,
+                 codec::pack(codec::vision_position_from_integrity(est, in, t_us, 0), pl));
     }
+    if (cfg_.send_odometry)
+      send_mav(codec::mavmsg::kOdometry, codec::pack(codec::odometry_from_integrity(est, in, t_us, 0), pl));
     if (ports.coop != nullptr) {
       codec::CoopMessage m = assembler_->own_message(t_us, coop_seq++);
       m.t_send_us = clock.now_us();  // before the frame is queued, so before it leaves
-      const std::size_t n = codec::encode_coop(m, out);
+      const std::size_t n =
+          cfg_.coop_key_set
+              ? codec::encode_coop_signed(m, {cfg_.coop_key, cfg_.coop_link_id, sign_clock.next(SignClock::kCoop)}, out)
+              : codec::encode_coop(m, out);
       if (n > 0 && !tx.push(kCoop, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
     }
   };

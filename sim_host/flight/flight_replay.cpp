@@ -105,7 +105,7 @@ class FlightObserver final : public replay::ReplayObserver {
     if (any_out_nonempty) ++sum.outside_nonempty;
     if (all_checked) ++sum.epochs_checked;
     if (out_ != nullptr) {
-      std::string line = node::epoch_json(rep, cfg_.robot_id);
+      std::string line = node::epoch_json(rep, cfg_.robot_id, &cfg_.alert_limits);
       line.pop_back();               // closing brace: add the truth check
       line += ",\"truth_inside\":";  // null: no truth at this epoch's time, nothing checked
       line += any_out ? "false" : all_checked ? "true" : "null";

@@ -19,3 +19,8 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_platform)
   boundloc_add_gtest(test_coop_clock_integration SOURCES test_coop_clock.cpp
     LIBS boundloc::platform boundloc::core LABELS "integration;host-only" TIMEOUT 60)
 endif()
+# Unsigned, forged and replayed frames injected through ptys into a keyed node (host only).
+if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_node)
+  boundloc_add_gtest(test_link_auth_integration SOURCES test_link_auth.cpp
+    LIBS boundloc_node boundloc::platform LABELS "integration;host-only" TIMEOUT 60)
+endif()

@@ -118,12 +118,13 @@ struct MavVisionPositionEstimate {
 
 /// ODOMETRY (#331) fields (common.xml; quality is the extension added after estimator_type).
 struct MavOdometry {
-  std::uint64_t time_usec = 0;  ///< time stamp, µs
+  std::uint64_t time_usec = 0;                    ///< time stamp, µs
   float x = 0 /**< m */, y = 0 /**< m */, z = 0;  ///< position in frame_id, m
   std::array<float, 4> q{1, 0, 0, 0};             ///< attitude quaternion w, x, y, z
   float vx = 0 /**< m/s */, vy = 0 /**< m/s */, vz = 0 /**< m/s */, rollspeed = 0 /**< rad/s */,
         pitchspeed = 0 /**< rad/s */, yawspeed = 0;  ///< rad/s
-  std::array<float, 21> pose_covariance{};  ///< upper triangle of the 6x6 pose covariance, row-major; NaN first = unknown
+  std::array<float, 21>
+      pose_covariance{};  ///< upper triangle of the 6x6 pose covariance, row-major; NaN first = unknown
   std::array<float, 21> velocity_covariance{};  ///< same for the velocities; NaN first = unknown
   std::uint8_t frame_id = 20;                   ///< MAV_FRAME of the pose (20 = LOCAL_FRD)
   std::uint8_t child_frame_id = 12;             ///< MAV_FRAME of the velocities (12 = BODY_FRD)

@@ -211,13 +211,13 @@ TEST(Mavlink, OdometryVectorEncodesByteForByteAndRoundTrips) {
 TEST(Mavlink, OdometryFromIntegrityCarriesQualityAndConvertsFrames) {
   RobotResult r;
   r.hull = PoseBox(std::array<Interval, 6>{Interval(0.9, 1.1), Interval(1.8, 2.2), Interval(1.4, 1.6),
-                                            Interval(-0.01, 0.01), Interval(-0.02, 0.02), Interval(0.4, 0.6)});
+                                           Interval(-0.01, 0.01), Interval(-0.02, 0.02), Interval(0.4, 0.6)});
   const Pose est{1, 2, 1.5, 0, 0, 0.5};
   Integrity in = integrity_of(r, est, AlertLimits{1.0, 1.0, 1.0}, true);
   MavOdometry o = odometry_from_integrity(est, in, 7, 1);
   EXPECT_EQ(o.x, 1.0f);
-  EXPECT_EQ(o.y, -2.0f);  // W y West -> NED East
-  EXPECT_EQ(o.z, -1.5f);  // up -> down
+  EXPECT_EQ(o.y, -2.0f);                      // W y West -> NED East
+  EXPECT_EQ(o.z, -1.5f);                      // up -> down
   EXPECT_NEAR(o.q[0], std::cos(0.25), 1e-6);  // yaw_NED = -0.5
   EXPECT_NEAR(o.q[3], -std::sin(0.25), 1e-6);
   EXPECT_GT(o.quality, 50);

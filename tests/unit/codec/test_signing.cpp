@@ -44,12 +44,14 @@ TEST(HmacSha256, Rfc4231TestCases) {
             "82558a389a443c0ea4cc819899f2083a85f0faa3e578f8077a2e3ff46729665b");
   EXPECT_EQ(hmac_hex(std::vector<std::uint8_t>(20, 0x0c), bytes("Test With Truncation")).substr(0, 32),
             "a3b6167473100ee06e0c796c2955552b");
-  EXPECT_EQ(hmac_hex(std::vector<std::uint8_t>(131, 0xaa), bytes("Test Using Larger Than Block-Size Key - Hash Key First")),
-            "60e431591ee0b67f0d8a26aacbf5b77f8e0bc6213728c5140546040f0ee37f54");
-  EXPECT_EQ(hmac_hex(std::vector<std::uint8_t>(131, 0xaa),
-                     bytes("This is a test using a larger than block-size key and a larger than block-size data. The key "
-                           "needs to be hashed before being used by the HMAC algorithm.")),
-            "9b09ffa71b942fcb27635fbcd5b0e944bfdc63644f0713938a7f51535c3a35e2");
+  EXPECT_EQ(
+      hmac_hex(std::vector<std::uint8_t>(131, 0xaa), bytes("Test Using Larger Than Block-Size Key - Hash Key First")),
+      "60e431591ee0b67f0d8a26aacbf5b77f8e0bc6213728c5140546040f0ee37f54");
+  EXPECT_EQ(
+      hmac_hex(std::vector<std::uint8_t>(131, 0xaa),
+               bytes("This is a test using a larger than block-size key and a larger than block-size data. The key "
+                     "needs to be hashed before being used by the HMAC algorithm.")),
+      "9b09ffa71b942fcb27635fbcd5b0e944bfdc63644f0713938a7f51535c3a35e2");
   // Split updates give the same MAC.
   HmacSha256 h(bytes("Jefe"));
   h.update(bytes("what do ya want "));
@@ -136,7 +138,8 @@ TEST(CoopSigning, EveryTamperedByteIsRejected) {
       auto f = good;
       f[i] ^= 0x01;
       // An attacker can recompute the CRC: then only the signature stands in the way.
-      if (fix_crc && i >= 2 && i < crc_at) wire::put_u16(&f[crc_at], crc16(std::span<const std::uint8_t>(f).subspan(2, crc_at - 2)));
+      if (fix_crc && i >= 2 && i < crc_at)
+        wire::put_u16(&f[crc_at], crc16(std::span<const std::uint8_t>(f).subspan(2, crc_at - 2)));
       CoopDecoder d(auth());
       const auto c = feed(d, f);
       EXPECT_TRUE(c.coops.empty()) << "byte " << i << (fix_crc ? " (CRC fixed)" : "");
@@ -212,7 +215,8 @@ TEST(CoopSigning, SignedFramesResyncInAStreamWithGarbage) {
     s.push_back(0xB1);
   }
   test::Collect c;
-  for (std::size_t i = 0; i < s.size(); i += 7) d.feed(std::span(s).subspan(i, std::min<std::size_t>(7, s.size() - i)), 1, c);
+  for (std::size_t i = 0; i < s.size(); i += 7)
+    d.feed(std::span(s).subspan(i, std::min<std::size_t>(7, s.size() - i)), 1, c);
   EXPECT_EQ(c.coops.size(), 5u);
   EXPECT_EQ(d.forged() + d.replayed(), 0u);
 }

@@ -31,14 +31,14 @@ RobotResult domain(std::mt19937& rng, Pose& est) {
   const double cx = 5 * U(rng), cy = 5 * U(rng), cz = 1 + U(rng), cyaw = 3 * U(rng);
   const double w = std::pow(10.0, -3.0 + 3.5 * W(rng));  // widths from 1 mm to 3 m
   r.n_boxes = 1 + rng() % kMaxSubpavingBoxes;
-  r.hull = PoseBox(std::array<Interval, 6>{Interval::empty(), Interval::empty(),
-                                            Interval(cz - w * W(rng), cz + w * W(rng)),
-                                            Interval(-0.1 * W(rng), 0.1 * W(rng)), Interval(-0.1 * W(rng), 0.05),
-                                            Interval(cyaw - w * W(rng), cyaw + w * W(rng))});
+  r.hull =
+      PoseBox(std::array<Interval, 6>{Interval::empty(), Interval::empty(), Interval(cz - w * W(rng), cz + w * W(rng)),
+                                      Interval(-0.1 * W(rng), 0.1 * W(rng)), Interval(-0.1 * W(rng), 0.05),
+                                      Interval(cyaw - w * W(rng), cyaw + w * W(rng))});
   for (std::size_t i = 0; i < r.n_boxes; ++i) {
     const double x = cx + w * U(rng), y = cy + w * U(rng);
-    r.boxes[i] = XyYawBox(std::array<Interval, 3>{Interval(x, x + w * W(rng) / 4), Interval(y, y + w * W(rng) / 4),
-                                                  r.hull[pose::kYaw]});
+    r.boxes[i] = XyYawBox(
+        std::array<Interval, 3>{Interval(x, x + w * W(rng) / 4), Interval(y, y + w * W(rng) / 4), r.hull[pose::kYaw]});
     r.hull[pose::kX] = hull(r.hull[pose::kX], r.boxes[i][0]);
     r.hull[pose::kY] = hull(r.hull[pose::kY], r.boxes[i][1]);
   }
@@ -88,7 +88,7 @@ TEST(Integrity, ProtectionLevelsBoundEverySampledPoseOfEveryBox) {
 TEST(Integrity, ExactCornersAndYawWrap) {
   RobotResult r;
   r.hull = PoseBox(std::array<Interval, 6>{Interval(0, 3), Interval(0, 4), Interval(1, 2), Interval(-0.1, 0.1),
-                                            Interval(-0.1, 0.1), Interval(3.0, 3.3)});
+                                           Interval(-0.1, 0.1), Interval(3.0, 3.3)});
   r.n_boxes = 1;
   r.boxes[0] = XyYawBox(std::array<Interval, 3>{Interval(0, 3), Interval(0, 4), Interval(3.0, 3.3)});
   const Pose est{0, 0, 1.5, 0, 0, 3.1};
@@ -113,7 +113,7 @@ TEST(Integrity, ExactCornersAndYawWrap) {
 TEST(Integrity, FlagAndQuality) {
   RobotResult r;
   r.hull = PoseBox(std::array<Interval, 6>{Interval(-1, 1), Interval(-1, 1), Interval(0, 0.2), Interval(0, 0),
-                                            Interval(0, 0), Interval(0, 0.1)});
+                                           Interval(0, 0), Interval(0, 0.1)});
   const Pose est{0, 0, 0.1, 0, 0, 0.05};
   // HPL sqrt(2) against 10 m: quality near the top; no limits: 100.
   const Integrity ok = integrity_of(r, est, AlertLimits{10.0, 1.0, 1.0}, true);

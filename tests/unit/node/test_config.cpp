@@ -109,3 +109,53 @@ TEST(NodeConfig, CoopClockDriftBoundReachesTheAssembler) {
     EXPECT_NE(err.find("coop_clock_drift_ppm"), std::string::npos) << err;
   }
 }
+
+TEST(NodeConfig, SigningKeysAlertLimitsAndAutopilotOutput) {
+  const std::string base = "base_position = 0 0 0\nprior = 0 1 0 1 0 1 0 0 0 0 0 0\n";
+  const std::string hex = "000102030405060708090a0b0c0d0e0f101112131415161718191A1B1C1D1E1F";
+  node::NodeConfig c;
+  std::string err;
+  // GIVEN keys as hex, in a file, link ids, limits and the output choice
+  const std::string path = ::testing::TempDir() + "/team.key";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fprintf(f, "  %s\n", hex.c_str());
+  std::fclose(f);
+  ASSERT_TRUE(
+      node::parse_node_config(config(base + "coop_key = " + hex + "\ncoop_require_signed = 0\ncoop_link_id = 9\n" +
+                                     "mavlink_key_file = " + path + "\nmavlink_link_id = 4\n" +
+                                     "horizontal_alert_limit_m = 0.1\nvertical_alert_limit_m = 1\n"
+                                     "yaw_alert_limit_rad = 0.2\nautopilot_out = odometry\n"),
+                              "", c, err))
+      << err;
+  // THEN they are set; a limit is read down (it is compared against a bound)
+  EXPECT_TRUE(c.coop_key_set && c.mavlink_key_set);
+  EXPECT_EQ(c.coop_key[0], 0x00);
+  EXPECT_EQ(c.coop_key[31], 0x1F);
+  EXPECT_EQ(c.mavlink_key, c.coop_key);
+  EXPECT_FALSE(c.coop_require_signed);
+  EXPECT_TRUE(c.mavlink_require_signed);
+  EXPECT_EQ(c.coop_link_id, 9);
+  EXPECT_EQ(c.mavlink_link_id, 4);
+  EXPECT_EQ(c.alert_limits.horizontal_m, rnd::next_down(0.1));  // 0.1 is above 1/10
+  EXPECT_EQ(c.alert_limits.vertical_m, 1.0);
+  EXPECT_FALSE(c.send_vision_position);
+  EXPECT_TRUE(c.send_odometry);
+  // AND bad values name the key
+  EXPECT_FALSE(node::parse_node_config(config(base + "coop_key = 0011\n"), "", c, err));
+  EXPECT_NE(err.find("coop_key: expected 64 hex digits"), std::string::npos) << err;
+  EXPECT_FALSE(node::parse_node_config(config(base + "mavlink_key = " + hex.substr(0, 62) + "zz\n"), "", c, err));
+  EXPECT_NE(err.find("mavlink_key:"), std::string::npos) << err;
+  EXPECT_FALSE(node::parse_node_config(config(base + "coop_key_file = /nonexistent/k\n"), "", c, err));
+  EXPECT_NE(err.find("coop_key_file: /nonexistent/k: cannot read"), std::string::npos) << err;
+  EXPECT_FALSE(node::parse_node_config(config(base + "coop_link_id = 256\n"), "", c, err));
+  EXPECT_NE(err.find("coop_link_id"), std::string::npos) << err;
+  EXPECT_FALSE(node::parse_node_config(config(base + "vertical_alert_limit_m = 0\n"), "", c, err));
+  EXPECT_NE(err.find("vertical_alert_limit_m: must be > 0"), std::string::npos) << err;
+  EXPECT_FALSE(node::parse_node_config(config(base + "autopilot_out = all\n"), "", c, err));
+  EXPECT_NE(err.find("autopilot_out"), std::string::npos) << err;
+  // AND without keys nothing is signed
+  ASSERT_TRUE(node::parse_node_config(config(base), "", c, err)) << err;
+  EXPECT_FALSE(c.coop_key_set || c.mavlink_key_set);
+  EXPECT_TRUE(c.send_vision_position && c.send_odometry);
+}

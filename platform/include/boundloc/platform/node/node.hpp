@@ -43,6 +43,12 @@ struct NodeStats {
   std::uint64_t uwb_samples = 0;        ///< ranges decoded from the UWB port
   std::uint64_t autopilot_samples = 0;  ///< attitude and altitude samples decoded from the autopilot port
   std::uint64_t coop_messages = 0;      ///< teammates' messages (own echoes not counted)
+  std::uint64_t coop_unsigned = 0;      ///< coop frames dropped: unsigned while a signature is required
+  std::uint64_t coop_forged = 0;        ///< coop frames dropped: bad signature
+  std::uint64_t coop_replayed = 0;      ///< coop frames dropped: timestamp not newer (replayed) or too old
+  std::uint64_t mav_bad_signature = 0;  ///< autopilot frames dropped: bad signature, or unsigned when required
+  std::uint64_t mav_replayed = 0;       ///< autopilot frames dropped by the signing timestamp rule
+  long integrity_flags = 0;             ///< epochs whose own integrity flag was raised (or no domain)
   std::uint64_t rx_dropped = 0;         ///< received chunks dropped: the receive ring was full
   std::uint64_t tx_dropped = 0;         ///< frames not sent: the send ring was full
 };
@@ -62,10 +68,10 @@ class Node {
   static constexpr std::size_t kRxChunkBytes = 1024;
   /// Receive ring: number of reads that may wait for the loop to decode them (then chunks are dropped, counted).
   static constexpr std::size_t kRxChunks = 1024;
-  /// Send ring: one encoded frame (VISION_POSITION_ESTIMATE or cooperative message) per chunk.
+  /// Send ring: one encoded frame (VISION_POSITION_ESTIMATE, ODOMETRY or cooperative message) per chunk.
   static constexpr std::size_t kTxChunkBytes =
-      codec::kCoopMaxFrame > codec::kMavMaxFrame ? codec::kCoopMaxFrame : codec::kMavMaxFrame;
-  /// Send ring: number of frames waiting for the reader thread (two per epoch).
+      codec::kCoopMaxSignedFrame > codec::kMavMaxFrame ? codec::kCoopMaxSignedFrame : codec::kMavMaxFrame;
+  /// Send ring: number of frames waiting for the reader thread (three per epoch).
   static constexpr std::size_t kTxChunks = 64;
   static constexpr std::uint32_t kReadTimeoutMs = 1;   ///< per port and reader pass
   static constexpr std::uint32_t kWriteTimeoutMs = 5;  ///< per frame sent
@@ -106,8 +112,10 @@ class Node {
   /// The onboard loop (after setup()): a reader thread moves the ports' bytes into a fixed
   /// ring (receive times within kReadTimeoutMs while the loop detects and solves) and
   /// sends the queued frames; the loop decodes the ring, and per camera frame (or per
-  /// frame period without a camera) runs an epoch, writes its JSON line to log, sends
-  /// VISION_POSITION_ESTIMATE to the autopilot and this robot's message on the coop link.
+  /// frame period without a camera) runs an epoch, writes its JSON line to log (with this
+  /// robot's protection levels and integrity flag), sends VISION_POSITION_ESTIMATE and
+  /// ODOMETRY (covariance and quality from integrity.hpp) to the autopilot and this robot's
+  /// message on the coop link, signed when the configuration has keys.
   /// Messages go to diag (may be null). Returns when stop is non-zero or after
   /// max_epochs epochs (< 0: no limit), once the queued frames are sent.
   NodeStats run(NodePorts ports, const hal::Clock& clock, std::FILE* log, std::FILE* diag,

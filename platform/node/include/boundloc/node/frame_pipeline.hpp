@@ -14,6 +14,7 @@
 #include "boundloc/camera/camera_model.hpp"
 #include "boundloc/camera/landmark_map.hpp"
 #include "boundloc/hal/clock.hpp"
+#include "boundloc/integrity.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
 #include "boundloc/platform/camera/landmark_observer.hpp"
 #include "boundloc/platform/camera/tag_detector.hpp"
@@ -64,9 +65,17 @@ class FramePipeline {
   Solver solver_;
 };
 
+/// The point estimate published for robot index i of r's result (the refinement when valid,
+/// else the hull's centre; zeros without a result).
+Pose published_estimate(const EpochReport& r, std::size_t i) noexcept;
+/// This robot's (index 0) integrity at epoch r against limits (integrity.hpp): empty and
+/// flagged without a domain; est is set to the published estimate.
+Integrity own_integrity(const EpochReport& r, const AlertLimits& limits, Pose& est) noexcept;
+
 /// One epoch as a JSON line (no trailing newline): time, status, per robot hull
 /// (x y z roll pitch yaw intervals), number of subpaving boxes, centre and
-/// refined point, timing. Truth (6 values per robot id) optional.
-std::string epoch_json(const EpochReport& r, std::int32_t self_id);
+/// refined point, timing. With limits, this robot's "integrity": hpl_m, vpl_m and
+/// yaw_bound_rad (printed rounded up; null when there is no domain), flag and quality.
+std::string epoch_json(const EpochReport& r, std::int32_t self_id, const AlertLimits* limits = nullptr);
 
 }  // namespace boundloc::node

@@ -50,6 +50,26 @@
 ///     epsilon_m = 0.05   epsilon_yaw_rad = 0.02
 ///     heading_offset_rad = 0       # yaw_W = h0 - yaw_NED
 ///     log = path | -               # epoch log (JSON lines) [-: stdout]
+///     coop_key = <64 hex digits>   # team key of the cooperative link [none: unsigned]; or
+///     coop_key_file = team.key     # a file holding the 64 hex digits (keep it out of logs)
+///     coop_require_signed = 1      # with a key: drop unsigned teammates' frames [1]
+///     coop_link_id = 0             # link id in this node's coop signatures [0]
+///     mavlink_key = <64 hex digits>  # MAVLink v2 signing key of the autopilot link [none]; or
+///     mavlink_key_file = ap.key
+///     mavlink_require_signed = 1   # with a key: drop unsigned autopilot frames [1]
+///     mavlink_link_id = 0          # link id in this node's MAVLink signatures [0]
+///     horizontal_alert_limit_m = 2 # HPL above it raises the integrity flag [none]
+///     vertical_alert_limit_m = 1   # VPL above it raises the integrity flag [none]
+///     yaw_alert_limit_rad = 0.5    # yaw bound above it raises the integrity flag [none]
+///     autopilot_out = both | vision_position_estimate | odometry  # messages per epoch [both]
+///
+/// With a key, every frame the node sends on that link is signed: link id, a 48-bit
+/// timestamp of 10 µs since 2015-01-01 from the real-time clock (CLOCK_REALTIME, made
+/// strictly increasing), and the first 6 bytes of HMAC-SHA-256 (coop) or of MAVLink's
+/// SHA-256 (autopilot). Received signed frames must verify, and per stream their timestamp
+/// must increase; a new stream's first one may be at most a minute behind this node's
+/// real-time clock (MAVLink's rule), so the teammates' clocks must agree to within a minute.
+/// The counts of unsigned, forged and replayed frames are in the node's status line.
 ///
 /// camera_latency_ms (the exposure of a frame stamped t lies in [t - this, t]) is required
 /// (> 0) for a live camera: V4L2 frames are stamped when read, after the exposure, and the
@@ -70,6 +90,7 @@
 #include "boundloc/camera/camera_model.hpp"
 #include "boundloc/camera/landmark_map.hpp"
 #include "boundloc/hal/clock.hpp"
+#include "boundloc/integrity.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
 #include "boundloc/pipeline/image_rate.hpp"
 #include "boundloc/problem.hpp"
@@ -119,6 +140,16 @@ struct NodeConfig {
   double frame_period_ms = 200, budget_fraction = 0.5;
   double epsilon_m = 0.05, epsilon_yaw_rad = 0.02;
   double heading_offset_rad = 0.0;
+  bool coop_key_set = false;                ///< coop_key or coop_key_file given
+  std::array<std::uint8_t, 32> coop_key{};  ///< the team key
+  bool coop_require_signed = true;
+  std::uint8_t coop_link_id = 0;
+  bool mavlink_key_set = false;                ///< mavlink_key or mavlink_key_file given
+  std::array<std::uint8_t, 32> mavlink_key{};  ///< the autopilot link's signing key
+  bool mavlink_require_signed = true;
+  std::uint8_t mavlink_link_id = 0;
+  AlertLimits alert_limits;                                ///< the *_alert_limit_* keys
+  bool send_vision_position = true, send_odometry = true;  ///< autopilot_out
   /// Solver deadline per frame, microseconds.
   [[nodiscard]] std::uint64_t deadline_us() const noexcept {
     return static_cast<std::uint64_t>(frame_period_ms * budget_fraction * 1000.0);
