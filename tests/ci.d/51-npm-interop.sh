@@ -2,8 +2,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # Interoperability with implementations nobody here wrote (issue 5), installed from
 # the npm registry into build/ and run with the machine's Node.js:
-#  - node-mavlink: frames we encode decode to the same values; frames it encodes
-#    (v2 with truncation, v1, signed, one broken CRC in ten) decode with ours;
+#  - node-mavlink: frames we encode (ODOMETRY with its quality and signed frames included)
+#    decode to the same values and our signatures match; frames it encodes (v2 with
+#    truncation, v1, signed, one broken CRC in ten, one replayed signed frame) decode with
+#    ours, the replay rejected; our MAVLink signatures and the cooperative link's
+#    HMAC-SHA-256 are recomputed with Node's own crypto module;
 #  - @mcap/core: every recording we write reads back (synthetic recording, a capture
 #    by boundloc-record from a pty, and the files of our own MCAP tests).
 # Also: a boundloc-record capture replayed by boundloc-replay gives every frame back.

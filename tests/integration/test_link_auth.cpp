@@ -33,18 +33,21 @@ constexpr const char* kMavKeyHex = "44560669d254b3dbf9867770023b4ce5e154f36d6a55
 
 std::array<std::uint8_t, 32> key_of(const char* hex) {
   std::array<std::uint8_t, 32> k{};
-  for (std::size_t i = 0; i < 32; ++i) k[i] = static_cast<std::uint8_t>(std::stoul(std::string(hex + 2 * i, 2), nullptr, 16));
+  for (std::size_t i = 0; i < 32; ++i)
+    k[i] = static_cast<std::uint8_t>(std::stoul(std::string(hex + 2 * i, 2), nullptr, 16));
   return k;
 }
 
 // 10 µs since 2015-01-01 of the real-time clock, as the node stamps and checks.
 std::uint64_t sign_now() {
   const auto us =
-      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   return static_cast<std::uint64_t>(us / 10) - 1'420'070'400ull * 100'000ull;
 }
 
-std::vector<std::uint8_t> altitude(float z, const std::array<std::uint8_t, 32>* key, std::uint64_t ts, std::uint8_t seq) {
+std::vector<std::uint8_t> altitude(float z, const std::array<std::uint8_t, 32>* key, std::uint64_t ts,
+                                   std::uint8_t seq) {
   std::array<std::uint8_t, codec::kMavMaxPayload> pl{};
   codec::MavAltitude a;
   a.altitude_local = z;
@@ -59,13 +62,15 @@ std::vector<std::uint8_t> altitude(float z, const std::array<std::uint8_t, 32>* 
   return f;
 }
 
-std::vector<std::uint8_t> coop(std::uint8_t robot, double z, const std::array<std::uint8_t, 32>* key, std::uint64_t ts) {
+std::vector<std::uint8_t> coop(std::uint8_t robot, double z, const std::array<std::uint8_t, 32>* key,
+                               std::uint64_t ts) {
   codec::CoopMessage m;
   m.robot_id = robot;
   m.has_altitude = true;
   m.z_m = Interval(z - 0.01, z + 0.01);
   std::vector<std::uint8_t> f(codec::kCoopMaxSignedFrame);
-  f.resize(key != nullptr ? codec::encode_coop_signed(m, codec::CoopSigning{*key, 2, ts}, f) : codec::encode_coop(m, f));
+  f.resize(key != nullptr ? codec::encode_coop_signed(m, codec::CoopSigning{*key, 2, ts}, f)
+                          : codec::encode_coop(m, f));
   return f;
 }
 
@@ -85,8 +90,9 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
   platform::PtyPair uwb_pty, ap_pty, coop_pty;
   ASSERT_TRUE(uwb_pty.open() && ap_pty.open() && coop_pty.open());
   const std::string cfg_text =
-      std::string("boundloc-node 1\nrobot_id = 1\nuwb_node = 1\nteammate = 2 2\nbase_node = 0\nbase_position = 0 0 0\n"
-                  "uwb_port = ") +
+      std::string(
+          "boundloc-node 1\nrobot_id = 1\nuwb_node = 1\nteammate = 2 2\nbase_node = 0\nbase_position = 0 0 0\n"
+          "uwb_port = ") +
       uwb_pty.slave_path() + "\nautopilot_port = " + ap_pty.slave_path() + "\ncoop_port = " + coop_pty.slave_path() +
       "\ncalibration = none\nlandmarks = none\naltitude = local_up\n"
       "prior = -3 3 -3 3 0 2 -0.3 0.3 -0.3 0.3 -3.1416 3.1416\nframe_period_ms = 20\nmax_age_ms = 10000\n"

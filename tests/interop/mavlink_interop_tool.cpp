@@ -2,6 +2,7 @@
 // Helper for the node-mavlink interoperability check (tests/ci.d/51-npm-interop.sh):
 //   mavlink_interop_tool encode OUT.bin OUT.json [SEED]  frames we encode + their field values
 //   mavlink_interop_tool decode IN.bin OUT.json          what our decoder makes of frames
+//   mavlink_interop_tool coop OUT.bin OUT.json           signed cooperative frames, their offsets and key
 // Field names follow node-mavlink (camelCase); 64-bit integers are strings.
 #include <cmath>
 #include <cstdio>
@@ -12,8 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/mavlink.hpp"
 #include "boundloc/codec/sha256.hpp"
+#include "boundloc/integrity.hpp"
 
 using namespace boundloc;
 using namespace boundloc::codec;
@@ -87,6 +90,27 @@ json fields(std::uint32_t msgid, const MavFrame& f) {
            {"resetCounter", m.reset_counter}};
       break;
     }
+    case mavmsg::kOdometry: {
+      const auto m = unpack_odometry(f);
+      json pc = json::array(), vc = json::array();
+      for (float c : m.pose_covariance) pc.push_back(fl(c));
+      for (float c : m.velocity_covariance) vc.push_back(fl(c));
+      j = {{"timeUsec", std::to_string(m.time_usec)},
+           {"x", fl(m.x)},
+           {"y", fl(m.y)},
+           {"z", fl(m.z)},
+           {"q", {fl(m.q[0]), fl(m.q[1]), fl(m.q[2]), fl(m.q[3])}},
+           {"vx", fl(m.vx)},
+           {"yawspeed", fl(m.yawspeed)},
+           {"poseCovariance", pc},
+           {"velocityCovariance", vc},
+           {"frameId", m.frame_id},
+           {"childFrameId", m.child_frame_id},
+           {"resetCounter", m.reset_counter},
+           {"estimatorType", m.estimator_type},
+           {"quality", m.quality}};
+      break;
+    }
     default: break;
   }
   return j;
@@ -118,6 +142,7 @@ int encode(const std::string& bin, const std::string& js, unsigned seed) {
   sg.key = key();
   sg.link_id = 3;
   auto emit = [&](std::uint32_t id, std::size_t n, int kind) {
+    sg.timestamp += 1 + rng() % 1000;  // strictly increasing, as signing requires
     const MavHeader h{seq++, 1, 197};
     std::size_t len = kind == 1   ? encode_mav_v1(id, std::span(p).first(n), h, out)
                       : kind == 2 ? encode_mav_v2_signed(id, std::span(p).first(n), h, sg, out)
@@ -158,6 +183,14 @@ int encode(const std::string& bin, const std::string& js, unsigned seed) {
         vision_position_from_domain(hull, 1'000'000u + static_cast<std::uint64_t>(i), static_cast<std::uint8_t>(i));
     if (i % 7 == 0) v.covariance[0] = std::nanf("");
     emit(mavmsg::kVisionPositionEstimate, pack(v, p), 0);
+    // ODOMETRY from a domain's integrity: quality 1..100, -1 when flagged or empty.
+    RobotResult rr;
+    rr.hull = PoseBox(hull);
+    const Pose est{c + 0.1, -c + 0.05, 1.5, 0.0, 0.01, 0.7};
+    const AlertLimits lim{i % 3 == 0 ? 0.1 : 2.0, 1.0, 1.0};
+    const Integrity in = integrity_of(rr, est, lim, i % 11 != 5);
+    emit(mavmsg::kOdometry, pack(odometry_from_integrity(est, in, 3'000'000u + static_cast<std::uint64_t>(i), 0), p),
+         i % 2 == 0 ? 2 : 0);
   }
   std::ofstream(bin, std::ios::binary)
       .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
@@ -180,8 +213,41 @@ int decode(const std::string& bin, const std::string& js) {
                {{"frames_ok", d.counters().frames_ok},
                 {"bad_checksum", d.counters().bad_checksum},
                 {"bad_signature", d.bad_signature()},
+                {"replayed", d.replayed()},
                 {"bytes_skipped", d.counters().bytes_skipped}}}};
   std::ofstream(js) << out.dump(1) << "\n";
+  return 0;
+}
+
+// Signed cooperative frames (team key = the MAVLink test key) for an independent HMAC check.
+int coop(const std::string& bin, const std::string& js) {
+  std::mt19937 rng(5);
+  std::vector<std::uint8_t> bytes;
+  json frames = json::array();
+  CoopSigning sg;
+  sg.key = key();
+  sg.link_id = 2;
+  sg.timestamp = 31561920000000ull;
+  std::uint8_t out[kCoopMaxSignedFrame];
+  for (int i = 0; i < 20; ++i) {
+    CoopMessage m;
+    m.robot_id = static_cast<std::uint8_t>(1 + i % 3);
+    m.seq = static_cast<std::uint16_t>(i);
+    m.t_epoch_us = 1'000'000u * static_cast<std::uint64_t>(i);
+    m.has_altitude = true;
+    m.z_m = Interval(1.0, 1.0 + 0.01 * (rng() % 10));
+    m.n_ranges = static_cast<std::uint8_t>(rng() % 3);
+    for (std::size_t k = 0; k < m.n_ranges; ++k) m.ranges[k] = {static_cast<std::uint8_t>(k), Interval(2.0, 2.2), -1};
+    sg.timestamp += 1 + rng() % 5000;
+    const std::size_t n = encode_coop_signed(m, sg, out);
+    frames.push_back({{"offset", bytes.size()}, {"length", n}, {"timestamp", std::to_string(sg.timestamp)}});
+    bytes.insert(bytes.end(), out, out + n);
+  }
+  std::ofstream(bin, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  json k = json::array();
+  for (std::uint8_t b : key()) k.push_back(b);
+  std::ofstream(js) << json{{"key", k}, {"frames", frames}}.dump(1) << "\n";
   return 0;
 }
 
@@ -191,6 +257,9 @@ int main(int argc, char** argv) {
   if (argc >= 4 && std::string(argv[1]) == "encode")
     return encode(argv[2], argv[3], argc > 4 ? static_cast<unsigned>(std::atoi(argv[4])) : 1);
   if (argc == 4 && std::string(argv[1]) == "decode") return decode(argv[2], argv[3]);
-  std::fprintf(stderr, "usage: mavlink_interop_tool encode OUT.bin OUT.json [SEED] | decode IN.bin OUT.json\n");
+  if (argc == 4 && std::string(argv[1]) == "coop") return coop(argv[2], argv[3]);
+  std::fprintf(
+      stderr,
+      "usage: mavlink_interop_tool encode OUT.bin OUT.json [SEED] | decode IN.bin OUT.json | coop OUT.bin OUT.json\n");
   return 2;
 }
