@@ -128,6 +128,30 @@ TEST(CoopSigning, SignedFrameRoundTripsAndCarriesItsSignature) {
   EXPECT_EQ(encode_coop_signed(m, CoopSigning{team_key(), 0, kSignTimestampMax + 1}, std::span(plain)), 0u);
 }
 
+// docs/link-signing.md: robot 2, seq 5, epoch 1 s, sent 1.002 s, altitude [1.5, 1.75] m at
+// -3 ms; key SHA-256("boundloc-test"), link 7, timestamp 31561920000000. The MAC was
+// recomputed with Python's hmac module.
+const char* kSignedCoop =
+    "B1 0C 02 02 05 00 20 00 40 42 0F 00 00 00 00 00 82 00 00 00 10 4A 0F 00 00 00 00 00 00 00 C0 3F 00 00 E0 3F 48 "
+    "F4 FF FF 5C 12 07 00 B0 07 95 B4 1C F5 27 45 5A 89 08";
+
+TEST(CoopSigning, DocumentedVectorEncodesByteForByte) {
+  CoopMessage m;
+  m.robot_id = 2, m.seq = 5, m.t_epoch_us = 1'000'000, m.t_send_us = 1'002'000;
+  m.has_altitude = true, m.z_m = Interval(1.5, 1.75), m.altitude_dt_us = -3000;
+  Sha256 h;
+  h.update(bytes("boundloc-test"));
+  const auto key = h.finish();
+  std::vector<std::uint8_t> f(kCoopMaxSignedFrame);
+  f.resize(encode_coop_signed(m, CoopSigning{key, 7, 31561920000000ull}, f));
+  EXPECT_EQ(f, test::hex(kSignedCoop));
+  CoopAuth a;
+  a.has_key = true;
+  a.key = key;
+  CoopDecoder d(a);
+  EXPECT_EQ(feed(d, f).coops.size(), 1u);
+}
+
 TEST(CoopSigning, EveryTamperedByteIsRejected) {
   const CoopMessage m = message(2, 1.5);
   const auto good = signed_frame(m, 1000);
