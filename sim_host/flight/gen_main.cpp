@@ -18,22 +18,10 @@ int main(int argc, char** argv) {
   app.add_option("OUT.mcap", out, "the recording to write")->type_name("FILE")->required();
   app.add_option("--data-dir", data_dir, "also write the recording's files (node configuration, calibration, ...) here")
       ->type_name("DIR");
-  app.add_option("--seed", o.seed, "random seed")
-      ->type_name("S")
-      ->transform(cli::integer<std::uint32_t>(0))
-      ->capture_default_str();
-  app.add_option("--seconds", o.seconds, "flight duration, s")
-      ->type_name("T")
-      ->check(cli::positive())
-      ->capture_default_str();
-  app.add_option("--frame-period", o.frame_period_s, "camera frame period, s")
-      ->type_name("S")
-      ->check(cli::real(0.02))
-      ->capture_default_str();
-  app.add_option("--jpeg-quality", o.jpeg_quality, "JPEG quality of the frames")
-      ->type_name("Q")
-      ->transform(cli::integer(1, 100))
-      ->capture_default_str();
+  cli::checked(app, "--seed", o.seed, "random seed", "S", cli::integer<std::uint32_t>(0));
+  cli::checked(app, "--seconds", o.seconds, "flight duration, s", "T", cli::positive());
+  cli::checked(app, "--frame-period", o.frame_period_s, "camera frame period, s", "S", cli::real(0.02));
+  cli::checked(app, "--jpeg-quality", o.jpeg_quality, "JPEG quality of the frames", "Q", cli::integer(1, 100));
   app.add_option("--arena", o.arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
   app.footer("Exit status: 0 written; 2 bad arguments; 1 failure.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;

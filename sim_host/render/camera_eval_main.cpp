@@ -36,41 +36,18 @@ int main(int argc, char** argv) {
       "--write-calibration: the scenario files only; with --write-frames: frames and truth.txt only.",
       "boundloc-camera-eval"};
   app.add_option("--arena", arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
-  app.add_option("--frames", s.frames, "rendered frames")
-      ->type_name("N")
-      ->transform(cli::integer(1, 1000000))
-      ->capture_default_str();
-  app.add_option("--seed", s.seed, "random seed")
-      ->type_name("S")
-      ->transform(cli::integer<std::uint64_t>(0))
-      ->capture_default_str();
-  app.add_option("--refine", refine, "edge refinement of the detector")
-      ->type_name("0|1")
-      ->transform(cli::integer(0, 1))
-      ->capture_default_str();
+  cli::checked(app, "--frames", s.frames, "rendered frames", "N", cli::integer(1, 1000000));
+  cli::checked(app, "--seed", s.seed, "random seed", "S", cli::integer<std::uint64_t>(0));
+  cli::checked(app, "--refine", refine, "edge refinement of the detector", "0|1", cli::integer(0, 1));
   app.add_option("--bound", cfg.pixel_bound_px, "image-point bound, px; default: the validated minimum for --refine")
       ->type_name("PX")
       ->check(cli::positive());
-  app.add_option("--lens", lens, "lens model")
-      ->type_name("miluv|barrel")
-      ->check(CLI::IsMember({"miluv", "barrel"}))
-      ->capture_default_str();
-  app.add_option("--blur", s.blur_max_px, "largest blur sigma, px")
-      ->type_name("PX")
-      ->check(cli::real(0))
-      ->capture_default_str();
-  app.add_option("--noise", s.noise_max, "largest noise sigma, grey levels")
-      ->type_name("SIGMA")
-      ->check(cli::real(0))
-      ->capture_default_str();
-  app.add_option("--min-side", cfg.min_side_px, "detector's shortest accepted tag side, px")
-      ->type_name("PX")
-      ->check(cli::real(0))
-      ->capture_default_str();
-  app.add_option("--d-max", s.d_max_m, "largest camera-to-tag distance, m")
-      ->type_name("M")
-      ->check(cli::real(s.d_min_m, std::numeric_limits<double>::infinity(), true))
-      ->capture_default_str();
+  cli::checked(app, "--lens", lens, "lens model", "miluv|barrel", CLI::IsMember({"miluv", "barrel"}));
+  cli::checked(app, "--blur", s.blur_max_px, "largest blur sigma, px", "PX", cli::real(0));
+  cli::checked(app, "--noise", s.noise_max, "largest noise sigma, grey levels", "SIGMA", cli::real(0));
+  cli::checked(app, "--min-side", cfg.min_side_px, "detector's shortest accepted tag side, px", "PX", cli::real(0));
+  cli::checked(app, "--d-max", s.d_max_m, "largest camera-to-tag distance, m", "M",
+               cli::real(s.d_min_m, std::numeric_limits<double>::infinity(), true));
   app.add_option("--dump", s.dump_dir, "write the failing frames here")->type_name("DIR");
   app.add_option("--write-map", map_out, "write the landmark map (scenario files only)")->type_name("FILE");
   app.add_option("--write-calibration", calib_out, "write the camera calibration (scenario files only)")

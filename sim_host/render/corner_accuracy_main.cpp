@@ -53,39 +53,21 @@ int main(int argc, char** argv) {
       "flight defaults of DetectorConfig.",
       "boundloc-corner-accuracy"};
   app.add_option("IMAGE", images, "images with reference corners beside them")->required()->type_name("IMAGE");
-  app.add_option("--refine", refine, "edge refinement (node key refine_edges)")
-      ->type_name("0|1")
-      ->transform(cli::integer(0, 1))
-      ->capture_default_str();
-  app.add_option("--max-hamming", cfg.max_hamming, "accepted corrected bits")
-      ->type_name("N")
-      ->transform(cli::integer(0, 2))
-      ->capture_default_str();
-  app.add_option("--min-margin", min_margin, "minimum decision margin")
-      ->type_name("X")
-      ->check(cli::real(0))
-      ->capture_default_str();
-  app.add_option("--min-side", cfg.min_side_px, "minimum tag side, px")
-      ->type_name("PX")
-      ->check(cli::real(0))
-      ->capture_default_str();
-  app.add_option("--border", cfg.border_margin_px, "minimum white-border distance to the image edge, px")
-      ->type_name("PX")
-      ->check(cli::real(0))
-      ->capture_default_str();
-  app.add_option("--family", family, "tag family")
-      ->type_name("NAME")
-      ->check(CLI::IsMember({"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"}))
-      ->capture_default_str();
+  cli::checked(app, "--refine", refine, "edge refinement (node key refine_edges)", "0|1", cli::integer(0, 1));
+  cli::checked(app, "--max-hamming", cfg.max_hamming, "accepted corrected bits", "N", cli::integer(0, 2));
+  cli::checked(app, "--min-margin", min_margin, "minimum decision margin", "X", cli::real(0));
+  cli::checked(app, "--min-side", cfg.min_side_px, "minimum tag side, px", "PX", cli::real(0));
+  cli::checked(app, "--border", cfg.border_margin_px, "minimum white-border distance to the image edge, px", "PX",
+               cli::real(0));
+  cli::checked(app, "--family", family, "tag family", "NAME",
+               CLI::IsMember({"tag36h11", "tag25h9", "tag16h5", "tagStandard41h12"}));
   app.add_flag("--reference-settings", reference_settings,
                "the settings of the library's reference files: hamming 2, margin 0, side 0, border 0, refine 0 "
                "(for the detector options not given)");
-  app.add_option("--safety", safety,
-                 "suggested bound = F x worst angle-normalised error, at least the validated "
-                 "minimum")
-      ->type_name("F")
-      ->check(cli::real(1))
-      ->capture_default_str();
+  cli::checked(app, "--safety", safety,
+               "suggested bound = F x worst angle-normalised error, at least the validated "
+               "minimum",
+               "F", cli::real(1));
   app.add_option("--max-error", max_error, "exit 1 if the worst corner coordinate error exceeds PX")
       ->type_name("PX")
       ->check(cli::real(0));

@@ -15,11 +15,8 @@ int main(int argc, char** argv) {
   namespace cli = boundloc::cli;
   CLI::App app{"Writes a synthetic multi-device recording (sim_host/replay/synth.hpp).", "boundloc-synth-recording"};
   app.add_option("OUT.mcap", out, "the recording to write")->type_name("FILE")->required();
-  app.add_option("--seconds", seconds, "duration, s")
-      ->type_name("S")
-      ->check(cli::real(0, 3600, true, true))
-      ->capture_default_str();
-  app.add_option("--seed", seed, "random seed")->type_name("N")->transform(cli::integer(0u))->capture_default_str();
+  cli::checked(app, "--seconds", seconds, "duration, s", "S", cli::real(0, 3600, true, true));
+  cli::checked(app, "--seed", seed, "random seed", "N", cli::integer(0u));
   app.footer("Exit status: 0 written; 2 bad arguments; 1 failure.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   std::string err;

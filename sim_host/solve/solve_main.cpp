@@ -135,14 +135,9 @@ int main(int argc, char** argv) {
   auto* o = app.add_option("-o", out_file, "the result file of the one problem file")->type_name("RESULT.json");
   auto* d = app.add_option("--out-dir", out_dir, "the folder of the result files")->type_name("DIR");
   o->excludes(d);
-  app.add_option("--mode", mode, "search mode")
-      ->type_name("decoupled|joint")
-      ->check(CLI::IsMember({"decoupled", "joint"}))
-      ->capture_default_str();
-  app.add_option("--projection", projection, "projection contractor")
-      ->type_name("polar|chain|both")
-      ->check(CLI::IsMember({"polar", "chain", "both"}))
-      ->capture_default_str();
+  cli::checked(app, "--mode", mode, "search mode", "decoupled|joint", CLI::IsMember({"decoupled", "joint"}));
+  cli::checked(app, "--projection", projection, "projection contractor", "polar|chain|both",
+               CLI::IsMember({"polar", "chain", "both"}));
   app.add_flag("--quiet", opt.quiet, "no line per solved file");
   app.footer(
       "Exit status: 0 all solved; 2 bad arguments, or some input malformed (message names file and field; "

@@ -76,6 +76,17 @@ inline CLI::Validator real(double lo, double hi = std::numeric_limits<double>::i
 /// Check of a real option: a finite number > 0.
 inline CLI::Validator positive() { return real(0, std::numeric_limits<double>::infinity(), true); }
 
+/// Adds a checked option that shows its default: `--seed S  random seed (>= 0; default 1)`.
+/// Integer options take their check as a transform (it rewrites the text in decimal).
+template <class T>
+CLI::Option* checked(CLI::App& app, const std::string& name, T& value, const std::string& help,
+                     const std::string& value_name, const CLI::Validator& valid) {
+  CLI::Option* opt = app.add_option(name, value, help)->type_name(value_name);
+  if constexpr (std::is_integral_v<T>) opt->transform(valid);
+  else opt->check(valid);
+  return opt->capture_default_str();
+}
+
 /// Prints "TOOL: message" and a pointer to --help on stderr; returns kExitUsage. For
 /// the checks a tool makes after parsing (options that need each other, ...).
 inline int usage_error(const CLI::App& app, const std::string& message) {
