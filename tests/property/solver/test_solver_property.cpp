@@ -273,6 +273,10 @@ TEST_P(Infeasible, GrossViolationGivesEmpty) {
 INSTANTIATE_TEST_SUITE_P(Violations, Infeasible, ::testing::Values(ErrorMode::Gross, ErrorMode::GrossShift));
 
 TEST(NoHeap, SolvingAllocatesNothing) {
+  // Relaxed solves stop after this many boxes (scenarios 9 and 10 reach it, 8 completes,
+  // 11 fills the capacity): every relaxed step runs thousands of times, and the test takes
+  // about 1 s of CPU instead of 18 s (108 s under qemu).
+  constexpr std::uint64_t kRelaxedBudget = 20000;
   test::ScenarioGen gen(3);
   Problem p;
   test::Truth truth;
@@ -286,6 +290,7 @@ TEST(NoHeap, SolvingAllocatesNothing) {
       std::array<MeasurementId, kMaxMeasurements> ids;
       p.solver.max_outliers = i % 2 ? 2u : 1u;
       (void)gen.corrupt(p, p.solver.max_outliers, test::Corrupt::Any, ids);
+      p.solver.max_boxes = kRelaxedBudget;  // the relaxed paths, not a full weak-geometry solve
     }
     p.solver.deadline_us = 1000000;
     Solver s;
