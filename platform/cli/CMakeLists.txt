@@ -12,3 +12,6 @@ endif()
 add_library(boundloc_cli INTERFACE)
 target_include_directories(boundloc_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(boundloc_cli INTERFACE CLI11::CLI11)
+# The executables' mains are argument parsing, not hot code: -O1 there (CLI11 is
+# header-only, and at -O3 each main took 15-26 s to compile, about 1/4 of the tools' build).
+target_compile_options(boundloc_cli INTERFACE $<$<CONFIG:Release>:-O1>)
