@@ -126,6 +126,10 @@ Verdict MavlinkDecoder::check(std::span<const std::uint8_t> buf) noexcept {
       return Verdict::bad(DropReason::BadHeader);
     }
   }
+  if (!v2 && cfg_.has_key && cfg_.require_signature) {  // MAVLink 1 cannot be signed
+    ++bad_signature_;
+    return Verdict::bad(DropReason::BadHeader);
+  }
   return Verdict::frame(total);
 }
 

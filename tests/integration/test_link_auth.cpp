@@ -132,6 +132,13 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
     const auto forged = altitude(1.8F, &wrong_mav, t, 3);         // wrong key, fresh timestamp
     a.insert(a.end(), forged.begin(), forged.end());
     a.insert(a.end(), captured_alt.begin(), captured_alt.end());  // replayed
+    std::array<std::uint8_t, codec::kMavMaxPayload> pl{};
+    codec::MavAltitude v1alt;
+    v1alt.altitude_local = 1.8F;
+    std::vector<std::uint8_t> v1(codec::kMavMaxFrame);
+    v1.resize(
+        codec::encode_mav_v1(codec::mavmsg::kAltitude, std::span(pl).first(codec::pack(v1alt, pl)), {4, 1, 1}, v1));
+    a.insert(a.end(), v1.begin(), v1.end());  // MAVLink 1: cannot be signed
     (void)ap_pty.write_all(a.data(), a.size());
     std::vector<std::uint8_t> c = coop(2, 1.2, nullptr, 0);
     const auto cf = coop(2, 1.2, &wrong, t);
@@ -146,7 +153,7 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
   attacker.join();
 
   // THEN each kind is rejected and counted, on each link
-  EXPECT_EQ(st.mav_bad_signature, 2u);  // the unsigned one (a signature is required) and the forged one
+  EXPECT_EQ(st.mav_bad_signature, 3u);  // the unsigned v2 and v1 ones (a signature is required) and the forged one
   EXPECT_EQ(st.mav_replayed, 1u);
   EXPECT_EQ(st.coop_unsigned, 1u);
   EXPECT_EQ(st.coop_forged, 1u);

@@ -217,7 +217,7 @@ struct MavlinkConfig {
   /// When has_key, signed frames must carry a valid signature and pass the timestamp rule
   /// of MAVLink signing (signing.hpp); when also require_signature, unsigned frames are rejected.
   bool has_key = false;
-  bool require_signature = false;      ///< with has_key: reject unsigned v2 frames
+  bool require_signature = false;      ///< with has_key: reject unsigned v2 frames and every v1 frame
   std::array<std::uint8_t, 32> key{};  ///< 32-byte signing key (used when has_key)
   bool accept_v1 = true;               ///< also decode MAVLink v1 frames (0xFE)
   /// World heading offset h0 (rad): yaw_W = h0 - yaw_NED.

@@ -306,6 +306,23 @@ TEST(MavlinkSigning, NewStreamMoreThanAMinuteBehindTheLocalTimestampIsRejected) 
   EXPECT_EQ(d.replayed(), 2u);
 }
 
+TEST(MavlinkSigning, Version1FramesAreUnsignedFramesWhenASignatureIsRequired) {
+  std::array<std::uint8_t, kMavMaxPayload> p{};
+  const std::size_t n = pack(MavHeartbeat{0, 2, 12, 0x81, 4, 3}, p);
+  std::vector<std::uint8_t> v1(kMavMaxFrame);
+  v1.resize(encode_mav_v1(mavmsg::kHeartbeat, std::span(p).first(n), {5, 1, 1}, v1));
+  MavlinkConfig c;
+  c.has_key = true;
+  c.key = mav_key();
+  c.require_signature = true;
+  MavlinkDecoder strict(c);
+  EXPECT_EQ(frames(strict, v1), 0u);  // MAVLink 1 cannot carry a signature
+  EXPECT_EQ(strict.bad_signature(), 1u);
+  c.require_signature = false;
+  MavlinkDecoder lax(c);
+  EXPECT_EQ(frames(lax, v1), 1u);
+}
+
 TEST(MavlinkSigning, EveryTamperedByteIsRejected) {
   const auto good = signed_heartbeat(31561920000000ull);
   for (std::size_t i = 0; i < good.size(); ++i) {
