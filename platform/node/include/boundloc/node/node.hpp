@@ -24,7 +24,7 @@
 ///     base_position = x y z        # base antenna in W (m)
 ///     base_bound_m = 0.01          # per-axis survey bound of the base [0]
 ///     uwb_port = /dev/ttyUSB0 921600        # LinkTrack (nlink) port and baud
-///     autopilot_port = /dev/ttyACM0 921600  # MAVLink: ATTITUDE/ALTITUDE in, VISION_POSITION_ESTIMATE out
+///     autopilot_port = /dev/ttyACM0 921600  # MAVLink: ATTITUDE/ALTITUDE in, VISION_POSITION_ESTIMATE and ODOMETRY out
 ///     coop_port = /dev/ttyUSB1 115200       # cooperative messages (both ways) [none]
 ///     coop_clock_drift_ppm = 100   # bound on the drift between this robot's clock and any
 ///                                  # teammate's (two crystals of +-50 ppm: 100), ppm [100]
