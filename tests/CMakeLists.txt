@@ -21,6 +21,9 @@ include(GoogleTest)
 function(boundloc_add_gtest name)
   cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
+  # One translation unit per test executable: GoogleTest's headers are parsed once, not per
+  # file (each test file keeps its own names in a namespace of its own where they collide).
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest_main boundloc_flags)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE

@@ -25,6 +25,7 @@
 
 namespace boundloc::replay {
 namespace {
+namespace rules {  // names of its own in the test executable's unity build
 
 namespace fs = std::filesystem;
 
@@ -258,5 +259,6 @@ TEST(RecordingRules, TheBundledRecordingsMeetEveryRule) {
   fs::remove(p);
 }
 
+}  // namespace rules
 }  // namespace
 }  // namespace boundloc::replay

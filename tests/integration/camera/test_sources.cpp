@@ -29,7 +29,7 @@ cv::Mat pattern(int v) {
   return m;
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has_text(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 void write_pgm(const std::string& path, const cv::Mat& m) {
   std::ofstream f(path, std::ios::binary);
@@ -52,7 +52,7 @@ TEST(FrameSources, FolderInTimeOrderWithBadFrames) {
   std::string err;
   auto src = pc::open_frame_source("folder:" + d, err);
   ASSERT_TRUE(src) << err;
-  EXPECT_TRUE(contains(src->describe(), "6 frames")) << src->describe();
+  EXPECT_TRUE(has_text(src->describe(), "6 frames")) << src->describe();
   pc::Frame f;
   const std::uint64_t times[] = {100, 150, 200, 250, 275, 300};
   const pc::FrameStatus want[] = {pc::FrameStatus::Ok, pc::FrameStatus::BadFrame, pc::FrameStatus::Ok,
@@ -64,7 +64,7 @@ TEST(FrameSources, FolderInTimeOrderWithBadFrames) {
       EXPECT_EQ(f.t_sample_us, times[i]);
       EXPECT_EQ(f.image.cols, 64);
     } else {
-      EXPECT_TRUE(contains(err, "corrupt") || contains(err, "truncated")) << err;
+      EXPECT_TRUE(has_text(err, "corrupt") || has_text(err, "truncated")) << err;
     }
   }
   EXPECT_EQ(src->read(f, err), pc::FrameStatus::EndOfStream);
@@ -74,7 +74,7 @@ TEST(FrameSources, FolderInTimeOrderWithBadFrames) {
   ASSERT_TRUE(src2) << err;
   ::unlink((d + "/100.png").c_str());
   EXPECT_EQ(src2->read(f, err), pc::FrameStatus::BadFrame);
-  EXPECT_TRUE(contains(err, "no such file")) << err;
+  EXPECT_TRUE(has_text(err, "no such file")) << err;
   EXPECT_EQ(src2->read(f, err), pc::FrameStatus::BadFrame);  // 150.png, corrupt
   EXPECT_EQ(src2->read(f, err), pc::FrameStatus::Ok);
   EXPECT_EQ(f.t_sample_us, 200u);
@@ -83,17 +83,17 @@ TEST(FrameSources, FolderInTimeOrderWithBadFrames) {
 TEST(FrameSources, FolderErrors) {
   std::string err;
   EXPECT_FALSE(pc::open_frame_source("folder:/nonexistent/boundloc", err));
-  EXPECT_TRUE(contains(err, "no such directory")) << err;
+  EXPECT_TRUE(has_text(err, "no such directory")) << err;
   const std::string d = make_dir("empty");
   EXPECT_FALSE(pc::open_frame_source("folder:" + d, err));
-  EXPECT_TRUE(contains(err, "no images")) << err;
+  EXPECT_TRUE(has_text(err, "no images")) << err;
   ASSERT_TRUE(cv::imwrite(d + "/a_10.png", pattern(1)));
   ASSERT_TRUE(cv::imwrite(d + "/b_10.png", pattern(2)));
   EXPECT_FALSE(pc::open_frame_source("folder:" + d, err));
-  EXPECT_TRUE(contains(err, "two images with timestamp 10")) << err;
+  EXPECT_TRUE(has_text(err, "two images with timestamp 10")) << err;
   EXPECT_FALSE(pc::open_frame_source("folder:", err));
   EXPECT_FALSE(pc::open_frame_source("folder:/etc/hostname", err));
-  EXPECT_TRUE(contains(err, "not a directory")) << err;
+  EXPECT_TRUE(has_text(err, "not a directory")) << err;
 }
 
 TEST(FrameSources, PnmReader) {
@@ -109,9 +109,9 @@ TEST(FrameSources, PnmReader) {
   EXPECT_TRUE(pc::read_pnm(d + "/3.pgm", err).empty());
   std::ofstream(d + "/4.pgm") << "P5\n2 2\n65535\n";
   EXPECT_TRUE(pc::read_pnm(d + "/4.pgm", err).empty());
-  EXPECT_TRUE(contains(err, "maxval")) << err;
+  EXPECT_TRUE(has_text(err, "maxval")) << err;
   EXPECT_TRUE(pc::read_pnm(d + "/none.pgm", err).empty());
-  EXPECT_TRUE(contains(err, "no such file")) << err;
+  EXPECT_TRUE(has_text(err, "no such file")) << err;
 }
 
 TEST(FrameSources, VideoFile) {
@@ -145,19 +145,19 @@ TEST(FrameSources, VideoFile) {
   EXPECT_EQ(n, 10);
   EXPECT_EQ(st, pc::FrameStatus::EndOfStream) << err;
   EXPECT_FALSE(pc::open_frame_source("video:" + d + "/missing.avi", err));
-  EXPECT_TRUE(contains(err, "no such file")) << err;
+  EXPECT_TRUE(has_text(err, "no such file")) << err;
   std::ofstream(d + "/corrupt.avi", std::ios::binary) << std::string(5000, '\x5a');
   EXPECT_FALSE(pc::open_frame_source(d + "/corrupt.avi", err));
-  EXPECT_TRUE(contains(err, "cannot open the video file")) << err;
+  EXPECT_TRUE(has_text(err, "cannot open the video file")) << err;
 }
 
 TEST(FrameSources, V4l2DeviceMissingOrNotACamera) {
   std::string err;
   EXPECT_FALSE(pc::open_frame_source("v4l2:/dev/video_boundloc_none", err));
-  EXPECT_TRUE(contains(err, "no such device")) << err;
+  EXPECT_TRUE(has_text(err, "no such device")) << err;
   EXPECT_FALSE(pc::open_frame_source("/dev/video_boundloc_none", err));
   EXPECT_FALSE(pc::open_frame_source("v4l2:/dev/null", err));
-  EXPECT_TRUE(contains(err, "cannot open the V4L2 device")) << err;
+  EXPECT_TRUE(has_text(err, "cannot open the V4L2 device")) << err;
   EXPECT_FALSE(pc::open_frame_source("v4l2:", err));
-  EXPECT_TRUE(contains(err, "empty path")) << err;
+  EXPECT_TRUE(has_text(err, "empty path")) << err;
 }

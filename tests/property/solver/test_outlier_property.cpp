@@ -15,6 +15,7 @@
 
 namespace boundloc {
 namespace {
+namespace outlier {  // names of its own in the test executable's unity build
 
 using test::Corrupt;
 using test::ErrorMode;
@@ -219,5 +220,6 @@ TEST(OutlierQ0, CorruptedMeasurementWithoutRelaxationIsNotTrusted) {
   EXPECT_EQ(lost, n);
 }
 
+}  // namespace outlier
 }  // namespace
 }  // namespace boundloc

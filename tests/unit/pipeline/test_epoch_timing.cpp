@@ -14,6 +14,7 @@
 
 namespace boundloc::pipeline {
 namespace {
+namespace timing {  // names of its own in the test executable's unity build
 
 constexpr std::uint64_t kLat = 30'000;  // transport latency bound, us
 constexpr std::uint64_t kCam = 40'000;  // camera latency bound, us
@@ -197,9 +198,9 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
   codec::CoopDecoder dec;
   AssemblerSink sink(a);
   std::uint8_t buf[codec::kCoopMaxFrame];
-  constexpr std::uint32_t kDraws = 20000;
+  constexpr std::uint32_t kTimingDraws = 20000;
   test::AllocGuard g;
-  for (std::uint32_t k = 0; k < kDraws; ++k) {
+  for (std::uint32_t k = 0; k < kTimingDraws; ++k) {
     const std::uint64_t t_e = 10'000'000 + 1'000'000ull * k;  // every draw far from the last: no leftovers
     const std::uint64_t e_star = d.in_window(t_e, kCam, y.ends);
     const RobotTruth own = feed_own(a, d, t_e, t_e, e_star, y.ends);
@@ -254,11 +255,11 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
   EXPECT_EQ(g.count(), 0u);
   EXPECT_EQ(y.missed, 0u) << y.first_miss;
   EXPECT_EQ(y.inconsistent, 0u);
-  EXPECT_EQ(y.frame_exact, kDraws);    // the frame of the epoch is used as detected, every time
-  EXPECT_GT(y.checked, 20u * kDraws);  // most samples are in their max_age
-  EXPECT_GT(y.ends, 3u * kDraws);      // many instants exactly on window ends
+  EXPECT_EQ(y.frame_exact, kTimingDraws);    // the frame of the epoch is used as detected, every time
+  EXPECT_GT(y.checked, 20u * kTimingDraws);  // most samples are in their max_age
+  EXPECT_GT(y.ends, 3u * kTimingDraws);      // many instants exactly on window ends
   std::printf("[ timing   ] %u draws, %u intervals checked, %u samples stale/aged, %u instants on window ends\n",
-              kDraws, y.checked, y.dropped, y.ends);
+              kTimingDraws, y.checked, y.dropped, y.ends);
 }
 
 TEST(EpochTiming, TeammateSampleLateInItsWindowIsAgedSoundlyForAnEarlierEpoch) {
@@ -415,5 +416,6 @@ TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
   }
 }
 
+}  // namespace timing
 }  // namespace
 }  // namespace boundloc::pipeline

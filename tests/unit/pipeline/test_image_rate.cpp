@@ -18,6 +18,7 @@
 
 namespace boundloc::pipeline {
 namespace {
+namespace image_rate {  // names of its own in the test executable's unity build
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -404,5 +405,6 @@ TEST(ImageRate, TeammatesPointsHoldTheTruthAtTheReceiversEpoch) {
   EXPECT_EQ(checked, 500);
 }
 
+}  // namespace image_rate
 }  // namespace
 }  // namespace boundloc::pipeline
