@@ -204,20 +204,22 @@ Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& tr, 
   return o;
 }
 
+Outcome run_config(const Config& config, bool keep_boxes, bool estimates) {
+  Problem p;
+  if (!make_problem(config.scenario, config.seed, p)) {
+    Outcome o;
+    o.status = SolveStatus::InvalidProblem;  // a landmark not visible: reported as invalid
+    return o;
+  }
+  return solve_and_evaluate(p, truths(config.scenario), keep_boxes, estimates);
+}
+
 std::vector<Outcome> run_configs(const std::vector<Config>& configs, const CampaignOptions& opt,
                                  const std::string& label, bool estimates, const std::vector<bool>& keep_boxes) {
   std::vector<Outcome> out(configs.size());
   report::parallel_for(
       configs.size(),
-      [&](std::size_t i) {
-        Problem p;
-        if (!make_problem(configs[i].scenario, configs[i].seed, p)) {
-          out[i].status = SolveStatus::InvalidProblem;  // a landmark not visible: reported as invalid
-          return;
-        }
-        const bool keep = i < keep_boxes.size() && keep_boxes[i];
-        out[i] = solve_and_evaluate(p, truths(configs[i].scenario), keep, estimates);
-      },
+      [&](std::size_t i) { out[i] = run_config(configs[i], i < keep_boxes.size() && keep_boxes[i], estimates); },
       opt.threads, opt.progress ? label : std::string());
   return out;
 }
@@ -242,7 +244,7 @@ Pose trajectory_truth(const CampaignOptions& opt, int k, double t) {
 }
 
 void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& problems,
-                         std::vector<TrajectoryEpoch>& epochs) {
+                         std::vector<TrajectoryEpoch>& epochs, bool scheduled_failures) {
   const Room room = paper_room();
   const std::size_t n = std::max<std::size_t>(opt.trajectory_epochs, 2);
   const double dt = 0.1;
@@ -321,7 +323,8 @@ void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& probl
           rm.uv_px[o][a] += err;
         }
         for (const Failure& f : failures)
-          if (t >= f.t0 && t <= f.t1 && static_cast<int>(k) == f.robot && static_cast<int>(li) == f.landmark) {
+          if (scheduled_failures && t >= f.t0 && t <= f.t1 && static_cast<int>(k) == f.robot &&
+              static_cast<int>(li) == f.landmark) {
             rm.uv_px[o][0] += f.du;
             rm.uv_px[o][1] += f.dv;
           }
@@ -339,8 +342,6 @@ std::vector<TrajectoryEpoch> run_trajectory(const CampaignOptions& opt) {
   std::vector<TrajectoryEpoch> epochs;
   trajectory_problems(opt, problems, epochs);
   const std::size_t n = epochs.size();
-  const double dt = n > 1 ? epochs[1].t_s - epochs[0].t_s : 0.1;
-
   report::parallel_for(
       n,
       [&](std::size_t e) {
@@ -349,14 +350,20 @@ std::vector<TrajectoryEpoch> run_trajectory(const CampaignOptions& opt) {
         epochs[e].interval = solve_and_evaluate(problems[e], tr, false, true);
       },
       opt.threads, opt.progress ? "trajectory" : "");
+  trajectory_ekf(problems, epochs);
+  return epochs;
+}
 
+void trajectory_ekf(const std::vector<Problem>& problems, std::vector<TrajectoryEpoch>& epochs) {
+  const std::size_t n = std::min(problems.size(), epochs.size());
+  if (n == 0) return;
+  const double dt = n > 1 ? epochs[1].t_s - epochs[0].t_s : 0.1;
   TeamEkf ekf({epochs[0].truth[0], epochs[0].truth[1]}, EkfSettings{});
   for (std::size_t e = 0; e < n; ++e) {
     if (e > 0) ekf.predict(dt);
     ekf.update(problems[e]);
     epochs[e].ekf = {ekf.pose(0), ekf.pose(1)};
   }
-  return epochs;
 }
 
 }  // namespace boundloc::sim

@@ -3,6 +3,8 @@
 // Run: build/<dir>/sim_host/sim/boundloc-sim all --threads 2 --out docs/report
 //      (writes docs/report/README.md and the SVG figures; without --out: the build
 //      folder's report/, so a run does not overwrite the committed report; see --help)
+// On a cluster: CAMPAIGN --shard K/N --out D for K = 1..N, then merge --out D D/*.part-*
+//      (docs/campaigns.md; sim_host/slurm/submit_campaign.sh does both as a Slurm job array)
 #include <chrono>
 #include <cerrno>
 #include <cstdio>
@@ -11,10 +13,12 @@
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <vector>
 #include <unistd.h>
 
 #include "boundloc/cli/cli.hpp"
 #include "boundloc/sim/export.hpp"
+#include "boundloc/sim/shard.hpp"
 #include "boundloc/sim/study.hpp"
 
 namespace {
@@ -33,14 +37,38 @@ std::string check_writable(const std::string& dir) {
   return {};
 }
 
+/// Runs campaign command `cmd` of the study (every one but export and merge).
+void run_campaign(boundloc::sim::Study& study, const std::string& cmd) {
+  if (cmd == "single") study.single();
+  else if (cmd == "coop") study.coop();
+  else if (cmd == "reduced") study.reduced();
+  else if (cmd == "estimates") study.estimates();
+  else if (cmd == "timing") study.timing();
+  else if (cmd == "trajectory") study.trajectory();
+  else if (cmd == "joint") study.joint();
+  else if (cmd == "tracking") study.tracking();
+  else if (cmd == "validation") study.validation();
+  else {  // all
+    study.single();
+    study.coop();
+    study.reduced();
+    study.estimates();
+    study.timing();
+    study.trajectory();
+    study.joint();
+    study.tracking();
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace boundloc::sim;
   namespace cli = boundloc::cli;
-  std::string what, out_dir = BOUNDLOC_SIM_DEFAULT_OUT, dir;
+  std::string what, out_dir = BOUNDLOC_SIM_DEFAULT_OUT, dir, shard_text;
+  std::vector<std::string> partials;
   CampaignOptions opt;
-  bool joint = false, no_progress = false;
+  bool joint = false, no_progress = false, no_wallclock = false;
   CLI::App app{"The simulation study of the paper (section V), one command per campaign.", "boundloc-sim"};
   const std::pair<const char*, const char*> commands[] = {
       {"single", "campaign 1: one robot, three landmarks (table I left, fig. 3)"},
@@ -51,7 +79,8 @@ int main(int argc, char** argv) {
       {"trajectory", "campaign 6: two robots along x, EKF comparison (table V, fig. 8)"},
       {"joint", "campaigns 2 and 3 with the paper's joint SIVIA, beside the decoupled search"},
       {"tracking", "campaign 7: campaign 6 tracked over time, and with camera dropouts (issue 13)"},
-      {"all", "every campaign (and joint); writes <out>/README.md"}};
+      {"validation", "--flights flights under fault models: q-relaxed and tracked (issue 16, docs/campaigns.md)"},
+      {"all", "every campaign (and joint) but validation; writes <out>/README.md"}};
   app.fallthrough();  // the commands (set up next) pass the options below to the tool
   for (const auto& [name, help] : commands) app.add_subcommand(name, help)->footer("Options: see boundloc-sim --help.");
   app.add_subcommand("export",
@@ -61,6 +90,12 @@ int main(int argc, char** argv) {
       ->add_option("CAMPAIGN", what, "the campaign to export")
       ->check(CLI::IsMember(
           {"single", "coop", "reduced", "trajectory", "trajectory-sequence", "trajectory-dropouts-sequence"}))
+      ->required();
+  app.add_subcommand("merge",
+                     "PARTIAL... (the files of --shard K/N, K = 1..N) into the report of the unsharded run, "
+                     "in --out")
+      ->footer("Options: see boundloc-sim --help.")
+      ->add_option("PARTIAL", partials, "partial result files")
       ->required();
   app.require_subcommand(1);
   app.add_option("--positions", opt.n_positions, "test positions used, evenly picked from the 50")
@@ -79,6 +114,16 @@ int main(int argc, char** argv) {
       ->type_name("N")
       ->transform(cli::integer<std::size_t>(2, 100000))
       ->capture_default_str();
+  app.add_option("--flights", opt.flights, "flights of the validation campaign")
+      ->type_name("N")
+      ->transform(cli::integer<std::size_t>(1, 100000000))
+      ->capture_default_str();
+  app.add_option("--shard", shard_text,
+                 "compute shard K of N of the campaign and write <out>/<campaign>.part-K-of-N.txt (no report; "
+                 "see merge)")
+      ->type_name("K/N");
+  app.add_flag("--no-wallclock", no_wallclock,
+               "write '-' for every wall-clock time (reports comparable byte for byte)");
   app.add_option("--out", out_dir, "report folder; the committed report is --out docs/report")
       ->type_name("D")
       ->capture_default_str();
@@ -87,7 +132,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-progress", no_progress, "no progress bar");
   app.footer("Exit status: 0 no guarantee violation; 1 a violation; 2 bad usage or I/O error.");
   if (argc > 1 && argv[1][0] != '-') {  // CLI11 would only say that a command is required
-    bool known = std::string(argv[1]) == "export";
+    bool known = std::string(argv[1]) == "export" || std::string(argv[1]) == "merge";
     for (const auto& c : commands) known |= std::string(argv[1]) == c.first;
     if (!known) return cli::usage_error(app, std::string("unknown command '") + argv[1] + "'");
   }
@@ -95,6 +140,12 @@ int main(int argc, char** argv) {
   const std::string cmd = app.get_subcommands().front()->get_name();
   if (joint) opt.mode = boundloc::SearchMode::Joint;
   if (no_progress) opt.progress = false;
+  if (no_wallclock) opt.wallclock = false;
+  ShardSpec shard;
+  if (!shard_text.empty()) {
+    if (cmd == "export" || cmd == "merge") return cli::usage_error(app, "--shard is for a campaign, not " + cmd);
+    if (const std::string e = parse_shard(shard_text, shard); !e.empty()) return cli::usage_error(app, "--shard " + e);
+  }
 
   if (cmd == "export") {
     if (dir.empty()) return cli::usage_error(app, "export needs --dir");
@@ -113,29 +164,55 @@ int main(int argc, char** argv) {
   // Before the computation: an unwritable report folder is found now, not minutes later.
   if (const std::string e = check_writable(out_dir); !e.empty()) return cli::usage_error(app, "--out " + e);
   const auto t0 = std::chrono::steady_clock::now();
+  RunLedger ledger;
+  std::string campaign = cmd;
+  if (cmd == "merge") {
+    PartialHeader h;
+    if (std::string e = RunLedger::read(partials, ledger, h); !e.empty()) {
+      std::fprintf(stderr, "boundloc-sim: merge: %s\n", e.c_str());
+      return 2;
+    }
+    if (h.version != build_version() || h.build != build_id()) {
+      std::fprintf(stderr,
+                   "boundloc-sim: merge: the partials were computed by %s, build %s; this is %s, build %s: merge "
+                   "them with the tool that computed them, or run the shards again\n",
+                   h.version.c_str(), h.build.c_str(), build_version().c_str(), build_id().c_str());
+      return 2;
+    }
+    campaign = h.campaign;
+    opt.seed = h.seed;
+    if (std::string e = parse_result_options(h.options, opt); !e.empty()) {
+      std::fprintf(stderr, "boundloc-sim: merge: %s\n", e.c_str());
+      return 2;
+    }
+  } else if (!shard_text.empty()) {
+    ledger = RunLedger(shard);
+  }
   Study study(opt, out_dir);
-  if (cmd == "single") study.single();
-  else if (cmd == "coop") study.coop();
-  else if (cmd == "reduced") study.reduced();
-  else if (cmd == "estimates") study.estimates();
-  else if (cmd == "timing") study.timing();
-  else if (cmd == "trajectory") study.trajectory();
-  else if (cmd == "joint") study.joint();
-  else if (cmd == "tracking") study.tracking();
-  else {  // all
-    study.single();
-    study.coop();
-    study.reduced();
-    study.estimates();
-    study.timing();
-    study.trajectory();
-    study.joint();
-    study.tracking();
+  study.use(ledger);
+  run_campaign(study, campaign);
+  if (!ledger.errors().empty()) {
+    for (const std::string& e : ledger.errors()) std::fprintf(stderr, "boundloc-sim: merge: %s\n", e.c_str());
+    return 2;
+  }
+  if (ledger.mode() == RunLedger::Mode::Shard) {
+    const std::string file = (std::filesystem::path(out_dir) /
+                              (cmd + ".part-" + std::to_string(shard.k) + "-of-" + std::to_string(shard.n) + ".txt"))
+                                 .string();
+    const PartialHeader h{cmd, opt.seed, result_options(opt), build_version(), build_id(), shard};
+    if (const std::string e = ledger.write(file, h); !e.empty()) {
+      std::fprintf(stderr, "boundloc-sim: %s\n", e.c_str());
+      return 2;
+    }
+    std::printf("shard %zu/%zu of %s: %zu runs, wrote %s\n", shard.k, shard.n, cmd.c_str(), ledger.records(),
+                file.c_str());
+    return 0;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::string line = "boundloc-sim";
   for (int k = 1; k < argc; ++k) line += std::string(" ") + argv[k];
-  const std::string file = (std::filesystem::path(out_dir) / (cmd == "all" ? "README.md" : cmd + ".md")).string();
+  const std::string file =
+      (std::filesystem::path(out_dir) / (campaign == "all" ? "README.md" : campaign + ".md")).string();
   if (!study.report(line, wall).write(file)) {
     std::fprintf(stderr, "boundloc-sim: cannot write %s\n", file.c_str());
     return 2;

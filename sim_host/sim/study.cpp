@@ -14,7 +14,9 @@
 
 #include "boundloc/report/stats.hpp"
 #include "boundloc/report/svg.hpp"
+#include "boundloc/report/parallel.hpp"
 #include "boundloc/sim/tracking.hpp"
+#include "boundloc/sim/validation.hpp"
 
 namespace boundloc::sim {
 
@@ -46,6 +48,13 @@ constexpr int kNumMethods = 5;
 const char* const kMethods[kNumMethods] = {"Interval (CoB)", "Interval + LM", "LM (from truth)",
                                            "LM (from room centre, compass heading)",
                                            "LM (from room centre, heading 0)"};
+
+/// An outcome no table reads: a run of another shard, or a merge's unreadable record.
+Outcome placeholder() {
+  Outcome o;
+  o.status = SolveStatus::InvalidProblem;
+  return o;
+}
 
 bool solved(const Outcome& o) { return o.status != SolveStatus::InvalidProblem && o.status != SolveStatus::Infeasible; }
 
@@ -202,6 +211,51 @@ Study::Study(CampaignOptions opt, std::string fig_dir, std::FILE* out)
   std::filesystem::create_directories(fig_dir_, ec);
 }
 
+template <class T, class F>
+void Study::runs(const std::string& name, std::vector<T>& out, F compute, bool parallel) {
+  const std::size_t first = ledger_->reserve(out.size());
+  if (ledger_->mode() == RunLedger::Mode::Merge) {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const std::string* rec = ledger_->get(name, i);
+      if (rec == nullptr) continue;
+      RecordReader r(*rec);
+      if (!read_record(r, out[i]) || !r.done()) {
+        ledger_->fail("run " + name + " " + std::to_string(i) + ": " + r.error());
+        out[i] = T{};
+      }
+    }
+    return;
+  }
+  report::parallel_for(
+      out.size(),
+      [&](std::size_t i) {
+        if (ledger_->computes(first + i)) compute(i, out[i]);
+      },
+      parallel ? opt_.threads : 1u, opt_.progress ? name : std::string());
+  if (!shard_only()) return;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!ledger_->computes(first + i)) continue;
+    RecordWriter w;
+    write_record(w, out[i]);
+    ledger_->put(name, i, w.str());
+  }
+}
+
+std::string Study::wall(double v, int digits) const { return opt_.wallclock ? fmt(v, digits) : "-"; }
+
+/// A merged outcome with another robot count than its configuration is refused (never indexed).
+static void check_robots(RunLedger& ledger, const std::string& name, std::vector<Outcome>& out,
+                         const std::vector<std::size_t>& robots) {
+  if (ledger.mode() != RunLedger::Mode::Merge) return;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (out[i].status == SolveStatus::Running ||
+        (out[i].status != SolveStatus::InvalidProblem && out[i].robots.size() != robots[i])) {
+      ledger.fail("run " + name + " " + std::to_string(i) + ": field 'robots' is " +
+                  std::to_string(out[i].robots.size()) + ", the configuration has " + std::to_string(robots[i]));
+      out[i] = placeholder();
+    }
+}
+
 std::string Study::fig(const std::string& file) const { return (std::filesystem::path(fig_dir_) / file).string(); }
 
 const std::vector<Outcome>* Study::outcomes(const std::string& name) const {
@@ -225,9 +279,14 @@ const std::vector<Outcome>& Study::run(const std::string& name, CampaignKind kin
   std::vector<bool> k = keep;
   if (k.empty() && kind != CampaignKind::Single) k.assign(configs.size(), false);
   if (kind == CampaignKind::Single) k.assign(configs.size(), true);
-  auto& res = results_[name] = run_configs(configs, o, name, estimates, k);
+  auto& res = results_[name];
+  res.assign(configs.size(), placeholder());
+  runs(name, res, [&](std::size_t i, Outcome& r) { r = run_config(configs[i], i < k.size() && k[i], estimates); });
+  std::vector<std::size_t> robots;
+  for (const Config& c : configs) robots.push_back(c.scenario.robots.size());
+  check_robots(*ledger_, name, res, robots);
   configs_by_[name] = configs;
-  check(name, res);
+  if (!shard_only()) check(name, res);
   if (configs_out) *configs_out = configs;
   return res;
 }
@@ -257,6 +316,7 @@ void Study::section(const std::string& title) {
 
 void Study::single() {
   const auto& out = run("single", CampaignKind::Single, opt_.epsilon_m, false, {});
+  if (shard_only()) return;
   section("Campaign 1: single robot, three landmarks (table I, left)");
   Markdown t;
   t.table({"width", "min", "mean", "95 %", "max"}, width_rows(widths(out, 0), kT1Single, true));
@@ -286,6 +346,7 @@ void Study::coop() {
   for (std::size_t i = 0; i < configs.size(); ++i) keep[i] = configs[i].pos[0] == r1;
   std::vector<Config> cf;
   const auto& out = run("coop", CampaignKind::Coop, opt_.epsilon_m, true, keep, &cf);
+  if (shard_only()) return;
   section("Campaign 2: two robots, full visibility (table I, right)");
   Markdown t;
   t.table({"width", "min", "mean", "95 %", "max"}, width_rows(widths(out, -1), kT1Coop, true));
@@ -350,6 +411,7 @@ void Study::reduced() {
     keep[i] = std::find(r1s.begin(), r1s.end(), configs[i].pos[0]) != r1s.end();
   std::vector<Config> cf;
   const auto& out = run("reduced", CampaignKind::Reduced, opt_.epsilon_m, true, keep, &cf);
+  if (shard_only()) return;
   section("Campaign 3: two robots, robot 2 sees one landmark (table II)");
   Markdown t;
   t.table({"width of R2", "min", "mean", "95 %", "max"}, width_rows(widths(out, 1), kT2, true));
@@ -408,6 +470,7 @@ void Study::reduced() {
 void Study::estimates() {
   if (!outcomes("coop")) coop();
   if (!outcomes("reduced")) reduced();
+  if (shard_only()) return;
   const auto& co = *outcomes("coop");
   const auto& re = *outcomes("reduced");
   section("Campaign 4: point estimates (tables III and IV)");
@@ -480,6 +543,7 @@ void Study::timing() {
   if (!outcomes("coop")) coop();
   const auto& c30 = *outcomes("coop");
   const auto& c60 = run("coop60", CampaignKind::Coop, 0.06, false, {});
+  if (shard_only()) return;
   section("Campaign 5: timing at epsilon 30 mm and 60 mm");
   std::vector<std::vector<std::string>> rows;
   const double paper_ms[2] = {200, 32};
@@ -493,24 +557,35 @@ void Study::timing() {
     }
     const auto wd = widths(*both[e], -1);
     const Summary s = summarize(ms), b = summarize(boxes), wx = summarize(wd[0]);
-    rows.push_back({e == 0 ? "30 mm" : "60 mm", fmt(s.mean, 2) + " (" + fmt(paper_ms[e], 0) + ")", fmt(s.p95, 2),
-                    fmt(s.max, 2), fmt(b.mean, 0), fmt(b.max, 0), fmt(wx.mean, 1)});
+    rows.push_back({e == 0 ? "30 mm" : "60 mm", wall(s.mean, 2) + " (" + fmt(paper_ms[e], 0) + ")", wall(s.p95, 2),
+                    wall(s.max, 2), fmt(b.mean, 0), fmt(b.max, 0), fmt(wx.mean, 1)});
   }
   Markdown t;
   t.table({"epsilon", "mean ms (paper)", "95 % ms", "max ms", "mean boxes", "max boxes", "mean x width (cm)"}, rows);
   body_.paragraph(
       "Solver time per two-robot configuration (full visibility, " + std::to_string(c30.size()) +
       " configurations), measured by the solver's clock (wall time) around solve() while the campaign ran on " +
-      std::to_string(opt_.threads) +
+      (opt_.wallclock ? std::to_string(opt_.threads) : std::string("-")) +
       " threads (0 = all cores); the paper's times are single-threaded on a 2014 2.8 GHz Core i7.");
   body_.paragraph(t.str().substr(1));
   std::fprintf(out_, "%s", t.str().c_str());
 }
 
 void Study::trajectory() {
-  const std::vector<TrajectoryEpoch> ep = run_trajectory(opt_);
-  std::vector<Outcome> as_outcomes;
-  for (const auto& e : ep) as_outcomes.push_back(e.interval);
+  std::vector<Problem> problems;
+  std::vector<TrajectoryEpoch> ep;
+  trajectory_problems(opt_, problems, ep);
+  std::vector<Outcome> as_outcomes(ep.size(), placeholder());
+  runs("trajectory", as_outcomes, [&](std::size_t e, Outcome& o) {
+    o = solve_and_evaluate(problems[e], {ep[e].truth[0], ep[e].truth[1]}, false, true);
+  });
+  check_robots(*ledger_, "trajectory", as_outcomes, std::vector<std::size_t>(ep.size(), 2));
+  if (shard_only()) return;
+  for (std::size_t e = 0; e < ep.size(); ++e) {
+    ep[e].interval = as_outcomes[e];
+    ep[e].bound_violations = as_outcomes[e].bound_violations;
+  }
+  trajectory_ekf(problems, ep);
   check("trajectory", as_outcomes);
   section("Campaign 6: trajectory, biased and correlated tracking errors, EKF (table V)");
   std::array<std::vector<double>, 2> cob, ilm, ekf, ekf_fail, ekf_ok;
@@ -652,6 +727,7 @@ void Study::joint() {
   if (!outcomes("reduced")) reduced();
   const auto& cj = run("coop_joint", CampaignKind::Coop, opt_.epsilon_m, false, {}, nullptr, SearchMode::Joint);
   const auto& rj = run("reduced_joint", CampaignKind::Reduced, opt_.epsilon_m, false, {}, nullptr, SearchMode::Joint);
+  if (shard_only()) return;
   section("Joint search: campaigns 2 and 3 with the paper's joint SIVIA");
   const char* names[3] = {"x (cm)", "y (cm)", "yaw (deg)"};
   auto rows = [&](const std::vector<Outcome>& dec, const std::vector<Outcome>& jnt, int robot, const Paper3* paper) {
@@ -664,10 +740,10 @@ void Study::joint() {
     }
     return r;
   };
-  auto ms = [](const std::vector<Outcome>& v) {
+  auto mean_ms = [&](const std::vector<Outcome>& v) {
     std::vector<double> t;
     for (const Outcome& o : v) t.push_back(static_cast<double>(o.solve_us) / 1000.0);
-    return summarize(t).mean;
+    return wall(summarize(t).mean, 2);
   };
   const std::vector<std::string> hdr{"width",      "min dec.",   "min joint", "min paper", "mean dec.",
                                      "mean joint", "mean paper", "max dec.",  "max joint", "max paper"};
@@ -678,8 +754,8 @@ void Study::joint() {
       "The same configurations and measurements solved by the decoupled search (default, above) and by "
       "the joint SIVIA over both robots' boxes (SearchMode::Joint, the paper's algorithm), beside the "
       "paper. Mean solve time: full visibility " +
-      fmt(ms(*outcomes("coop")), 2) + " ms decoupled, " + fmt(ms(cj), 2) + " ms joint; reduced visibility " +
-      fmt(ms(*outcomes("reduced")), 2) + " ms decoupled, " + fmt(ms(rj), 2) + " ms joint.");
+      mean_ms(*outcomes("coop")) + " ms decoupled, " + mean_ms(cj) + " ms joint; reduced visibility " +
+      mean_ms(*outcomes("reduced")) + " ms decoupled, " + mean_ms(rj) + " ms joint.");
   body_.paragraph("Table I right (both robots, full visibility):");
   body_.paragraph(a.str().substr(1));
   body_.paragraph("Table II (R2, reduced visibility):");
@@ -691,7 +767,7 @@ Markdown Study::report(const std::string& command, double wall_s) const {
   Markdown m;
   m.heading(1, "boundloc simulation study (paper section V)");
   m.paragraph("Written by `boundloc-sim`; every number below is ours, the paper's value in parentheses. Command: `" +
-              command + "`, wall time " + fmt(wall_s, 1) + " s, " + std::to_string(configs_) +
+              command + "`, wall time " + wall(wall_s, 1) + " s, " + std::to_string(configs_) +
               " configurations, seed " + std::to_string(opt_.seed) + ".");
   m.heading(2, "Geometry and sensors");
   const Room room = paper_room();
@@ -760,13 +836,18 @@ Markdown Study::report(const std::string& command, double wall_s) const {
 }
 
 void Study::tracking() {
+  std::vector<std::vector<TrackingEpoch>> flights(2);
+  runs(
+      "tracking", flights, [&](std::size_t i, std::vector<TrackingEpoch>& f) { f = run_tracking(opt_, i == 1); },
+      false);  // one flight at a time, as the solve times have always been measured
+  if (shard_only()) return;
   section("Campaign 7: set-membership tracking of campaign 6 (issue 13)");
   const std::vector<MotionBounds> motion = trajectory_motion(opt_);
   const std::array<double, 3> rates = trajectory_truth_rates(opt_);
   std::vector<std::vector<std::string>> rows;
   std::size_t bad = 0, epochs_run = 0;
   for (const bool dropouts : {false, true}) {
-    const std::vector<TrackingEpoch> ep = run_tracking(opt_, dropouts);
+    const std::vector<TrackingEpoch>& ep = flights[dropouts ? 1 : 0];
     epochs_run += ep.size();
     std::size_t lost = 0;
     for (const auto& e : ep) lost += e.camera_lost[0] + e.camera_lost[1];
@@ -813,7 +894,8 @@ void Study::tracking() {
       const double ne = static_cast<double>(ep.size());
       rows.push_back({dropouts ? "dropouts" : "table V", tracked ? "tracked" : "alone", std::to_string(ep.size()),
                       fmt(boxes / std::max<double>(1.0, static_cast<double>(wx.size())), 1), fmt(processed / ne, 0),
-                      fmt(ms / ne, 2) + " / " + fmt(ms_max, 1), fmt(mean(wx), 1), fmt(mean(wy), 1), fmt(mean(wyaw), 1),
+                      wall(ms / ne, 2) + " / " + wall(ms_max, 1), fmt(mean(wx), 1), fmt(mean(wy), 1),
+                      fmt(mean(wyaw), 1),
                       fmt(100.0 * static_cast<double>(available) / static_cast<double>(n), 1) +
                           (dropouts ? " (" + std::to_string(available_lost) + " of " + std::to_string(lost) + ")" : ""),
                       std::to_string(empty), std::to_string(out_premise), std::to_string(out_all),
@@ -843,6 +925,90 @@ void Study::tracking() {
       "guarantee: every bound of the epoch holds (alone), and of every epoch since the tracker's last reset "
       "(tracked); campaign 6 has epochs with tracking failures beyond the bound, so `truth outside, all` may "
       "count epochs after them. Widths and boxes are over the robot-epochs with a domain.");
+  body_.paragraph(t.str().substr(1));
+  std::fprintf(out_, "%s", t.str().c_str());
+}
+
+void Study::validation() {
+  std::vector<FlightStats> flights(opt_.flights);
+  runs("validation", flights, [&](std::size_t i, FlightStats& f) { f = run_validation_flight(opt_, i); });
+  if (shard_only()) return;
+  section("Validation campaign: q-relaxed solving and tracking under fault models (issue 16)");
+  const char* way_names[kWays] = {"alone, q = 0", "alone, q = 1", "tracked, q = 0"};
+  const std::uint64_t q_of[kWays] = {0, 1, 0};
+  std::vector<std::vector<std::string>> rows;
+  std::size_t bad = 0, epochs = 0;
+  double wall_ms = 0;
+  auto pct = [](std::uint64_t a, std::uint64_t b) {
+    return b == 0 ? std::string("-") : fmt(100.0 * static_cast<double>(a) / static_cast<double>(b), 2);
+  };
+  for (std::size_t m = 0; m < kFaultModels; ++m)
+    for (std::size_t w = 0; w < kWays; ++w) {
+      WayStats t;
+      std::uint64_t n_flights = 0, n_epochs = 0, n_outliers = 0;
+      for (const FlightStats& f : flights) {
+        if (static_cast<std::size_t>(f.model) != m) continue;
+        ++n_flights;
+        n_epochs += f.epochs;
+        n_outliers += f.outliers;
+        const WayStats& s = f.ways[w];
+        for (std::size_t c = 0; c < 3; ++c) {
+          t.robot_epochs[c] += s.robot_epochs[c];
+          t.empty[c] += s.empty[c];
+          t.missed[c] += s.missed[c];
+        }
+        t.available += s.available;
+        t.with_domain += s.with_domain;
+        t.sum_wx += s.sum_wx;
+        t.sum_wy += s.sum_wy;
+        t.sum_wyaw += s.sum_wyaw;
+        t.guarantee_violations += s.guarantee_violations;
+        if (w == 0) {
+          epochs += f.epochs;
+          wall_ms += f.ms;
+        }
+      }
+      bad += t.guarantee_violations;
+      std::uint64_t beyond = 0, beyond_missed = 0, beyond_empty = 0, all = 0;
+      for (std::size_t c = 0; c < 3; ++c) {
+        all += t.robot_epochs[c];
+        if (c <= q_of[w]) continue;
+        beyond += t.robot_epochs[c];
+        beyond_missed += t.missed[c];
+        beyond_empty += t.empty[c];
+      }
+      const double nd = std::max<double>(1.0, static_cast<double>(t.with_domain));
+      rows.push_back({to_string(static_cast<FaultModel>(m)), way_names[w], std::to_string(n_flights),
+                      std::to_string(n_epochs), std::to_string(n_outliers), std::to_string(beyond),
+                      pct(beyond_missed, beyond), pct(beyond_empty, beyond), pct(t.available, all),
+                      fmt(100 * t.sum_wx / nd, 1), fmt(100 * t.sum_wy / nd, 1), fmt(kRad2Deg * t.sum_wyaw / nd, 1),
+                      std::to_string(t.guarantee_violations)});
+    }
+  violations_ += bad;
+  configs_ += epochs;
+  char line[256];
+  std::snprintf(line, sizeof line, "validation: %zu flights, %zu epochs, truth outside a guaranteed domain: %zu",
+                flights.size(), epochs, bad);
+  checks_.push_back(line);
+  std::fprintf(out_, "%s\n", line);
+  Markdown t;
+  t.table(
+      {"fault model", "solved", "flights", "epochs", "outliers injected", "robot-epochs beyond q", "missed beyond q %",
+       "empty beyond q %", "available %", "width x cm", "width y cm", "width yaw deg", "truth outside, premise holds"},
+      rows);
+  body_.paragraph(
+      "Flights of campaign 6 (" + std::to_string(opt_.trajectory_epochs) +
+      " epochs at 10 Hz each, without its scheduled tracking failures), each with its own seed (the campaign "
+      "seed and the flight's index) and fault model (flight f has model f mod 4): nominal (every bound holds), "
+      "camera dropouts (1-3 s windows, 2-5 s apart, ranges kept), gross outliers (in 8 % of the epochs one "
+      "measurement, in 3 % two: an image coordinate 1.5-12 px or a base range 0.15-0.6 m beyond its bound), and "
+      "both. Every epoch solved alone (q = 0), alone q-relaxed (solver.max_outliers = 1) and with the tracker "
+      "(q = 0). Beyond q: robot-epochs whose epoch has more than q violated bounds, where the guarantee does not "
+      "apply; missed: the domain exists but does not contain the truth; empty: the solver proved a violation. "
+      "Available: a domain of at most 1 m in x and y, over all robot-epochs; widths over the robot-epochs with a "
+      "domain. The last column must be 0: a domain without the truth although at most q bounds (tracked: none "
+      "since the tracker's last reset) were violated. Solve time " +
+      wall(wall_ms / std::max<double>(1.0, static_cast<double>(epochs)), 2) + " ms per epoch (three solves).");
   body_.paragraph(t.str().substr(1));
   std::fprintf(out_, "%s", t.str().c_str());
 }

@@ -39,8 +39,9 @@ std::vector<MotionBounds> trajectory_motion(const CampaignOptions& opt) {
 }
 
 void trajectory_sequence(const CampaignOptions& opt, bool dropouts, std::vector<Problem>& problems,
-                         std::vector<TrajectoryEpoch>& epochs, std::vector<std::array<bool, 2>>& lost) {
-  trajectory_problems(opt, problems, epochs);
+                         std::vector<TrajectoryEpoch>& epochs, std::vector<std::array<bool, 2>>& lost,
+                         bool scheduled_failures) {
+  trajectory_problems(opt, problems, epochs, scheduled_failures);
   lost.assign(problems.size(), {false, false});
   if (!dropouts) return;
   Rng rng(job_seed(opt.seed, 78'000'000ULL));  // its own draws: the base errors are unchanged
@@ -58,9 +59,7 @@ void trajectory_sequence(const CampaignOptions& opt, bool dropouts, std::vector<
   }
 }
 
-namespace {
-
-TrackedRobot evaluate(const Result& r, std::size_t k, const Pose& truth) {
+TrackedRobot evaluate_robot(const Result& r, std::size_t k, const Pose& truth) {
   TrackedRobot o;
   const RobotResult& rr = r.robots[k];
   o.nonempty = r.status != SolveStatus::Infeasible && r.status != SolveStatus::InvalidProblem && rr.n_boxes > 0;
@@ -73,13 +72,17 @@ TrackedRobot evaluate(const Result& r, std::size_t k, const Pose& truth) {
   return o;
 }
 
-}  // namespace
-
 std::vector<TrackingEpoch> run_tracking(const CampaignOptions& opt, bool dropouts) {
   std::vector<Problem> problems;
   std::vector<TrajectoryEpoch> ep;
   std::vector<std::array<bool, 2>> lost;
   trajectory_sequence(opt, dropouts, problems, ep, lost);
+  return track_flight(opt, problems, ep, lost);
+}
+
+std::vector<TrackingEpoch> track_flight(const CampaignOptions& opt, std::vector<Problem>& problems,
+                                        const std::vector<TrajectoryEpoch>& ep,
+                                        const std::vector<std::array<bool, 2>>& lost) {
   const std::vector<MotionBounds> motion = trajectory_motion(opt);
   auto ws = std::make_unique<SolverWorkspace<2>>();
   auto res = std::make_unique<Result>();
@@ -102,13 +105,13 @@ std::vector<TrackingEpoch> run_tracking(const CampaignOptions& opt, bool dropout
     (void)solver.solve(p, ws->view(), &clock, *res);
     o.alone_ms = static_cast<double>(clock.now_us() - t0) / 1000.0;
     o.alone_boxes = res->stats.boxes_processed;
-    for (std::size_t k = 0; k < 2; ++k) o.alone[k] = evaluate(*res, k, ep[e].truth[k]);
+    for (std::size_t k = 0; k < 2; ++k) o.alone[k] = evaluate_robot(*res, k, ep[e].truth[k]);
     const auto t_us = static_cast<std::uint64_t>(std::llround(ep[e].t_s * 1e6));
     t0 = clock.now_us();
     o.path = tracker->solve(t_us, p, motion, ws->view(), &clock, *res);
     o.tracked_ms = static_cast<double>(clock.now_us() - t0) / 1000.0;
     o.tracked_boxes = res->stats.boxes_processed;
-    for (std::size_t k = 0; k < 2; ++k) o.tracked[k] = evaluate(*res, k, ep[e].truth[k]);
+    for (std::size_t k = 0; k < 2; ++k) o.tracked[k] = evaluate_robot(*res, k, ep[e].truth[k]);
     // After a violation or an infeasible epoch the next one starts from its own measurements.
     fresh = o.path == TrackPath::Violation || o.path == TrackPath::Infeasible;
   }

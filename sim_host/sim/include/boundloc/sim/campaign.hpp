@@ -24,6 +24,8 @@ struct CampaignOptions {
   double epsilon_yaw_rad = 0.03;
   std::size_t trajectory_epochs = 301;      ///< epochs of the trajectory campaign (10 Hz)
   SearchMode mode = SearchMode::Decoupled;  ///< solver search; Joint is the paper's joint SIVIA
+  std::size_t flights = 8;                  ///< flights of the validation campaign
+  bool wallclock = true;                    ///< false: the report writes "-" for every wall-clock time
 };
 
 /// The configurations of a campaign.
@@ -77,6 +79,9 @@ struct Outcome {
 [[nodiscard]] Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& truths, bool keep_boxes,
                                          bool estimates);
 
+/// Builds and solves one configuration (InvalidProblem when a landmark is not visible).
+[[nodiscard]] Outcome run_config(const Config& config, bool keep_boxes, bool estimates);
+
 /// Runs every configuration (parallel, results in configuration order).
 /// keep_boxes(i) says which configurations keep their subpavings.
 [[nodiscard]] std::vector<Outcome> run_configs(const std::vector<Config>& configs, const CampaignOptions& opt,
@@ -102,9 +107,13 @@ struct TrajectoryEpoch {
 /// True pose of robot k (0 or 1) at time t_s of the trajectory campaign.
 [[nodiscard]] Pose trajectory_truth(const CampaignOptions& opt, int k, double t_s);
 
-/// The trajectory campaign's problems and truths (epochs without solver outcomes).
+/// The trajectory campaign's problems and truths (epochs without solver outcomes); without
+/// scheduled_failures no measurement leaves its bound (the same draws otherwise).
 void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& problems,
-                         std::vector<TrajectoryEpoch>& epochs);
+                         std::vector<TrajectoryEpoch>& epochs, bool scheduled_failures = true);
+
+/// Runs the EKF of the trajectory campaign over the epochs (sets each epoch's ekf).
+void trajectory_ekf(const std::vector<Problem>& problems, std::vector<TrajectoryEpoch>& epochs);
 
 /// Two robots flying along x in front of the landmarks; image errors biased and
 /// correlated in time, a few epochs where tracking fails beyond its bound.

@@ -11,6 +11,7 @@
 
 #include "boundloc/sim/campaign.hpp"
 #include "boundloc/sim/markdown.hpp"
+#include "boundloc/sim/shard.hpp"
 
 namespace boundloc::sim {
 
@@ -28,6 +29,12 @@ class Study {
   void trajectory();  ///< campaign 6: table V, figure 8, empty epochs
   void joint();       ///< campaigns 2 and 3 again with the paper's joint SIVIA (comparison)
   void tracking();    ///< campaign 6 tracked (tracker.hpp) against every epoch alone, with camera dropouts
+  void validation();  ///< the validation campaign (validation.hpp): opt.flights flights under fault models
+
+  /// Shards or merges the runs through `ledger` (which outlives the Study); by default every
+  /// run is computed here. A shard computes its runs and writes no report (write the
+  /// ledger); a merge computes none and reads them from the ledger.
+  void use(RunLedger& ledger) noexcept { ledger_ = &ledger; }
 
   /// Guarantee violations over every configuration run so far (must be 0).
   [[nodiscard]] std::size_t violations() const noexcept { return violations_; }
@@ -44,6 +51,13 @@ class Study {
   const std::vector<Outcome>& run(const std::string& name, CampaignKind kind, double eps_m, bool estimates,
                                   const std::vector<bool>& keep, std::vector<Config>* configs_out = nullptr,
                                   SearchMode mode = SearchMode::Decoupled);
+  /// Fills out[i] for every run: computes this process's share (compute(i, out[i]), in
+  /// parallel unless told), or reads it back from the merge's ledger.
+  template <class T, class F>
+  void runs(const std::string& name, std::vector<T>& out, F compute, bool parallel = true);
+  [[nodiscard]] bool shard_only() const noexcept { return ledger_->mode() == RunLedger::Mode::Shard; }
+  /// A wall-clock value as text, "-" without opt.wallclock.
+  [[nodiscard]] std::string wall(double v, int digits) const;
   void check(const std::string& name, const std::vector<Outcome>& out);
   void section(const std::string& title);
   std::string fig(const std::string& file) const;
@@ -57,6 +71,8 @@ class Study {
   std::size_t violations_ = 0;
   std::size_t configs_ = 0;
   std::vector<std::string> checks_;  // one line per campaign: configurations, violations
+  RunLedger own_ledger_;
+  RunLedger* ledger_ = &own_ledger_;
 };
 
 }  // namespace boundloc::sim

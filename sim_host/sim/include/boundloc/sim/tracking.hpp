@@ -19,8 +19,10 @@ namespace boundloc::sim {
 
 /// The trajectory campaign's problems and truths; with dropouts, each robot's camera sees
 /// nothing during windows of 1-3 s (2-5 s apart), its ranges kept. lost[e][k] says when.
+/// Without scheduled_failures, campaign 6's tracking failures are left out (trajectory_problems()).
 void trajectory_sequence(const CampaignOptions& opt, bool dropouts, std::vector<Problem>& problems,
-                         std::vector<TrajectoryEpoch>& epochs, std::vector<std::array<bool, 2>>& lost);
+                         std::vector<TrajectoryEpoch>& epochs, std::vector<std::array<bool, 2>>& lost,
+                         bool scheduled_failures = true);
 
 /// One robot of one epoch, as solved one way.
 struct TrackedRobot {
@@ -29,6 +31,9 @@ struct TrackedRobot {
   std::size_t n_boxes = 0;
   double wx = 0, wy = 0, wyaw = 0;  ///< hull widths, m, m, rad
 };
+
+/// Robot k of a solver result against its truth.
+[[nodiscard]] TrackedRobot evaluate_robot(const Result& r, std::size_t k, const Pose& truth);
 
 /// One epoch, alone and tracked.
 struct TrackingEpoch {
@@ -45,6 +50,11 @@ struct TrackingEpoch {
 
 /// Runs the trajectory (with or without dropouts) both ways. Sequential (one tracker).
 [[nodiscard]] std::vector<TrackingEpoch> run_tracking(const CampaignOptions& opt, bool dropouts);
+
+/// Solves a flight's epochs (trajectory_sequence()) both ways, alone and with one tracker.
+[[nodiscard]] std::vector<TrackingEpoch> track_flight(const CampaignOptions& opt, std::vector<Problem>& problems,
+                                                      const std::vector<TrajectoryEpoch>& epochs,
+                                                      const std::vector<std::array<bool, 2>>& lost);
 
 /// Largest speed norm, vertical speed and yaw rate of the campaign's truth (finite
 /// differences at 1 ms), for the check against trajectory_motion().
