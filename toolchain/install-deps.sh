@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Installs the Debian packages boundloc needs on a fresh machine. Idempotent.
-# Usage: bash toolchain/install-deps.sh [--main | --full] [--no-cross]
+# Usage: bash toolchain/install-deps.sh [--main | --full | --slurm] [--no-cross]
 #   --main       what the main job (sim_host/run_main.sh) builds and runs: the host tools'
 #                packages only (host_pkgs); no test suite, no cross toolchain, no arm64.
 #   --full       the default, for tests/run_all.sh: host_pkgs, the test suite's packages
 #                (test_pkgs), the AArch64 cross toolchain and the arm64 multiarch libraries.
 #   --no-cross   --full without the cross toolchain and arm64.
+#   --slurm      only the one-node Slurm cluster of tests/ci.d/55-slurm.sh (slurm_pkgs).
 set -euo pipefail
 profile=full
 cross=1
@@ -14,8 +15,9 @@ for a in "$@"; do
   case "$a" in
     --main) profile=main; cross=0 ;;
     --full) profile=full ;;
+    --slurm) profile=slurm; cross=0 ;;
     --no-cross) cross=0 ;;
-    *) echo "usage: bash toolchain/install-deps.sh [--main | --full] [--no-cross]" >&2; exit 2 ;;
+    *) echo "usage: bash toolchain/install-deps.sh [--main | --full | --slurm] [--no-cross]" >&2; exit 2 ;;
   esac
 done
 SUDO=""
@@ -45,6 +47,8 @@ test_pkgs=(
   python3                             # CI stages: fuzz seed corpus, pty feeder, tree rules
   clang-format-14                     # the layout check (toolchain/format.sh --check)
 )
+# A one-node Slurm cluster for the campaign stage (--full and --slurm).
+slurm_pkgs=(slurmctld slurmd slurm-client munge)
 cross_pkgs=(g++-aarch64-linux-gnu)
 # The ARM64 node links Debian's arm64 OpenCV core/imgproc and AprilTag runtime
 # (multiarch). Only these co-install with the host's OpenCV: imgcodecs:arm64
@@ -53,7 +57,8 @@ cross_pkgs=(g++-aarch64-linux-gnu)
 cross_arch_pkgs=(libopencv-core-dev:arm64 libopencv-imgproc-dev:arm64 libapriltag3:arm64)
 
 wanted=("${host_pkgs[@]}")
-[ $profile = full ] && wanted+=("${test_pkgs[@]}")
+[ $profile = full ] && wanted+=("${test_pkgs[@]}" "${slurm_pkgs[@]}")
+[ $profile = slurm ] && wanted=("${slurm_pkgs[@]}")
 [ $profile = full ] && [ $cross = 1 ] && wanted+=("${cross_pkgs[@]}" "${cross_arch_pkgs[@]}")
 missing=()
 for p in "${wanted[@]}"; do

@@ -151,9 +151,10 @@ bool RecordReader::done() {
 
 std::string result_options(const CampaignOptions& opt) {
   char b[256];
-  std::snprintf(b, sizeof b, "positions=%zu epochs=%zu flights=%zu mode=%s epsilon_m=%a epsilon_yaw_rad=%a",
-                opt.n_positions, opt.trajectory_epochs, opt.flights,
-                opt.mode == SearchMode::Joint ? "joint" : "decoupled", opt.epsilon_m, opt.epsilon_yaw_rad);
+  std::snprintf(
+      b, sizeof b, "positions=%zu epochs=%zu flights=%zu mode=%s epsilon_m=%a epsilon_yaw_rad=%a wallclock=%d",
+      opt.n_positions, opt.trajectory_epochs, opt.flights, opt.mode == SearchMode::Joint ? "joint" : "decoupled",
+      opt.epsilon_m, opt.epsilon_yaw_rad, opt.wallclock ? 1 : 0);
   return b;
 }
 
@@ -173,17 +174,17 @@ std::string parse_result_options(const std::string& text, CampaignOptions& opt) 
     else if (key == "flights") ok = r.count("flights", o.flights, 100000000);
     else if (key == "epsilon_m") ok = r.d("epsilon_m", o.epsilon_m);
     else if (key == "epsilon_yaw_rad") ok = r.d("epsilon_yaw_rad", o.epsilon_yaw_rad);
+    else if (key == "wallclock") ok = r.b("wallclock", o.wallclock);
     else if (key == "mode") {
       if (val != "joint" && val != "decoupled") return "mode '" + val + "' is not joint or decoupled";
       o.mode = val == "joint" ? SearchMode::Joint : SearchMode::Decoupled;
       seen.insert(key);
       continue;
-    } else
-      return "unknown option '" + key + "'";
+    } else return "unknown option '" + key + "'";
     if (!ok || !r.done()) return r.error();
     seen.insert(key);
   }
-  for (const char* k : {"positions", "epochs", "flights", "mode", "epsilon_m", "epsilon_yaw_rad"})
+  for (const char* k : {"positions", "epochs", "flights", "mode", "epsilon_m", "epsilon_yaw_rad", "wallclock"})
     if (seen.count(k) == 0) return std::string("'") + k + "' missing";
   opt = o;
   return {};
@@ -198,7 +199,8 @@ std::string build_id() {
   if (!f) return "unknown";
   std::uint64_t h = 1469598103934665603ULL;
   char buf[1 << 16];
-  while (f.read(buf, sizeof buf) || f.gcount() > 0) h = fnv1a(std::string_view(buf, static_cast<std::size_t>(f.gcount())), h);
+  while (f.read(buf, sizeof buf) || f.gcount() > 0)
+    h = fnv1a(std::string_view(buf, static_cast<std::size_t>(f.gcount())), h);
   return hex16(h);
 }
 
@@ -218,9 +220,9 @@ void RunLedger::fail(std::string why) {
 }
 
 std::string RunLedger::write(const std::string& path, const PartialHeader& h) const {
-  std::string s = std::string(kMagic) + "\ncampaign " + h.campaign + "\nseed " + std::to_string(h.seed) +
-                  "\noptions " + h.options + "\nversion " + h.version + "\nbuild " + h.build + "\nshard " +
-                  std::to_string(h.shard.k) + "/" + std::to_string(h.shard.n) + "\n";
+  std::string s = std::string(kMagic) + "\ncampaign " + h.campaign + "\nseed " + std::to_string(h.seed) + "\noptions " +
+                  h.options + "\nversion " + h.version + "\nbuild " + h.build + "\nshard " + std::to_string(h.shard.k) +
+                  "/" + std::to_string(h.shard.n) + "\n";
   for (const auto& [key, rec] : records_) s += "run " + key.first + " " + std::to_string(key.second) + " " + rec + "\n";
   s += "end " + std::to_string(records_.size()) + " " + hex16(fnv1a(s)) + "\n";
   const std::string tmp = path + ".tmp";
@@ -335,8 +337,7 @@ std::string RunLedger::read(const std::vector<std::string>& paths, RunLedger& ou
       if (ph.options != h.options) return differ("options", h.options, ph.options);
       if (ph.version != h.version) return differ("version", h.version, ph.version);
       if (ph.build != h.build) return differ("build", h.build, ph.build);
-      if (ph.shard.n != h.shard.n)
-        return differ("shard count", std::to_string(h.shard.n), std::to_string(ph.shard.n));
+      if (ph.shard.n != h.shard.n) return differ("shard count", std::to_string(h.shard.n), std::to_string(ph.shard.n));
     }
     if (const auto it = by_shard.find(ph.shard.k); it != by_shard.end())
       return path + ": shard " + std::to_string(ph.shard.k) + "/" + std::to_string(ph.shard.n) + " already read from " +
@@ -400,8 +401,8 @@ bool read_record(RecordReader& r, Outcome& o) {
   std::uint64_t status = 0;
   std::int64_t bv = 0;
   std::size_t n_robots = 0;
-  if (!r.u("status", status, static_cast<std::uint64_t>(SolveStatus::InvalidProblem)) ||
-      !r.u("solve_us", o.solve_us) || !r.u("boxes_processed", o.boxes_processed) || !r.i("bound_violations", bv) ||
+  if (!r.u("status", status, static_cast<std::uint64_t>(SolveStatus::InvalidProblem)) || !r.u("solve_us", o.solve_us) ||
+      !r.u("boxes_processed", o.boxes_processed) || !r.i("bound_violations", bv) ||
       !r.count("robots", n_robots, kMaxRobots))
     return false;
   o.status = static_cast<SolveStatus>(status);

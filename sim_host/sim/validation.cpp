@@ -41,7 +41,9 @@ std::uint64_t inject_outliers(std::vector<Problem>& problems, std::uint64_t seed
       const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
       const bool image = r.n_image_points > 0 && (rng.uniform() < 0.7 || !r.has_range_to_base);
       const std::size_t o =
-          image ? std::min(r.n_image_points - 1, static_cast<std::size_t>(rng.uniform(0, static_cast<double>(r.n_image_points)))) : 99;
+          image ? std::min(r.n_image_points - 1,
+                           static_cast<std::size_t>(rng.uniform(0, static_cast<double>(r.n_image_points))))
+                : 99;
       if ((!image && !r.has_range_to_base) || !hit.insert({k, o}).second) continue;
       if (image) {
         Interval& c = rng.uniform() < 0.5 ? r.image_points[o].u_px : r.image_points[o].v_px;
@@ -92,8 +94,8 @@ FlightStats run_validation_flight(const CampaignOptions& opt, std::size_t index)
   if (outliers) fs.outliers = inject_outliers(problems, job_seed(fo.seed, 80'000'000ULL));
   std::vector<std::size_t> cls(problems.size());
   for (std::size_t e = 0; e < problems.size(); ++e)
-    cls[e] = static_cast<std::size_t>(
-        std::min(count_bound_violations(problems[e], {ep[e].truth[0], ep[e].truth[1]}), 2));
+    cls[e] =
+        static_cast<std::size_t>(std::min(count_bound_violations(problems[e], {ep[e].truth[0], ep[e].truth[1]}), 2));
   const std::vector<TrackingEpoch> tr = track_flight(fo, problems, ep, lost);
 
   auto ws = std::make_unique<SolverWorkspace<2>>();

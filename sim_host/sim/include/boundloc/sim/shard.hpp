@@ -76,7 +76,8 @@ struct PartialHeader {
   ShardSpec shard;
 };
 
-/// The options that change a campaign's results, as "key=value ..." (not threads, progress).
+/// The options that change a campaign's results or report, as "key=value ..." (not threads,
+/// progress: they never change a number but the wall-clock ones).
 [[nodiscard]] std::string result_options(const CampaignOptions& opt);
 /// Reads result_options() back into opt; empty on success, else why not.
 [[nodiscard]] std::string parse_result_options(const std::string& text, CampaignOptions& opt);

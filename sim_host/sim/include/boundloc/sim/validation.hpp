@@ -23,10 +23,10 @@ inline constexpr std::size_t kFaultModels = 4;
 /// Classes: robot-epochs whose epoch has 0, 1, or 2 and more measurements beyond their bound.
 struct WayStats {
   std::array<std::uint64_t, 3> robot_epochs{}, empty{}, missed{};  ///< missed: a domain without the truth
-  std::uint64_t available = 0;             ///< robot-epochs with a domain of at most 1 m in x and y
-  std::uint64_t with_domain = 0;           ///< robot-epochs with a domain (the widths' count)
+  std::uint64_t available = 0;                  ///< robot-epochs with a domain of at most 1 m in x and y
+  std::uint64_t with_domain = 0;                ///< robot-epochs with a domain (the widths' count)
   double sum_wx = 0, sum_wy = 0, sum_wyaw = 0;  ///< m, m, rad over the robot-epochs with a domain
-  std::uint64_t guarantee_violations = 0;  ///< empty or missed although the guarantee's premise held
+  std::uint64_t guarantee_violations = 0;       ///< empty or missed although the guarantee's premise held
 };
 
 inline constexpr std::size_t kWays = 3;  ///< alone q = 0, alone q = 1, tracked (q = 0)
