@@ -50,16 +50,16 @@ TEST(SimShardCli, ShardsMergeIntoTheUnshardedReportAndBadPartialsExitTwo) {
   // GIVEN the unsharded tracking campaign and its 3 shards
   ASSERT_EQ(run(exe + " tracking --threads 2" + opts + " --out " + (d / "u").string(), d), 0);
   for (int k = 1; k <= 3; ++k)
-    ASSERT_EQ(run(exe + " tracking --threads 1 --shard " + std::to_string(k) + "/3" + opts + " --out " +
-                      (d / "s").string(),
-                  d),
-              0);
+    ASSERT_EQ(
+        run(exe + " tracking --threads 1 --shard " + std::to_string(k) + "/3" + opts + " --out " + (d / "s").string(),
+            d),
+        0);
   const std::string p = (d / "s" / "tracking.part-").string();
   // WHEN merged; THEN the same report
-  ASSERT_EQ(run(exe + " merge --out " + (d / "m").string() + " " + p + "1-of-3.txt " + p + "2-of-3.txt " + p +
-                    "3-of-3.txt",
-                d),
-            0);
+  ASSERT_EQ(
+      run(exe + " merge --out " + (d / "m").string() + " " + p + "1-of-3.txt " + p + "2-of-3.txt " + p + "3-of-3.txt",
+          d),
+      0);
   EXPECT_EQ(body(slurp(d / "m" / "tracking.md")), body(slurp(d / "u" / "tracking.md")));
   // AND a missing shard, another seed, a damaged file and a bad --shard give exit 2, named
   std::string err;
