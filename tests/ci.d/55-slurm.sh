@@ -9,7 +9,9 @@
 # then cancels one task of a second submission on purpose, checks that the merge names the
 # missing shard, re-runs that task alone (sbatch --array=K) and merges again. The daemons
 # are stopped and the folder removed on every exit. Uses the host-release boundloc-sim.
-# Usage: bash tests/ci.d/55-slurm.sh (as root)
+# Prints the wall time of the single-process run (all cores) and of the array with its merge.
+# Usage: bash tests/ci.d/55-slurm.sh [CAMPAIGN OPTIONS...] (as root; default the CI campaign,
+#   e.g. validation --flights 8 --epochs 101 --no-wallclock to measure a larger one)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -22,6 +24,7 @@ if [ ! -x "$sim" ]; then
 fi
 # The small version of the validation campaign (docs/campaigns.md).
 campaign=(validation --flights 8 --epochs 21 --seed 7 --no-wallclock)
+[ $# -gt 0 ] && campaign=("$@")
 
 T=$(mktemp -d /tmp/boundloc-slurm.XXXXXX)
 chmod 700 "$T"
@@ -118,9 +121,9 @@ same_report() {  # same_report DIR_A DIR_B
 
 elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b - a }'; }
 t0=$(date +%s.%N)
-"$sim" "${campaign[@]}" --threads 4 --no-progress --out "$T/single" >/dev/null
+"$sim" "${campaign[@]}" --threads "$(nproc)" --no-progress --out "$T/single" >/dev/null
 t1=$(date +%s.%N)
-echo "slurm: single process (4 threads): $(elapsed "$t0" "$t1") s"
+echo "slurm: single process ($(nproc) threads): $(elapsed "$t0" "$t1") s"
 
 # 1. The 4-task array and its merge, waited for.
 bash sim_host/slurm/submit_campaign.sh --partition ci --time 10:00 --shards 4 --dir "$T/run1" --sim "$sim" \
@@ -141,16 +144,16 @@ for _ in $(seq 600); do
   sleep 0.2
 done
 [ -z "$(squeue -h -j "$array" -o '%i')" ] || { echo "slurm: the array did not finish" >&2; exit 1; }
-if [ -f "$T/run2/validation.part-3-of-4.txt" ]; then  # it ran before the cancel reached it
+if [ -f "$T/run2/${campaign[0]}.part-3-of-4.txt" ]; then  # it ran before the cancel reached it
   echo "slurm: task 3 had finished before its cancel; its partial file removed instead"
-  rm "$T/run2/validation.part-3-of-4.txt"
+  rm "$T/run2/${campaign[0]}.part-3-of-4.txt"
 fi
 state=$(squeue -h -j "$merge" -o '%T %r' || true)
 echo "slurm: after the cancelled task the merge job is: ${state:-gone}"
 [ ! -d "$T/run2/report" ] || { echo "slurm: the merge ran although a task was cancelled" >&2; exit 1; }
 scancel "$merge" 2>/dev/null || true
 set +e
-"$sim" merge --out "$T/run2/report" "$T"/run2/validation.part-*-of-4.txt 2>"$T/merge2.txt"
+"$sim" merge --out "$T/run2/report" "$T"/run2/"${campaign[0]}".part-*-of-4.txt 2>"$T/merge2.txt"
 rc=$?
 set -e
 cat "$T/merge2.txt"

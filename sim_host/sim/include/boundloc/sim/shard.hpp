@@ -89,7 +89,9 @@ struct PartialHeader {
 /// The runs of a campaign: which ones this process computes (all of them, a shard's share,
 /// or none when merging), the records a shard writes and the records a merge read back.
 /// Runs are numbered over the whole command in the order the Study asks for them; shard k
-/// of n computes the runs whose number is k - 1 modulo n.
+/// of n computes run r when (r + r / n) mod n = k - 1: each round of n runs is rotated by
+/// one, so a cost that repeats with the run number (the validation's fault model, f mod 4)
+/// spreads over the shards.
 class RunLedger {
  public:
   enum class Mode : std::uint8_t { All, Shard, Merge };
@@ -107,7 +109,7 @@ class RunLedger {
   }
   /// True when this process computes run number `run`.
   [[nodiscard]] bool computes(std::size_t run) const noexcept {
-    return mode_ == Mode::All || (mode_ == Mode::Shard && run % shard_.n == shard_.k - 1);
+    return mode_ == Mode::All || (mode_ == Mode::Shard && (run + run / shard_.n) % shard_.n == shard_.k - 1);
   }
   /// Keeps run i of part `name` (a shard, for its file).
   void put(const std::string& name, std::size_t i, std::string record);
