@@ -185,6 +185,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "boundloc-sim: merge: %s\n", e.c_str());
       return 2;
     }
+    if (no_wallclock) opt.wallclock = false;  // the other options are the partials'
   } else if (!shard_text.empty()) {
     ledger = RunLedger(shard);
   }
