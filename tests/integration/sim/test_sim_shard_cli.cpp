@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
+std::string read_text(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
   std::stringstream s;
   s << f.rdbuf();
@@ -28,7 +28,7 @@ std::string slurp(const fs::path& p) {
 int run(const std::string& cmd, const fs::path& dir, std::string* err = nullptr) {
   const fs::path e = dir / "stderr.txt";
   const int st = std::system((cmd + " > /dev/null 2> " + e.string()).c_str());
-  if (err) *err = slurp(e);
+  if (err) *err = read_text(e);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
@@ -60,7 +60,7 @@ TEST(SimShardCli, ShardsMergeIntoTheUnshardedReportAndBadPartialsExitTwo) {
       run(exe + " merge --out " + (d / "m").string() + " " + p + "1-of-3.txt " + p + "2-of-3.txt " + p + "3-of-3.txt",
           d),
       0);
-  EXPECT_EQ(body(slurp(d / "m" / "tracking.md")), body(slurp(d / "u" / "tracking.md")));
+  EXPECT_EQ(body(read_text(d / "m" / "tracking.md")), body(read_text(d / "u" / "tracking.md")));
   // AND a missing shard, another seed, a damaged file and a bad --shard give exit 2, named
   std::string err;
   EXPECT_EQ(run(exe + " merge --out " + (d / "m2").string() + " " + p + "1-of-3.txt " + p + "3-of-3.txt", d, &err), 2);
@@ -71,7 +71,7 @@ TEST(SimShardCli, ShardsMergeIntoTheUnshardedReportAndBadPartialsExitTwo) {
                 d, &err),
             2);
   EXPECT_NE(err.find("another seed"), std::string::npos) << err;
-  std::string text = slurp(p + "2-of-3.txt");
+  std::string text = read_text(p + "2-of-3.txt");
   text[text.size() / 2] = text[text.size() / 2] == '1' ? '2' : '1';
   std::ofstream(d / "damaged.txt", std::ios::binary) << text;
   EXPECT_EQ(run(exe + " merge --out " + (d / "m4").string() + " " + p + "1-of-3.txt " + (d / "damaged.txt").string() +
