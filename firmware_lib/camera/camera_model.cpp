@@ -244,6 +244,15 @@ CameraError CameraModel::check_injective() noexcept {
   return CameraError::Ok;
 }
 
+bool CameraModel::distort_box(const Interval& x, const Interval& y, Interval& u_px,
+                              Interval& v_px) const noexcept {
+  if (!finite_nonempty(x) || !finite_nonempty(y)) return false;
+  const I2 d = distort_enclose(dist, x, y);
+  u_px = Interval(fx) * d.x + Interval(cx);
+  v_px = Interval(fy) * d.y + Interval(cy);
+  return finite_nonempty(u_px) && finite_nonempty(v_px);
+}
+
 bool CameraModel::undistort_box(const Interval& u_px, const Interval& v_px, Interval& und_u_px,
                                 Interval& und_v_px) const noexcept {
   if (!(domain_half_width > 0.0) || !finite_nonempty(u_px) || !finite_nonempty(v_px)) return false;

@@ -233,7 +233,7 @@ std::array<double, 3> tag_point_t(double size_m, std::int32_t k) noexcept {
   }
 }
 
-void tag_landmarks(const TagSurvey& tag, std::array<LandmarkBox, kLandmarksPerTag>& out) noexcept {
+Interval rotation_defect(const TagSurvey& tag) noexcept {
   // R_w_tag is orthonormal only to add()'s tolerance; the surveyed orientation is the
   // rotation Q nearest to it, and |R o - Q o| <= max |s_i - 1| |o| <= |R^T R - I|_F |o|
   // (singular values s_i > 0: |s - 1| <= |s^2 - 1|), enclosed in interval arithmetic.
@@ -245,7 +245,11 @@ void tag_landmarks(const TagSurvey& tag, std::array<LandmarkBox, kLandmarksPerTa
       for (std::size_t k = 0; k < 3; ++k) d += Interval(R[k][i]) * Interval(R[k][j]);
       f2 += sqr(d);
     }
-  const Interval defect = sqrt(f2);
+  return sqrt(f2);
+}
+
+void tag_landmarks(const TagSurvey& tag, std::array<LandmarkBox, kLandmarksPerTag>& out) noexcept {
+  const Interval defect = rotation_defect(tag);
   for (std::int32_t k = 0; k < kLandmarksPerTag; ++k) {
     const std::array<double, 3> o = tag_point_t(tag.size_m, k);
     // A rotation by at most theta moves a point at distance |o| by the chord

@@ -82,6 +82,13 @@ struct CameraModel {
   /// normalised coordinates; false if it does not converge.
   [[nodiscard]] bool undistort_normalized(double u_px, double v_px, double& x, double& y) const noexcept;
 
+  /// Rigorous enclosure of the distorted pixels u = fx xd + cx, v = fy yd + cy of every
+  /// normalised undistorted point of the box x * y: the interval extension of the
+  /// distortion polynomial (it encloses the range over the box, monotone or not) met with
+  /// its mean-value form, in outward-rounded arithmetic. False for an empty or unbounded box.
+  [[nodiscard]] bool distort_box(const Interval& x, const Interval& y, Interval& u_px,
+                                 Interval& v_px) const noexcept;
+
   /// Rigorous enclosure of the undistorted pixel coordinates of every point
   /// of the distorted pixel box u_px x v_px (see file comment). Needs
   /// check_injective() to have succeeded (a pinhole camera: the identity,

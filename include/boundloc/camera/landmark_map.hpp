@@ -115,6 +115,10 @@ class LandmarkMap {
 /// Tag-frame coordinates (metres) of point k (0..3 corner in library order, 4 centre).
 [[nodiscard]] std::array<double, 3> tag_point_t(double size_m, std::int32_t k) noexcept;
 
+/// Upper bound of |R^T R - I|_F for the surveyed R_w_tag: a point at distance r from the
+/// centre is within r times it of its image by the nearest rotation (outward rounded).
+[[nodiscard]] Interval rotation_defect(const TagSurvey& tag) noexcept;
+
 /// World boxes of the tag's four corners and centre (landmark ids tag*5+k).
 /// Each box contains the true point whenever the true centre and orientation
 /// are within the survey bounds; rounding is outward.
