@@ -73,7 +73,8 @@ foreach(t opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio opencv_cali
   endif()
 endforeach()
 
-add_library(boundloc_camera STATIC tag_detector.cpp camera_files.cpp calibration_text.cpp landmark_observer.cpp frame_source.cpp)
+add_library(boundloc_camera STATIC tag_detector.cpp camera_files.cpp calibration_text.cpp landmark_observer.cpp frame_source.cpp
+  roi_detector.cpp)
 add_library(boundloc::camera ALIAS boundloc_camera)
 target_link_libraries(boundloc_camera PUBLIC boundloc::platform opencv_core opencv_imgproc
   PRIVATE ${_apriltag_target} $<BUILD_INTERFACE:boundloc_flags>)

@@ -106,6 +106,10 @@ std::unique_ptr<TagDetector> TagDetector::create(const DetectorConfig& config, s
 
 TagDetector::~TagDetector() = default;
 
+double TagDetector::border_scale() const noexcept {
+  return static_cast<double>(lib_->family->total_width) / lib_->family->width_at_border;
+}
+
 bool TagDetector::detect(const cv::Mat& gray, std::vector<TagDetection>& out, std::string& error) {
   out.clear();
   if (gray.empty()) {

@@ -7,7 +7,7 @@ if(CMAKE_CROSSCOMPILING OR NOT TARGET boundloc_camera OR NOT TARGET boundloc_ren
 endif()
 boundloc_add_gtest(test_camera_integration
   SOURCES test_real_photos.cpp test_rendered.cpp test_bad_inputs.cpp test_calibration_text.cpp test_sources.cpp test_arena.cpp
-          test_data_frames.cpp
+          test_data_frames.cpp test_roi_detector.cpp
   LIBS boundloc_camera boundloc_render boundloc_arena opencv_imgcodecs opencv_videoio opencv_calib3d
        ${BOUNDLOC_APRILTAG_TARGET}
   LABELS host-only TIMEOUT 300)

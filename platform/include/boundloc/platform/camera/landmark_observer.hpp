@@ -14,7 +14,9 @@
 #include "boundloc/camera/camera_model.hpp"
 #include "boundloc/camera/image_point.hpp"
 #include "boundloc/camera/landmark_map.hpp"
+#include "boundloc/platform/camera/roi_detector.hpp"
 #include "boundloc/platform/camera/tag_detector.hpp"
+#include "boundloc/problem.hpp"
 
 namespace boundloc::platform::camera {
 
@@ -47,6 +49,14 @@ class LandmarkObserver {
                std::vector<boundloc::camera::ImagePoint>& points, ObserveStats& stats, std::string& error,
                std::vector<TagDetection>* detections = nullptr);
 
+  /// Detects through `roi` (built on this observer's detector; null: the whole frame
+  /// always) in the regions of the domain last given to set_domain().
+  void use_regions(RoiTagDetector* roi) noexcept { roi_ = roi; }
+  /// The domain of the next frames (pose boxes at the frame's time, copied; empty: none).
+  void set_domain(std::span<const PoseBox> domain) { domain_.assign(domain.begin(), domain.end()); }
+  /// How the last observe() searched the frame (RoiMode::Disabled without regions).
+  [[nodiscard]] const RoiFrameStats& roi_stats() const noexcept { return roi_stats_; }
+
  private:
   TagDetector& detector_;
   const boundloc::camera::CameraModel& cam_;
@@ -54,6 +64,9 @@ class LandmarkObserver {
   bool with_centre_;
   cv::Mat gray_;
   std::vector<TagDetection> dets_;
+  RoiTagDetector* roi_ = nullptr;
+  std::vector<PoseBox> domain_;
+  RoiFrameStats roi_stats_{RoiMode::Disabled};
 };
 
 }  // namespace boundloc::platform::camera

@@ -99,6 +99,8 @@ class TagDetector {
   [[nodiscard]] const DetectorConfig& config() const noexcept { return config_; }
   /// Counts since creation.
   [[nodiscard]] const DetectorCounters& counters() const noexcept { return counters_; }
+  /// The family's outer square (white border included) over its black square (tag36h11: 1.25).
+  [[nodiscard]] double border_scale() const noexcept;
 
  private:
   TagDetector() = default;
