@@ -244,8 +244,7 @@ CameraError CameraModel::check_injective() noexcept {
   return CameraError::Ok;
 }
 
-bool CameraModel::distort_box(const Interval& x, const Interval& y, Interval& u_px,
-                              Interval& v_px) const noexcept {
+bool CameraModel::distort_box(const Interval& x, const Interval& y, Interval& u_px, Interval& v_px) const noexcept {
   if (!finite_nonempty(x) || !finite_nonempty(y)) return false;
   const I2 d = distort_enclose(dist, x, y);
   u_px = Interval(fx) * d.x + Interval(cx);

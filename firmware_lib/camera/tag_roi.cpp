@@ -17,8 +17,8 @@ bool finite_box(const Interval& a) noexcept { return !a.is_empty() && !a.is_unbo
 // orientation within the survey bounds.
 Box3 patch_box(const TagSurvey& tag, const Interval& a, const Interval& b, const Interval& defect) noexcept {
   const Interval arm = sqrt(sqr(Interval(a.mag())) + sqr(Interval(b.mag())));
-  const Interval slack = Interval(tag.pos_bound_m) + arm * (Interval(tag.rot_bound_rad) + defect) +
-                         Interval(kRotationSlackM);
+  const Interval slack =
+      Interval(tag.pos_bound_m) + arm * (Interval(tag.rot_bound_rad) + defect) + Interval(kRotationSlackM);
   const Interval pm(-slack.ub(), slack.ub());
   Box3 out;
   for (std::size_t i = 0; i < 3; ++i)
@@ -67,8 +67,8 @@ bool dilate_pose_box(const PoseBox& in, const RoiMotion& m, double dt_s, PoseBox
   return true;
 }
 
-RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox& pose, const Box3& p_w,
-                      Interval& u_px, Interval& v_px) noexcept {
+RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox& pose, const Box3& p_w, Interval& u_px,
+                      Interval& v_px) noexcept {
   if (!(cam.fov_half_width > 0.0)) return RoiStatus::Unbounded;
   for (std::size_t k = 0; k < 6; ++k)
     if (!finite_box(pose[k])) return RoiStatus::Unbounded;
@@ -109,19 +109,26 @@ RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox
 
 RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagSurvey& tag, const PoseBox& pose,
                          const TagRoiSettings& s, PixelRect& out) noexcept {
-  if (s.tag_splits < 1 || s.tag_splits > 8 || s.yaw_splits < 1 || s.yaw_splits > 16 ||
+  if (s.tag_splits < 1 || s.tag_splits > 8 || s.yaw_splits < 1 || s.yaw_splits > 16 || s.xy_splits < 1 ||
+      s.xy_splits > 8 || !finite_box(pose[pose::kX]) || !finite_box(pose[pose::kY]) ||
       !(s.border_scale >= 1.0 && std::isfinite(s.border_scale)) || !finite_box(pose[pose::kYaw]))
     return RoiStatus::Unbounded;
   const Interval defect = rotation_defect(tag);
   const double h = (Interval(0.5 * tag.size_m) * Interval(s.border_scale)).ub();  // half side, outward
-  const Interval yaw = pose[pose::kYaw];
   PixelRect rect;
   bool unbounded = false;
-  for (int iy = 0; iy < s.yaw_splits; ++iy) {  // the pieces share their ends: they cover the arc
+  // The pieces of each cut component share their ends: together they cover the box.
+  const auto piece_of = [](const Interval& a, int i, int n) {
+    const double lo = i == 0 ? a.lb() : a.lb() + a.diam() * i / n;
+    const double hi = i + 1 == n ? a.ub() : a.lb() + a.diam() * (i + 1) / n;
+    return Interval(lo, hi);
+  };
+  const int nxy = s.xy_splits, nyaw = s.yaw_splits;
+  for (int ip = 0; ip < nxy * nxy * nyaw; ++ip) {
     PoseBox piece = pose;
-    const double lo = iy == 0 ? yaw.lb() : yaw.lb() + yaw.diam() * iy / s.yaw_splits;
-    const double hi = iy + 1 == s.yaw_splits ? yaw.ub() : yaw.lb() + yaw.diam() * (iy + 1) / s.yaw_splits;
-    piece[pose::kYaw] = Interval(lo, hi);
+    piece[pose::kX] = piece_of(pose[pose::kX], ip % nxy, nxy);
+    piece[pose::kY] = piece_of(pose[pose::kY], (ip / nxy) % nxy, nxy);
+    piece[pose::kYaw] = piece_of(pose[pose::kYaw], ip / (nxy * nxy), nyaw);
     for (int ia = 0; ia < s.tag_splits; ++ia) {
       const double a0 = ia == 0 ? -h : -h + 2.0 * h * ia / s.tag_splits;
       const double a1 = ia + 1 == s.tag_splits ? h : -h + 2.0 * h * (ia + 1) / s.tag_splits;

@@ -44,7 +44,8 @@ bool LandmarkObserver::observe(const cv::Mat& image, std::span<const std::int32_
     return false;
   }
   roi_stats_ = RoiFrameStats{RoiMode::Disabled};
-  if (roi_ != nullptr ? !roi_->detect(*gray, domain_, dets_, roi_stats_, error) : !detector_.detect(*gray, dets_, error))
+  if (roi_ != nullptr ? !roi_->detect(*gray, domain_, dets_, roi_stats_, error)
+                      : !detector_.detect(*gray, dets_, error))
     return false;
   stats.detected = dets_.size();
   auto is_wanted = [&](std::int32_t lm) {

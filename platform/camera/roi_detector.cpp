@@ -78,8 +78,8 @@ void RoiTagDetector::plan(std::span<const PoseBox> domain, RoiPlan& out) const {
     if (rect.is_empty()) continue;
     // The detector keeps a tag whose white border is within [bm, size - bm] in its own
     // convention (pixel corners at integers): ours + 0.5.
-    const bool expected = rect.u_lo + 0.5 >= bm && rect.u_hi + 0.5 <= W - bm && rect.v_lo + 0.5 >= bm &&
-                          rect.v_hi + 0.5 <= H - bm;
+    const bool expected =
+        rect.u_lo + 0.5 >= bm && rect.u_hi + 0.5 <= W - bm && rect.v_lo + 0.5 >= bm && rect.v_hi + 0.5 <= H - bm;
     out.tags.push_back({tag.id, rect, expected});
     // Pixel index i covers [i - 0.5, i + 0.5]: the crop holds the pixels the rectangle meets, plus the margin.
     const int x0 = std::max(0, floor_to_tile(std::floor(rect.u_lo + 0.5) - config_.margin_px));

@@ -171,6 +171,18 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       ok = num(1, "0 or 1") && (v[0] == 0 || v[0] == 1);
       if (!ok) return fail("refine_edges: expected 0 or 1");
       c.refine_edges = v[0] == 1;
+    } else if (key == "roi_enabled") {
+      ok = num(1, "0 or 1") && (v[0] == 0 || v[0] == 1);
+      if (!ok) return fail("roi_enabled: expected 0 or 1");
+      c.roi_enabled = v[0] == 1;
+    } else if (key == "roi_full_frame_every") {
+      ok = num(1, "frames") && whole(v[0], 0.0, 1000000.0);
+      if (!ok) return fail("roi_full_frame_every: expected an integer 0..1000000 (frames)");
+      c.roi_full_frame_every = static_cast<int>(v[0]);
+    } else if (key == "detector_threads") {
+      ok = num(1, "threads") && whole(v[0], 1.0, 8.0);
+      if (!ok) return fail("detector_threads: expected an integer 1..8");
+      c.detector_threads = static_cast<int>(v[0]);
     } else if (key == "prior") {
       ok = num(12, "12 numbers (lo hi of x y z roll pitch yaw)");
       if (ok) {

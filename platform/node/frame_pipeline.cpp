@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "boundloc/camera/tag_roi.hpp"
+
 namespace boundloc::node {
 
 FramePipeline::FramePipeline(pipeline::EpochAssembler& assembler, const camera::CameraModel& cam,
@@ -18,11 +20,21 @@ FramePipeline::FramePipeline(pipeline::EpochAssembler& assembler, const camera::
       ws_(std::make_unique<SolverWorkspace<kMaxRobots>>()),
       result_(std::make_unique<Result>()) {}
 
-bool FramePipeline::init(double pixel_bound_px, bool refine_edges, std::string& error) {
+bool FramePipeline::init(double pixel_bound_px, bool refine_edges, std::string& error,
+                         const platform::camera::RoiConfig& roi, int nthreads) {
+  const std::string bad = roi.validate();
+  if (!bad.empty()) {
+    error = bad;
+    return false;
+  }
+  roi_cfg_ = roi;
+  roi_.reset();
+  domain_.clear();
   platform::camera::DetectorConfig dc;
   dc.family = map_.family();
   dc.pixel_bound_px = pixel_bound_px;
   dc.refine_edges = refine_edges;
+  dc.nthreads = nthreads;
   const std::string why = dc.validate_bound();
   if (!why.empty()) {
     error = "detector: " + why;
@@ -40,6 +52,7 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   out.t_us = t_us;
   if (image != nullptr && obs_) {
     const auto t0 = std::chrono::steady_clock::now();
+    carry_domain(t_us);
     std::string err;
     if (obs_->observe(*image, {}, pts_, out.observe, err)) {
       out.have_image = true;
@@ -57,6 +70,7 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
     } else {
       out.image_error = err;
     }
+    out.roi = obs_->roi_stats();
     out.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   // An epoch with a frame is that frame's exposure, which lies in [t_us - camera latency,
@@ -75,6 +89,74 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   }
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   out.result = result_.get();
+  keep_domain(t_us);
+}
+
+void FramePipeline::keep_domain(std::uint64_t t_us) {
+  domain_.clear();
+  if (!roi_cfg_.enabled || !obs_) return;
+  const SolveStatus st = result_->status;
+  if (st == SolveStatus::Infeasible || st == SolveStatus::InvalidProblem || st == SolveStatus::Running) return;
+  const std::int32_t self = asm_.config().robots[asm_.config().self_index].robot_id;
+  for (std::size_t i = 0; i < result_->n_robots; ++i) {
+    const RobotResult& r = result_->robots[i];
+    if (r.id != self || r.hull.is_empty()) continue;
+    // The subpaving's boxes (x, y, yaw) with the hull's z, roll, pitch; the hull alone
+    // when they are many (each box costs a projection per tag).
+    const std::size_t n = r.n_boxes <= kRoiMaxBoxes ? r.n_boxes : 0;
+    for (std::size_t b = 0; b < n; ++b) {
+      PoseBox p = r.hull;
+      p[pose::kX] = r.boxes[b][0];
+      p[pose::kY] = r.boxes[b][1];
+      p[pose::kYaw] = r.boxes[b][2];
+      domain_.push_back(p);
+    }
+    if (domain_.empty()) domain_.push_back(r.hull);
+  }
+  domain_t_us_ = t_us;
+  if (!roi_ && !domain_.empty()) {
+    roi_ = std::make_unique<platform::camera::RoiTagDetector>(*det_, cam_, problem_->camera, map_, roi_cfg_);
+    obs_->use_regions(roi_.get());
+  }
+}
+
+void FramePipeline::carry_domain(std::uint64_t t_us) {
+  carried_.clear();
+  if (roi_ && !domain_.empty() && t_us >= domain_t_us_) {
+    // Both epochs are exposure windows ending at their stamps (camera_latency_us long).
+    const double dt_s = 1e-6 * static_cast<double>(t_us - domain_t_us_ + asm_.config().camera_latency_us);
+    const pipeline::AssemblerConfig& a = asm_.config();
+    const camera::RoiMotion m{a.max_speed_mps, a.max_vertical_speed_mps, a.max_angular_rate_rps};
+    for (const PoseBox& b : domain_) {
+      PoseBox d;
+      if (!camera::dilate_pose_box(b, m, dt_s, d)) {
+        carried_.clear();  // no bound on the motion: no domain
+        break;
+      }
+      carried_.push_back(d);
+    }
+    // This frame's own prior (z, roll, pitch, and yaw when used, from the latest samples) is
+    // a bound too: meet it, from a copy of the assembler, so the real one counts nothing.
+    if (!carried_.empty()) {
+      if (!probe_) probe_ = std::make_unique<pipeline::EpochAssembler>(asm_);
+      *probe_ = asm_;
+      const std::int32_t self = a.robots[a.self_index].robot_id;
+      const PoseBox* prior = nullptr;
+      if (probe_->assemble(t_us, *problem_, a.camera_latency_us) == pipeline::AssembleStatus::Ok)
+        for (std::size_t i = 0; i < problem_->n_robots; ++i)
+          if (problem_->robots[i].id == self) prior = &problem_->robots[i].prior;
+      std::size_t kept = 0;
+      for (std::size_t i = 0; prior != nullptr && i < carried_.size(); ++i) {
+        PoseBox c = carried_[i];
+        bool ok = true;
+        for (std::size_t k = 0; k < pose::kYaw; ++k) ok = ok && c[k].narrow((*prior)[k]);
+        ok = ok && narrow_yaw(c[pose::kYaw], (*prior)[pose::kYaw]);
+        if (ok) carried_[kept++] = c;  // a box outside the prior holds no pose of this frame
+      }
+      if (prior != nullptr) carried_.resize(kept);
+    }
+  }
+  obs_->set_domain(carried_);
 }
 
 namespace {

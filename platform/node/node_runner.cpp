@@ -86,7 +86,10 @@ bool Node::setup(std::string& error) {
 }
 
 bool Node::enable_camera(std::string& error) {
-  camera_on_ = pipe_ && pipe_->init(cfg_.pixel_bound_px, cfg_.refine_edges, error);
+  platform::camera::RoiConfig roi;
+  roi.enabled = cfg_.roi_enabled;
+  roi.full_frame_every = cfg_.roi_full_frame_every;
+  camera_on_ = pipe_ && pipe_->init(cfg_.pixel_bound_px, cfg_.refine_edges, error, roi, cfg_.detector_threads);
   return camera_on_;
 }
 

@@ -48,6 +48,7 @@ struct ReplayOptions {
   std::string epochs_path;     ///< JSON lines per epoch (empty: stdout)
   bool quiet = false;          ///< no per-epoch lines
   std::string landmarks_text;  ///< replaces the recorded landmark map (fault injection), empty: recorded
+  int roi = -1;                ///< detection in regions: 1 on, 0 off, -1 as the recorded configuration
 };
 
 struct RobotSummary {

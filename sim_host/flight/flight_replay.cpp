@@ -151,6 +151,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
   if (!node::parse_node_config(md->entries.at("node_config"), "", cfg, err) ||
       !platform::camera::parse_calibration(md->entries.at("calibration"), mcap_path + " calibration", *cam, err))
     return false;
+  if (opt.roi >= 0) cfg.roi_enabled = opt.roi == 1;
   camera::MapParseError pe;
   if (!camera::parse_landmark_map(opt.landmarks_text.empty() ? md->entries.at("landmarks") : opt.landmarks_text, *map,
                                   pe)) {

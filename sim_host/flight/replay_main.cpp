@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   app.add_option("--svg", o.svg_path, "write the figure of the domains here")->type_name("OUT.svg");
   app.add_option("--epochs", o.epochs_path, "write the JSON lines to FILE instead of stdout")->type_name("FILE");
   app.add_flag("--quiet", o.quiet, "no JSON lines");
+  app.add_option("--roi", o.roi,
+                 "AprilTag only in the regions the last domain predicts: 1 on, 0 off "
+                 "(default: the recording's roi_enabled)")
+      ->check(CLI::Range(0, 1));
   bool no_deadline = false;
   app.add_flag("--no-deadline", no_deadline, "solve without the per-frame deadline");
   app.footer(

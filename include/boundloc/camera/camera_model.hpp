@@ -86,8 +86,7 @@ struct CameraModel {
   /// normalised undistorted point of the box x * y: the interval extension of the
   /// distortion polynomial (it encloses the range over the box, monotone or not) met with
   /// its mean-value form, in outward-rounded arithmetic. False for an empty or unbounded box.
-  [[nodiscard]] bool distort_box(const Interval& x, const Interval& y, Interval& u_px,
-                                 Interval& v_px) const noexcept;
+  [[nodiscard]] bool distort_box(const Interval& x, const Interval& y, Interval& u_px, Interval& v_px) const noexcept;
 
   /// Rigorous enclosure of the undistorted pixel coordinates of every point
   /// of the distorted pixel box u_px x v_px (see file comment). Needs

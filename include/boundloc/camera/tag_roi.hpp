@@ -22,8 +22,8 @@
 ///   distortion polynomial met with its mean-value form. An interval extension encloses the
 ///   range of a polynomial over a box whether or not it is monotone there, so the folds of
 ///   the distortion need no special case; rounding is outward.
-/// - The rectangle of a tag is the hull over patches and over pieces of the pose box (its yaw
-///   is cut into pieces: the union of the pieces is the box), clamped to the image.
+/// - The rectangle of a tag is the hull over patches and over pieces of the pose box (its
+///   x, y and yaw are cut into pieces: the union of the pieces is the box), clamped to the image.
 
 #include <cstdint>
 #include <span>
@@ -71,13 +71,14 @@ enum class RoiStatus : std::uint8_t {
 /// Enclosure of the distorted pixel of every point of the world box p_w seen from every
 /// pose of `pose` through the camera mounted by `mount` (its R_cam_robot, t_cam_robot) with
 /// the lens `cam` (check_injective() passed). Inside: u_px, v_px written, cut to the image.
-[[nodiscard]] RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox& pose,
-                                    const Box3& p_w, Interval& u_px, Interval& v_px) noexcept;
+[[nodiscard]] RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox& pose, const Box3& p_w,
+                                    Interval& u_px, Interval& v_px) noexcept;
 
-/// Resolution of tag_pixel_rect(); work is tag_splits^2 * yaw_splits projections.
+/// Resolution of tag_pixel_rect(); work is tag_splits^2 * xy_splits^2 * yaw_splits projections.
 struct TagRoiSettings {
   double border_scale = 1.25;  ///< outer square over black square (tag36h11: 10 / 8)
   int tag_splits = 2;          ///< patches per side of the outer square (1..8)
+  int xy_splits = 1;           ///< pieces of the pose box's x and of its y (1..8)
   int yaw_splits = 2;          ///< pieces of the pose box's yaw (1..16)
 };
 

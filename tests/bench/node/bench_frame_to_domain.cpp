@@ -4,7 +4,15 @@
 //   DetectObserve    LandmarkObserver::observe (AprilTag detection, corner boxes, undistortion)
 //   AssembleSolve    image points into the epoch assembler, assemble, solve (no deadline);
 //                    at the node's epsilon and at the paper's 0.03 / 0.06 m
-//   FrameToDomain    all of it, through the node's FramePipeline (decode + FramePipeline::epoch)
+//   FrameToDomain    all of it, through the node's FramePipeline (decode + FramePipeline::epoch);
+//                    roi:0 whole-frame AprilTag (before issue 15), roi:1 regions of interest
+//                    from the last domain (the node's default), threads: AprilTag's nthreads
+//                    (4 on a 2-core machine oversubscribes it: a 4-core board's setting)
+//   FrameToDomain counters also give detect_ms (detection + observation per frame, the
+//   regions' planning included), roi_frames (fraction searched in regions only),
+//   roi_area (mean fraction of the frame searched in those), same_tags (fraction of frames
+//   whose tags are the whole frame's) and max_lost (longest run of frames a tag of the
+//   whole frame was not found).
 // One iteration runs all 60 frames of the flight in order; only the stage is timed
 // (manual time), the serial samples recorded between frames (decoded once, at start-up,
 // by the real drivers through ptys, as boundloc-flight-replay does) are fed untimed.
@@ -15,6 +23,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -80,6 +89,7 @@ struct Flight {
   std::vector<Frame> frames;
   std::vector<cv::Mat> grey;
   std::vector<std::vector<camera::ImagePoint>> points;
+  std::vector<std::vector<std::uint32_t>> tags;  // per frame, the whole frame's tags (sorted)
   std::string error;
 };
 
@@ -91,6 +101,14 @@ std::unique_ptr<platform::camera::TagDetector> make_detector(const Flight& f, st
   dc.pixel_bound_px = f.cfg.pixel_bound_px;
   dc.refine_edges = f.cfg.refine_edges;
   return platform::camera::TagDetector::create(dc, err);
+}
+
+std::vector<std::uint32_t> tags_of(const std::vector<camera::ImagePoint>& pts) {
+  std::vector<std::uint32_t> t;
+  for (const camera::ImagePoint& p : pts) t.push_back(camera::tag_of_landmark(p.landmark_id));
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
 }
 
 bool load(Flight& f) {
@@ -128,6 +146,7 @@ bool load(Flight& f) {
     f.points.emplace_back();
     platform::camera::ObserveStats st;
     if (!obs.observe(f.grey.back(), {}, f.points.back(), st, f.error)) return false;
+    f.tags.push_back(tags_of(f.points.back()));
   }
   return true;
 }
@@ -197,6 +216,21 @@ void play(const Flight& f, pipeline::EpochAssembler& a, OnFrame&& on_frame) {
     if (const auto* fi = std::get_if<std::size_t>(&e)) on_frame(f.frames[*fi], *fi);
     else feed(a, e);
   }
+}
+
+std::vector<std::uint32_t> pts_none() { return {}; }
+
+// Tags of this robot's image points in an assembled problem (this frame's points).
+std::vector<std::uint32_t> tags_in(const Problem& p, const pipeline::AssemblerConfig& a) {
+  std::vector<std::uint32_t> t;
+  const std::int32_t self = a.robots[a.self_index].robot_id;
+  for (std::size_t i = 0; i < p.n_robots; ++i)
+    if (p.robots[i].id == self)
+      for (std::size_t k = 0; k < p.robots[i].n_image_points; ++k)
+        t.push_back(camera::tag_of_landmark(p.robots[i].image_points[k].landmark_id));
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
 }
 
 void add_robot_widths(const Result& r, double& wx_sum, double& n) {
@@ -311,31 +345,59 @@ void BM_FrameToDomain(benchmark::State& state) {
   if (!usable(state, f)) return;
   platform::PosixClock clock;
   StageTimes st;
-  double wx = 0, n_wx = 0, infeasible = 0, bad = 0;
+  platform::camera::RoiConfig roi;
+  roi.enabled = state.range(0) != 0;
+  roi.full_frame_every = f.cfg.roi_full_frame_every;
+  const int threads = static_cast<int>(state.range(1));
+  double wx = 0, n_wx = 0, infeasible = 0, bad = 0, detect_s = 0, roi_frames = 0, roi_area = 0, same = 0;
+  std::size_t max_lost = 0;
+  std::array<double, 7> modes{};
   for (auto _ : state) {
     // Fresh assembler and pipeline (detector creation included): untimed.
     auto a = std::make_unique<pipeline::EpochAssembler>(f.acfg, f.scene);
     auto pipe = std::make_unique<node::FramePipeline>(*a, f.cam, f.map);
     std::string err;
-    if (!pipe->init(f.cfg.pixel_bound_px, f.cfg.refine_edges, err)) return state.SkipWithError(err.c_str());
+    if (!pipe->init(f.cfg.pixel_bound_px, f.cfg.refine_edges, err, roi, threads))
+      return state.SkipWithError(err.c_str());
     node::EpochReport rep;
     double iter_s = 0;
-    play(f, *a, [&](const Frame& fr, std::size_t) {
+    std::vector<std::size_t> lost;  // per tag id: frames in a row not found
+    play(f, *a, [&](const Frame& fr, std::size_t fi) {
       const Stamp t0 = stamp();
       const cv::Mat img = cv::imdecode(fr.jpeg, cv::IMREAD_GRAYSCALE);
       pipe->epoch(fr.t_us, img.empty() ? nullptr : &img, clock, /*deadline_us=*/0, rep);
       iter_s += st.add(t0);
+      detect_s += 1e-3 * rep.detect_ms;
       bad += img.empty() || !rep.have_image ? 1 : 0;
       if (rep.status == SolveStatus::Infeasible) infeasible += 1;
       else add_robot_widths(*rep.result, wx, n_wx);
+      if (rep.roi.mode == platform::camera::RoiMode::Regions) roi_frames += 1, roi_area += rep.roi.area_fraction;
+      modes[static_cast<std::size_t>(rep.roi.mode)] += 1;
+      const std::vector<std::uint32_t> got = rep.problem != nullptr ? tags_in(*rep.problem, a->config()) : pts_none();
+      same += got == f.tags[fi] ? 1 : 0;
+      for (std::uint32_t id : f.tags[fi]) {
+        if (lost.size() <= id) lost.resize(id + 1, 0);
+        lost[id] = std::binary_search(got.begin(), got.end(), id) ? 0 : lost[id] + 1;
+        max_lost = std::max(max_lost, lost[id]);
+      }
     });
     state.SetIterationTime(iter_s);
   }
   st.finish(state, f.frames.size());
   const double it = static_cast<double>(std::max<std::int64_t>(state.iterations(), 1));
+  const double n = static_cast<double>(std::max<std::size_t>(st.frames, 1));
   state.counters["frames_without_points"] = bad / it;
   state.counters["infeasible"] = infeasible / it;
   state.counters["r1_wx_cm"] = n_wx > 0 ? 100.0 * wx / n_wx : 0.0;
+  state.counters["detect_ms"] = 1e3 * detect_s / n;
+  state.counters["roi_frames"] = roi_frames / n;
+  state.counters["roi_area"] = roi_frames > 0 ? roi_area / roi_frames : 0.0;
+  state.counters["same_tags"] = same / n;
+  state.counters["max_lost"] = static_cast<double>(max_lost);
+  // Why frames were searched whole, per frame (RoiMode).
+  const char* names[7] = {"disabled", "no_domain", "periodic", "unbounded", "large", "regions", "missing"};
+  for (std::size_t k = 1; k < 7 && roi.enabled; ++k)
+    if (k != 5) state.counters[std::string("whole_") + names[k]] = modes[k] / n;
 }
 
 BENCHMARK(BM_JpegDecode)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
@@ -348,7 +410,17 @@ BENCHMARK(BM_AssembleSolve)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
-BENCHMARK(BM_FrameToDomain)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_FrameToDomain)
+    ->ArgNames({"roi", "threads"})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 2})
+    ->Args({1, 2})
+    ->Args({0, 4})
+    ->Args({1, 4})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 }  // namespace
 }  // namespace boundloc

@@ -34,11 +34,11 @@ constexpr double kFloatPx = 1e-4;
 struct Scene {
   cv::Mat gray;
   bc::CameraModel cam;
-  boundloc::Camera mount;  // forward-looking, at the robot origin
-  std::vector<bc::TagSurvey> tags;        // one per detection that IPPE fits within 1 px
-  std::vector<pc::TagDetection> whole;    // the whole-frame detections
-  std::vector<std::size_t> tag_of;        // index into whole of each tag
-  PoseBox truth;                          // a small box around the origin pose
+  boundloc::Camera mount;               // forward-looking, at the robot origin
+  std::vector<bc::TagSurvey> tags;      // one per detection that IPPE fits within 1 px
+  std::vector<pc::TagDetection> whole;  // the whole-frame detections
+  std::vector<std::size_t> tag_of;      // index into whole of each tag
+  PoseBox truth;                        // a small box around the origin pose
 };
 
 pc::DetectorConfig photo_config() {
@@ -88,7 +88,8 @@ void make_scene(const std::string& name, pc::TagDetector& det, Scene& s) {
     t.size_m = kTagSizeM;
     for (int r = 0; r < 3; ++r) {
       t.p_w[r] = Rc[0 + r] * tvec[0] + Rc[3 + r] * tvec[1] + Rc[6 + r] * tvec[2];
-      for (int j = 0; j < 3; ++j) t.R_w_tag[r][j] = Rc[0 + r] * Rct(0, j) + Rc[3 + r] * Rct(1, j) + Rc[6 + r] * Rct(2, j);
+      for (int j = 0; j < 3; ++j)
+        t.R_w_tag[r][j] = Rc[0 + r] * Rct(0, j) + Rc[3 + r] * Rct(1, j) + Rc[6 + r] * Rct(2, j);
     }
     t.pos_bound_m = 0.003;
     t.rot_bound_rad = 0.01;
@@ -109,7 +110,8 @@ bc::LandmarkMap map_of(const bc::TagSurvey& t) {
 double corner_diff(const pc::TagDetection& d, const std::vector<pc::TagDetection>& in) {
   double best = -1;
   for (const pc::TagDetection& y : in) {
-    if (y.id != d.id || std::fabs(d.centre_px[0] - y.centre_px[0]) > 3 || std::fabs(d.centre_px[1] - y.centre_px[1]) > 3)
+    if (y.id != d.id || std::fabs(d.centre_px[0] - y.centre_px[0]) > 3 ||
+        std::fabs(d.centre_px[1] - y.centre_px[1]) > 3)
       continue;
     double e = 0;
     for (std::size_t k = 0; k < 4; ++k)
@@ -163,9 +165,10 @@ TEST_P(RoiRealPhotos, SameTagsAndCornersAsWholeFrame) {
     }
     area += st.area_fraction;
   }
-  std::printf("%s: %zu of %zu tags in a scene, each found in its region (mean %.1f %% of the frame), worst corner "
-              "difference %.2e px\n",
-              GetParam(), s.tags.size(), s.whole.size(), 100.0 * area / static_cast<double>(s.tags.size()), worst);
+  std::printf(
+      "%s: %zu of %zu tags in a scene, each found in its region (mean %.1f %% of the frame), worst corner "
+      "difference %.2e px\n",
+      GetParam(), s.tags.size(), s.whole.size(), 100.0 * area / static_cast<double>(s.tags.size()), worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(Swarmathon, RoiRealPhotos,
@@ -219,8 +222,8 @@ TEST(RoiFallbacks, NoDomainPeriodicAndMissing) {
     if (plan.mode != pc::RoiMode::Regions || plan.tags.size() != 1 || !plan.tags[0].expected) continue;
     bool empty = true;
     for (const pc::TagDetection& d : s.whole)
-      for (const cv::Rect& r : plan.crops) empty = empty && !r.contains(cv::Point(static_cast<int>(d.centre_px[0]),
-                                                                                  static_cast<int>(d.centre_px[1])));
+      for (const cv::Rect& r : plan.crops)
+        empty = empty && !r.contains(cv::Point(static_cast<int>(d.centre_px[0]), static_cast<int>(d.centre_px[1])));
     placed = empty;
   }
   ASSERT_TRUE(placed) << "no empty place for the moved tag";

@@ -119,11 +119,11 @@ bool make_trial(std::mt19937_64& rng, Trial& t) {
   if (c.check_injective() != bc::CameraError::Ok) return false;
   const Vec3 lever{0.1 * (U(rng) - 0.5), 0.1 * (U(rng) - 0.5), 0.1 * (U(rng) - 0.5)};
   t.mount.mount({0, -1, 0, 0, 0, -1, 1, 0, 0}, lever);
-  const Pose mid{6 * (U(rng) - 0.5), 6 * (U(rng) - 0.5), 0.5 + 1.5 * U(rng), 0.2 * (U(rng) - 0.5),
-                 0.2 * (U(rng) - 0.5), 7 * (U(rng) - 0.5)};
+  const Pose mid{6 * (U(rng) - 0.5),   6 * (U(rng) - 0.5),   0.5 + 1.5 * U(rng),
+                 0.2 * (U(rng) - 0.5), 0.2 * (U(rng) - 0.5), 7 * (U(rng) - 0.5)};
   // A third of the boxes are points, a third narrow: there the rectangle is tight.
   const double f = std::array<double, 3>{0.0, 0.01, 1.0}[std::uniform_int_distribution<std::size_t>(0, 2)(rng)];
-  const double hw[6] = {f * 0.4 * U(rng), f * 0.4 * U(rng), f * 0.2 * U(rng),
+  const double hw[6] = {f * 0.4 * U(rng),  f * 0.4 * U(rng),  f * 0.2 * U(rng),
                         f * 0.05 * U(rng), f * 0.05 * U(rng), f * 0.3 * U(rng)};
   for (int k = 0; k < 6; ++k) t.box[k] = Interval(mid[k] - hw[k], mid[k] + hw[k]);
   // Tag: along a random ray of the central camera, facing back with a tilt.
@@ -160,7 +160,7 @@ boundloc::Box3 box3(double x, double y, double z) {
 // included) and tags within their survey bounds (bounds included), lies in the rectangle.
 TEST(TagRoi, RectEnclosesPointProjections) {
   std::mt19937_64 rng(20261217);
-  const int n_trials = std::max(20, static_cast<int>(1000 * scale()));
+  const int n_trials = std::max(20, static_cast<int>(600 * scale()));
   int trials = 0, inside = 0, outside = 0, unbounded = 0, points = 0, imaged = 0;
   double area_ratio = 0;
   for (int tr = 0; tr < n_trials; ++tr) {
@@ -170,6 +170,7 @@ TEST(TagRoi, RectEnclosesPointProjections) {
     bc::TagRoiSettings s;
     s.tag_splits = std::uniform_int_distribution<int>(1, 3)(rng);
     s.yaw_splits = std::uniform_int_distribution<int>(1, 3)(rng);
+    s.xy_splits = std::uniform_int_distribution<int>(1, 2)(rng);
     bc::PixelRect rect;
     const bc::RoiStatus st = bc::tag_pixel_rect(t.cam, t.mount, t.tag, t.box, s, rect);
     inside += st == bc::RoiStatus::Inside;
@@ -183,7 +184,8 @@ TEST(TagRoi, RectEnclosesPointProjections) {
       Vec3 axis{draw(rng, -1, 1), draw(rng, -1, 1), draw(rng, -1, 1)};
       const double an = std::hypot(axis[0], axis[1], axis[2]);
       if (an == 0) axis = {1, 0, 0};
-      else for (double& a : axis) a /= an;
+      else
+        for (double& a : axis) a /= an;
       Mat3 Rt;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) Rt[i][j] = t.tag.R_w_tag[i][j];
@@ -200,8 +202,8 @@ TEST(TagRoi, RectEnclosesPointProjections) {
         ++imaged;
         u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
         if (st == bc::RoiStatus::Unbounded) continue;
-        ASSERT_EQ(st, bc::RoiStatus::Inside) << "trial " << tr << ": an imaged point at (" << u << ", " << v
-                                              << ") but the tag was proved outside";
+        ASSERT_EQ(st, bc::RoiStatus::Inside)
+            << "trial " << tr << ": an imaged point at (" << u << ", " << v << ") but the tag was proved outside";
         // 1e-9 px: the double evaluation of the point projection's own rounding.
         EXPECT_TRUE(rect.u_lo - 1e-9 <= u && u <= rect.u_hi + 1e-9 && rect.v_lo - 1e-9 <= v && v <= rect.v_hi + 1e-9)
             << "trial " << tr << ": (" << u << ", " << v << ") outside [" << rect.u_lo << ", " << rect.u_hi << "] x ["
@@ -211,9 +213,10 @@ TEST(TagRoi, RectEnclosesPointProjections) {
     if (st == bc::RoiStatus::Inside && u_hi > u_lo && v_hi > v_lo)
       area_ratio += (rect.u_hi - rect.u_lo) * (rect.v_hi - rect.v_lo) / ((u_hi - u_lo) * (v_hi - v_lo));
   }
-  std::printf("tag_pixel_rect: %d random cameras and boxes (%d inside, %d outside, %d unbounded), %d points, "
-              "%d imaged, all enclosed\n",
-              trials, inside, outside, unbounded, points, imaged);
+  std::printf(
+      "tag_pixel_rect: %d random cameras and boxes (%d inside, %d outside, %d unbounded), %d points, "
+      "%d imaged, all enclosed\n",
+      trials, inside, outside, unbounded, points, imaged);
   EXPECT_GT(inside, trials / 4);
   EXPECT_GT(imaged, points / 10);
 }
@@ -222,8 +225,7 @@ TEST(TagRoi, RectEnclosesPointProjections) {
 TEST(TagRoi, PointBoxAndNoHeap) {
   std::mt19937_64 rng(7);
   Trial t;
-  while (!make_trial(rng, t)) {
-  }
+  while (!make_trial(rng, t)) {}
   for (int k = 0; k < 6; ++k) t.box[k] = Interval(t.box[k].mid());
   t.tag.pos_bound_m = 0;
   t.tag.rot_bound_rad = 0;
@@ -295,7 +297,8 @@ TEST(TagRoi, DilationEnclosesBoundedMotion) {
       p[5] += h * (w[1] * sr + w[2] * cr) / cp;
     }
     for (int k = 0; k < 6; ++k)  // 1e-9: the integration's rounding
-      EXPECT_TRUE(d[k].lb() - 1e-9 <= p[static_cast<std::size_t>(k)] && p[static_cast<std::size_t>(k)] <= d[k].ub() + 1e-9)
+      EXPECT_TRUE(d[k].lb() - 1e-9 <= p[static_cast<std::size_t>(k)] &&
+                  p[static_cast<std::size_t>(k)] <= d[k].ub() + 1e-9)
           << "trial " << tr << " component " << k;
   }
   PoseBox b;

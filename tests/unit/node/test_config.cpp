@@ -109,3 +109,29 @@ TEST(NodeConfig, CoopClockDriftBoundReachesTheAssembler) {
     EXPECT_NE(err.find("coop_clock_drift_ppm"), std::string::npos) << err;
   }
 }
+
+TEST(NodeConfig, RegionsOfInterestAndDetectorThreads) {
+  node::NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(node::parse_node_config(config("base_position = 0 0 0\nprior = 0 1 0 1 0 1 0 0 0 0 -1 1\n"), "", c, err))
+      << err;
+  EXPECT_TRUE(c.roi_enabled);
+  EXPECT_EQ(c.roi_full_frame_every, 10);
+  EXPECT_EQ(c.detector_threads, 1);
+  ASSERT_TRUE(node::parse_node_config(config("base_position = 0 0 0\nprior = 0 1 0 1 0 1 0 0 0 0 -1 1\nroi_enabled = "
+                                             "0\nroi_full_frame_every = 3\ndetector_threads = 2\n"),
+                                      "", c, err))
+      << err;
+  EXPECT_FALSE(c.roi_enabled);
+  EXPECT_EQ(c.roi_full_frame_every, 3);
+  EXPECT_EQ(c.detector_threads, 2);
+  for (const char* bad : {"roi_enabled = 2\n", "roi_full_frame_every = -1\n", "roi_full_frame_every = 1.5\n",
+                          "detector_threads = 0\n", "detector_threads = 9\n"}) {
+    node::NodeConfig d;
+    EXPECT_FALSE(node::parse_node_config(
+        config(std::string("base_position = 0 0 0\nprior = 0 1 0 1 0 1 0 0 0 0 -1 1\n") + bad), "", d, err))
+        << bad;
+    const std::string key(bad, std::string(bad).find(' '));
+    EXPECT_NE(err.find(key), std::string::npos) << err;
+  }
+}

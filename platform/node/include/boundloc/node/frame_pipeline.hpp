@@ -16,6 +16,7 @@
 #include "boundloc/hal/clock.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
 #include "boundloc/platform/camera/landmark_observer.hpp"
+#include "boundloc/platform/camera/roi_detector.hpp"
 #include "boundloc/platform/camera/tag_detector.hpp"
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
@@ -29,6 +30,7 @@ struct EpochReport {
   bool have_image = false;  ///< a frame was processed (else: other sensors only)
   std::string image_error;  ///< why the frame gave no points (bad frame, bad image)
   platform::camera::ObserveStats observe{};
+  platform::camera::RoiFrameStats roi{};  ///< how the frame was searched (regions or whole)
   std::size_t image_points = 0;
   pipeline::AssembleStatus assemble = pipeline::AssembleStatus::Ok;
   SolveStatus status = SolveStatus::Running;
@@ -41,8 +43,13 @@ class FramePipeline {
  public:
   /// The assembler (fed with the other sensors by the caller) and scene must outlive it.
   FramePipeline(pipeline::EpochAssembler& assembler, const camera::CameraModel& cam, const camera::LandmarkMap& map);
-  /// Creates the detector; false with error on refused settings.
-  bool init(double pixel_bound_px, bool refine_edges, std::string& error);
+  /// Creates the detector; false with error on refused settings. With roi.enabled, a
+  /// frame is searched only in the regions where the last epoch's domain of this robot,
+  /// carried over the time since by the assembler's motion bounds, puts the tags
+  /// (platform/camera/roi_detector.hpp, with its whole-frame fallbacks).
+  /// `nthreads`: AprilTag's worker threads (DetectorConfig::nthreads, 1..8).
+  bool init(double pixel_bound_px, bool refine_edges, std::string& error,
+            const platform::camera::RoiConfig& roi = platform::camera::RoiConfig{}, int nthreads = 1);
 
   /// Processes one epoch at t_us: if `image` is non-null, detects and feeds its image
   /// points (frame time t_us), then assembles and solves with `deadline_us` on `clock`.
@@ -52,12 +59,22 @@ class FramePipeline {
              EpochReport& out);
 
  private:
+  /// Subpaving boxes above which the domain of a frame's regions is the hull.
+  static constexpr std::size_t kRoiMaxBoxes = 8;
+  void keep_domain(std::uint64_t t_us);
+  void carry_domain(std::uint64_t t_us);
+
   pipeline::EpochAssembler& asm_;
   const camera::CameraModel& cam_;
   const camera::LandmarkMap& map_;
   std::unique_ptr<platform::camera::TagDetector> det_;
   std::unique_ptr<platform::camera::LandmarkObserver> obs_;
   std::vector<camera::ImagePoint> pts_;
+  platform::camera::RoiConfig roi_cfg_;
+  std::unique_ptr<platform::camera::RoiTagDetector> roi_;  // made at the first domain (needs the mount)
+  std::vector<PoseBox> domain_, carried_;                  // this robot's last domain, and carried to a frame
+  std::uint64_t domain_t_us_ = 0;
+  std::unique_ptr<pipeline::EpochAssembler> probe_;  // copy of asm_ for this frame's prior
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<SolverWorkspace<kMaxRobots>> ws_;
   std::unique_ptr<Result> result_;

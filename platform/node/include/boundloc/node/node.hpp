@@ -105,6 +105,12 @@ struct NodeConfig {
   std::array<double, 3> camera_translation{};
   double pixel_bound_px = 1.5;
   bool refine_edges = false;
+  /// Detection only in the regions where the last domain puts the tags (1) or always in
+  /// the whole frame (0); with regions, the whole frame every roi_full_frame_every frames
+  /// (0: only when there is no domain or a predicted tag is missing).
+  bool roi_enabled = true;
+  int roi_full_frame_every = 10;
+  int detector_threads = 1;  ///< AprilTag's worker threads, 1..8 (docs/integration-guide.md)
   std::array<double, 12> prior{};
   bool prior_set = false;
   /// The assembler's team keys (boundloc/platform/assembler_keys.hpp); robots, n_robots,
