@@ -24,7 +24,7 @@ namespace pc = boundloc::platform::camera;
 using boundloc::Interval;
 using boundloc::PoseBox;
 
-namespace {
+namespace roi_detector_test {
 
 constexpr double kTagSizeM = 0.16;
 
@@ -121,7 +121,6 @@ double corner_diff(const pc::TagDetection& d, const std::vector<pc::TagDetection
   return best;
 }
 
-}  // namespace
 
 class RoiRealPhotos : public ::testing::TestWithParam<const char*> {};
 
@@ -263,3 +262,5 @@ TEST(RoiFallbacks, ConfigIsValidated) {
   c.max_area_fraction = 0;
   EXPECT_NE(c.validate().find("roi_max_area_fraction"), std::string::npos);
 }
+
+}  // namespace roi_detector_test

@@ -18,7 +18,7 @@ using boundloc::Pose;
 using boundloc::PoseBox;
 namespace pose = boundloc::pose;
 
-namespace {
+namespace tag_roi_test {
 
 using Vec3 = std::array<double, 3>;
 using Mat3 = std::array<Vec3, 3>;
@@ -154,7 +154,6 @@ boundloc::Box3 box3(double x, double y, double z) {
   return b;
 }
 
-}  // namespace
 
 // Property: every imaged point of the tag's outer square, for poses in the box (bounds
 // included) and tags within their survey bounds (bounds included), lies in the rectangle.
@@ -309,3 +308,5 @@ TEST(TagRoi, DilationEnclosesBoundedMotion) {
   b[0] = Interval::entire();
   EXPECT_FALSE(bc::dilate_pose_box(b, {1, 1, 1}, 0.1, d));
 }
+
+}  // namespace tag_roi_test
