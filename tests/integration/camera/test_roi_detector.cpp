@@ -121,7 +121,6 @@ double corner_diff(const pc::TagDetection& d, const std::vector<pc::TagDetection
   return best;
 }
 
-
 class RoiRealPhotos : public ::testing::TestWithParam<const char*> {};
 
 // Regions from the true pose box find each tag of the whole frame, with the same corners;

@@ -154,7 +154,6 @@ boundloc::Box3 box3(double x, double y, double z) {
   return b;
 }
 
-
 // Property: every imaged point of the tag's outer square, for poses in the box (bounds
 // included) and tags within their survey bounds (bounds included), lies in the rectangle.
 TEST(TagRoi, RectEnclosesPointProjections) {
