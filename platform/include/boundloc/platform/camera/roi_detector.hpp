@@ -78,7 +78,7 @@ struct RoiFrameStats {
 
 /// Counters over the detector's life (part of the interface).
 struct RoiCounters {
-  std::uint64_t frames = 0, region_frames = 0 /**< frames searched in regions only */,
+  std::uint64_t frames = 0 /**< frames given to detect() */, region_frames = 0 /**< frames searched in regions only */,
                 full_frames = 0 /**< frames searched whole (any reason) */,
                 missing_frames = 0 /**< frames searched again whole for a missing tag */,
                 recovered = 0;  ///< tags found whole after their region missed them (see RoiFrameStats)
@@ -91,11 +91,11 @@ struct RoiPlan {
   /// Predicted tags: id and the rectangle (before the margin) of each; `expected` when
   /// the rectangle lies inside the image by the detector's border margin.
   struct Tag {
-    std::uint32_t id = 0;
-    boundloc::camera::PixelRect rect;
-    bool expected = false;
+    std::uint32_t id = 0;              ///< tag id of the map
+    boundloc::camera::PixelRect rect;  ///< where its outer square is, distorted pixels
+    bool expected = false;             ///< rect inside the image by the border margin
   };
-  std::vector<Tag> tags;
+  std::vector<Tag> tags;       ///< the tags whose rectangle meets the image
   double area_fraction = 0.0;  ///< crop pixels / frame pixels
 };
 
