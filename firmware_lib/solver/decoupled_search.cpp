@@ -96,8 +96,10 @@ void DecoupledSearch::start(const SearchContext& c) noexcept {
   order_pos_ = 0;
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     order_[r] = static_cast<std::uint8_t>(r);
-    c.ws.robots[r].stack[0] = c.ws.robots[r].enclosure;
-    c.ws.robots[r].n_stack = 1;
+    RobotWork& w = c.ws.robots[r];
+    if (w.n_stack != 0) continue;  // seeded: Solver::start() stacked the seeds
+    w.stack[0] = w.enclosure;
+    w.n_stack = 1;
   }
   // More image points first, then robots with a base range. Insertion sort: stable,
   // no temporary buffer (std::stable_sort allocates).

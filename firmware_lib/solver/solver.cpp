@@ -11,6 +11,7 @@
 
 #include "boundloc/assert.hpp"
 #include "boundloc/estimate.hpp"
+#include "boundloc/interval_angle.hpp"
 #include "boundloc/interval_elem.hpp"
 
 namespace boundloc {
@@ -196,6 +197,41 @@ void SearchContext::update_enclosure(std::size_t r) const noexcept {
 }
 
 ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::Clock* clock) noexcept {
+  return start(problem, std::span<const RobotSeed>{}, ws, clock);
+}
+
+namespace {
+
+/// b ∩ c, the yaw taken modulo 2 pi inside b's representation; false when empty.
+bool meet_pose(PoseBox& b, const PoseBox& c) noexcept {
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (k == pose::kYaw) continue;
+    if (!b[k].narrow(c[k])) return false;
+  }
+  if (!covers_circle(c[pose::kYaw])) b[pose::kYaw] = detail::intersect_in(b[pose::kYaw], c[pose::kYaw]);
+  return !b[pose::kYaw].is_empty();
+}
+
+/// Puts robot w's seeds, each cut to prior, on its stack (merging the last ones when it is
+/// full) and sets its enclosure to their hull; empty when no seed meets the prior.
+void stack_seeds(RobotWork& w, const RobotSeed& seed, const PoseBox& prior) noexcept {
+  w.enclosure.set_empty();
+  for (const PoseBox& s : seed.boxes) {
+    PoseBox b = s;
+    if (!meet_pose(b, prior)) continue;
+    w.enclosure.unite(b);
+    if (w.n_stack < kStackCapacity) {
+      w.stack[w.n_stack++] = b;
+    } else {
+      w.stack[kStackCapacity - 1].unite(b);
+    }
+  }
+}
+
+}  // namespace
+
+ProblemCheck Solver::start(const Problem& problem, std::span<const RobotSeed> seeds, WorkspaceView ws,
+                           const hal::Clock* clock) noexcept {
   problem_ = &problem;
   clock_ = clock;
   stats_ = SolveStats{};
@@ -215,6 +251,7 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
     return check;
   }
   ctx_.n_robots = problem.n_robots;
+  bool seeded_empty = false;  // a seeded robot without a seed inside its prior
   for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
     RobotWork& w = ws.robots[r];
     build_robot_model(problem, r, w.model);
@@ -222,14 +259,37 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
     w.n_accepted = 0;
     w.merged = false;
     w.kept_whole = false;
+    if (r < seeds.size() && seeds[r].seeded) {
+      // The seeds' hull (their yaw in their own representation); the search starts from
+      // the seeds cut to the contracted hull (DecoupledSearch::start()).
+      stack_seeds(w, seeds[r], problem.robots[r].prior);
+      seeded_empty = seeded_empty || w.n_stack == 0;
+      continue;
+    }
     w.enclosure = problem.robots[r].prior;
     // The same arc of yaw, stated near [-pi, pi] (a prior may lie anywhere on the line).
     w.enclosure[pose::kYaw] = canonical_yaw(w.enclosure[pose::kYaw]);
   }
-  if (!contract_priors()) {
+  if (seeded_empty || !contract_priors()) {
     for (std::size_t k = 0; k < ctx_.n_robots; ++k) ws.robots[k].enclosure.set_empty();
     end_search(End::Infeasible);
     return check;
+  }
+  // Seeded robots: each seed cut to the contracted enclosure, which holds every solution
+  // inside the seeds (a seed outside it holds none).
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+    RobotWork& w = ws.robots[r];
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < w.n_stack; ++i) {
+      PoseBox b = w.stack[i];
+      if (meet_pose(b, w.enclosure)) w.stack[n++] = b;
+    }
+    if (w.n_stack != 0 && n == 0) {
+      for (std::size_t k = 0; k < ctx_.n_robots; ++k) ws.robots[k].enclosure.set_empty();
+      end_search(End::Infeasible);
+      return check;
+    }
+    w.n_stack = n;
   }
   search_->start(ctx_);
   phase_ = Phase::Search;

@@ -10,6 +10,9 @@ namespace boundloc {
 
 namespace {
 
+/// Seeds per side of the grid over a carried set (grid_seeds()).
+constexpr std::size_t kSeedGrid = 4;
+
 /// [-r, r] for r = bound * dt, rounded up.
 Interval symmetric(double bound, const Interval& dt_s) noexcept {
   const double r = (Interval(bound) * dt_s).ub();
@@ -25,18 +28,6 @@ bool motion_ok(const MotionBounds& m) noexcept {
   return true;
 }
 
-/// b ∩ c with the yaw of c taken modulo 2 pi, inside b's representation.
-XyYawBox meet(const XyYawBox& b, const XyYawBox& c) noexcept {
-  XyYawBox r = b;
-  if (!r[0].narrow(c[0]) || !r[1].narrow(c[1])) {
-    r.set_empty();
-    return r;
-  }
-  r[2] = covers_circle(c[2]) ? b[2] : detail::intersect_in(b[2], c[2]);
-  if (r[2].is_empty()) r.set_empty();
-  return r;
-}
-
 /// 10-bit interleave (Morton order) of three cell indices.
 std::uint32_t spread(std::uint32_t v) noexcept {
   v &= 0x3ffu;
@@ -45,6 +36,35 @@ std::uint32_t spread(std::uint32_t v) noexcept {
   v = (v | (v << 4)) & 0x30c30c3u;
   v = (v | (v << 2)) & 0x9249249u;
   return v;
+}
+
+/// The union of boxes (yaw in one representation) as disjoint seeds: their (x, y) hull cut
+/// into a kSeedGrid x kSeedGrid grid, each cell holding the hull of the boxes' parts in it
+/// (none when no box meets it). Every point of every box lies in one seed; neighbouring
+/// cells share only their edge, so the search does not visit a region twice.
+std::size_t grid_seeds(std::span<const XyYawBox> boxes, std::span<XyYawBox> cells) noexcept {
+  XyYawBox h;
+  h.set_empty();
+  for (const XyYawBox& b : boxes) h.unite(b);
+  if (h.is_empty()) return 0;
+  const auto edge = [](const Interval& a, std::size_t i) {  // a point on a's bound at i = 0, kSeedGrid
+    if (i == 0) return a.lb();
+    if (i == kSeedGrid) return a.ub();
+    return a.lb() + (a.ub() - a.lb()) * static_cast<double>(i) / static_cast<double>(kSeedGrid);
+  };
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < kSeedGrid; ++i)
+    for (std::size_t j = 0; j < kSeedGrid && n < cells.size(); ++j) {
+      const Interval cx(edge(h[0], i), edge(h[0], i + 1)), cy(edge(h[1], j), edge(h[1], j + 1));
+      XyYawBox acc;
+      acc.set_empty();
+      for (const XyYawBox& b : boxes) {
+        XyYawBox c = b;
+        if (c[0].narrow(cx) && c[1].narrow(cy)) acc.unite(c);
+      }
+      if (!acc.is_empty()) cells[n++] = acc;
+    }
+  return n;
 }
 
 void write_empty(Result& out) noexcept {
@@ -62,6 +82,8 @@ const char* to_string(TrackPath p) noexcept {
   switch (p) {
     case TrackPath::Alone: return "alone";
     case TrackPath::Tracked: return "tracked";
+    case TrackPath::Relaxed: return "relaxed";
+    case TrackPath::Reinit: return "reinit";
     case TrackPath::Violation: return "violation";
     case TrackPath::Infeasible: return "infeasible";
     case TrackPath::InvalidProblem: return "invalid problem";
@@ -127,10 +149,16 @@ Track* Tracker::find_or_add(std::int32_t id) noexcept {
   return oldest;  // evicting a track loses precision only, never a solution
 }
 
+void Tracker::set_policy(ViolationPolicy p) noexcept { policy_ = p; }
+
 ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
                             WorkspaceView ws, const hal::Clock* clock) noexcept {
   carried_.fill(false);
-  n_dilated_.fill(0);
+  seeds_.fill(RobotSeed{});
+  violated_ = false;
+  epoch_ = &epoch;
+  ws_ = ws;
+  clock_ = clock;
   check_ = epoch.validate();
   if (check_.ok()) {
     for (std::size_t i = 0; i < motion.size(); ++i)
@@ -143,11 +171,10 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
     phase_ = Phase::Invalid;
     return check_;
   }
-  work_ = epoch;
   t_us_ = t_us;
-  bool violated = false;
-  for (std::size_t r = 0; r < work_.n_robots; ++r) {
-    RobotInput& ri = work_.robots[r];
+  bool any_carried = false;
+  for (std::size_t r = 0; r < epoch.n_robots; ++r) {
+    const RobotInput& ri = epoch.robots[r];
     const MotionBounds* m = nullptr;
     for (const MotionBounds& mb : motion)
       if (mb.id == ri.id) m = &mb;
@@ -170,129 +197,122 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
       dy = intersect(dy, m->velocity_w_mps[1] * dt_s);
       dz = intersect(dz, m->velocity_w_mps[2] * dt_s);
     }
-    XyYawBox h;
-    h.set_empty();
+    // The seeds: each carried box dilated, in the prior's other components (the solver
+    // cuts them to the prior).
+    const Interval z = t->z_m + dz;
     std::size_t n = 0;
     for (std::size_t b = 0; b < t->n_boxes && b < kMaxTrackBoxes; ++b) {
       XyYawBox c = t->boxes[b];
       c[0] = c[0] + dx;
       c[1] = c[1] + dy;
       c[2] = c[2] + dyaw;
-      if (c.is_empty()) continue;
-      dilated_[r][n++] = c;
-      h.unite(c);
+      if (!c.is_empty()) dilated_[n++] = c;
     }
-    n_dilated_[r] = n;
+    n = grid_seeds(std::span<const XyYawBox>(dilated_.data(), n), cells_);
+    for (std::size_t b = 0; b < n; ++b) {
+      PoseBox c = ri.prior;
+      c[pose::kX] = cells_[b][0];
+      c[pose::kY] = cells_[b][1];
+      c[pose::kZ] = z;
+      c[pose::kYaw] = cells_[b][2];
+      seed_boxes_[r][b] = c;
+    }
+    seeds_[r] = RobotSeed{true, std::span<const PoseBox>(seed_boxes_[r].data(), n)};
     carried_[r] = true;
-    PoseBox& pr = ri.prior;
-    const Interval z = t->z_m + dz;
-    if (n == 0 || !pr[pose::kX].narrow(h[0]) || !pr[pose::kY].narrow(h[1]) || !pr[pose::kZ].narrow(z) ||
-        !narrow_yaw(pr[pose::kYaw], h[2])) {
-      violated = true;
-      break;
-    }
+    any_carried = true;
   }
-  // TODO(#13): with solver.max_outliers = q > 0, a violation first tries the q-relaxed epoch
-  // inside the carried set before it is reported (here, and in finish() for the solver's).
-  if (violated) {
-    phase_ = Phase::Violated;
-    return check_;
-  }
-  check_ = solver_.start(work_, ws, clock);
-  phase_ = check_.ok() ? Phase::Solving : Phase::Invalid;
+  const std::uint8_t q = epoch.solver.max_outliers;
+  attempt_ = !any_carried                                   ? Attempt::Alone
+             : policy_ == ViolationPolicy::Recover && q > 0 ? Attempt::Strict
+                                                            : Attempt::Tracked;
+  phase_ = Phase::Solving;
+  begin_attempt();
   return check_;
 }
 
-bool Tracker::step(std::uint64_t n) noexcept { return phase_ == Phase::Solving && solver_.step(n); }
+void Tracker::begin_attempt() noexcept {
+  const std::span<const RobotSeed> seeds(seeds_.data(), epoch_->n_robots);
+  switch (attempt_) {
+    case Attempt::Strict:  // the epoch with every measurement held (a copy: q = 0)
+      work_ = *epoch_;
+      work_.solver.max_outliers = 0;
+      (void)solver_.start(work_, seeds, ws_, clock_);
+      break;
+    case Attempt::Tracked:
+    case Attempt::Relaxed: (void)solver_.start(*epoch_, seeds, ws_, clock_); break;
+    case Attempt::Alone:
+    case Attempt::Reinit: (void)solver_.start(*epoch_, ws_, clock_); break;
+  }
+  settle();
+}
 
-bool Tracker::done() const noexcept { return phase_ != Phase::Solving || solver_.done(); }
-
-void Tracker::filter(Result& out) const noexcept {
-  if (out.status == SolveStatus::Infeasible || out.status == SolveStatus::InvalidProblem) return;
-  for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
-    if (!carried_[r]) continue;
-    RobotResult& rr = out.robots[r];
-    // Keep of each box the hull of its parts inside the dilated carried boxes: the truth
-    // lies in one of each, so in one kept part.
-    std::size_t kept = 0;
-    XyYawBox h;
-    h.set_empty();
-    for (std::size_t b = 0; b < rr.n_boxes && b < kMaxSubpavingBoxes; ++b) {
-      XyYawBox acc;
-      acc.set_empty();
-      for (std::size_t c = 0; c < n_dilated_[r]; ++c) acc.unite(meet(rr.boxes[b], dilated_[r][c]));
-      if (acc.is_empty()) continue;
-      rr.boxes[kept++] = acc;
-      h.unite(acc);
-    }
-    rr.n_boxes = kept;
-    if (kept == 0) {
-      rr.hull.set_empty();
-      rr.refined_valid = false;
-      continue;
-    }
-    // The kept boxes lie in the old ones, so their hull in the hull (the boxes' yaw are
-    // stated in the hull's representation); a component is replaced only when it does.
-    for (std::size_t c = 0; c < 3; ++c) {
-      const std::size_t k = c == 2 ? pose::kYaw : c;
-      if (h[c].is_subset(rr.hull[k])) rr.hull[k] = h[c];
-    }
-    for (std::size_t k = 0; k < 6; ++k) rr.center[k] = rr.hull[k].mid();
-    rr.yaw_ambiguous = rr.hull[pose::kYaw].diam() > kYawAmbiguousRad;
-    if (!contains_pose(rr.hull, rr.refined) || rr.yaw_ambiguous) {
-      rr.refined = rr.center;
-      rr.refined_valid = false;
-    }
+void Tracker::settle() noexcept {
+  // At most two moves (Strict -> Relaxed -> Reinit), each a new solver start.
+  if (!solver_.done() || solver_.status() != SolveStatus::Infeasible) return;
+  if (policy_ != ViolationPolicy::Recover) return;
+  if (attempt_ == Attempt::Strict || attempt_ == Attempt::Tracked) {
+    violated_ = true;
+    attempt_ = attempt_ == Attempt::Strict ? Attempt::Relaxed : Attempt::Reinit;
+    begin_attempt();
+  } else if (attempt_ == Attempt::Relaxed) {
+    attempt_ = Attempt::Reinit;
+    begin_attempt();
   }
 }
+
+bool Tracker::step(std::uint64_t n) noexcept {
+  if (phase_ != Phase::Solving) return false;
+  const bool more = solver_.step(n);
+  if (!more) settle();
+  return !solver_.done();
+}
+
+bool Tracker::done() const noexcept { return phase_ != Phase::Solving || solver_.done(); }
 
 void Tracker::current_enclosure(Result& out) const noexcept {
   if (phase_ == Phase::Solving) {
     solver_.current_enclosure(out);
-    filter(out);
     return;
   }
-  out.n_robots = work_.n_robots;
-  for (std::size_t r = 0; r < work_.n_robots; ++r) out.robots[r].id = work_.robots[r].id;
-  if (phase_ == Phase::Violated) write_empty(out);
+  out.n_robots = 0;
+  out.status = SolveStatus::InvalidProblem;
 }
 
 TrackPath Tracker::finish(Result& out) noexcept {
   const Phase ph = phase_;
   phase_ = Phase::Done;
-  if (ph == Phase::Invalid || ph == Phase::Idle || ph == Phase::Done) {
+  if (ph != Phase::Solving) {
     out.status = SolveStatus::InvalidProblem;
     out.n_robots = 0;
     out.check = check_;
     return TrackPath::InvalidProblem;
   }
   ++stats_.epochs;
-  bool any_carried = false;
-  for (std::size_t r = 0; r < work_.n_robots; ++r) any_carried = any_carried || carried_[r];
-  bool violated = ph == Phase::Violated;
-  if (!violated) {
-    solver_.finish(out);
-    filter(out);
-    if (out.status == SolveStatus::Infeasible) {
-      violated = any_carried;
-      if (!violated) {
-        reset();
-        return TrackPath::Infeasible;
+  solver_.finish(out);
+  out.check = check_;
+  const bool infeasible = out.status == SolveStatus::Infeasible;
+  if (violated_) ++stats_.violations;
+  TrackPath path = TrackPath::Alone;
+  switch (attempt_) {
+    case Attempt::Alone: path = infeasible ? TrackPath::Infeasible : TrackPath::Alone; break;
+    case Attempt::Strict:
+    case Attempt::Tracked:
+      if (infeasible) {  // ViolationPolicy::ReportEmpty (Recover moved on)
+        ++stats_.violations;
+        write_empty(out);
+        path = TrackPath::Violation;
+      } else {
+        path = TrackPath::Tracked;
       }
-    }
-    for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) violated = violated || out.robots[r].n_boxes == 0;
-  } else {
-    out.stats = SolveStats{};
-    out.check = check_;
-    out.n_robots = work_.n_robots;
-    for (std::size_t r = 0; r < work_.n_robots; ++r) out.robots[r].id = work_.robots[r].id;
+      break;
+    case Attempt::Relaxed: path = TrackPath::Relaxed; break;  // feasible (else Reinit)
+    case Attempt::Reinit: path = infeasible ? TrackPath::Infeasible : TrackPath::Reinit; break;
   }
-  if (violated) {
-    write_empty(out);
-    ++stats_.violations;
-    reset();
-    return TrackPath::Violation;
-  }
+  if (path == TrackPath::Tracked) ++stats_.tracked;
+  if (path == TrackPath::Relaxed) ++stats_.relaxed;
+  if (path == TrackPath::Reinit) ++stats_.reinit;
+  if (infeasible || path == TrackPath::Reinit) reset();
+  if (infeasible) return path;
   for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
     const RobotResult& rr = out.robots[r];
     Track* t = find_or_add(rr.id);
@@ -305,17 +325,15 @@ TrackPath Tracker::finish(Result& out) noexcept {
     const std::size_t m = merge_boxes(scratch_, n, kMaxTrackBoxes);
     stats_.boxes_merged += n - m;
     for (std::size_t b = 0; b < m; ++b) t->boxes[b] = scratch_[b];
-    n = m;
-    t->n_boxes = n;
+    t->n_boxes = m;
   }
-  if (any_carried) ++stats_.tracked;
-  return any_carried ? TrackPath::Tracked : TrackPath::Alone;
+  return path;
 }
 
 TrackPath Tracker::solve(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
                          WorkspaceView ws, const hal::Clock* clock, Result& out) noexcept {
   if (!start(t_us, epoch, motion, ws, clock).ok()) return finish(out);
-  // Bounded: the solver's budget and capacities end the search.
+  // Bounded: the solver's budget and capacities end each of at most three attempts.
   while (step(256)) {}
   return finish(out);
 }

@@ -140,6 +140,14 @@ class JointSearch final : public SearchStrategy {
   std::size_t n_tuples_ = 0;  // pending tuples (each robot's n_stack)
 };
 
+/// Initial boxes of one robot for the seeded Solver::start() (e.g. a carried domain).
+struct RobotSeed {
+  bool seeded = false;  ///< false: the robot starts from its prior, as in the unseeded start()
+  /// The boxes the search starts from (seeded: none means no pose of the robot is kept).
+  /// Only poses inside their union and the robot's prior (yaw modulo 2 pi) are kept.
+  std::span<const PoseBox> boxes;
+};
+
 /// The any-time SIVIA. Holds no buffer of its own beyond a few counters; all
 /// storage is the workspace. Not copyable while running (it points at the problem).
 class Solver {
@@ -152,6 +160,18 @@ class Solver {
   /// outlive the solve. clock may be null (then deadline_us is ignored and solve_us is 0).
   /// Returns the validation outcome; when not ok, step() does nothing.
   [[nodiscard]] ProblemCheck start(const Problem& problem, WorkspaceView ws, const hal::Clock* clock) noexcept;
+
+  /// start() with robot r (index in the problem) searched from seeds[r] when seeded: the
+  /// result holds every pose of the problem's solution set inside the seed boxes (and no
+  /// other). The seeds are copied into the workspace's stack (when more than it holds,
+  /// the last ones are merged into their hull: coarser, nothing dropped); seeds may be
+  /// shorter than the robot count. The joint search starts from the seeds' hull.
+  /// Bounded work: the seed count. Without a seeded robot it is start().
+  [[nodiscard]] ProblemCheck start(const Problem& problem, std::span<const RobotSeed> seeds, WorkspaceView ws,
+                                   const hal::Clock* clock) noexcept;
+
+  /// The status so far (Running until done).
+  [[nodiscard]] SolveStatus status() const noexcept { return status_; }
 
   /// Processes up to n boxes (bounded work: n contractions plus, at the end of a
   /// search phase, one coupling pass over the accepted boxes). Returns true while work remains.

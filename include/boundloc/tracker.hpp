@@ -11,22 +11,38 @@
 ///   tracker.solve(t_us, problem, motion, ws.view(), &clock, result);
 /// or step by step: start(); while (step(64)) { ...current_enclosure(r)... }; finish(r).
 ///
-/// Guarantee, by the path an epoch takes (TrackPath):
-/// - Alone (no carried domain for any robot of the epoch: first epoch, after a reset or a
-///   violation, no motion bounds): the Solver's guarantee, the result contains the truth
-///   whenever every bound of the epoch holds.
-/// - Tracked: the result contains the truth whenever the motion bounds held since the
-///   robot's last carried epoch and every bound of this epoch and of every epoch since the
-///   last reset held. Each domain lies inside the epoch's priors and the dilated carried set.
-/// - Violation (the carried set and the epoch contradict each other: empty prior, the solver
-///   proved the tracked epoch infeasible, or no result box meets the carried set): a proof
-///   that some bound (motion, or a measurement of this or an earlier epoch) was violated.
-///   The result is Infeasible (empty, as the file contract says), stats().violations counts
-///   it, every track is dropped, and the next epoch starts again from its own measurements.
-///   TODO(#13): with solver.max_outliers = q > 0 the q-relaxed epoch is tried first.
-/// - Infeasible alone: the Solver's proof; every track is dropped too.
+/// Each robot with a carried domain and MotionBounds is searched from its carried boxes,
+/// each dilated by the motion bounds and cut to the epoch's prior (the seeded
+/// Solver::start()): its domain lies inside that set and is found by the same search as
+/// the epoch alone, so it is no wider than the epoch solved alone, up to epsilon.
+///
+/// Guarantee, by the path an epoch takes (TrackPath). "The history holds" means: the
+/// motion bounds held since each robot's carried epoch, and that carried domain held the
+/// truth (by the guarantee of the path that epoch took).
+/// - Alone (no robot of the epoch has a carried domain: first epoch, after a reset, no
+///   motion bounds): the Solver's guarantee: the result holds the truth whenever at most
+///   q = solver.max_outliers of the epoch's measurements violate their bounds.
+/// - Tracked: the result holds the truth whenever the history holds and the epoch's
+///   measurements hold, all of them (ViolationPolicy::Recover with q > 0: the first attempt
+///   is solved with q = 0) or all but q (ReportEmpty, or q = 0).
+/// - Relaxed (Recover, q > 0: the tracked epoch with every measurement held was proved
+///   empty, a proof that a measurement or the history is wrong; the epoch is solved again
+///   q-relaxed inside the same carried set): the result holds the truth whenever the
+///   history holds and at most q of the epoch's measurements violate their bounds.
+/// - Reinit (Recover: the tracked attempts were proved empty, a proof that the history or
+///   more than q measurements are wrong): every track is dropped, and the epoch is solved
+///   alone in the same call; the Alone guarantee.
+/// - Violation (ReportEmpty, the file contract of formats/problem-v1.md "Sequences": the
+///   tracked epoch was proved empty): the result is Infeasible (empty), every track is
+///   dropped, and the next epoch starts again from its own measurements.
+/// - Infeasible: the epoch alone is proved empty (a proof that more than q measurements
+///   violate their bounds); every track is dropped.
 /// - InvalidProblem: nothing changes (the tracks are carried over the longer gap later).
-/// A stop at any step (budget, deadline, capacity) keeps each of these guarantees.
+/// stats().violations counts the epochs with a proved contradiction (Relaxed, Reinit and
+/// Violation epochs, and Infeasible ones reached through a tracked attempt).
+/// A stop at any step (budget, deadline, capacity) keeps each of these guarantees: the
+/// enclosure is then that of the attempt running. Each attempt runs under the epoch's
+/// budget (max_boxes, deadline_us from its own start), so an epoch takes at most three.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -57,11 +73,24 @@ struct MotionBounds {
   Box3 velocity_w_mps;  ///< velocity intervals in W, m/s (when has_velocity)
 };
 
+/// What the tracker does when the carried set and the epoch contradict each other.
+enum class ViolationPolicy : std::uint8_t {
+  /// The result is Infeasible (empty) and the next epoch starts from its own measurements
+  /// (formats/problem-v1.md "Sequences"; boundloc-solve). The epoch is solved with its
+  /// solver.max_outliers.
+  ReportEmpty,
+  /// Flight: tracked with every measurement held; then (q > 0) q-relaxed inside the
+  /// carried set; then the epoch alone, in the same epoch.
+  Recover,
+};
+
 /// Which path an epoch took (see the file comment for the guarantee of each).
 enum class TrackPath : std::uint8_t {
   Alone,           ///< no robot had a carried domain: the epoch solved alone
   Tracked,         ///< at least one robot solved inside its carried domain
-  Violation,       ///< the carried set and the epoch contradict: result Infeasible, tracks dropped
+  Relaxed,         ///< Recover, q > 0: tracked q-relaxed after the strict attempt was empty
+  Reinit,          ///< Recover: the tracked attempts were empty; tracks dropped, the epoch alone
+  Violation,       ///< ReportEmpty: the carried set and the epoch contradict: result Infeasible, tracks dropped
   Infeasible,      ///< the epoch alone is infeasible: tracks dropped
   InvalidProblem,  ///< the Problem or a MotionBounds failed validation; tracks unchanged
 };
@@ -73,7 +102,9 @@ enum class TrackPath : std::uint8_t {
 struct TrackerStats {
   std::uint64_t epochs = 0;        ///< finished epochs
   std::uint64_t tracked = 0;       ///< epochs with path Tracked
-  std::uint64_t violations = 0;    ///< epochs with path Violation
+  std::uint64_t violations = 0;    ///< epochs with a proved contradiction (see the file comment)
+  std::uint64_t relaxed = 0;       ///< epochs with path Relaxed
+  std::uint64_t reinit = 0;        ///< epochs with path Reinit
   std::uint64_t boxes_merged = 0;  ///< carried boxes merged because kMaxTrackBoxes was reached
 };
 
@@ -96,26 +127,31 @@ class Tracker {
 
   /// Drops every carried domain (the next epoch is solved alone).
   void reset() noexcept;
+  /// Sets what a contradiction does (default ReportEmpty); takes effect at the next start().
+  void set_policy(ViolationPolicy p) noexcept;
+  /// The policy in use.
+  [[nodiscard]] ViolationPolicy policy() const noexcept { return policy_; }
 
   /// Prepares epoch t_us (µs, strictly after each robot's previous epoch; an earlier or
   /// equal time drops that robot's track): dilates each carried domain by the motion
-  /// bounds over the elapsed time (plus 1 µs for the rounding of times), intersects it
-  /// with the epoch's priors, and starts the solver on the narrowed copy. The epoch is
-  /// copied; ws and clock must outlive the epoch. A robot without MotionBounds is solved
-  /// alone. Returns the validation outcome (motion bounds not finite or negative: error
+  /// bounds over the elapsed time (plus 1 µs for the rounding of times) and starts the
+  /// solver seeded with it. The epoch, ws and clock must outlive the epoch (finish()); the
+  /// epoch is not copied (except for the strict attempt of Recover with q > 0, a copy with
+  /// q = 0). A robot without MotionBounds is solved alone. Returns the validation outcome (motion bounds not finite or negative: error
   /// BadSettings, field Solver, index = the entry); when not ok, step() does nothing.
   /// Bounded work: robots * kMaxTrackBoxes.
   [[nodiscard]] ProblemCheck start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
                                    WorkspaceView ws, const hal::Clock* clock) noexcept;
 
-  /// Processes up to n boxes (the Solver's step). Returns true while work remains.
+  /// Processes up to n boxes (the Solver's step; an attempt proved empty starts the next
+  /// one, see ViolationPolicy). Returns true while work remains.
   bool step(std::uint64_t n) noexcept;
 
   /// True when the epoch's search is over.
   [[nodiscard]] bool done() const noexcept;
 
-  /// The current guaranteed enclosure (solver's, kept to the carried set), status Running
-  /// while not done. Bounded work: robots * kMaxSubpavingBoxes * kMaxTrackBoxes.
+  /// The current guaranteed enclosure of the running attempt, status Running while not
+  /// done. Bounded work: the Solver's current_enclosure().
   void current_enclosure(Result& out) const noexcept;
 
   /// Writes the epoch's result and carries it (the tracks now hold it). Returns the path.
@@ -134,21 +170,32 @@ class Tracker {
   [[nodiscard]] bool carried(std::size_t r) const noexcept { return r < kMaxRobots && carried_[r]; }
 
  private:
-  enum class Phase : std::uint8_t { Idle, Solving, Violated, Invalid, Done };
-  void filter(Result& out) const noexcept;
+  enum class Phase : std::uint8_t { Idle, Solving, Invalid, Done };
+  /// The solve running: alone, tracked (epoch's q), strict (q = 0), relaxed, reinit.
+  enum class Attempt : std::uint8_t { Alone, Tracked, Strict, Relaxed, Reinit };
   Track* find_or_add(std::int32_t id) noexcept;
+  void begin_attempt() noexcept;
+  void settle() noexcept;
 
   Solver solver_;
-  Problem work_;  // the epoch with narrowed priors (the solver points at it)
+  const Problem* epoch_ = nullptr;  // the caller's epoch
+  Problem work_;                    // the strict attempt's copy (Recover, q > 0)
+  WorkspaceView ws_{};
+  const hal::Clock* clock_ = nullptr;
   std::array<Track, kMaxRobots> tracks_{};
-  // the running epoch: each robot's dilated carried boxes (by robot index of work_)
-  std::array<std::array<XyYawBox, kMaxTrackBoxes>, kMaxRobots> dilated_{};
-  std::array<std::size_t, kMaxRobots> n_dilated_{};
+  // the running epoch: each robot's seeds (dilated carried boxes, by robot index)
+  std::array<std::array<PoseBox, kMaxTrackBoxes>, kMaxRobots> seed_boxes_{};
+  std::array<RobotSeed, kMaxRobots> seeds_{};
+  std::array<XyYawBox, kMaxTrackBoxes> dilated_{};
+  std::array<XyYawBox, kMaxTrackBoxes> cells_{};  // dilated_ as disjoint seeds
   std::array<bool, kMaxRobots> carried_{};
   std::array<XyYawBox, kMaxSubpavingBoxes> scratch_{};  // a result's boxes being merged
   ProblemCheck check_{};
   std::uint64_t t_us_ = 0;
   Phase phase_ = Phase::Idle;
+  Attempt attempt_ = Attempt::Alone;
+  ViolationPolicy policy_ = ViolationPolicy::ReportEmpty;
+  bool violated_ = false;  // a tracked attempt of this epoch was proved empty
   TrackerStats stats_{};
 };
 

@@ -201,7 +201,7 @@ void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* 
       (void)g_solver.solve(p, g_ws.view(), nullptr, g_alone);
       // Up to epsilon: each bound of the tracked hull within one accepted box (below
       // epsilon) of the epoch-alone hull's, allowed twice over: the two searches bisect
-      // and stop propagating on different boxes (measured: at most 1.6 epsilon).
+      // and stop propagating on different boxes (measured: at most 1.43 epsilon).
       for (std::size_t r = 0; r < team.n; ++r)
         for (std::size_t c : {pose::kX, pose::kY, pose::kYaw}) {
           const Interval& ht = g_res.robots[r].hull[c];
@@ -419,24 +419,127 @@ TEST(Tracker, VelocityIntervalsNarrowTheCarriedSet) {
   EXPECT_LE(g_res.robots[0].hull[pose::kX].diam(), w0 + 0.1 * 0.2 + 2 * kEps);
 }
 
-TEST(Tracker, NoHeapPerEpoch) {
-  Fixture f(1312);
+/// Paths and truth of Recover runs with one corrupted measurement in some epochs.
+struct RecoverCounts {
+  int epochs = 0, corrupted = 0, tracked = 0, relaxed = 0, reinit = 0, tracked_corrupted_outside = 0;
+};
+
+/// Trajectories under ViolationPolicy::Recover with q = 1: every third epoch from the
+/// fourth has one measurement of kind pushed outside its bound (a range biased 0.3-1.5 m,
+/// a pixel moved 20-60 px); errors inside or on the bounds, motion at its bounds on odd
+/// trajectories, any-time stops on every fifth epoch.
+void run_recover(test::Corrupt kind, ErrorMode mode, std::uint64_t seed, RecoverCounts& c) {
+  test::ScenarioGen g(seed);
+  const auto m = motion();
+  static Problem p;
+  g_tracker.set_policy(ViolationPolicy::Recover);
+  for (int traj = 0; traj < kTrajectories; ++traj) {
+    g_tracker.reset();
+    Team team = start_team(g, traj % 2);
+    std::array<double, 2> heading{g.uni(-kPi, kPi), g.uni(-kPi, kPi)};
+    std::array<double, 2> yaw_rate{kWmax, -kWmax};
+    for (int k = 0; k < kEpochs; ++k) {
+      if (k > 0) move(g, traj % 2 == 1, traj % 2, team, heading, yaw_rate);
+      build(g, mode, traj % 2, team, p);
+      p.solver.max_outliers = 1;
+      std::array<MeasurementId, kMaxMeasurements> ids{};
+      const bool bad = k >= 3 && k % 3 == 0 && g.corrupt(p, 1, kind, ids) == 1;
+      const std::uint64_t t_us = static_cast<std::uint64_t>(k) * kDtUs;
+      TrackPath path;
+      if (k % 5 == 4) {  // stopped after a random number of steps
+        ASSERT_TRUE(g_tracker.start(t_us, p, m, g_ws.view(), nullptr).ok());
+        const int steps = static_cast<int>(g.uni(1.0, 30.0));
+        for (int st = 0; st < steps && g_tracker.step(static_cast<std::uint64_t>(g.uni(1.0, 40.0))); ++st) {}
+        path = g_tracker.finish(g_res);
+      } else {
+        path = g_tracker.solve(t_us, p, m, g_ws.view(), nullptr, g_res);
+      }
+      ++c.epochs;
+      c.corrupted += bad;
+      c.tracked += path == TrackPath::Tracked;
+      c.relaxed += path == TrackPath::Relaxed;
+      c.reinit += path == TrackPath::Reinit;
+      ASSERT_NE(path, TrackPath::Violation) << "Recover never reports an empty epoch";
+      ASSERT_NE(path, TrackPath::Infeasible) << "at most q = 1 bound is violated";
+      bool inside = true;
+      for (std::size_t r = 0; r < team.n; ++r) inside = inside && g_res.robots[r].contains(team.pose[r]);
+      if (path == TrackPath::Tracked && bad) {
+        // Tracked holds every measurement: with one corrupted it may miss the truth (the
+        // guarantee does not cover it); then the carried set may too, until a reinit.
+        c.tracked_corrupted_outside += !inside;
+        if (!inside) break;
+        continue;
+      }
+      if (!bad && path == TrackPath::Tracked) continue;  // history may hold a missed truth: skip
+      EXPECT_TRUE(inside) << to_string(path) << " traj " << traj << " epoch " << k;
+    }
+  }
+  g_tracker.set_policy(ViolationPolicy::ReportEmpty);
+}
+
+TEST(Tracker, RecoverTriesTheRelaxedEpochThenReinitialises) {
+  RecoverCounts c;
+  run_recover(test::Corrupt::Range, ErrorMode::Inside, 1313, c);
+  run_recover(test::Corrupt::Pixel, ErrorMode::OnBounds, 1314, c);
+  std::printf(
+      "recover q=1: %d epochs, %d with a corrupted measurement; tracked %d, relaxed %d, reinit %d; corrupted epochs "
+      "tracked with the truth outside: %d\n",
+      c.epochs, c.corrupted, c.tracked, c.relaxed, c.reinit, c.tracked_corrupted_outside);
+  EXPECT_GT(c.relaxed, 0) << "a corrupted measurement should contradict the carried set";
+}
+
+TEST(Tracker, RecoverOnAViolatedMotionBoundReinitialisesInTheSameEpoch) {
+  // GIVEN a robot that jumps 2 m in 0.2 s (10 m/s against a 1.5 m/s bound), Recover, q = 0
+  // (with q = 1 the relaxed attempt may find poses inside the wrong carried set: the
+  // Relaxed guarantee needs the history to hold)
+  Fixture f(1315);
   auto [g, m, team] = std::tie(f.g, f.m, f.team);
   Problem& p = f.p;
-  std::array<double, 2> heading{0.5, 2.5};
-  std::array<double, 2> yaw_rate{kWmax, -kWmax};
+  g_tracker.set_policy(ViolationPolicy::Recover);
+  const std::uint64_t v0 = g_tracker.stats().violations;
+  team.pose[0][0] = -2.0;
+  team.pose[1][0] = 1.5;
   build(g, ErrorMode::Inside, 0, team, p);
-  (void)g_tracker.solve(0, p, m, g_ws.view(), nullptr, g_res);  // warm-up
-  for (int k = 1; k < 5; ++k) {
-    move(g, true, 0, team, heading, yaw_rate);
-    team.blind[1] = k == 3;
+  ASSERT_EQ(g_tracker.solve(0, p, m, g_ws.view(), nullptr, g_res), TrackPath::Alone);
+  team.pose[0][0] += 2.0;
+  team.pose[1][0] += 0.1;
+  build(g, ErrorMode::Inside, 0, team, p);
+  // WHEN the next epoch is tracked
+  const TrackPath path = g_tracker.solve(kDtUs, p, m, g_ws.view(), nullptr, g_res);
+  g_tracker.set_policy(ViolationPolicy::ReportEmpty);
+  // THEN the tracked attempt is proved empty, and the epoch alone holds the truth
+  EXPECT_EQ(path, TrackPath::Reinit);
+  EXPECT_EQ(g_tracker.stats().violations, v0 + 1);
+  expect_contains(g_res, team, "reinit", 0, 1);
+}
+
+TEST(Tracker, NoHeapPerEpoch) {
+  for (const ViolationPolicy policy : {ViolationPolicy::ReportEmpty, ViolationPolicy::Recover}) {
+    Fixture f(1312);
+    auto [g, m, team] = std::tie(f.g, f.m, f.team);
+    Problem& p = f.p;
+    g_tracker.set_policy(policy);
+    const std::uint8_t q = policy == ViolationPolicy::Recover ? 1 : 0;
+    std::array<double, 2> heading{0.5, 2.5};
+    std::array<double, 2> yaw_rate{kWmax, -kWmax};
     build(g, ErrorMode::Inside, 0, team, p);
-    test::AllocGuard guard;  // the flight path: start, steps, current enclosure, finish
-    ASSERT_TRUE(g_tracker.start(static_cast<std::uint64_t>(k) * kDtUs, p, m, g_ws.view(), nullptr).ok());
-    while (g_tracker.step(64)) g_tracker.current_enclosure(g_res);
-    (void)g_tracker.finish(g_res);
-    EXPECT_EQ(guard.count(), 0u) << "epoch " << k;
+    p.solver.max_outliers = q;
+    (void)g_tracker.solve(0, p, m, g_ws.view(), nullptr, g_res);  // warm-up
+    for (int k = 1; k < 5; ++k) {
+      move(g, true, 0, team, heading, yaw_rate);
+      team.blind[1] = k == 3;
+      build(g, ErrorMode::Inside, 0, team, p);
+      p.solver.max_outliers = q;
+      std::array<MeasurementId, kMaxMeasurements> ids{};
+      if (k == 2) (void)g.corrupt(p, 1, test::Corrupt::Range, ids);  // Recover: the relaxed attempt
+      test::AllocGuard guard;  // the flight path: start, steps, current enclosure, finish
+      ASSERT_TRUE(g_tracker.start(static_cast<std::uint64_t>(k) * kDtUs, p, m, g_ws.view(), nullptr).ok());
+      while (g_tracker.step(64)) g_tracker.current_enclosure(g_res);
+      (void)g_tracker.finish(g_res);
+      EXPECT_EQ(guard.count(), 0u) << "epoch " << k;
+    }
   }
+  g_tracker.set_policy(ViolationPolicy::ReportEmpty);
 }
 
 }  // namespace
