@@ -214,7 +214,8 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
       c[pose::kX] = cells_[b][0];
       c[pose::kY] = cells_[b][1];
       c[pose::kZ] = z;
-      c[pose::kYaw] = cells_[b][2];
+      // A yaw around the whole circle as [-pi, pi], not wider with every epoch.
+      c[pose::kYaw] = covers_circle(cells_[b][2]) ? canonical_yaw(cells_[b][2]) : cells_[b][2];
       seed_boxes_[r][b] = c;
     }
     seeds_[r] = RobotSeed{true, std::span<const PoseBox>(seed_boxes_[r].data(), n)};

@@ -16,7 +16,20 @@ FramePipeline::FramePipeline(pipeline::EpochAssembler& assembler, const camera::
       map_(map),
       problem_(std::make_unique<Problem>()),
       ws_(std::make_unique<SolverWorkspace<kMaxRobots>>()),
-      result_(std::make_unique<Result>()) {}
+      result_(std::make_unique<Result>()),
+      tracker_(std::make_unique<Tracker>()) {
+  tracker_->set_policy(ViolationPolicy::Recover);
+  const pipeline::AssemblerConfig& c = asm_.config();
+  // Degrees to radians rounded up: the bound only grows.
+  const double yaw_rps = (Interval(c.track_max_yaw_rate_dps) * kPi / Interval(180.0)).ub();
+  for (std::size_t r = 0; r < c.n_robots && r < kMaxRobots; ++r) {
+    MotionBounds& m = motion_[n_motion_++];
+    m.id = c.robots[r].robot_id;
+    m.max_speed_mps = c.track_max_speed_h_mps;
+    m.max_vertical_speed_mps = c.track_max_speed_v_mps;
+    m.max_yaw_rate_rps = yaw_rps;
+  }
+}
 
 bool FramePipeline::init(double pixel_bound_px, bool refine_edges, std::string& error) {
   platform::camera::DetectorConfig dc;
@@ -65,8 +78,14 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   out.problem = problem_.get();
   problem_->solver.deadline_us = deadline_us;
   const auto t1 = std::chrono::steady_clock::now();
-  if (out.assemble == pipeline::AssembleStatus::Ok) {
-    out.status = solver_.solve(*problem_, ws_->view(), deadline_us > 0 ? &clock : nullptr, *result_);
+  const hal::Clock* deadline_clock = deadline_us > 0 ? &clock : nullptr;
+  if (out.assemble == pipeline::AssembleStatus::Ok && asm_.config().track) {
+    out.tracking = true;
+    out.path = tracker_->solve(t_us, *problem_, std::span<const MotionBounds>(motion_.data(), n_motion_), ws_->view(),
+                               deadline_clock, *result_);
+    out.status = result_->status;
+  } else if (out.assemble == pipeline::AssembleStatus::Ok) {
+    out.status = solver_.solve(*problem_, ws_->view(), deadline_clock, *result_);
   } else {
     // A measurement contradicts the prior: some bound is violated; report it as infeasible.
     *result_ = Result{};
@@ -114,6 +133,7 @@ std::string epoch_json(const EpochReport& r, std::int32_t self_id) {
   app(s, "{\"t_us\":%llu,\"self\":%d,\"status\":\"%s\",\"assembled\":\"%s\",\"image\":%s",
       static_cast<unsigned long long>(r.t_us), self_id, to_string(r.status),
       r.assemble == pipeline::AssembleStatus::Ok ? "ok" : "inconsistent", r.have_image ? "true" : "false");
+  if (r.tracking) app(s, ",\"track\":\"%s\"", to_string(r.path));
   if (!r.image_error.empty()) {
     std::string e;
     for (char ch : r.image_error) e.push_back((ch == '"' || ch == '\\' || ch < 32) ? '\'' : ch);

@@ -106,6 +106,7 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
       "range_bound_m = %.3g\nattitude_bound_rad = %.3g\naltitude_bound_m = %.3g\naltitude = local_up\n"
       "prior = -3.6 3.6 -4 4 0 2.5 -0.3 0.3 -0.3 0.3 -3.1416 3.1416\n"
       "max_speed_mps = 1.0\nmax_vertical_speed_mps = 0.5\nmax_angular_rate_rps = 0.5\n"
+      "track = 1\ntrack_max_speed_h_mps = 1.0\ntrack_max_speed_v_mps = 0.5\ntrack_max_yaw_rate_dps = 35\n"
       "max_age_ms = 150\nmax_latency_ms = 30\n"
       "frame_period_ms = %.6g\nbudget_fraction = 0.5\nepsilon_m = 0.05\nepsilon_yaw_rad = 0.02\n"
       "log = -\n",

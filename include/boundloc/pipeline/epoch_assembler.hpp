@@ -101,6 +101,13 @@ struct AssemblerConfig {
   /// clock runs at (1 ± 1e-6 clock_drift_ppm) times this one's. Widens each clock offset
   /// interval by that rate times the time since its transfer (clock_offset.hpp).
   double clock_drift_ppm = 100.0;
+  /// Tracking (boundloc/tracker.hpp): each epoch solved inside the previous domains
+  /// carried with the bounds below (ViolationPolicy::Recover); false: every epoch alone.
+  /// Read by the epoch's solver stage (the node's FramePipeline), not by the assembler.
+  bool track = true;
+  double track_max_speed_h_mps = 2.0;    ///< bound on every robot's horizontal speed norm, m/s
+  double track_max_speed_v_mps = 1.0;    ///< bound on every robot's |dz/dt|, m/s
+  double track_max_yaw_rate_dps = 60.0;  ///< bound on every robot's |d yaw/dt|, degrees/s
 };
 
 /// Counters of what the assembler dropped (part of the interface).

@@ -21,6 +21,10 @@
 ///     max_vertical_speed_mps  team   >= 0, up              max_vertical_speed_mps
 ///     max_angular_rate_rps    team   >= 0, up              max_angular_rate_rps
 ///     coop_clock_drift_ppm    team   0..100000, up         clock_drift_ppm
+///     track                   team   0 or 1                track
+///     track_max_speed_h_mps   team   >= 0, up              track_max_speed_h_mps
+///     track_max_speed_v_mps   team   >= 0, up              track_max_speed_v_mps
+///     track_max_yaw_rate_dps  team   >= 0, up              track_max_yaw_rate_dps
 ///     attitude_bound_rad      robot  >= 0, up              attitude_bound_rad
 ///     use_yaw                 robot  0 or 1                use_yaw
 ///     yaw_bound_rad           robot  >= 0, up              yaw_bound_rad

@@ -4,6 +4,7 @@
 /// One camera frame to one epoch: AprilTag detection (boundloc::camera), image-point
 /// intervals fed to the epoch assembler at the frame time, assembly, solve with a
 /// deadline, domain and point estimate. Used by boundloc-node and the flight replay.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,7 @@
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
 #include "boundloc/solver.hpp"
+#include "boundloc/tracker.hpp"
 
 namespace boundloc::node {
 
@@ -32,6 +34,8 @@ struct EpochReport {
   std::size_t image_points = 0;
   pipeline::AssembleStatus assemble = pipeline::AssembleStatus::Ok;
   SolveStatus status = SolveStatus::Running;
+  bool tracking = false;              ///< solved by the tracker (AssemblerConfig::track)
+  TrackPath path = TrackPath::Alone;  ///< the tracker's path (when tracking)
   double detect_ms = 0.0, solve_ms = 0.0;
   const Result* result = nullptr;    ///< valid until the next epoch
   const Problem* problem = nullptr;  ///< the assembled problem
@@ -46,6 +50,8 @@ class FramePipeline {
 
   /// Processes one epoch at t_us: if `image` is non-null, detects and feeds its image
   /// points (frame time t_us), then assembles and solves with `deadline_us` on `clock`.
+  /// With AssemblerConfig::track the epoch is solved by a Tracker (ViolationPolicy::Recover,
+  /// tracker.hpp) with the configuration's motion bounds for every robot of the team.
   /// With an image the epoch is the frame's exposure, in [t_us - camera_latency_us, t_us]
   /// of the assembler's configuration; without one it is exactly t_us.
   void epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clock, std::uint64_t deadline_us,
@@ -61,6 +67,9 @@ class FramePipeline {
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<SolverWorkspace<kMaxRobots>> ws_;
   std::unique_ptr<Result> result_;
+  std::unique_ptr<Tracker> tracker_;  // Recover policy; allocated once
+  std::array<MotionBounds, kMaxRobots> motion_{};
+  std::size_t n_motion_ = 0;
   Solver solver_;
 };
 
