@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # boundloc_sim: scenario generation, campaigns, EKF baseline and the Markdown report
 # of the simulation study (paper section V); boundloc-sim: the command-line tool.
-add_library(boundloc_sim STATIC scenario.cpp campaign.cpp ekf.cpp markdown.cpp study.cpp export.cpp tracking.cpp)
+add_library(boundloc_sim STATIC scenario.cpp campaign.cpp ekf.cpp markdown.cpp study.cpp export.cpp tracking.cpp outliers.cpp)
 add_library(boundloc::sim ALIAS boundloc_sim)
 target_include_directories(boundloc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(boundloc_sim PUBLIC cxx_std_20)

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
       {"trajectory", "campaign 6: two robots along x, EKF comparison (table V, fig. 8)"},
       {"joint", "campaigns 2 and 3 with the paper's joint SIVIA, beside the decoupled search"},
       {"tracking", "campaign 7: campaign 6 tracked over time, and with camera dropouts (issue 13)"},
+      {"outliers", "campaign 8: q-relaxed solving, clean and with one corrupted measurement (issue 13)"},
       {"all", "every campaign (and joint); writes <out>/README.md"}};
   app.fallthrough();  // the commands (set up next) pass the options below to the tool
   for (const auto& [name, help] : commands) app.add_subcommand(name, help)->footer("Options: see boundloc-sim --help.");
@@ -122,6 +123,7 @@ int main(int argc, char** argv) {
   else if (cmd == "trajectory") study.trajectory();
   else if (cmd == "joint") study.joint();
   else if (cmd == "tracking") study.tracking();
+  else if (cmd == "outliers") study.outliers();
   else {  // all
     study.single();
     study.coop();
@@ -131,6 +133,7 @@ int main(int argc, char** argv) {
     study.trajectory();
     study.joint();
     study.tracking();
+    study.outliers();
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::string line = "boundloc-sim";

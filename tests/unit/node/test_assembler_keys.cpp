@@ -158,3 +158,31 @@ TEST(AssemblerKeys, BadValuesNameTheKeyInBothFormats) {
                                               a, period, err));
   EXPECT_EQ(err, "assembler.max_age_ms: at most 86400000 (a day)");
 }
+
+TEST(AssemblerKeys, TrackingKeysOnByDefaultReadUpAndChecked) {
+  // GIVEN no tracking key, then all four in the node's file and in the JSON
+  Problem scene;
+  const pipeline::AssemblerConfig d = node_assembler("", scene);
+  EXPECT_TRUE(d.track) << "tracking is on by default";
+  const pipeline::AssemblerConfig n = node_assembler(
+      "track = 0\ntrack_max_speed_h_mps = 0.3\ntrack_max_speed_v_mps = 0.5\ntrack_max_yaw_rate_dps = 35\n", scene);
+  std::string err;
+  const pipeline::AssemblerConfig r = replay_assembler(
+      R"({"self_robot": 1, "track": false, "track_max_speed_h_mps": 0.3, "track_max_speed_v_mps": 0.5,
+          "track_max_yaw_rate_dps": 35, "robots": [{"id": 1}, {"id": 2}]})",
+      scene, err);
+  // THEN both read them the same way, bounds up past the decimal
+  for (const pipeline::AssemblerConfig* a : {&n, &r}) {
+    EXPECT_FALSE(a->track);
+    EXPECT_GT(a->track_max_speed_h_mps, 0.3);
+    EXPECT_EQ(a->track_max_speed_v_mps, 0.5);
+    EXPECT_EQ(a->track_max_yaw_rate_dps, 35.0);
+  }
+  EXPECT_EQ(n.track_max_speed_h_mps, r.track_max_speed_h_mps);
+  // AND a bad value names its key
+  node::NodeConfig c;
+  EXPECT_FALSE(node::parse_node_config(std::string(kNodeHead) + "track_max_yaw_rate_dps = -1\n", "", c, err));
+  EXPECT_EQ(err, "line 10: track_max_yaw_rate_dps: must be >= 0");
+  EXPECT_FALSE(node::parse_node_config(std::string(kNodeHead) + "track = 2\n", "", c, err));
+  EXPECT_EQ(err, "line 10: track: expected 0 or 1");
+}

@@ -28,6 +28,7 @@ class Study {
   void trajectory();  ///< campaign 6: table V, figure 8, empty epochs
   void joint();       ///< campaigns 2 and 3 again with the paper's joint SIVIA (comparison)
   void tracking();    ///< campaign 6 tracked (tracker.hpp) against every epoch alone, with camera dropouts
+  void outliers();    ///< campaign 8: q-relaxed solving, clean and with one corrupted measurement (outliers.cpp)
 
   /// Guarantee violations over every configuration run so far (must be 0).
   [[nodiscard]] std::size_t violations() const noexcept { return violations_; }
