@@ -162,8 +162,8 @@ class Solver {
   [[nodiscard]] ProblemCheck start(const Problem& problem, WorkspaceView ws, const hal::Clock* clock) noexcept;
 
   /// start() with robot r (index in the problem) searched from seeds[r] when seeded: the
-  /// result holds every pose of the problem's solution set inside the seed boxes (and no
-  /// other). The seeds are copied into the workspace's stack (when more than it holds,
+  /// result holds every pose of the problem's solution set inside the seed boxes, and
+  /// lies inside them (their hull with the joint search). The seeds are copied into the workspace's stack (when more than it holds,
   /// the last ones are merged into their hull: coarser, nothing dropped); seeds may be
   /// shorter than the robot count. The joint search starts from the seeds' hull.
   /// Bounded work: the seed count. Without a seeded robot it is start().

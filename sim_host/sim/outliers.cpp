@@ -55,10 +55,9 @@ QSolve solve(const Problem& p, const std::vector<Pose>& truth, Fault f, Solver& 
     q.inside = q.inside && res.status != SolveStatus::Infeasible && res.robots[k].contains(truth[k]);
   for (std::size_t i = 0; i < res.n_outliers; ++i) {
     const MeasurementId& m = res.outliers[i];
-    const bool hit = m.robot == p.robots[0].id &&
-                     ((f == Fault::Range && m.kind == MeasurementId::Kind::RangeToBase) ||
-                      (f == Fault::Pixel && m.kind == MeasurementId::Kind::ImagePoint &&
-                       m.landmark == p.robots[0].image_points[0].landmark_id));
+    const bool hit = m.robot == p.robots[0].id && ((f == Fault::Range && m.kind == MeasurementId::Kind::RangeToBase) ||
+                                                   (f == Fault::Pixel && m.kind == MeasurementId::Kind::ImagePoint &&
+                                                    m.landmark == p.robots[0].image_points[0].landmark_id));
     q.named = q.named || hit;
     q.wrong_named = q.wrong_named || !hit;
   }
@@ -128,8 +127,8 @@ void Study::outliers() {
   violations_ += bad;
   configs_ += rows[0].n;
   char line[256];
-  std::snprintf(line, sizeof line, "outliers: %zu configurations x 5 solves, truth outside with at most q violated: %zu",
-                rows[0].n, bad);
+  std::snprintf(line, sizeof line,
+                "outliers: %zu configurations x 5 solves, truth outside with at most q violated: %zu", rows[0].n, bad);
   checks_.push_back(line);
   std::fprintf(out_, "%s\n", line);
   Markdown t;

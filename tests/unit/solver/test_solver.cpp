@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 
 #include "boundloc/assert.hpp"
+#include "boundloc/interval_angle.hpp"
 #include "boundloc/solver.hpp"
 #include "property/solver/scenario.hpp"
 
@@ -90,6 +92,58 @@ TEST(Solver, StepByStepEndsLikeSolve) {
   EXPECT_EQ(g_res.robots[1].hull, h1);
   EXPECT_EQ(g_res.stats.boxes_processed, n1);
   EXPECT_GT(calls, 10);
+}
+
+TEST(SolverSeeds, MoreSeedsThanTheStackAreMergedAndEveryCoveredSolutionKept) {
+  // GIVEN robot 1 seeded with kStackCapacity + 40 small boxes tiling a region around its
+  // truth (yaw stated a whole turn away), in both searches and at every stop
+  for (const SearchMode mode : {SearchMode::Decoupled, SearchMode::Joint})
+    for (int seed = 0; seed < 6; ++seed) {
+      test::ScenarioGen gen(400 + static_cast<std::uint64_t>(seed));
+      Problem p;
+      test::Truth t;
+      ASSERT_TRUE(gen.make(test::Scenario::TwoFull, test::ErrorMode::OnBounds, 0.05, p, t));
+      p.solver.mode = mode;
+      p.solver.max_boxes = seed % 2 == 0 ? 0 : 5 + 40 * static_cast<std::uint64_t>(seed);
+      static std::array<PoseBox, kStackCapacity + 40> boxes;
+      const Pose& x = t.pose[0];
+      for (std::size_t i = 0; i < boxes.size(); ++i) {
+        const double dx = 0.02 * static_cast<double>(i % 20) - 0.2, dy = 0.02 * static_cast<double>(i / 20) - 0.1;
+        boxes[i] = p.robots[0].prior;
+        boxes[i][pose::kX] = Interval(x[0] + dx - 0.001, x[0] + dx + 0.021);
+        boxes[i][pose::kY] = Interval(x[1] + dy - 0.001, x[1] + dy + 0.021);
+        boxes[i][pose::kYaw] = shift_turns(Interval(x[5] - 0.3, x[5] + 0.3), 1.0);
+      }
+      const std::array<RobotSeed, 1> seeds{RobotSeed{true, std::span<const PoseBox>(boxes)}};
+      Solver s;
+      // WHEN it is solved from them
+      ASSERT_TRUE(s.start(p, seeds, g_ws.view(), nullptr).ok());
+      while (s.step(64)) {}
+      s.finish(g_res);
+      // THEN both truths are inside, and robot 1's domain inside the seeds' hull
+      ASSERT_NE(g_res.status, SolveStatus::Infeasible) << "seed " << seed;
+      EXPECT_TRUE(g_res.robots[0].contains(x)) << "seed " << seed;
+      EXPECT_TRUE(g_res.robots[1].contains(t.pose[1])) << "seed " << seed;
+      EXPECT_GE(g_res.robots[0].hull[pose::kX].lb(), x[0] - 0.2 - 0.001 - 1e-9);
+      EXPECT_LE(g_res.robots[0].hull[pose::kY].ub(), x[1] + 0.02 * 14 - 0.1 + 0.021 + 1e-9);
+    }
+}
+
+TEST(SolverSeeds, SeedsOutsideThePriorProveTheEpochEmpty) {
+  test::ScenarioGen gen(410);
+  Problem p;
+  test::Truth t;
+  ASSERT_TRUE(gen.make(test::Scenario::TwoFull, test::ErrorMode::Inside, 0.05, p, t));
+  PoseBox far = p.robots[1].prior;
+  far[pose::kX] = Interval(100.0, 101.0);
+  const std::array<RobotSeed, 2> seeds{RobotSeed{}, RobotSeed{true, std::span<const PoseBox>(&far, 1)}};
+  Solver s;
+  ASSERT_TRUE(s.start(p, seeds, g_ws.view(), nullptr).ok());
+  EXPECT_TRUE(s.done());
+  EXPECT_EQ(s.status(), SolveStatus::Infeasible);
+  const std::array<RobotSeed, 2> none{RobotSeed{}, RobotSeed{true, {}}};
+  ASSERT_TRUE(s.start(p, none, g_ws.view(), nullptr).ok());
+  EXPECT_EQ(s.status(), SolveStatus::Infeasible) << "a seeded robot without a seed keeps no pose";
 }
 
 TEST(Solver, BoxBudgetStopsAndSaysSo) {
