@@ -14,7 +14,8 @@
 /// Each robot with a carried domain and MotionBounds is searched from its carried boxes,
 /// each dilated by the motion bounds and cut to the epoch's prior (the seeded
 /// Solver::start()): its domain lies inside that set and is found by the same search as
-/// the epoch alone, so it is no wider than the epoch solved alone, up to epsilon.
+/// the epoch alone from other first boxes (measured: at most 1.4 epsilon wider than the
+/// epoch alone; not proved, the two searches bisect different boxes).
 ///
 /// Guarantee, by the path an epoch takes (TrackPath). "The history holds" means: the
 /// motion bounds held since each robot's carried epoch, and that carried domain held the
