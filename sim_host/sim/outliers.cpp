@@ -82,7 +82,11 @@ void Study::outliers() {
   std::array<Row, 5> rows{Row{"clean, q = 0"}, Row{"clean, q = 1"}, Row{"clean, q = 2"},
                           Row{"range biased 0.3-1.5 m, q = 1"}, Row{"pixel moved 20-60 px, q = 1"}};
   std::size_t bad = 0;
-  for (const Config& c : configs) {
+  // At most kMaxConfigs configurations, evenly picked: q = 2 costs about 60x q = 0.
+  constexpr std::size_t kMaxConfigs = 90;
+  const std::size_t stride = std::max<std::size_t>(1, (configs.size() + kMaxConfigs - 1) / kMaxConfigs);
+  for (std::size_t ci = 0; ci < configs.size(); ci += stride) {
+    const Config& c = configs[ci];
     Problem p;
     if (!make_problem(c.scenario, c.seed, p)) continue;
     std::vector<Pose> truth;
@@ -136,7 +140,8 @@ void Study::outliers() {
            "corrupted one named", "other measurement named"},
           table);
   body_.paragraph(
-      "Campaign 2's configurations solved with solver.max_outliers = q, clean and with one measurement of robot 1 "
+      "Campaign 2's configurations (at most 90, evenly picked) solved with solver.max_outliers = q, clean and with one "
+      "measurement of robot 1 "
       "pushed outside its bound (its base range biased by 0.3-1.5 m, or its first image point moved 20-60 px along "
       "u, either sign). With one corrupted measurement and q = 1 the guarantee holds: the truth must be inside. "
       "The width ratio is robot 1's x width over the clean q = 0 solve of the same configuration. A named "
