@@ -11,7 +11,9 @@
 #include <span>
 
 #include "boundloc/codec/frame_scanner.hpp"
+#include "boundloc/codec/signing.hpp"
 #include "boundloc/hal/samples.hpp"
+#include "boundloc/integrity.hpp"
 #include "boundloc/interval.hpp"
 
 namespace boundloc::codec {
@@ -114,6 +116,23 @@ struct MavVisionPositionEstimate {
   std::uint8_t reset_counter = 0;  ///< incremented when the estimate jumps (loop closure, reset)
 };
 
+/// ODOMETRY (#331) fields (common.xml; quality is the extension added after estimator_type).
+struct MavOdometry {
+  std::uint64_t time_usec = 0;                    ///< time stamp, µs
+  float x = 0 /**< m */, y = 0 /**< m */, z = 0;  ///< position in frame_id, m
+  std::array<float, 4> q{1, 0, 0, 0};             ///< attitude quaternion w, x, y, z
+  float vx = 0 /**< m/s */, vy = 0 /**< m/s */, vz = 0 /**< m/s */, rollspeed = 0 /**< rad/s */,
+        pitchspeed = 0 /**< rad/s */, yawspeed = 0;  ///< rad/s
+  std::array<float, 21>
+      pose_covariance{};  ///< upper triangle of the 6x6 pose covariance, row-major; NaN first = unknown
+  std::array<float, 21> velocity_covariance{};  ///< same for the velocities; NaN first = unknown
+  std::uint8_t frame_id = 20;                   ///< MAV_FRAME of the pose (20 = LOCAL_FRD)
+  std::uint8_t child_frame_id = 12;             ///< MAV_FRAME of the velocities (12 = BODY_FRD)
+  std::uint8_t reset_counter = 0;               ///< incremented when the estimate jumps
+  std::uint8_t estimator_type = 2;              ///< MAV_ESTIMATOR_TYPE (2 = vision)
+  std::int8_t quality = 0;                      ///< -1 failed, 0 unknown, 1..100 worst..best
+};
+
 // Payload packing (full length, zero-filled): return the message's max length.
 /// Packs m into p (full length, zero-filled); returns the message's max length, bytes.
 std::size_t pack(const MavHeartbeat& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
@@ -125,6 +144,8 @@ std::size_t pack(const MavDistanceSensor& m, std::span<std::uint8_t, kMavMaxPayl
 std::size_t pack(const MavAltitude& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
 /// Packs m into p (full length, zero-filled); returns the message's max length, bytes.
 std::size_t pack(const MavVisionPositionEstimate& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
+/// Packs m into p (full length, zero-filled); returns the message's max length, bytes.
+std::size_t pack(const MavOdometry& m, std::span<std::uint8_t, kMavMaxPayload> p) noexcept;
 // Unpacking from a decoded frame's zero-filled payload.
 /// HEARTBEAT fields of a decoded frame's zero-filled payload (msgid not checked).
 [[nodiscard]] MavHeartbeat unpack_heartbeat(const MavFrame& f) noexcept;
@@ -136,6 +157,8 @@ std::size_t pack(const MavVisionPositionEstimate& m, std::span<std::uint8_t, kMa
 [[nodiscard]] MavAltitude unpack_altitude(const MavFrame& f) noexcept;
 /// VISION_POSITION_ESTIMATE fields of a decoded frame's zero-filled payload (msgid not checked).
 [[nodiscard]] MavVisionPositionEstimate unpack_vision_position_estimate(const MavFrame& f) noexcept;
+/// ODOMETRY fields of a decoded frame's zero-filled payload (msgid not checked).
+[[nodiscard]] MavOdometry unpack_odometry(const MavFrame& f) noexcept;
 
 /// Header fields of a frame to send.
 struct MavHeader {
@@ -171,16 +194,30 @@ struct MavSigning {
                                                                     std::uint64_t usec,
                                                                     std::uint8_t reset_counter) noexcept;
 
+/// VISION_POSITION_ESTIMATE of the published estimate est_w (a pose in W) with a covariance
+/// whose 3-sigma ellipsoid holds the domain (containing_variances(), integrity.hpp; the
+/// position and attitude blocks each), converted to local NED as vision_position_from_domain();
+/// an empty domain gives an unknown covariance (covariance[0] = NaN).
+[[nodiscard]] MavVisionPositionEstimate vision_position_from_integrity(const Pose& est_w, const Integrity& in,
+                                                                       std::uint64_t usec,
+                                                                       std::uint8_t reset_counter) noexcept;
+/// ODOMETRY of the same estimate and covariance, pose in local FRD (frame_id 20; W's x axis
+/// North with heading offset 0, as above), quaternion from roll, pitch, yaw (NED, ZYX),
+/// velocities unknown (NaN, velocity_covariance[0] NaN), estimator vision, quality from
+/// in.quality (-1 when flagged or empty).
+[[nodiscard]] MavOdometry odometry_from_integrity(const Pose& est_w, const Integrity& in, std::uint64_t usec,
+                                                  std::uint8_t reset_counter) noexcept;
+
 /// Decoder configuration.
 struct MavlinkConfig {
   hal::SourceId source{hal::SourceKind::Autopilot, 0};  ///< source written into every sample
   /// Samples are taken only from this system/component (0 = any).
   std::uint8_t autopilot_sysid = 0;
   std::uint8_t autopilot_compid = 0;  ///< samples only from this component id (0 = any)
-  /// When has_key, signed frames must carry a valid signature; when also
-  /// require_signature, unsigned frames are rejected.
+  /// When has_key, signed frames must carry a valid signature and pass the timestamp rule
+  /// of MAVLink signing (signing.hpp); when also require_signature, unsigned frames are rejected.
   bool has_key = false;
-  bool require_signature = false;      ///< with has_key: reject unsigned v2 frames
+  bool require_signature = false;      ///< with has_key: reject unsigned v2 frames and every v1 frame
   std::array<std::uint8_t, 32> key{};  ///< 32-byte signing key (used when has_key)
   bool accept_v1 = true;               ///< also decode MAVLink v1 frames (0xFE)
   /// World heading offset h0 (rad): yaw_W = h0 - yaw_NED.
@@ -211,6 +248,12 @@ class MavlinkDecoder {
   [[nodiscard]] std::size_t pending() const noexcept { return scanner_.pending(); }
   /// Frames rejected for a wrong signature, or unsigned when a signature is required.
   [[nodiscard]] std::uint32_t bad_signature() const noexcept { return bad_signature_; }
+  /// Correctly signed frames dropped by the timestamp rule (not newer than their stream's
+  /// last, a new stream over a minute behind the local timestamp, or the stream table full).
+  [[nodiscard]] std::uint32_t replayed() const noexcept { return replayed_; }
+  /// Raises the local signing timestamp (10 µs units since 2015-01-01) that a new stream's
+  /// first timestamp is checked against (signing.hpp; accepted timestamps raise it too).
+  void set_local_timestamp(std::uint64_t ts) noexcept { streams_.raise_local(ts); }
   /// Frames of a message id we cannot CRC-check (skipped).
   [[nodiscard]] std::uint32_t unknown_msgid() const noexcept { return unknown_msgid_; }
   /// Valid MAVLink v1 frames decoded.
@@ -230,7 +273,8 @@ class MavlinkDecoder {
   void emit(const MavFrame& f, std::uint64_t t_rx_us, MavlinkSink& sink) noexcept;
   MavlinkConfig cfg_;
   DecoderCounters counters_;
-  std::uint32_t bad_signature_ = 0, unknown_msgid_ = 0, v1_frames_ = 0, signed_frames_ = 0;
+  std::uint32_t bad_signature_ = 0, replayed_ = 0, unknown_msgid_ = 0, v1_frames_ = 0, signed_frames_ = 0;
+  SignStreams streams_;
   MavFrame frame_;
   FrameScanner<kMavMaxFrame> scanner_;
 };
