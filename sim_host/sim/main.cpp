@@ -47,6 +47,7 @@ void run_campaign(boundloc::sim::Study& study, const std::string& cmd) {
   else if (cmd == "trajectory") study.trajectory();
   else if (cmd == "joint") study.joint();
   else if (cmd == "tracking") study.tracking();
+  else if (cmd == "outliers") study.outliers();
   else if (cmd == "validation") study.validation();
   else {  // all
     study.single();
@@ -57,6 +58,7 @@ void run_campaign(boundloc::sim::Study& study, const std::string& cmd) {
     study.trajectory();
     study.joint();
     study.tracking();
+    study.outliers();
   }
 }
 
@@ -79,6 +81,7 @@ int main(int argc, char** argv) {
       {"trajectory", "campaign 6: two robots along x, EKF comparison (table V, fig. 8)"},
       {"joint", "campaigns 2 and 3 with the paper's joint SIVIA, beside the decoupled search"},
       {"tracking", "campaign 7: campaign 6 tracked over time, and with camera dropouts (issue 13)"},
+      {"outliers", "campaign 8: q-relaxed solving, clean and with one corrupted measurement (issue 13)"},
       {"validation", "--flights flights under fault models: q-relaxed and tracked (issue 16, docs/campaigns.md)"},
       {"all", "every campaign (and joint) but validation; writes <out>/README.md"}};
   app.fallthrough();  // the commands (set up next) pass the options below to the tool

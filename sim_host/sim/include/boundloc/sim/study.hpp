@@ -29,6 +29,7 @@ class Study {
   void trajectory();  ///< campaign 6: table V, figure 8, empty epochs
   void joint();       ///< campaigns 2 and 3 again with the paper's joint SIVIA (comparison)
   void tracking();    ///< campaign 6 tracked (tracker.hpp) against every epoch alone, with camera dropouts
+  void outliers();    ///< campaign 8: q-relaxed solving, clean and with one corrupted measurement (outliers.cpp)
   void validation();  ///< the validation campaign (validation.hpp): opt.flights flights under fault models
 
   /// Shards or merges the runs through `ledger` (which outlives the Study); by default every
