@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-boundloc_add_gtest(test_model_unit SOURCES test_problem.cpp test_problem_check.cpp test_interval_angle.cpp LIBS boundloc::core)
+boundloc_add_gtest(test_model_unit SOURCES test_problem.cpp test_problem_check.cpp test_interval_angle.cpp test_static_vector.cpp
+  LIBS boundloc::core boundloc_test_alloc)
 
 # Static Problem, Result and SolverWorkspace<N> are zero-filled storage (.bss), not images
 # of their defaults in .data: objdump on a probe (with a .data control), and the probe run.
