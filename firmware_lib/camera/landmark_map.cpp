@@ -127,14 +127,12 @@ MapError LandmarkMap::add(const TagSurvey& tag) noexcept {
                      R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
                      R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
   if (!(det > 0.0)) return MapError::BadValue;
-  if (count_ == kMaxTags) return MapError::CapacityFull;
-  tags_[count_++] = tag;
-  return MapError::Ok;
+  return tags_.push_back(tag) ? MapError::Ok : MapError::CapacityFull;
 }
 
 const TagSurvey* LandmarkMap::find(std::uint32_t id) const noexcept {
-  for (std::size_t i = 0; i < count_; ++i)
-    if (tags_[i].id == id) return &tags_[i];
+  for (const TagSurvey& t : tags_)
+    if (t.id == id) return &t;
   return nullptr;
 }
 

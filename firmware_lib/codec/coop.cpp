@@ -53,18 +53,20 @@ bool get_interval(const std::uint8_t*& p, Interval& out) noexcept {
 }  // namespace
 
 std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept {
-  if (m.n_image_points > kCoopMaxImagePoints || m.n_ranges > kCoopMaxRanges || m.n_echoes > kCoopMaxEchoes) return 0;
+  if (m.image_points.size() > kCoopMaxImagePoints || m.ranges.size() > kCoopMaxRanges ||
+      m.echoes.size() > kCoopMaxEchoes)
+    return 0;
   const std::uint8_t flags =
       static_cast<std::uint8_t>((m.has_attitude ? kFlagAttitude : 0) | (m.has_altitude ? kFlagAltitude : 0) |
                                 (m.has_base_range ? kFlagBaseRange : 0));
   if (m.has_attitude && !(valid(m.roll_rad) && valid(m.pitch_rad) && valid(m.yaw_rad))) return 0;
   if (m.has_altitude && !valid(m.z_m)) return 0;
   if (m.has_base_range && !valid(m.base_range_m)) return 0;
-  for (std::size_t k = 0; k < m.n_image_points; ++k)
+  for (std::size_t k = 0; k < m.image_points.size(); ++k)
     if (!valid(m.image_points[k].u_px) || !valid(m.image_points[k].v_px)) return 0;
-  for (std::size_t k = 0; k < m.n_ranges; ++k)
+  for (std::size_t k = 0; k < m.ranges.size(); ++k)
     if (!valid(m.ranges[k].range_m)) return 0;
-  const std::size_t blen = body_len(flags, m.n_image_points, m.n_ranges, m.n_echoes);
+  const std::size_t blen = body_len(flags, m.image_points.size(), m.ranges.size(), m.echoes.size());
   const std::size_t total = 8 + blen + 2;
   if (out.size() < total) return 0;
   std::uint8_t* o = out.data();
@@ -76,9 +78,9 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
   wire::put_u16(&o[6], static_cast<std::uint16_t>(blen));
   wire::put_u64(&o[8], m.t_epoch_us);
   o[16] = flags;
-  o[17] = m.n_image_points;
-  o[18] = m.n_ranges;
-  o[19] = m.n_echoes;
+  o[17] = m.image_points.size();
+  o[18] = m.ranges.size();
+  o[19] = m.echoes.size();
   wire::put_u64(&o[20], m.t_send_us);
   std::uint8_t* p = &o[kCoopHeaderLen];
   if (m.has_attitude) {
@@ -98,7 +100,7 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
     wire::put_i32(p, m.base_range_dt_us);
     p += 4;
   }
-  for (std::size_t k = 0; k < m.n_image_points; ++k) {
+  for (std::size_t k = 0; k < m.image_points.size(); ++k) {
     const CoopImagePoint& ip = m.image_points[k];
     wire::put_u16(p, ip.landmark_id);
     p = put_interval(p + 2, ip.u_px);
@@ -106,14 +108,14 @@ std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexc
     wire::put_i32(p, ip.dt_us);
     p += 4;
   }
-  for (std::size_t k = 0; k < m.n_ranges; ++k) {
+  for (std::size_t k = 0; k < m.ranges.size(); ++k) {
     const CoopRange& r = m.ranges[k];
     p[0] = r.peer_robot;
     p = put_interval(p + 1, r.range_m);
     wire::put_i32(p, r.dt_us);
     p += 4;
   }
-  for (std::size_t k = 0; k < m.n_echoes; ++k) {
+  for (std::size_t k = 0; k < m.echoes.size(); ++k) {
     const CoopEcho& e = m.echoes[k];
     p[0] = e.robot_id;
     wire::put_u16(p + 1, e.seq);
@@ -159,9 +161,9 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
   m.seq = wire::u16(&f[4]);
   m.t_epoch_us = wire::u64(&f[8]);
   const std::uint8_t flags = f[16];
-  m.n_image_points = f[17];
-  m.n_ranges = f[18];
-  m.n_echoes = f[19];
+  // check() bounded the counts by the capacities
+  const bool counts_fit = m.image_points.resize(f[17]) && m.ranges.resize(f[18]) && m.echoes.resize(f[19]);
+  BOUNDLOC_ASSERT(counts_fit);
   m.t_send_us = wire::u64(&f[20]);
   const std::uint8_t* p = &f[kCoopHeaderLen];
   bool ok = true;
@@ -185,7 +187,7 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     m.base_range_dt_us = wire::i32(p);
     p += 4;
   }
-  for (std::size_t k = 0; ok && k < m.n_image_points; ++k) {
+  for (std::size_t k = 0; ok && k < m.image_points.size(); ++k) {
     CoopImagePoint& ip = m.image_points[k];
     ip.landmark_id = wire::u16(p);
     p += 2;
@@ -193,7 +195,7 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     ip.dt_us = wire::i32(p);
     p += 4;
   }
-  for (std::size_t k = 0; ok && k < m.n_ranges; ++k) {
+  for (std::size_t k = 0; ok && k < m.ranges.size(); ++k) {
     CoopRange& r = m.ranges[k];
     r.peer_robot = p[0];
     p += 1;
@@ -201,7 +203,7 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     r.dt_us = wire::i32(p);
     p += 4;
   }
-  for (std::size_t k = 0; ok && k < m.n_echoes; ++k) {
+  for (std::size_t k = 0; ok && k < m.echoes.size(); ++k) {
     CoopEcho& e = m.echoes[k];
     e.robot_id = p[0];
     e.seq = wire::u16(p + 1);

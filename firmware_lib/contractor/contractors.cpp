@@ -120,15 +120,14 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
     c0[j] = -(ri[3 * j] * m.tc[0] + ri[3 * j + 1] * m.tc[1] + ri[3 * j + 2] * m.tc[2]);
     offset = offset || !(c0[j].lb() == 0.0 && c0[j].ub() == 0.0);
   }
-  m.n_obs = 0;
-  for (std::size_t o = 0; o < ro.n_image_points && o < kMaxObservationsPerRobot; ++o) {
+  m.obs.clear();
+  for (std::size_t o = 0; o < ro.image_points.size() && o < kMaxObservationsPerRobot; ++o) {
     const ImagePoint& ip = ro.image_points[o];
-    const std::int32_t li = problem.find_landmark(ip.landmark_id);
-    if (li < 0) continue;  // validate() rejects this; never trust a missing landmark
-    ObservationModel& ob = m.obs[m.n_obs++];
-    ob = ObservationModel{};
-    ob.landmark = static_cast<std::uint8_t>(li);
-    ob.l_w = problem.landmarks[static_cast<std::size_t>(li)].p_w;
+    const std::optional<std::size_t> li = problem.find_landmark(ip.landmark_id);
+    if (!li) continue;                             // validate() rejects this; never trust a missing landmark
+    ObservationModel& ob = *m.obs.emplace_back();  // at most one per image point
+    ob.landmark = static_cast<std::uint8_t>(*li);
+    ob.l_w = problem.landmarks[*li].p_w;
     ob.u_px = ip.u_px;
     ob.v_px = ip.v_px;
     ob.mu = (ip.u_px - Interval(cam.cx)) / Interval(cam.fx);
@@ -152,14 +151,15 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
   }
   m.has_base = ro.has_range_to_base;
   m.range_base_m = ro.range_to_base_m;
-  m.n_links = 0;
-  for (std::size_t i = 0; i < problem.n_inter_ranges && i < kMaxInterRanges; ++i) {
+  m.links.clear();
+  for (std::size_t i = 0; i < problem.inter_ranges.size() && i < kMaxInterRanges; ++i) {
     const InterRange& ir = problem.inter_ranges[i];
-    std::int32_t other = -1;
+    std::optional<std::size_t> other;
     if (ir.a == ro.id) other = problem.find_robot(ir.b);
     else if (ir.b == ro.id) other = problem.find_robot(ir.a);
-    if (other < 0 || m.n_links >= m.links.size()) continue;
-    m.links[m.n_links++] = RangeLink{static_cast<std::uint8_t>(other), ir.range_m, static_cast<std::uint8_t>(i)};
+    if (!other) continue;
+    if (!m.links.push_back(RangeLink{static_cast<std::uint8_t>(*other), ir.range_m, static_cast<std::uint8_t>(i)}))
+      continue;
   }
 }
 
@@ -307,7 +307,7 @@ bool ctc_projection_chain(PoseBox& b, Box3& l, const ObservationModel& o, const 
 bool ctc_measurement(PoseBox& b, const RobotModel& m, std::size_t i, const Box3& base_p_w,
                      std::span<const Box3> teammates, const SolverSettings& s, SolveStats& stats) noexcept {
   bool ok = true;
-  if (i < m.n_obs) {
+  if (i < m.obs.size()) {
     Box3 l = m.obs[i].l_w;
     const bool chain = s.projection != ProjectionContractor::Polar;
     if (s.projection != ProjectionContractor::Chain) {
@@ -318,9 +318,9 @@ bool ctc_measurement(PoseBox& b, const RobotModel& m, std::size_t i, const Box3&
       ++stats.contractor_calls;
       ok = ctc_projection_chain(b, l, m.obs[i], m.rc, m.tc);
     }
-  } else if (i - m.n_obs < m.n_links + (m.has_base ? 1u : 0u)) {
-    const bool base = m.has_base && i == m.n_obs;
-    const std::size_t k = i - m.n_obs - (m.has_base ? 1u : 0u);
+  } else if (i - m.obs.size() < m.links.size() + (m.has_base ? 1u : 0u)) {
+    const bool base = m.has_base && i == m.obs.size();
+    const std::size_t k = i - m.obs.size() - (m.has_base ? 1u : 0u);
     Box3 q = base ? base_p_w : teammates[m.links[k].other];
     ++stats.contractor_calls;
     ok = ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, base ? m.range_base_m : m.links[k].range_m);
@@ -344,24 +344,24 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
                const SolverSettings& s, SolveStats& stats, std::uint64_t skip) noexcept {
   const bool polar = s.projection != ProjectionContractor::Chain;
   const bool chain = s.projection != ProjectionContractor::Polar;
-  const std::size_t first_link = m.n_obs + (m.has_base ? 1u : 0u);
+  const std::size_t first_link = m.obs.size() + (m.has_base ? 1u : 0u);
   auto skipped = [skip](std::size_t i) noexcept { return ((skip >> i) & 1u) != 0; };
   for (int round = 0; round < kMaxPropagationRounds; ++round) {
     const NormalisedWidths before = NormalisedWidths::of(b, s);
     ++stats.propagation_rounds;
-    if (m.has_base && !skipped(m.n_obs)) {
+    if (m.has_base && !skipped(m.obs.size())) {
       Box3 q = base_p_w;
       ++stats.contractor_calls;
       if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
     }
-    for (std::size_t k = 0; k < m.n_links; ++k) {
+    for (std::size_t k = 0; k < m.links.size(); ++k) {
       if (skipped(first_link + k)) continue;
       Box3 q = teammates[m.links[k].other];
       ++stats.contractor_calls;
       if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
     }
     if (b.is_empty()) break;
-    for (std::size_t o = 0; o < m.n_obs; ++o) {
+    for (std::size_t o = 0; o < m.obs.size(); ++o) {
       if (skipped(o)) continue;
       Box3 l = m.obs[o].l_w;
       if (polar) {

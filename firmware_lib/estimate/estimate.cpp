@@ -21,11 +21,11 @@ std::size_t residuals(const Problem& pb, std::size_t r, const std::array<Pose, k
                       Residuals& res) noexcept {
   const RobotInput& ro = pb.robots[r];
   std::size_t n = 0;
-  for (std::size_t o = 0; o < ro.n_image_points && o < kMaxObservationsPerRobot; ++o) {
+  for (std::size_t o = 0; o < ro.image_points.size() && o < kMaxObservationsPerRobot; ++o) {
     const ImagePoint& ip = ro.image_points[o];
-    const std::int32_t li = pb.find_landmark(ip.landmark_id);
-    if (li < 0) continue;
-    const Box3& l = pb.landmarks[static_cast<std::size_t>(li)].p_w;
+    const std::optional<std::size_t> li = pb.find_landmark(ip.landmark_id);
+    if (!li) continue;
+    const Box3& l = pb.landmarks[*li].p_w;
     double u = 0.0, v = 0.0;
     if (!project_point(pb.camera, p, {l[0].mid(), l[1].mid(), l[2].mid()}, u, v)) {
       u = ip.u_px.mid() + 1e3 * half_width(ip.u_px);  // behind the camera: a large, finite residual
@@ -42,13 +42,13 @@ std::size_t residuals(const Problem& pb, std::size_t r, const std::array<Pose, k
     const double q[3] = {pb.base_p_w[0].mid(), pb.base_p_w[1].mid(), pb.base_p_w[2].mid()};
     range_res(q, ro.range_to_base_m);
   }
-  for (std::size_t i = 0; i < pb.n_inter_ranges && i < kMaxInterRanges; ++i) {
+  for (std::size_t i = 0; i < pb.inter_ranges.size() && i < kMaxInterRanges; ++i) {
     const InterRange& ir = pb.inter_ranges[i];
-    std::int32_t other = -1;
+    std::optional<std::size_t> other;
     if (ir.a == ro.id) other = pb.find_robot(ir.b);
     else if (ir.b == ro.id) other = pb.find_robot(ir.a);
-    if (other < 0 || n >= kMaxResiduals - 6) continue;
-    const Pose& q = others[static_cast<std::size_t>(other)];
+    if (!other || n >= kMaxResiduals - 6) continue;
+    const Pose& q = others[*other];
     const double qp[3] = {q[0], q[1], q[2]};
     range_res(qp, ir.range_m);
   }
@@ -76,7 +76,7 @@ void clamp_to(const PoseBox& hull, Pose& p) noexcept {
 
 bool refine_pose(const Problem& pb, std::size_t r, const std::array<Pose, kMaxRobots>& others, const PoseBox& hull,
                  Pose& pose) noexcept {
-  if (r >= pb.n_robots || hull.is_empty()) return false;
+  if (r >= pb.robots.size() || hull.is_empty()) return false;
   Residuals r0{}, r1{};
   std::size_t n = residuals(pb, r, others, pose, r0);
   double c0 = cost(r0, n);

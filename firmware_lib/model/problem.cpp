@@ -45,37 +45,30 @@ const char* to_string(ProblemField f) noexcept {
   return "?";
 }
 
-bool Problem::add_landmark(std::int32_t id, const Box3& p_w) noexcept {
-  if (n_landmarks >= kMaxLandmarks) return false;
-  landmarks[n_landmarks++] = Landmark{id, p_w};
-  return true;
-}
+bool Problem::add_landmark(std::int32_t id, const Box3& p_w) noexcept { return landmarks.push_back(Landmark{id, p_w}); }
 
-std::int32_t Problem::add_robot(std::int32_t id, const PoseBox& prior) noexcept {
-  if (n_robots >= kMaxRobots) return -1;
-  RobotInput& r = robots[n_robots];
-  r = RobotInput{};
-  r.id = id;
-  r.prior = prior;
-  return static_cast<std::int32_t>(n_robots++);
+std::optional<std::size_t> Problem::add_robot(std::int32_t id, const PoseBox& prior) noexcept {
+  RobotInput* r = robots.emplace_back();
+  if (r == nullptr) return std::nullopt;
+  r->id = id;
+  r->prior = prior;
+  return robots.size() - 1;
 }
 
 bool Problem::add_inter_range(std::int32_t a, std::int32_t b, Interval range_m) noexcept {
-  if (n_inter_ranges >= kMaxInterRanges) return false;
-  inter_ranges[n_inter_ranges++] = InterRange{a, b, range_m};
-  return true;
+  return inter_ranges.push_back(InterRange{a, b, range_m});
 }
 
-std::int32_t Problem::find_landmark(std::int32_t id) const noexcept {
-  for (std::size_t i = 0; i < n_landmarks && i < kMaxLandmarks; ++i)
-    if (landmarks[i].id == id) return static_cast<std::int32_t>(i);
-  return -1;
+std::optional<std::size_t> Problem::find_landmark(std::int32_t id) const noexcept {
+  for (std::size_t i = 0; i < landmarks.size(); ++i)
+    if (landmarks[i].id == id) return i;
+  return std::nullopt;
 }
 
-std::int32_t Problem::find_robot(std::int32_t id) const noexcept {
-  for (std::size_t i = 0; i < n_robots && i < kMaxRobots; ++i)
-    if (robots[i].id == id) return static_cast<std::int32_t>(i);
-  return -1;
+std::optional<std::size_t> Problem::find_robot(std::int32_t id) const noexcept {
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    if (robots[i].id == id) return i;
+  return std::nullopt;
 }
 
 namespace {
@@ -85,18 +78,18 @@ bool finite_interval(const Interval& a) noexcept {
 }
 
 template <std::size_t N>
-int first_bad(const Box<N>& b) noexcept {
+std::optional<std::size_t> first_bad(const Box<N>& b) noexcept {
   for (std::size_t i = 0; i < N; ++i)
-    if (!finite_interval(b[i])) return static_cast<int>(i);
-  return -1;
+    if (!finite_interval(b[i])) return i;
+  return std::nullopt;
 }
 
-ProblemCheck fail(ProblemError e, ProblemField f, std::size_t index = static_cast<std::size_t>(-1),
-                  int sub = -1) noexcept {
+ProblemCheck fail(ProblemError e, ProblemField f, std::optional<std::size_t> index = std::nullopt,
+                  std::optional<std::size_t> sub = std::nullopt) noexcept {
   ProblemCheck c;
   c.error = e;
   c.field = f;
-  c.index = index == static_cast<std::size_t>(-1) ? -1 : static_cast<std::int32_t>(index);
+  c.index = index;
   c.sub_index = sub;
   return c;
 }
@@ -126,41 +119,34 @@ ProblemCheck Problem::validate() const noexcept {
         std::isfinite(c.t_cam_robot[2])))
     return fail(ProblemError::BadCamera, ProblemField::Camera);
   if (!is_rotation(c.R_cam_robot)) return fail(ProblemError::NonRotationExtrinsic, ProblemField::CameraRotation);
-  if (int k = first_bad(base_p_w); k >= 0) return fail(ProblemError::BadInterval, ProblemField::BaseStation, 0, k);
-  if (n_landmarks > kMaxLandmarks) return fail(ProblemError::TooMany, ProblemField::LandmarkCount);
-  if (n_robots > kMaxRobots) return fail(ProblemError::TooMany, ProblemField::RobotCount);
-  if (n_inter_ranges > kMaxInterRanges) return fail(ProblemError::TooMany, ProblemField::InterRangeCount);
-  if (n_robots == 0) return fail(ProblemError::NoRobot, ProblemField::RobotCount);
-  for (std::size_t i = 0; i < n_landmarks; ++i) {
-    if (int k = first_bad(landmarks[i].p_w); k >= 0)
+  if (const auto k = first_bad(base_p_w)) return fail(ProblemError::BadInterval, ProblemField::BaseStation, 0, k);
+  if (robots.empty()) return fail(ProblemError::NoRobot, ProblemField::RobotCount);
+  for (std::size_t i = 0; i < landmarks.size(); ++i) {
+    if (const auto k = first_bad(landmarks[i].p_w))
       return fail(ProblemError::BadInterval, ProblemField::LandmarkPosition, i, k);
     for (std::size_t j = 0; j < i; ++j)
       if (landmarks[j].id == landmarks[i].id)
         return fail(ProblemError::DuplicateLandmark, ProblemField::LandmarkPosition, i);
   }
-  for (std::size_t r = 0; r < n_robots; ++r) {
+  for (std::size_t r = 0; r < robots.size(); ++r) {
     const RobotInput& ro = robots[r];
     for (std::size_t j = 0; j < r; ++j)
       if (robots[j].id == ro.id) return fail(ProblemError::DuplicateRobot, ProblemField::RobotPrior, r);
-    if (int k = first_bad(ro.prior); k >= 0) return fail(ProblemError::UnboundedPrior, ProblemField::RobotPrior, r, k);
-    if (ro.n_image_points > kMaxObservationsPerRobot)
-      return fail(ProblemError::TooMany, ProblemField::ImagePointCount, r);
-    for (std::size_t o = 0; o < ro.n_image_points; ++o) {
+    if (const auto k = first_bad(ro.prior)) return fail(ProblemError::UnboundedPrior, ProblemField::RobotPrior, r, k);
+    for (std::size_t o = 0; o < ro.image_points.size(); ++o) {
       const ImagePoint& ip = ro.image_points[o];
       if (!finite_interval(ip.u_px) || !finite_interval(ip.v_px))
-        return fail(ProblemError::BadInterval, ProblemField::ImagePoint, r, static_cast<int>(o));
-      if (find_landmark(ip.landmark_id) < 0)
-        return fail(ProblemError::UnknownLandmark, ProblemField::ImagePoint, r, static_cast<int>(o));
+        return fail(ProblemError::BadInterval, ProblemField::ImagePoint, r, o);
+      if (!find_landmark(ip.landmark_id)) return fail(ProblemError::UnknownLandmark, ProblemField::ImagePoint, r, o);
     }
     if (ro.has_range_to_base && (!finite_interval(ro.range_to_base_m) || ro.range_to_base_m.ub() < 0.0))
       return fail(ProblemError::BadInterval, ProblemField::RangeToBase, r);
   }
-  for (std::size_t i = 0; i < n_inter_ranges; ++i) {
+  for (std::size_t i = 0; i < inter_ranges.size(); ++i) {
     const InterRange& ir = inter_ranges[i];
     if (!finite_interval(ir.range_m) || ir.range_m.ub() < 0.0)
       return fail(ProblemError::BadInterval, ProblemField::InterRange, i);
-    if (find_robot(ir.a) < 0 || find_robot(ir.b) < 0)
-      return fail(ProblemError::UnknownRobot, ProblemField::InterRange, i);
+    if (!find_robot(ir.a) || !find_robot(ir.b)) return fail(ProblemError::UnknownRobot, ProblemField::InterRange, i);
     if (ir.a == ir.b) return fail(ProblemError::SelfRange, ProblemField::InterRange, i);
     for (std::size_t j = 0; j < i; ++j) {
       const InterRange& o = inter_ranges[j];

@@ -18,7 +18,7 @@ struct Writer {
       out[n++] = c;
     }
   }
-  void put_index(std::int32_t i) noexcept {
+  void put_index(std::size_t i) noexcept {
     char buf[16];
     const auto r = std::to_chars(buf, buf + sizeof buf, i);
     put("[");
@@ -38,22 +38,22 @@ std::size_t describe(const ProblemCheck& check, std::span<char> out) noexcept {
     w.put(" at ");
     // "robots[].image_points": the first "[]" takes the item index.
     const std::size_t slot = field.find("[]");
-    if (slot != std::string_view::npos && check.index >= 0) {
+    if (slot != std::string_view::npos && check.index) {
       w.put(field.substr(0, slot));
-      w.put_index(check.index);
+      w.put_index(*check.index);
       w.put(field.substr(slot + 2));
     } else {
       w.put(field);
       // "inter_ranges": the item index follows (the base station has one item only).
-      if (check.index >= 0 && check.field == ProblemField::InterRange) w.put_index(check.index);
+      if (check.index && check.field == ProblemField::InterRange) w.put_index(*check.index);
     }
-    if (check.sub_index >= 0) {
+    if (check.sub_index) {
       static constexpr std::string_view kPoseNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-      if (check.field == ProblemField::RobotPrior && check.sub_index < 6) {
+      if (check.field == ProblemField::RobotPrior && *check.sub_index < 6) {
         w.put(".");
-        w.put(kPoseNames[check.sub_index]);
+        w.put(kPoseNames[*check.sub_index]);
       } else {
-        w.put_index(check.sub_index);
+        w.put_index(*check.sub_index);
       }
     }
   }

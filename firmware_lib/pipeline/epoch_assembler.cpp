@@ -54,20 +54,20 @@ EulerDrift euler_drift(const Interval& pitch, double w_rps, double age_s) noexce
 static_assert(kMaxRobots - 1 <= codec::kCoopMaxEchoes, "a message echoes every teammate");
 
 EpochAssembler::EpochAssembler(const AssemblerConfig& cfg, const Problem& scene) noexcept : cfg_(cfg), scene_(scene) {
-  scene_.n_robots = 0;
-  scene_.n_inter_ranges = 0;
+  scene_.robots.clear();
+  scene_.inter_ranges.clear();
   for (ClockOffset& c : clock_) c = ClockOffset(cfg.clock_drift_ppm);
 }
 
-int EpochAssembler::robot_of_node(std::uint32_t node) const noexcept {
-  for (std::size_t i = 0; i < cfg_.n_robots; ++i)
-    if (cfg_.robots[i].uwb_node == node) return static_cast<int>(i);
-  return -1;
+std::optional<std::size_t> EpochAssembler::robot_of_node(std::uint32_t node) const noexcept {
+  for (std::size_t i = 0; i < cfg_.robots.size(); ++i)
+    if (cfg_.robots[i].uwb_node == node) return i;
+  return std::nullopt;
 }
-int EpochAssembler::robot_of_id(std::int32_t id) const noexcept {
-  for (std::size_t i = 0; i < cfg_.n_robots; ++i)
-    if (cfg_.robots[i].robot_id == id) return static_cast<int>(i);
-  return -1;
+std::optional<std::size_t> EpochAssembler::robot_of_id(std::int32_t id) const noexcept {
+  for (std::size_t i = 0; i < cfg_.robots.size(); ++i)
+    if (cfg_.robots[i].robot_id == id) return i;
+  return std::nullopt;
 }
 
 void EpochAssembler::on_attitude(const hal::AttitudeSample& s) noexcept {
@@ -130,12 +130,12 @@ void EpochAssembler::on_range(const hal::RangeSample& s) noexcept {
   if (s.to_node == cfg_.base_node) {
     slot = &st.base;
   } else {
-    const int j = robot_of_node(s.to_node);
-    if (j < 0 || static_cast<std::size_t>(j) == cfg_.self_index) {
+    const std::optional<std::size_t> j = robot_of_node(s.to_node);
+    if (!j || *j == cfg_.self_index) {
       ++counters_.unknown_node;
       return;
     }
-    slot = &st.peer[static_cast<std::size_t>(j)];
+    slot = &st.peer[*j];
   }
   slot->valid = true;
   slot->t_us = s.t_sample_us;
@@ -145,19 +145,20 @@ void EpochAssembler::on_range(const hal::RangeSample& s) noexcept {
 
 void EpochAssembler::add_image(RobotState& st, std::int32_t landmark, const Interval& u, const Interval& v,
                                std::uint64_t t_us, std::uint64_t slack_us) noexcept {
-  if (scene_.find_landmark(landmark) < 0) {
+  if (!scene_.find_landmark(landmark)) {
     ++counters_.unknown_landmark;
     return;
   }
   if (t_us != st.img_frame_us) {  // a newer frame replaces the older one's points
-    st.n_img = 0;
+    st.img.clear();
     st.img_frame_us = t_us;
   }
-  if (st.n_img >= kMaxObservationsPerRobot) {
+  Img* added = st.img.emplace_back();
+  if (added == nullptr) {
     ++counters_.full;
     return;
   }
-  Img& im = st.img[st.n_img++];
+  Img& im = *added;
   im.valid = true;
   im.t_us = t_us;
   im.slack_us = slack_us;
@@ -171,16 +172,16 @@ void EpochAssembler::on_image_point(const hal::ImagePointSample& s) noexcept {
 }
 
 void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us) noexcept {
-  const int i = robot_of_id(m.robot_id);
-  if (i < 0 || static_cast<std::size_t>(i) == cfg_.self_index) {
+  const std::optional<std::size_t> i = robot_of_id(m.robot_id);
+  if (!i || *i == cfg_.self_index) {
     ++counters_.unknown_robot;
     return;
   }
-  const std::size_t ti = static_cast<std::size_t>(i);
+  const std::size_t ti = *i;
   heard_[ti] = Heard{true, m.seq, m.t_send_us, t_rx_us};
   ClockOffset& clock = clock_[ti];
   const std::int32_t self_id = cfg_.robots[cfg_.self_index].robot_id;
-  for (std::size_t k = 0; k < m.n_echoes && k < codec::kCoopMaxEchoes; ++k) {
+  for (std::size_t k = 0; k < m.echoes.size() && k < codec::kCoopMaxEchoes; ++k) {
     const codec::CoopEcho& e = m.echoes[k];
     if (e.robot_id != self_id) continue;
     if (e.t_send_us < clock_start_us_) {  // sent before this run: maybe another clock
@@ -214,15 +215,15 @@ void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us)
   if (m.has_attitude && window(m.attitude_dt_us, lat, w)) st.att = Att{w, m.roll_rad, m.pitch_rad, m.yaw_rad};
   if (m.has_altitude && window(m.altitude_dt_us, lat, w)) st.alt = Alt{w, m.z_m};
   if (m.has_base_range && window(m.base_range_dt_us, lat, w)) st.base = Rng{w, m.base_range_m};
-  for (std::size_t k = 0; k < m.n_ranges && k < codec::kCoopMaxRanges; ++k) {
-    const int j = robot_of_id(m.ranges[k].peer_robot);
-    if (j < 0 || j == i) {
+  for (std::size_t k = 0; k < m.ranges.size() && k < codec::kCoopMaxRanges; ++k) {
+    const std::optional<std::size_t> j = robot_of_id(m.ranges[k].peer_robot);
+    if (!j || *j == ti) {
       ++counters_.unknown_robot;
       continue;
     }
-    if (window(m.ranges[k].dt_us, lat, w)) st.peer[static_cast<std::size_t>(j)] = Rng{w, m.ranges[k].range_m};
+    if (window(m.ranges[k].dt_us, lat, w)) st.peer[*j] = Rng{w, m.ranges[k].range_m};
   }
-  for (std::size_t k = 0; k < m.n_image_points && k < codec::kCoopMaxImagePoints; ++k) {
+  for (std::size_t k = 0; k < m.image_points.size() && k < codec::kCoopMaxImagePoints; ++k) {
     const codec::CoopImagePoint& p = m.image_points[k];
     if (window(p.dt_us, cfg_.camera_latency_us, w)) add_image(st, p.landmark_id, p.u_px, p.v_px, w.t_us, w.slack_us);
   }
@@ -275,7 +276,7 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
   out = scene_;
   ++counters_.epochs;
   bool consistent = true;
-  for (std::size_t i = 0; i < cfg_.n_robots; ++i) {
+  for (std::size_t i = 0; i < cfg_.robots.size(); ++i) {
     const RobotSensorConfig& rc = cfg_.robots[i];
     RobotState& st = state_[i];
     PoseBox prior = rc.prior;
@@ -292,19 +293,19 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
     }
     if (age(st.alt, ep, dt))
       consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));
-    const std::int32_t idx = out.add_robot(rc.robot_id, prior);
-    if (idx < 0) {
+    const std::optional<std::size_t> idx = out.add_robot(rc.robot_id, prior);
+    if (!idx) {
       ++counters_.full;
       continue;
     }
-    RobotInput& r = out.robots[static_cast<std::size_t>(idx)];
+    RobotInput& r = out.robots[*idx];
     if (age(st.base, ep, dt))
       r.set_range_to_base(intersect(widen(st.base.r, rnd::next_up(cfg_.max_speed_mps * dt)), Interval(0.0, kInf)));
     // The own frame stamped t_epoch_us, when the epoch window is its exposure window, was
     // taken at the true epoch instant (whichever it is in the window).
     const bool this_frame =
         i == cfg_.self_index && st.img_frame_us == t_epoch_us && epoch_slack_us == cfg_.camera_latency_us;
-    for (std::size_t k = 0; k < st.n_img; ++k) {
+    for (std::size_t k = 0; k < st.img.size(); ++k) {
       Interval u, v;
       if (!image_at(st.img[k], ep, this_frame, u, v)) continue;
       if (!r.add_image_point(st.img[k].landmark, u, v)) ++counters_.full;
@@ -312,8 +313,8 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
   }
   // Inter-robot ranges: both ends may have measured the pair; both intervals contain
   // the truth, so their intersection does.
-  for (std::size_t i = 0; i < cfg_.n_robots; ++i) {
-    for (std::size_t j = i + 1; j < cfg_.n_robots; ++j) {
+  for (std::size_t i = 0; i < cfg_.robots.size(); ++i) {
+    for (std::size_t j = i + 1; j < cfg_.robots.size(); ++j) {
       Interval r = Interval::entire();
       bool have = false;
       double dt = 0.0;
@@ -350,10 +351,10 @@ codec::CoopMessage EpochAssembler::own_message(std::uint64_t t_epoch_us, std::ui
   m.seq = seq;
   m.t_epoch_us = t_epoch_us;
   m.t_send_us = t_epoch_us;
-  for (std::size_t j = 0; j < cfg_.n_robots && m.n_echoes < codec::kCoopMaxEchoes; ++j) {
+  for (std::size_t j = 0; j < cfg_.robots.size() && m.echoes.size() < codec::kCoopMaxEchoes; ++j) {
     if (j == cfg_.self_index || !heard_[j].valid) continue;
-    m.echoes[m.n_echoes++] = {static_cast<std::uint8_t>(cfg_.robots[j].robot_id), heard_[j].seq, heard_[j].t_send_us,
-                              heard_[j].t_rx_us};
+    (void)m.echoes.push_back(
+        {static_cast<std::uint8_t>(cfg_.robots[j].robot_id), heard_[j].seq, heard_[j].t_send_us, heard_[j].t_rx_us});
   }
   const Epoch ep{t_epoch_us, 0};
   auto dt_of = [&](const Timed& t) noexcept {
@@ -379,17 +380,17 @@ codec::CoopMessage EpochAssembler::own_message(std::uint64_t t_epoch_us, std::ui
     m.base_range_m = st.base.r;
     m.base_range_dt_us = dt_of(st.base);
   }
-  for (std::size_t j = 0; j < cfg_.n_robots && m.n_ranges < codec::kCoopMaxRanges; ++j) {
+  for (std::size_t j = 0; j < cfg_.robots.size() && m.ranges.size() < codec::kCoopMaxRanges; ++j) {
     if (j == cfg_.self_index || !age(st.peer[j], ep, dt)) continue;
-    m.ranges[m.n_ranges++] = {static_cast<std::uint8_t>(cfg_.robots[j].robot_id), st.peer[j].r, dt_of(st.peer[j])};
+    (void)m.ranges.push_back({static_cast<std::uint8_t>(cfg_.robots[j].robot_id), st.peer[j].r, dt_of(st.peer[j])});
   }
   // Image points go out as at their frame time, with dt at that time: the receiver widens
   // for the whole age from the frame (widening here as well would count it twice).
-  for (std::size_t k = 0; k < st.n_img && m.n_image_points < codec::kCoopMaxImagePoints; ++k) {
+  for (std::size_t k = 0; k < st.img.size() && m.image_points.size() < codec::kCoopMaxImagePoints; ++k) {
     Interval u, v;
     if (!image_at(st.img[k], ep, false, u, v)) continue;
-    m.image_points[m.n_image_points++] = {static_cast<std::uint16_t>(st.img[k].landmark), st.img[k].u, st.img[k].v,
-                                          dt_of(st.img[k])};
+    (void)m.image_points.push_back(
+        {static_cast<std::uint16_t>(st.img[k].landmark), st.img[k].u, st.img[k].v, dt_of(st.img[k])});
   }
   return m;
 }

@@ -38,7 +38,7 @@ constexpr int kPolishRounds = 2;
 /// The robot's own image points through the chain contractor; false when b is proved empty.
 bool chain_all(const RobotModel& m, PoseBox& b, SolveStats& stats) noexcept {
   bool ok = true;
-  for (std::size_t o = 0; ok && o < m.n_obs; ++o) {
+  for (std::size_t o = 0; ok && o < m.obs.size(); ++o) {
     Box3 l = m.obs[o].l_w;
     ++stats.contractor_calls;
     ok = ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc);
@@ -50,7 +50,8 @@ bool chain_all(const RobotModel& m, PoseBox& b, SolveStats& stats) noexcept {
 void process_box(const SearchContext& c, std::size_t r) noexcept {
   RobotWork& w = c.ws.robots[r];
   const SolverSettings& s = c.problem->solver;
-  PoseBox b = w.stack[--w.n_stack];
+  PoseBox b = w.stack.back();
+  w.stack.pop_back();
   ++c.stats->boxes_processed;
   if (!c.contract_in_team(r, b)) return;
   if (c.is_small(r, b)) {
@@ -61,14 +62,15 @@ void process_box(const SearchContext& c, std::size_t r) noexcept {
     c.accept(r, b);
     return;
   }
-  if (w.n_stack + 2 > kStackCapacity) {  // keep the box whole rather than lose it
+  if (w.stack.size() + 2 > kStackCapacity) {  // keep the box whole rather than lose it
     w.kept_whole = true;
     c.accept(r, b);
     return;
   }
   const std::size_t k = c.choose_bisection(r, b);
-  b.bisect(k, w.stack[w.n_stack], w.stack[w.n_stack + 1]);
-  w.n_stack += 2;
+  const std::size_t n = w.stack.size();
+  (void)w.stack.resize(n + 2);  // fits: checked above
+  b.bisect(k, w.stack[n], w.stack[n + 1]);
 }
 
 /// Passes each accepted box of robot r through ctc (which narrows it, or returns false to
@@ -77,12 +79,13 @@ template <class Ctc>
 bool recontract_accepted(const SearchContext& c, std::size_t r, Ctc ctc) noexcept {
   RobotWork& w = c.ws.robots[r];
   std::size_t i = 0;
-  while (i < w.n_accepted) {  // at most n_accepted iterations: each removes or advances
+  while (i < w.accepted.size()) {  // at most accepted.size() iterations: each removes or advances
     PoseBox b = w.accepted[i];
     if (ctc(b)) {
       w.accepted[i++] = b;
     } else {
-      w.accepted[i] = w.accepted[--w.n_accepted];
+      w.accepted[i] = w.accepted.back();
+      w.accepted.pop_back();
     }
   }
   c.update_enclosure(r);
@@ -96,15 +99,15 @@ void DecoupledSearch::start(const SearchContext& c) noexcept {
   order_pos_ = 0;
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     order_[r] = static_cast<std::uint8_t>(r);
-    c.ws.robots[r].stack[0] = c.ws.robots[r].enclosure;
-    c.ws.robots[r].n_stack = 1;
+    c.ws.robots[r].stack.clear();
+    (void)c.ws.robots[r].stack.push_back(c.ws.robots[r].enclosure);
   }
   // More image points first, then robots with a base range. Insertion sort: stable,
   // no temporary buffer (std::stable_sort allocates).
   auto before = [&c](std::uint8_t a, std::uint8_t b) {
     const RobotModel& ma = c.ws.robots[a].model;
     const RobotModel& mb = c.ws.robots[b].model;
-    if (ma.n_obs != mb.n_obs) return ma.n_obs > mb.n_obs;
+    if (ma.obs.size() != mb.obs.size()) return ma.obs.size() > mb.obs.size();
     return ma.has_base && !mb.has_base;
   };
   for (std::size_t i = 1; i < c.n_robots; ++i)
@@ -116,7 +119,7 @@ SearchStrategy::Progress DecoupledSearch::advance(const SearchContext& c) noexce
     case Stage::Robots: return search_robot(c);
     case Stage::Couple: {
       bool any_link = false;
-      for (std::size_t r = 0; r < c.n_robots; ++r) any_link = any_link || c.ws.robots[r].model.n_links > 0;
+      for (std::size_t r = 0; r < c.n_robots; ++r) any_link = any_link || c.ws.robots[r].model.links.size() > 0;
       const bool again = any_link && couple_pass(c);
       for (std::size_t r = 0; r < c.n_robots; ++r)
         if (c.ws.robots[r].enclosure.is_empty()) return Progress::Infeasible;
@@ -130,7 +133,7 @@ SearchStrategy::Progress DecoupledSearch::advance(const SearchContext& c) noexce
 SearchStrategy::Progress DecoupledSearch::search_robot(const SearchContext& c) noexcept {
   const std::size_t r = order_[order_pos_];
   RobotWork& w = c.ws.robots[r];
-  if (w.n_stack != 0) {
+  if (!w.stack.empty()) {
     process_box(c, r);
     return Progress::Box;
   }
@@ -145,7 +148,7 @@ bool DecoupledSearch::couple_pass(const SearchContext& c) noexcept {
   double max_shrink = 0.0;
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     RobotWork& w = c.ws.robots[r];
-    if (w.model.n_links == 0) continue;
+    if (w.model.links.size() == 0) continue;
     const NormalisedWidths before = NormalisedWidths::of(w.enclosure, s);
     const bool kept = recontract_accepted(c, r, [&](PoseBox& b) {
       ++c.stats->boxes_processed;
@@ -154,7 +157,7 @@ bool DecoupledSearch::couple_pass(const SearchContext& c) noexcept {
       // range links first and run the full propagation only when they changed it.
       const PoseBox b0 = b;
       bool ok = true;
-      for (std::size_t k = 0; ok && k < w.model.n_links; ++k) {
+      for (std::size_t k = 0; ok && k < w.model.links.size(); ++k) {
         Box3 q = position_of(c.ws.robots[w.model.links[k].other].enclosure);
         ++c.stats->contractor_calls;
         ok = ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, w.model.links[k].range_m);
@@ -177,7 +180,7 @@ bool DecoupledSearch::polish_small_sets(const SearchContext& c) noexcept {
   if (s.polish_accepted || s.projection != ProjectionContractor::Polar || s.max_outliers > 0) return true;
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     RobotWork& w = c.ws.robots[r];
-    if (w.n_accepted > kPolishMaxBoxes || w.n_stack != 0) continue;
+    if (w.accepted.size() > kPolishMaxBoxes || !w.stack.empty()) continue;
     const bool kept = recontract_accepted(c, r, [&](PoseBox& b) {
       bool ok = true;
       for (int round = 0; ok && round < kPolishRounds; ++round) ok = chain_all(w.model, b, *c.stats);

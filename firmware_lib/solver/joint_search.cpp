@@ -12,8 +12,8 @@ namespace boundloc {
 
 void JointSearch::start(const SearchContext& c) noexcept {
   for (std::size_t r = 0; r < c.n_robots; ++r) {
-    c.ws.robots[r].stack[0] = c.ws.robots[r].enclosure;  // tuple 0: the contracted priors
-    c.ws.robots[r].n_stack = 1;
+    c.ws.robots[r].stack.clear();  // tuple 0: the contracted priors
+    (void)c.ws.robots[r].stack.push_back(c.ws.robots[r].enclosure);
   }
   n_tuples_ = 1;
 }
@@ -24,7 +24,7 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
     bool empty = false;
     for (std::size_t r = 0; r < c.n_robots; ++r) {
       c.update_enclosure(r);
-      empty = empty || c.ws.robots[r].n_accepted == 0;
+      empty = empty || c.ws.robots[r].accepted.empty();
     }
     return empty ? Progress::Infeasible : Progress::Searched;
   }
@@ -33,7 +33,7 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
   std::array<PoseBox, kMaxRobots> t;
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     t[r] = c.ws.robots[r].stack[idx];
-    c.ws.robots[r].n_stack = n_tuples_;
+    (void)c.ws.robots[r].stack.resize(n_tuples_);  // fewer
   }
   ++c.stats->boxes_processed;
   std::array<Box3, kMaxRobots> q;  // the tuple's positions: the teammates of each robot
@@ -47,7 +47,7 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
       // Range links act on both ends of the tuple: contract the other side too (not with
       // outliers allowed: each robot then counts its violated links itself).
       const RobotModel& m = c.ws.robots[r].model;
-      for (std::size_t k = 0; s.max_outliers == 0 && k < m.n_links; ++k) {
+      for (std::size_t k = 0; s.max_outliers == 0 && k < m.links.size(); ++k) {
         PoseBox& o = t[m.links[k].other];
         Box3 p = position_of(o);
         ++c.stats->contractor_calls;
@@ -84,9 +84,8 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
   PoseBox left, right;
   t[br].bisect(bk, left, right);
   for (std::size_t r = 0; r < c.n_robots; ++r) {
-    c.ws.robots[r].stack[n_tuples_] = r == br ? left : t[r];
-    c.ws.robots[r].stack[n_tuples_ + 1] = r == br ? right : t[r];
-    c.ws.robots[r].n_stack = n_tuples_ + 2;
+    (void)c.ws.robots[r].stack.push_back(r == br ? left : t[r]);
+    (void)c.ws.robots[r].stack.push_back(r == br ? right : t[r]);
   }
   n_tuples_ += 2;
   return Progress::Box;

@@ -53,16 +53,13 @@ double merge_cost(const XyYawBox& a, const XyYawBox& b, const double scale[3]) n
 }
 
 template <std::size_t N>
-void push_merge(std::array<Box<N>, kMaxSubpavingBoxes>& arr, std::size_t& n, const Box<N>& b, bool& merged,
+void push_merge(StaticVector<Box<N>, kMaxSubpavingBoxes>& arr, const Box<N>& b, bool& merged,
                 const double scale[3]) noexcept {
-  if (n < kMaxSubpavingBoxes) {
-    arr[n++] = b;
-    return;
-  }
+  if (arr.push_back(b)) return;
   // Full: merge into the box whose hull grows least (coarser, nothing dropped).
   std::size_t best = 0;
   double best_cost = kInf;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < arr.size(); ++i) {
     XyYawBox a, c;
     if constexpr (N == 6) {
       a = xy_yaw_of(arr[i]);
@@ -149,7 +146,7 @@ bool SearchContext::contract(std::size_t r, PoseBox& b, std::span<const Box3> te
 }
 
 bool SearchContext::contract_in_team(std::size_t r, PoseBox& b) const noexcept {
-  if (ws.robots[r].model.n_links == 0) return contract(r, b, {});  // no teammate is read
+  if (ws.robots[r].model.links.size() == 0) return contract(r, b, {});  // no teammate is read
   std::array<Box3, kMaxRobots> q;
   for (std::size_t k = 0; k < n_robots; ++k) q[k] = position_of(ws.robots[k].enclosure);
   return contract(r, b, std::span<const Box3>(q.data(), n_robots));
@@ -182,7 +179,7 @@ void SearchContext::accept(std::size_t r, const PoseBox& b) const noexcept {
   const SolverSettings& s = problem->solver;
   const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
   RobotWork& w = ws.robots[r];
-  push_merge(w.accepted, w.n_accepted, b, w.merged, scale);
+  push_merge(w.accepted, b, w.merged, scale);
 }
 
 void SearchContext::update_enclosure(std::size_t r) const noexcept {
@@ -190,8 +187,8 @@ void SearchContext::update_enclosure(std::size_t r) const noexcept {
   RobotWork& w = ws.robots[r];
   PoseBox h;
   h.set_empty();
-  for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
-  for (std::size_t i = 0; i < w.n_stack; ++i) h.unite(w.stack[i]);
+  for (const PoseBox& a : w.accepted) h.unite(a);
+  for (const PoseBox& p : w.stack) h.unite(p);
   w.enclosure = h;
 }
 
@@ -205,7 +202,7 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
   search_ = problem.solver.mode == SearchMode::Joint ? static_cast<SearchStrategy*>(&joint_) : &decoupled_;
   t_start_us_ = clock_ != nullptr ? clock_->now_us() : 0;
   ProblemCheck check = problem.validate();
-  if (check.ok() && problem.n_robots > ws.robots.size()) {
+  if (check.ok() && problem.robots.size() > ws.robots.size()) {
     check.error = ProblemError::TooMany;
     check.field = ProblemField::RobotCount;
   }
@@ -214,12 +211,12 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
     phase_ = Phase::Done;
     return check;
   }
-  ctx_.n_robots = problem.n_robots;
+  ctx_.n_robots = problem.robots.size();
   for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
     RobotWork& w = ws.robots[r];
     build_robot_model(problem, r, w.model);
-    w.n_stack = 0;
-    w.n_accepted = 0;
+    w.stack.clear();
+    w.accepted.clear();
     w.merged = false;
     w.kept_whole = false;
     w.enclosure = problem.robots[r].prior;
@@ -317,7 +314,7 @@ bool Solver::done() const noexcept { return phase_ == Phase::Done; }
 void Solver::current_enclosure(Result& out) const noexcept {
   out.status = status_;
   out.stats = stats_;
-  out.n_robots = ctx_.n_robots;
+  (void)out.robots.resize(ctx_.n_robots);  // at most kMaxRobots (validated)
   if (problem_ == nullptr) return;
   const SolverSettings& s = problem_->solver;
   const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
@@ -326,17 +323,16 @@ void Solver::current_enclosure(Result& out) const noexcept {
     const RobotWork& w = ctx_.ws.robots[r];
     RobotResult& rr = out.robots[r];
     rr.id = problem_->robots[r].id;
-    rr.n_boxes = 0;
+    rr.boxes.clear();
     rr.boxes_merged = w.merged;
     rr.refined_valid = false;
     PoseBox h;
     h.set_empty();
     if (!infeasible) {
-      const std::size_t n_pending = w.n_stack;
       auto box = [&](std::size_t i) -> const PoseBox& {
-        return i < w.n_accepted ? w.accepted[i] : w.stack[i - w.n_accepted];
+        return i < w.accepted.size() ? w.accepted[i] : w.stack[i - w.accepted.size()];
       };
-      const std::size_t n = w.n_accepted + n_pending;
+      const std::size_t n = w.accepted.size() + w.stack.size();
       // Yaw on the circle: every box's yaw shifted by whole turns onto one short arc.
       YawArc arc;
       for (std::size_t i = 0; i < n; ++i) arc.add(box(i)[pose::kYaw]);
@@ -354,7 +350,7 @@ void Solver::current_enclosure(Result& out) const noexcept {
         PoseBox b = box(i);
         b[pose::kYaw] = shift_turns(b[pose::kYaw], arc.turns(b[pose::kYaw]) + centre_turns);
         h.unite(b);
-        push_merge(rr.boxes, rr.n_boxes, xy_yaw_of(b), rr.boxes_merged, scale);
+        push_merge(rr.boxes, xy_yaw_of(b), rr.boxes_merged, scale);
       }
     }
     rr.hull = h;
@@ -367,7 +363,7 @@ void Solver::current_enclosure(Result& out) const noexcept {
 }
 
 void Solver::name_outliers(Result& out) const noexcept {
-  out.n_outliers = 0;
+  out.outliers.clear();
   if (problem_->solver.max_outliers == 0 || status_ == SolveStatus::Infeasible) return;
   // Each robot's position hull over its accepted and pending boxes: the teammates of a
   // link (a link violated against the hull is violated against every box of the other end).
@@ -376,8 +372,8 @@ void Solver::name_outliers(Result& out) const noexcept {
     const RobotWork& w = ctx_.ws.robots[r];
     PoseBox h;
     h.set_empty();
-    for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
-    for (std::size_t i = 0; i < w.n_stack; ++i) h.unite(w.stack[i]);
+    for (const PoseBox& a : w.accepted) h.unite(a);
+    for (const PoseBox& p : w.stack) h.unite(p);
     hulls[r] = position_of(h);
   }
   const std::span<const Box3> teammates(hulls.data(), ctx_.n_robots);
@@ -386,23 +382,24 @@ void Solver::name_outliers(Result& out) const noexcept {
   for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
     const RobotWork& w = ctx_.ws.robots[r];
     const RobotModel& m = w.model;
-    const std::size_t n_boxes = w.n_accepted + w.n_stack;
+    const std::size_t n_boxes = w.accepted.size() + w.stack.size();
     if (n_boxes == 0) continue;
     const std::size_t n = std::min(m.n_measurements(), kMaxRobotMeasurements);
     for (std::size_t i = 0; i < n; ++i) {
-      const bool link = i >= m.n_obs + (m.has_base ? 1u : 0u);
-      const std::size_t k = link ? i - m.n_obs - (m.has_base ? 1u : 0u) : 0;
+      const bool link = i >= m.obs.size() + (m.has_base ? 1u : 0u);
+      const std::size_t k = link ? i - m.obs.size() - (m.has_base ? 1u : 0u) : 0;
       if (link && range_named[m.links[k].range]) continue;
       bool violated = true;  // in every box, accepted and pending (at most n_boxes contractions)
       for (std::size_t j = 0; violated && j < n_boxes; ++j) {
-        PoseBox b = j < w.n_accepted ? w.accepted[j] : w.stack[j - w.n_accepted];
+        PoseBox b = j < w.accepted.size() ? w.accepted[j] : w.stack[j - w.accepted.size()];
         violated = !ctc_measurement(b, m, i, problem_->base_p_w, teammates, problem_->solver, scratch);
       }
-      if (!violated || out.n_outliers >= kMaxMeasurements) continue;
-      MeasurementId& id = out.outliers[out.n_outliers++];
-      id = MeasurementId{};
+      if (!violated) continue;
+      MeasurementId* named = out.outliers.emplace_back();
+      if (named == nullptr) continue;
+      MeasurementId& id = *named;
       id.robot = problem_->robots[r].id;
-      if (i < m.n_obs) {
+      if (i < m.obs.size()) {
         id.kind = MeasurementId::Kind::ImagePoint;
         id.landmark = problem_->landmarks[m.obs[i].landmark].id;
       } else if (!link) {
@@ -426,7 +423,7 @@ void Solver::finish(Result& out) const noexcept {
   std::array<Pose, kMaxRobots> others{};
   for (std::size_t r = 0; r < ctx_.n_robots; ++r) others[r] = out.robots[r].center;
   // A second sweep only matters when robots see each other's estimates (range links).
-  const int sweeps = problem_->n_inter_ranges > 0 ? kLinkedRefineSweeps : 1;
+  const int sweeps = problem_->inter_ranges.size() > 0 ? kLinkedRefineSweeps : 1;
   for (int sweep = 0; sweep < sweeps; ++sweep)
     for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
       RobotResult& rr = out.robots[r];

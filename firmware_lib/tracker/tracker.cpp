@@ -49,9 +49,9 @@ std::uint32_t spread(std::uint32_t v) noexcept {
 
 void write_empty(Result& out) noexcept {
   out.status = SolveStatus::Infeasible;
-  for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
+  for (std::size_t r = 0; r < out.robots.size() && r < kMaxRobots; ++r) {
     out.robots[r].hull.set_empty();
-    out.robots[r].n_boxes = 0;
+    out.robots[r].boxes.clear();
     out.robots[r].refined_valid = false;
   }
 }
@@ -130,7 +130,7 @@ Track* Tracker::find_or_add(std::int32_t id) noexcept {
 ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
                             WorkspaceView ws, const hal::Clock* clock) noexcept {
   carried_.fill(false);
-  n_dilated_.fill(0);
+  for (auto& d : dilated_) d.clear();
   check_ = epoch.validate();
   if (check_.ok()) {
     for (std::size_t i = 0; i < motion.size(); ++i)
@@ -146,7 +146,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
   work_ = epoch;
   t_us_ = t_us;
   bool violated = false;
-  for (std::size_t r = 0; r < work_.n_robots; ++r) {
+  for (std::size_t r = 0; r < work_.robots.size(); ++r) {
     RobotInput& ri = work_.robots[r];
     const MotionBounds* m = nullptr;
     for (const MotionBounds& mb : motion)
@@ -172,21 +172,19 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
     }
     XyYawBox h;
     h.set_empty();
-    std::size_t n = 0;
-    for (std::size_t b = 0; b < t->n_boxes && b < kMaxTrackBoxes; ++b) {
-      XyYawBox c = t->boxes[b];
+    for (const XyYawBox& carried : t->boxes) {  // as many as dilated_[r] holds
+      XyYawBox c = carried;
       c[0] = c[0] + dx;
       c[1] = c[1] + dy;
       c[2] = c[2] + dyaw;
       if (c.is_empty()) continue;
-      dilated_[r][n++] = c;
+      (void)dilated_[r].push_back(c);
       h.unite(c);
     }
-    n_dilated_[r] = n;
     carried_[r] = true;
     PoseBox& pr = ri.prior;
     const Interval z = t->z_m + dz;
-    if (n == 0 || !pr[pose::kX].narrow(h[0]) || !pr[pose::kY].narrow(h[1]) || !pr[pose::kZ].narrow(z) ||
+    if (dilated_[r].empty() || !pr[pose::kX].narrow(h[0]) || !pr[pose::kY].narrow(h[1]) || !pr[pose::kZ].narrow(z) ||
         !narrow_yaw(pr[pose::kYaw], h[2])) {
       violated = true;
       break;
@@ -209,7 +207,7 @@ bool Tracker::done() const noexcept { return phase_ != Phase::Solving || solver_
 
 void Tracker::filter(Result& out) const noexcept {
   if (out.status == SolveStatus::Infeasible || out.status == SolveStatus::InvalidProblem) return;
-  for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
+  for (std::size_t r = 0; r < out.robots.size() && r < kMaxRobots; ++r) {
     if (!carried_[r]) continue;
     RobotResult& rr = out.robots[r];
     // Keep of each box the hull of its parts inside the dilated carried boxes: the truth
@@ -217,15 +215,15 @@ void Tracker::filter(Result& out) const noexcept {
     std::size_t kept = 0;
     XyYawBox h;
     h.set_empty();
-    for (std::size_t b = 0; b < rr.n_boxes && b < kMaxSubpavingBoxes; ++b) {
+    for (std::size_t b = 0; b < rr.boxes.size() && b < kMaxSubpavingBoxes; ++b) {
       XyYawBox acc;
       acc.set_empty();
-      for (std::size_t c = 0; c < n_dilated_[r]; ++c) acc.unite(meet(rr.boxes[b], dilated_[r][c]));
+      for (const XyYawBox& d : dilated_[r]) acc.unite(meet(rr.boxes[b], d));
       if (acc.is_empty()) continue;
       rr.boxes[kept++] = acc;
       h.unite(acc);
     }
-    rr.n_boxes = kept;
+    (void)rr.boxes.resize(kept);  // fewer: always fits
     if (kept == 0) {
       rr.hull.set_empty();
       rr.refined_valid = false;
@@ -252,8 +250,8 @@ void Tracker::current_enclosure(Result& out) const noexcept {
     filter(out);
     return;
   }
-  out.n_robots = work_.n_robots;
-  for (std::size_t r = 0; r < work_.n_robots; ++r) out.robots[r].id = work_.robots[r].id;
+  (void)out.robots.resize(work_.robots.size());  // the same capacity
+  for (std::size_t r = 0; r < work_.robots.size(); ++r) out.robots[r].id = work_.robots[r].id;
   if (phase_ == Phase::Violated) write_empty(out);
 }
 
@@ -262,13 +260,13 @@ TrackPath Tracker::finish(Result& out) noexcept {
   phase_ = Phase::Done;
   if (ph == Phase::Invalid || ph == Phase::Idle || ph == Phase::Done) {
     out.status = SolveStatus::InvalidProblem;
-    out.n_robots = 0;
+    out.robots.clear();
     out.check = check_;
     return TrackPath::InvalidProblem;
   }
   ++stats_.epochs;
   bool any_carried = false;
-  for (std::size_t r = 0; r < work_.n_robots; ++r) any_carried = any_carried || carried_[r];
+  for (std::size_t r = 0; r < work_.robots.size(); ++r) any_carried = any_carried || carried_[r];
   bool violated = ph == Phase::Violated;
   if (!violated) {
     solver_.finish(out);
@@ -280,12 +278,13 @@ TrackPath Tracker::finish(Result& out) noexcept {
         return TrackPath::Infeasible;
       }
     }
-    for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) violated = violated || out.robots[r].n_boxes == 0;
+    for (std::size_t r = 0; r < out.robots.size() && r < kMaxRobots; ++r)
+      violated = violated || out.robots[r].boxes.size() == 0;
   } else {
     out.stats = SolveStats{};
     out.check = check_;
-    out.n_robots = work_.n_robots;
-    for (std::size_t r = 0; r < work_.n_robots; ++r) out.robots[r].id = work_.robots[r].id;
+    (void)out.robots.resize(work_.robots.size());  // the same capacity
+    for (std::size_t r = 0; r < work_.robots.size(); ++r) out.robots[r].id = work_.robots[r].id;
   }
   if (violated) {
     write_empty(out);
@@ -293,7 +292,7 @@ TrackPath Tracker::finish(Result& out) noexcept {
     reset();
     return TrackPath::Violation;
   }
-  for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
+  for (std::size_t r = 0; r < out.robots.size() && r < kMaxRobots; ++r) {
     const RobotResult& rr = out.robots[r];
     Track* t = find_or_add(rr.id);
     t->id = rr.id;
@@ -301,12 +300,11 @@ TrackPath Tracker::finish(Result& out) noexcept {
     t->t_us = t_us_;
     t->z_m = rr.hull[pose::kZ];
     std::size_t n = 0;
-    for (std::size_t b = 0; b < rr.n_boxes && b < kMaxSubpavingBoxes; ++b) scratch_[n++] = rr.boxes[b];
+    for (std::size_t b = 0; b < rr.boxes.size() && b < kMaxSubpavingBoxes; ++b) scratch_[n++] = rr.boxes[b];
     const std::size_t m = merge_boxes(scratch_, n, kMaxTrackBoxes);
     stats_.boxes_merged += n - m;
-    for (std::size_t b = 0; b < m; ++b) t->boxes[b] = scratch_[b];
-    n = m;
-    t->n_boxes = n;
+    t->boxes.clear();
+    for (std::size_t b = 0; b < m && b < kMaxTrackBoxes; ++b) (void)t->boxes.push_back(scratch_[b]);
   }
   if (any_carried) ++stats_.tracked;
   return any_carried ? TrackPath::Tracked : TrackPath::Alone;

@@ -27,6 +27,7 @@
 #include "boundloc/interval.hpp"
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc {
 
@@ -62,20 +63,18 @@ inline constexpr std::size_t kMaxRobotMeasurements = kMaxObservationsPerRobot + 
 
 /// The constraints of one robot, precomputed by build_robot_model().
 struct RobotModel {
-  std::array<ObservationModel, kMaxObservationsPerRobot> obs{};  ///< the first n_obs are used
-  std::size_t n_obs = 0;                                         ///< image points with a known landmark
+  StaticVector<ObservationModel, kMaxObservationsPerRobot> obs;  ///< image points with a known landmark
   bool has_base = false;                                         ///< a range to the base station exists
   Interval range_base_m;                                         ///< that range, metres
-  std::array<RangeLink, kMaxRobots - 1> links{};                 ///< the first n_links are used
-  std::size_t n_links = 0;                                       ///< ranges to other robots
+  StaticVector<RangeLink, kMaxRobots - 1> links;                 ///< ranges to other robots
   /// Extrinsics as intervals: Rc (row-major) and t.
   std::array<Interval, 9> rc{};
   std::array<Interval, 3> tc{};      ///< t_cam_robot as intervals (see rc)
   std::array<Interval, 9> rc_inv{};  ///< enclosure of Rc^-1 (row-major), see enclose_inverse()
   /// Whether yaw enters any constraint (no image point: bisecting yaw removes nothing).
-  [[nodiscard]] bool yaw_constrained() const noexcept { return n_obs > 0; }
+  [[nodiscard]] bool yaw_constrained() const noexcept { return !obs.empty(); }
   /// The robot's measurements, numbered image points first, then the base range, then the links.
-  [[nodiscard]] std::size_t n_measurements() const noexcept { return n_obs + (has_base ? 1u : 0u) + n_links; }
+  [[nodiscard]] std::size_t n_measurements() const noexcept { return obs.size() + (has_base ? 1u : 0u) + links.size(); }
 };
 
 /// The position part (x, y, z) of a pose box.

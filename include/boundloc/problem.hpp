@@ -24,6 +24,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <type_traits>
 
@@ -31,6 +32,7 @@
 #include "boundloc/capacities.hpp"
 #include "boundloc/interval.hpp"
 #include "boundloc/interval_angle.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc {
 
@@ -105,17 +107,14 @@ struct RobotInput {
   /// Its yaw may be stated anywhere on the real line (see PoseBox); the solver works on the
   /// same arc shifted by whole turns (canonical_yaw()).
   PoseBox prior;
-  std::array<ImagePoint, kMaxObservationsPerRobot> image_points{};  ///< the first n_image_points are used
-  std::size_t n_image_points = 0;                                   ///< image points in use
+  StaticVector<ImagePoint, kMaxObservationsPerRobot> image_points;  ///< image points in use
   /// Range to the base station antenna, metres; meaningful when has_range_to_base.
   bool has_range_to_base = false;
   Interval range_to_base_m;  ///< range to the base station antenna, metres
 
   /// Appends an image point; false (nothing changed) when full.
   [[nodiscard]] bool add_image_point(std::int32_t landmark_id, Interval u_px, Interval v_px) noexcept {
-    if (n_image_points >= kMaxObservationsPerRobot) return false;
-    image_points[n_image_points++] = ImagePoint{landmark_id, u_px, v_px};
-    return true;
+    return image_points.push_back(ImagePoint{landmark_id, u_px, v_px});
   }
   /// Sets the range to the base station.
   void set_range_to_base(Interval range_m) noexcept {
@@ -216,12 +215,12 @@ enum class ProblemField : std::uint8_t {
   Solver,
 };
 
-/// Outcome of validate(): the error, the field, and which items (or -1).
+/// Outcome of validate(): the error, the field, and which items (when the error has one).
 struct ProblemCheck {
   ProblemError error = ProblemError::Ok;    ///< what is wrong (Ok when valid)
   ProblemField field = ProblemField::None;  ///< which field
-  std::int32_t index = -1;                  ///< landmark, robot or inter-range index in the arrays
-  std::int32_t sub_index = -1;              ///< image point index inside the robot, or pose component
+  std::optional<std::size_t> index;         ///< landmark, robot or inter-range index in the arrays
+  std::optional<std::size_t> sub_index;     ///< image point index inside the robot, or pose component
   /// True when the problem is valid.
   [[nodiscard]] bool ok() const noexcept { return error == ProblemError::Ok; }
 };
@@ -245,18 +244,15 @@ struct Problem {
   Camera camera;  ///< the camera, the same for every robot
   /// Base station position in W (a box; degenerate when exactly known).
   Box3 base_p_w{std::array<Interval, 3>{Interval(0.0), Interval(0.0), Interval(0.0)}};
-  std::array<Landmark, kMaxLandmarks> landmarks{};         ///< the first n_landmarks are used
-  std::size_t n_landmarks = 0;                             ///< landmarks in use
-  std::array<RobotInput, kMaxRobots> robots{};             ///< the first n_robots are used
-  std::size_t n_robots = 0;                                ///< robots in use
-  std::array<InterRange, kMaxInterRanges> inter_ranges{};  ///< the first n_inter_ranges are used
-  std::size_t n_inter_ranges = 0;                          ///< inter-robot ranges in use
+  StaticVector<Landmark, kMaxLandmarks> landmarks;         ///< landmarks in use
+  StaticVector<RobotInput, kMaxRobots> robots;             ///< robots in use
+  StaticVector<InterRange, kMaxInterRanges> inter_ranges;  ///< inter-robot ranges in use
   SolverSettings solver;                                   ///< precision, budgets, modes
 
   /// Appends a landmark; false when full.
   [[nodiscard]] bool add_landmark(std::int32_t id, const Box3& p_w) noexcept;
-  /// Appends a robot with its prior and returns its index, or -1 when full.
-  [[nodiscard]] std::int32_t add_robot(std::int32_t id, const PoseBox& prior) noexcept;
+  /// Appends a robot with its prior and returns its index; nullopt when full.
+  [[nodiscard]] std::optional<std::size_t> add_robot(std::int32_t id, const PoseBox& prior) noexcept;
   /// Appends an inter-robot range; false when full.
   [[nodiscard]] bool add_inter_range(std::int32_t a, std::int32_t b, Interval range_m) noexcept;
   /// A plain number is not a measurement (see RobotInput::set_range_to_base).
@@ -264,10 +260,10 @@ struct Problem {
   requires std::is_arithmetic_v<T>
   bool add_inter_range(std::int32_t, std::int32_t, T) = delete;
 
-  /// Index of the landmark with this id, or -1.
-  [[nodiscard]] std::int32_t find_landmark(std::int32_t id) const noexcept;
-  /// Index of the robot with this id, or -1.
-  [[nodiscard]] std::int32_t find_robot(std::int32_t id) const noexcept;
+  /// Index of the landmark with this id; nullopt when none has it.
+  [[nodiscard]] std::optional<std::size_t> find_landmark(std::int32_t id) const noexcept;
+  /// Index of the robot with this id; nullopt when none has it.
+  [[nodiscard]] std::optional<std::size_t> find_robot(std::int32_t id) const noexcept;
 
   /// Checks everything the solver relies on; the first problem found is returned.
   /// Bounded work: O(landmarks^2 + robots * observations * landmarks + ranges^2).

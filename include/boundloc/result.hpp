@@ -9,6 +9,7 @@
 
 #include "boundloc/capacities.hpp"
 #include "boundloc/problem.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc {
 
@@ -50,8 +51,7 @@ struct RobotResult {
   /// the representation whose midpoint is nearest 0; the boxes' yaw are given in it too.
   PoseBox hull;
   /// The outer subpaving projected on (x, y, yaw); the true pose lies in one of them.
-  std::array<XyYawBox, kMaxSubpavingBoxes> boxes{};
-  std::size_t n_boxes = 0;  ///< boxes in use
+  StaticVector<XyYawBox, kMaxSubpavingBoxes> boxes;
   /// True when boxes were merged because kMaxSubpavingBoxes was reached.
   bool boxes_merged = false;
   /// Centre of the hull (CoB estimate, paper section V-B); its yaw is the midpoint of the
@@ -68,8 +68,8 @@ struct RobotResult {
   /// True when p lies in the hull and in one box of the subpaving, yaw modulo 2 pi.
   [[nodiscard]] bool contains(const Pose& p) const noexcept {
     if (!contains_pose(hull, p)) return false;
-    for (std::size_t i = 0; i < n_boxes && i < kMaxSubpavingBoxes; ++i)
-      if (contains_pose(boxes[i], p)) return true;
+    for (const XyYawBox& b : boxes)
+      if (contains_pose(b, p)) return true;
     return false;
   }
 };
@@ -118,16 +118,14 @@ struct Result {
   Result() noexcept;
 
   SolveStatus status = SolveStatus::Running;     ///< why the solver stopped
-  std::array<RobotResult, kMaxRobots> robots{};  ///< the first n_robots are used
-  std::size_t n_robots = 0;                      ///< robots in use
+  StaticVector<RobotResult, kMaxRobots> robots;  ///< one per robot of the Problem
   SolveStats stats;                              ///< counters
   /// Validation outcome (status InvalidProblem when not ok).
   ProblemCheck check;
   /// With solver.max_outliers > 0: the measurements proved violated in every box of the
   /// enclosure (every robot's accepted and pending boxes). Whenever at most max_outliers
   /// bounds are violated, each one named here is violated. Empty when max_outliers is 0.
-  std::array<MeasurementId, kMaxMeasurements> outliers{};
-  std::size_t n_outliers = 0;  ///< outliers in use
+  StaticVector<MeasurementId, kMaxMeasurements> outliers;
 };
 
 }  // namespace boundloc

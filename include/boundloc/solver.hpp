@@ -20,6 +20,7 @@
 #include "boundloc/hal/clock.hpp"
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc {
 
@@ -27,10 +28,8 @@ namespace boundloc {
 /// accepted boxes. Lives in the caller's SolverWorkspace.
 struct RobotWork {
   RobotModel model;                                    ///< precomputed constraints
-  std::array<PoseBox, kStackCapacity> stack{};         ///< pending boxes (LIFO)
-  std::size_t n_stack = 0;                             ///< pending boxes in use
-  std::array<PoseBox, kMaxSubpavingBoxes> accepted{};  ///< accepted boxes (outer subpaving)
-  std::size_t n_accepted = 0;                          ///< accepted boxes in use
+  StaticVector<PoseBox, kStackCapacity> stack;         ///< pending boxes (LIFO)
+  StaticVector<PoseBox, kMaxSubpavingBoxes> accepted;  ///< accepted boxes (outer subpaving)
   /// Hull of accepted and pending boxes (the robot's current enclosure): kept current by
   /// the decoupled search; the joint search leaves the contracted prior until it ends.
   PoseBox enclosure;
@@ -137,7 +136,7 @@ class JointSearch final : public SearchStrategy {
   [[nodiscard]] Progress advance(const SearchContext& c) noexcept override;
 
  private:
-  std::size_t n_tuples_ = 0;  // pending tuples (each robot's n_stack)
+  std::size_t n_tuples_ = 0;  // pending tuples (each robot's stack size)
 };
 
 /// The any-time SIVIA. Holds no buffer of its own beyond a few counters; all

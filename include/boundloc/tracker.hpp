@@ -37,6 +37,7 @@
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
 #include "boundloc/solver.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc {
 
@@ -83,8 +84,7 @@ struct Track {
   bool valid = false;                            ///< false: no carried domain
   std::uint64_t t_us = 0;                        ///< epoch time of the domain, µs
   Interval z_m;                                  ///< z enclosure at t_us, metres
-  std::array<XyYawBox, kMaxTrackBoxes> boxes{};  ///< (x, y, yaw) boxes, yaw in one representation
-  std::size_t n_boxes = 0;                       ///< boxes in use
+  StaticVector<XyYawBox, kMaxTrackBoxes> boxes;  ///< (x, y, yaw) boxes, yaw in one representation
 };
 
 /// Carries domains from epoch to epoch (one instance per team; not copyable).
@@ -142,8 +142,7 @@ class Tracker {
   Problem work_;  // the epoch with narrowed priors (the solver points at it)
   std::array<Track, kMaxRobots> tracks_{};
   // the running epoch: each robot's dilated carried boxes (by robot index of work_)
-  std::array<std::array<XyYawBox, kMaxTrackBoxes>, kMaxRobots> dilated_{};
-  std::array<std::size_t, kMaxRobots> n_dilated_{};
+  std::array<StaticVector<XyYawBox, kMaxTrackBoxes>, kMaxRobots> dilated_{};
   std::array<bool, kMaxRobots> carried_{};
   std::array<XyYawBox, kMaxSubpavingBoxes> scratch_{};  // a result's boxes being merged
   ProblemCheck check_{};

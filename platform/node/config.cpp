@@ -136,7 +136,10 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     if (key == "robot_id") {
       ok = num(1, "an integer") && v[0] >= 0 && v[0] < 256 && v[0] == std::floor(v[0]);
       if (!ok && error.empty()) return fail("robot_id: expected an integer 0..255");
-      if (ok) c.robot_id = static_cast<std::int32_t>(v[0]);
+      if (ok) {
+        c.robot_id = static_cast<std::int32_t>(v[0]);
+        c.robot_id_set = true;
+      }
     } else if (key == "uwb_node") {
       ok = ids(1, "a node address", 4294967295.0);
       if (ok) c.uwb_node = static_cast<std::uint32_t>(v[0]), c.uwb_node_set = true;
@@ -203,7 +206,7 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
     return fail("empty file (expected the header 'boundloc-node 1')");
   }
   const char* missing = nullptr;
-  if (c.robot_id < 0) missing = "robot_id";
+  if (!c.robot_id_set) missing = "robot_id";
   else if (!c.base_set) missing = "base_position";
   else if (!c.uwb_port.given()) missing = "uwb_port";
   else if (!c.autopilot_port.given()) missing = "autopilot_port";
@@ -247,7 +250,7 @@ bool load_node_config(const std::string& path, NodeConfig& out, std::string& err
 }
 
 bool scene_landmarks(const camera::LandmarkMap& map, Problem& scene, std::string& error) {
-  scene.n_landmarks = 0;
+  scene.landmarks.clear();
   for (const camera::TagSurvey& t : map.tags()) {
     std::array<camera::LandmarkBox, camera::kLandmarksPerTag> lm{};
     camera::tag_landmarks(t, lm);
@@ -304,7 +307,7 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   scene.solver.epsilon_yaw_rad = c.epsilon_yaw_rad;
   scene.solver.deadline_us = c.deadline_us();
   a = c.assembler;
-  a.n_robots = 0;
+  a.robots.clear();
   if (c.image_rate_set) {
     a.image_rate_px_per_s = c.image_rate_px_s;
   } else {
@@ -312,8 +315,10 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
     a.image_rate_px_per_s = rate ? rate->rate_px_per_s : 0.0;
   }
   auto add = [&](std::int32_t id, std::uint32_t node) {
-    if (scene.add_robot(id, prior) < 0) return false;
-    pipeline::RobotSensorConfig& r = a.robots[a.n_robots++];
+    if (!scene.add_robot(id, prior)) return false;
+    pipeline::RobotSensorConfig* added = a.robots.emplace_back();
+    if (added == nullptr) return false;
+    pipeline::RobotSensorConfig& r = *added;
     r = c.sensors;
     r.robot_id = id;
     r.uwb_node = node;

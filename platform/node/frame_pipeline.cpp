@@ -123,9 +123,9 @@ std::string epoch_json(const EpochReport& r, std::int32_t self_id) {
       r.observe.used, r.observe.unknown_id, r.image_points, r.detect_ms, r.solve_ms);
   if (r.result != nullptr) {
     static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-    for (std::size_t i = 0; i < r.result->n_robots; ++i) {
+    for (std::size_t i = 0; i < r.result->robots.size(); ++i) {
       const RobotResult& rr = r.result->robots[i];
-      app(s, "%s{\"id\":%d,\"boxes\":%zu,\"hull\":", i ? "," : "", rr.id, rr.n_boxes);
+      app(s, "%s{\"id\":%d,\"boxes\":%zu,\"hull\":", i ? "," : "", rr.id, rr.boxes.size());
       if (rr.hull[0].is_empty()) {
         app(s, "null");
       } else {

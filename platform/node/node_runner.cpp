@@ -186,7 +186,7 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
       std::fprintf(log, "%s\n", epoch_json(rep, cfg_.robot_id).c_str());
       std::fflush(log);
     }
-    if (feasible && r.n_robots > 0) {  // own robot is index 0
+    if (feasible && r.robots.size() > 0) {  // own robot is index 0
       const auto& h = r.robots[0].hull;
       const std::array<Interval, 6> hull{h[0], h[1], h[2], h[3], h[4], h[5]};
       const codec::MavVisionPositionEstimate vpe =

@@ -229,7 +229,7 @@ void parse(const json& doc, Problem& p) {
   for (std::size_t i = 0; i < lms.size(); ++i) {
     const std::string path = "landmarks[" + std::to_string(i) + "]";
     const std::int32_t id = integer(need(lms[i], "id", path), path + ".id");
-    if (p.find_landmark(id) >= 0) throw Bad{path + ".id", "duplicate landmark id " + std::to_string(id)};
+    if (p.find_landmark(id).has_value()) throw Bad{path + ".id", "duplicate landmark id " + std::to_string(id)};
     (void)p.add_landmark(id, box3(need(lms[i], "position", path), path + ".position"));
   }
 
@@ -240,13 +240,13 @@ void parse(const json& doc, Problem& p) {
     const std::string path = "robots[" + std::to_string(r) + "]";
     const json& ro = robots[r];
     const std::int32_t id = integer(need(ro, "id", path), path + ".id");
-    if (p.find_robot(id) >= 0) throw Bad{path + ".id", "duplicate robot id " + std::to_string(id)};
+    if (p.find_robot(id).has_value()) throw Bad{path + ".id", "duplicate robot id " + std::to_string(id)};
     const json& pr = need(ro, "prior", path);
     PoseBox prior;
     for (std::size_t k = 0; k < 6; ++k)
       prior[k] = interval(need(pr, kPoseNames[k], path + ".prior"), path + ".prior." + kPoseNames[k]);
-    const std::int32_t ri = p.add_robot(id, prior);
-    RobotInput& in = p.robots[static_cast<std::size_t>(ri)];
+    const std::optional<std::size_t> ri = p.add_robot(id, prior);
+    RobotInput& in = p.robots[*ri];
     if (const json* ips = opt(ro, "image_points")) {
       array_of(*ips, path + ".image_points");
       check_capacity(ips->size(), kMaxObservationsPerRobot, path + ".image_points");
@@ -254,7 +254,7 @@ void parse(const json& doc, Problem& p) {
         const std::string po = path + ".image_points[" + std::to_string(o) + "]";
         const json& ip = (*ips)[o];
         const std::int32_t lid = integer(need(ip, "landmark", po), po + ".landmark");
-        if (p.find_landmark(lid) < 0) throw Bad{po + ".landmark", "unknown landmark id " + std::to_string(lid)};
+        if (!p.find_landmark(lid)) throw Bad{po + ".landmark", "unknown landmark id " + std::to_string(lid)};
         (void)in.add_image_point(lid, interval(need(ip, "u", po), po + ".u"), interval(need(ip, "v", po), po + ".v"));
       }
     }
@@ -274,12 +274,12 @@ void parse(const json& doc, Problem& p) {
       const json& ir = (*irs)[i];
       const std::int32_t a = integer(need(ir, "a", path), path + ".a");
       const std::int32_t b = integer(need(ir, "b", path), path + ".b");
-      if (p.find_robot(a) < 0) throw Bad{path + ".a", "unknown robot id " + std::to_string(a)};
-      if (p.find_robot(b) < 0) throw Bad{path + ".b", "unknown robot id " + std::to_string(b)};
+      if (!p.find_robot(a)) throw Bad{path + ".a", "unknown robot id " + std::to_string(a)};
+      if (!p.find_robot(b)) throw Bad{path + ".b", "unknown robot id " + std::to_string(b)};
       if (a == b) throw Bad{path, "range from robot " + std::to_string(a) + " to itself"};
       const Interval d = interval(need(ir, "range", path), path + ".range");
       if (d.ub() < 0.0) throw Bad{path + ".range", "negative range"};
-      for (std::size_t j = 0; j < p.n_inter_ranges; ++j) {
+      for (std::size_t j = 0; j < p.inter_ranges.size(); ++j) {
         const InterRange& o = p.inter_ranges[j];
         if ((o.a == a && o.b == b) || (o.a == b && o.b == a))
           throw Bad{path, "duplicate range between robots " + std::to_string(a) + " and " + std::to_string(b)};
@@ -316,12 +316,12 @@ void parse(const json& doc, Problem& p) {
   const ProblemCheck c = p.validate();
   if (!c.ok()) {
     std::string field = to_string(c.field);
-    if (c.index >= 0) {  // put the index into the first [] of the path
+    if (c.index) {  // put the index into the first [] of the path
       const auto pos = field.find("[]");
-      if (pos != std::string::npos) field.replace(pos, 2, "[" + std::to_string(c.index) + "]");
+      if (pos != std::string::npos) field.replace(pos, 2, "[" + std::to_string(*c.index) + "]");
     }
-    if (c.field == ProblemField::RobotPrior && c.sub_index >= 0 && c.sub_index < 6)
-      field += std::string(".") + kPoseNames[c.sub_index];
+    if (c.field == ProblemField::RobotPrior && c.sub_index && *c.sub_index < 6)
+      field += std::string(".") + kPoseNames[*c.sub_index];
     throw Bad{field, to_string(c.error)};
   }
 }
@@ -352,16 +352,16 @@ json problem_to_json(const Problem& p, std::span<const Pose> truth) {
       {"R_cam_robot", R}, {"t_cam_robot", json::array({c.t_cam_robot[0], c.t_cam_robot[1], c.t_cam_robot[2]})}};
   d["base_station"] = {{"position", box3_json(p.base_p_w)}};
   d["landmarks"] = json::array();
-  for (std::size_t i = 0; i < p.n_landmarks; ++i)
+  for (std::size_t i = 0; i < p.landmarks.size(); ++i)
     d["landmarks"].push_back({{"id", p.landmarks[i].id}, {"position", box3_json(p.landmarks[i].p_w)}});
   d["robots"] = json::array();
-  for (std::size_t k = 0; k < p.n_robots; ++k) {
+  for (std::size_t k = 0; k < p.robots.size(); ++k) {
     const RobotInput& r = p.robots[k];
     json jr;
     jr["id"] = r.id;
     for (std::size_t c6 = 0; c6 < 6; ++c6) jr["prior"][kPoseNames[c6]] = iv(r.prior[c6]);
     jr["image_points"] = json::array();
-    for (std::size_t o = 0; o < r.n_image_points; ++o)
+    for (std::size_t o = 0; o < r.image_points.size(); ++o)
       jr["image_points"].push_back({{"landmark", r.image_points[o].landmark_id},
                                     {"u", iv(r.image_points[o].u_px)},
                                     {"v", iv(r.image_points[o].v_px)}});
@@ -370,7 +370,7 @@ json problem_to_json(const Problem& p, std::span<const Pose> truth) {
     d["robots"].push_back(jr);
   }
   d["inter_ranges"] = json::array();
-  for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
+  for (std::size_t i = 0; i < p.inter_ranges.size(); ++i)
     d["inter_ranges"].push_back(
         {{"a", p.inter_ranges[i].a}, {"b", p.inter_ranges[i].b}, {"range", iv(p.inter_ranges[i].range_m)}});
   d["solver"] = {{"epsilon", p.solver.epsilon_m},
@@ -586,7 +586,7 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
   doc["status"] = r.status == SolveStatus::Infeasible ? "empty" : "ok";
   doc["solver_status"] = to_string(r.status);
   json robots = json::array();
-  for (std::size_t i = 0; i < r.n_robots; ++i) {
+  for (std::size_t i = 0; i < r.robots.size(); ++i) {
     const RobotResult& rr = r.robots[i];
     json o = json::object();
     o["id"] = rr.id;
@@ -595,7 +595,7 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
       for (std::size_t k = 0; k < 6; ++k) h[kPoseNames[k]] = iv(rr.hull[k]);
       o["hull"] = h;
       json boxes = json::array();
-      for (std::size_t b = 0; b < rr.n_boxes; ++b)
+      for (std::size_t b = 0; b < rr.boxes.size(); ++b)
         boxes.push_back({{"x", iv(rr.boxes[b][0])}, {"y", iv(rr.boxes[b][1])}, {"yaw", iv(rr.boxes[b][2])}});
       o["boxes"] = boxes;
       o["boxes_merged"] = rr.boxes_merged;
@@ -612,7 +612,7 @@ json result_to_json(const Problem& p, const Result& r, double solve_ms) {
   doc["robots"] = robots;
   if (p.solver.max_outliers != 0) {
     json outliers = json::array();
-    for (std::size_t i = 0; i < r.n_outliers && i < kMaxMeasurements; ++i) {
+    for (std::size_t i = 0; i < r.outliers.size() && i < kMaxMeasurements; ++i) {
       const MeasurementId& m = r.outliers[i];
       switch (m.kind) {
         case MeasurementId::Kind::ImagePoint:

@@ -283,14 +283,12 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
       m.has_base_range = true;
       const double db = dist(q, base[0], base[1], base[2]) + kRangeNoise * U(rng);
       m.base_range_m = Interval(db - kRangeBound, db + kRangeBound);
-      m.n_ranges = 1;
       const double d12 = dist(q, q1.x, q1.y, q1.z) + kRangeNoise * U(rng);
-      m.ranges[0] = {1, Interval(d12 - kRangeBound, d12 + kRangeBound), 0};
+      (void)m.ranges.push_back({1, Interval(d12 - kRangeBound, d12 + kRangeBound), 0});
       m.t_send_us = te + 1'000;
       const std::uint64_t f1 = t + 10'000 - frame_us;  // robot 1's previous frame
-      m.n_echoes = 1;
-      m.echoes[0] = {1, static_cast<std::uint16_t>((f1 - kStartUs) / frame_us), f1 + kR1SendAfterFrameUs,
-                     f1 + kR1SendAfterFrameUs + kR1TransitUs};
+      (void)m.echoes.push_back({1, static_cast<std::uint16_t>((f1 - kStartUs) / frame_us), f1 + kR1SendAfterFrameUs,
+                                f1 + kR1SendAfterFrameUs + kR1TransitUs});
       put(t + 7000, ch_coop, buf, codec::encode_coop(m, buf));
     }
   }

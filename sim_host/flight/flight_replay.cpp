@@ -67,9 +67,9 @@ class FlightObserver final : public replay::ReplayObserver {
     er.t_us = t_us;
     bool any_out = false, any_out_nonempty = false;
     const Result& r = *rep.result;
-    bool all_checked = r.n_robots > 0;
+    bool all_checked = r.robots.size() > 0;
     std::string truth_note;
-    for (std::size_t i = 0; i < r.n_robots; ++i) {
+    for (std::size_t i = 0; i < r.robots.size(); ++i) {
       const RobotResult& rr = r.robots[i];
       EpochRecord::R x;
       x.id = rr.id;
@@ -189,7 +189,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     out.device_lines.push_back(b);
   }
   // Per-robot figures.
-  for (std::size_t i = 0; i < acfg.n_robots; ++i) {
+  for (std::size_t i = 0; i < acfg.robots.size(); ++i) {
     RobotSummary rs;
     rs.id = acfg.robots[i].robot_id;
     std::size_t n_nonempty = 0;
@@ -225,7 +225,7 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
     FigureScene fs;
     for (const auto& t : nd->map().tags()) fs.tags.push_back({t.id, t.p_w[0], t.p_w[1]});
     fs.base_x = scene.base_p_w[0].mid(), fs.base_y = scene.base_p_w[1].mid();
-    for (std::size_t i = 0; i < scene.n_robots; ++i)
+    for (std::size_t i = 0; i < scene.robots.size(); ++i)
       for (std::size_t k = 0; k < 2; ++k) {
         const Interval& p = scene.robots[i].prior[k];
         fs.arena[k][0] = i == 0 ? p.lb() : std::min(fs.arena[k][0], p.lb());

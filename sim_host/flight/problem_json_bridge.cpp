@@ -21,7 +21,7 @@ std::string assembler_json_text(const pipeline::AssemblerConfig& a, double epoch
   j["max_angular_rate_rps"] = a.max_angular_rate_rps;
   j["coop_clock_drift_ppm"] = a.clock_drift_ppm;
   j["robots"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < a.n_robots; ++i) {
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
     const auto& r = a.robots[i];
     j["robots"].push_back({{"id", r.robot_id},
                            {"uwb_node", r.uwb_node},

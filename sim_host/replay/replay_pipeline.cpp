@@ -101,16 +101,15 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
     }
     bool found_self = false;
     for (const auto& r : robots) {
-      pipeline::RobotSensorConfig& rc = cfg.robots[cfg.n_robots];
-      rc = all;
+      pipeline::RobotSensorConfig rc = all;
       rc.robot_id = r.at("id").get<int>();
       rc.uwb_node = r.value("uwb_node", static_cast<unsigned>(rc.robot_id));
-      const std::int32_t k = scene.find_robot(rc.robot_id);
-      if (k < 0) {
+      const std::optional<std::size_t> k = scene.find_robot(rc.robot_id);
+      if (!k) {
         err = "assembler.robots[].id: robot " + std::to_string(rc.robot_id) + " not in the scene";
         return false;
       }
-      rc.prior = scene.robots[static_cast<std::size_t>(k)].prior;
+      rc.prior = scene.robots[*k].prior;
       for (const auto& [key, v] : r.items()) {
         if (key == "id" || key == "uwb_node") continue;
         if (platform::assembler_key_scope(key) == platform::KeyScope::Team) {
@@ -120,10 +119,10 @@ bool parse_assembler_config(const std::string& text, const Problem& scene, pipel
         if (!set_key("assembler.robots[].", key, v, cfg, rc, err)) return false;
       }
       if (rc.robot_id == self) {
-        cfg.self_index = cfg.n_robots;
+        cfg.self_index = cfg.robots.size();
         found_self = true;
       }
-      ++cfg.n_robots;
+      (void)cfg.robots.push_back(rc);  // fits: at most kMaxRobots entries (checked above)
     }
     if (!found_self) {
       err = "assembler.self_robot: not among assembler.robots";

@@ -138,13 +138,11 @@ bool write_synthetic_recording(const std::string& path, double seconds, std::uin
       m.has_base_range = true;
       const double db = dist(r2.x, r2.y, r2.z, 0, 0, 0);
       m.base_range_m = Interval(db - 0.05, db + 0.05);
-      m.n_ranges = 1;
       const double d12 = dist(r1.x, r1.y, r1.z, r2.x, r2.y, r2.z);
-      m.ranges[0] = {1, Interval(d12 - 0.05, d12 + 0.05), 0};
+      (void)m.ranges.push_back({1, Interval(d12 - 0.05, d12 + 0.05), 0});
       // Sent 1 ms after its epoch, echoing robot 1's message sent 50 ms before (10 ms in transit).
       m.t_send_us = t - 2000;
-      m.n_echoes = 1;
-      m.echoes[0] = {1, static_cast<std::uint16_t>(tick / 10), t - 50'000, t - 40'000};
+      (void)m.echoes.push_back({1, static_cast<std::uint16_t>(tick / 10), t - 50'000, t - 40'000});
       put(t + 2000, ch_coop, buf, codec::encode_coop(m, buf));
       nlohmann::json tj;
       tj["robots"] = nlohmann::json::array();

@@ -41,10 +41,10 @@ PoseBox wide_box() {
 std::vector<Pose> lm_team(const Problem& p, const std::vector<Pose>& start, const std::vector<PoseBox>& hulls) {
   std::vector<Pose> est = start;
   std::array<Pose, kMaxRobots> others{};
-  const int rounds = p.n_robots > 1 ? 4 : 1;
+  const int rounds = p.robots.size() > 1 ? 4 : 1;
   for (int round = 0; round < rounds; ++round)
-    for (std::size_t r = 0; r < p.n_robots; ++r) {
-      for (std::size_t k = 0; k < p.n_robots; ++k) others[k] = est[k];
+    for (std::size_t r = 0; r < p.robots.size(); ++r) {
+      for (std::size_t k = 0; k < p.robots.size(); ++k) others[k] = est[k];
       (void)refine_pose(p, r, others, hulls[r], est[r]);
     }
   return est;
@@ -161,15 +161,15 @@ Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& tr, 
   const Result& res = ts.result;
   std::vector<Pose> centres, truths_v;
   std::vector<PoseBox> hulls, wide;
-  for (std::size_t k = 0; k < problem.n_robots; ++k) {
+  for (std::size_t k = 0; k < problem.robots.size(); ++k) {
     RobotOutcome ro;
     ro.truth = k < tr.size() ? tr[k] : Pose{};
-    if (k < res.n_robots && o.status != SolveStatus::InvalidProblem) {
+    if (k < res.robots.size() && o.status != SolveStatus::InvalidProblem) {
       const RobotResult& rr = res.robots[k];
       ro.hull = rr.hull;
-      ro.n_boxes = rr.n_boxes;
+      ro.n_boxes = rr.boxes.size();
       ro.center = rr.center;
-      std::vector<XyYawBox> boxes(rr.boxes.begin(), rr.boxes.begin() + static_cast<std::ptrdiff_t>(rr.n_boxes));
+      std::vector<XyYawBox> boxes(rr.boxes.begin(), rr.boxes.end());
       ro.contained = !rr.hull.is_empty() && rr.contains(ro.truth);  // yaw modulo 2 pi
       ro.components = count_components(boxes);
       if (keep_boxes) ro.boxes = std::move(boxes);
@@ -186,7 +186,7 @@ Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& tr, 
     const std::vector<Pose> ilm = lm_team(problem, centres, hulls);
     const std::vector<Pose> lmt = lm_team(problem, truths_v, wide);
     std::vector<Pose> room_centre;
-    for (std::size_t k = 0; k < problem.n_robots; ++k) {
+    for (std::size_t k = 0; k < problem.robots.size(); ++k) {
       Pose c{};
       for (std::size_t d = 0; d < 6; ++d) c[d] = problem.robots[k].prior[d].mid();
       room_centre.push_back(c);
@@ -194,7 +194,7 @@ Outcome solve_and_evaluate(const Problem& problem, const std::vector<Pose>& tr, 
     const std::vector<Pose> lmc = lm_team(problem, room_centre, wide);
     for (Pose& c : room_centre) c[pose::kYaw] = 0.0;
     const std::vector<Pose> lmc0 = lm_team(problem, room_centre, wide);
-    for (std::size_t k = 0; k < problem.n_robots; ++k) {
+    for (std::size_t k = 0; k < problem.robots.size(); ++k) {
       o.robots[k].interval_lm = ilm[k];
       o.robots[k].lm_truth = lmt[k];
       o.robots[k].lm_centre = lmc[k];

@@ -64,12 +64,12 @@ Eigen::VectorXd TeamEkf::predict_measurements(const Problem& p, const Eigen::Vec
     return q;
   };
   const double b[3] = {p.base_p_w[0].mid(), p.base_p_w[1].mid(), p.base_p_w[2].mid()};
-  for (std::size_t k = 0; k < p.n_robots && k < n_; ++k) {
+  for (std::size_t k = 0; k < p.robots.size() && k < n_; ++k) {
     const RobotInput& r = p.robots[k];
     const Pose q = pose_of(k);
-    for (std::size_t o = 0; o < r.n_image_points; ++o) {
-      const std::int32_t li = p.find_landmark(r.image_points[o].landmark_id);
-      const Box3& l = p.landmarks[static_cast<std::size_t>(li)].p_w;
+    for (std::size_t o = 0; o < r.image_points.size(); ++o) {
+      const std::optional<std::size_t> li = p.find_landmark(r.image_points[o].landmark_id);
+      const Box3& l = p.landmarks[*li].p_w;
       double u = 0, v = 0;
       if (!project_point(p.camera, q, {l[0].mid(), l[1].mid(), l[2].mid()}, u, v)) {
         u = r.image_points[o].u_px.mid();  // behind the camera: no information
@@ -83,9 +83,9 @@ Eigen::VectorXd TeamEkf::predict_measurements(const Problem& p, const Eigen::Vec
           std::sqrt((q[0] - b[0]) * (q[0] - b[0]) + (q[1] - b[1]) * (q[1] - b[1]) + (q[2] - b[2]) * (q[2] - b[2])));
     h.push_back(q[pose::kYaw]);
   }
-  for (std::size_t i = 0; i < p.n_inter_ranges; ++i) {
-    const auto a = static_cast<std::size_t>(p.find_robot(p.inter_ranges[i].a));
-    const auto c = static_cast<std::size_t>(p.find_robot(p.inter_ranges[i].b));
+  for (std::size_t i = 0; i < p.inter_ranges.size(); ++i) {
+    const auto a = *p.find_robot(p.inter_ranges[i].a);
+    const auto c = *p.find_robot(p.inter_ranges[i].b);
     const Pose qa = pose_of(a), qc = pose_of(c);
     h.push_back(std::sqrt((qa[0] - qc[0]) * (qa[0] - qc[0]) + (qa[1] - qc[1]) * (qa[1] - qc[1]) +
                           (qa[2] - qc[2]) * (qa[2] - qc[2])));
@@ -95,10 +95,10 @@ Eigen::VectorXd TeamEkf::predict_measurements(const Problem& p, const Eigen::Vec
 
 void TeamEkf::update(const Problem& p) {
   std::vector<double> z, sig;
-  for (std::size_t k = 0; k < p.n_robots && k < n_; ++k) {
+  for (std::size_t k = 0; k < p.robots.size() && k < n_; ++k) {
     const RobotInput& r = p.robots[k];
     zrp_[k] = {r.prior[pose::kZ].mid(), r.prior[pose::kRoll].mid(), r.prior[pose::kPitch].mid()};
-    for (std::size_t o = 0; o < r.n_image_points; ++o) {
+    for (std::size_t o = 0; o < r.image_points.size(); ++o) {
       z.push_back(r.image_points[o].u_px.mid());
       sig.push_back(half(r.image_points[o].u_px));
       z.push_back(r.image_points[o].v_px.mid());
@@ -111,7 +111,7 @@ void TeamEkf::update(const Problem& p) {
     z.push_back(r.prior[pose::kYaw].mid());
     sig.push_back(half(r.prior[pose::kYaw]));
   }
-  for (std::size_t i = 0; i < p.n_inter_ranges; ++i) {
+  for (std::size_t i = 0; i < p.inter_ranges.size(); ++i) {
     z.push_back(p.inter_ranges[i].range_m.mid());
     sig.push_back(half(p.inter_ranges[i].range_m));
   }
@@ -136,8 +136,8 @@ void TeamEkf::update(const Problem& p) {
   // heading residuals wrap
   {
     Eigen::Index i = 0;
-    for (std::size_t k = 0; k < p.n_robots && k < n_; ++k) {
-      i += 2 * static_cast<Eigen::Index>(p.robots[k].n_image_points) + (p.robots[k].has_range_to_base ? 1 : 0);
+    for (std::size_t k = 0; k < p.robots.size() && k < n_; ++k) {
+      i += 2 * static_cast<Eigen::Index>(p.robots[k].image_points.size()) + (p.robots[k].has_range_to_base ? 1 : 0);
       y(i) = wrap(y(i));
       ++i;
     }

@@ -159,9 +159,9 @@ Problem build_problem(const Scenario& sc, const Measurements& m) {
     prior[pose::kRoll] = outward(rm.roll_rad, b.roll_pitch_rad);
     prior[pose::kPitch] = outward(rm.pitch_rad, b.roll_pitch_rad);
     prior[pose::kYaw] = outward(rm.yaw_rad, b.yaw_rad);
-    const std::int32_t idx = p.add_robot(r.id, prior);
-    if (idx < 0) break;
-    RobotInput& ri = p.robots[static_cast<std::size_t>(idx)];
+    const std::optional<std::size_t> idx = p.add_robot(r.id, prior);
+    if (!idx) break;
+    RobotInput& ri = p.robots[*idx];
     for (std::size_t o = 0; o < r.visible.size() && o < rm.uv_px.size(); ++o)
       (void)ri.add_image_point(r.visible[o] + 1, outward(rm.uv_px[o][0], b.pixel_px),
                                outward(rm.uv_px[o][1], b.pixel_px));
@@ -195,19 +195,19 @@ int count_bound_violations(const Problem& p, const std::vector<Pose>& tr) {
     if (!iv.contains(x)) ++bad;
   };
   const double base[3] = {p.base_p_w[0].mid(), p.base_p_w[1].mid(), p.base_p_w[2].mid()};
-  for (std::size_t k = 0; k < p.n_robots && k < tr.size(); ++k) {
+  for (std::size_t k = 0; k < p.robots.size() && k < tr.size(); ++k) {
     const RobotInput& r = p.robots[k];
     const Pose& t = tr[k];
     for (std::size_t c = 0; c < 6; ++c) check(r.prior[c], t[c]);
     if (r.has_range_to_base) check(r.range_to_base_m, dist3(t.data(), base));
-    for (std::size_t o = 0; o < r.n_image_points; ++o) {
+    for (std::size_t o = 0; o < r.image_points.size(); ++o) {
       const ImagePoint& ip = r.image_points[o];
-      const std::int32_t li = p.find_landmark(ip.landmark_id);
-      if (li < 0) {
+      const std::optional<std::size_t> li = p.find_landmark(ip.landmark_id);
+      if (!li) {
         ++bad;
         continue;
       }
-      const Box3& l = p.landmarks[static_cast<std::size_t>(li)].p_w;
+      const Box3& l = p.landmarks[*li].p_w;
       double u = 0, v = 0;
       if (!project_point(p.camera, t, {l[0].mid(), l[1].mid(), l[2].mid()}, u, v)) {
         bad += 2;
@@ -217,14 +217,14 @@ int count_bound_violations(const Problem& p, const std::vector<Pose>& tr) {
       check(ip.v_px, v);
     }
   }
-  for (std::size_t i = 0; i < p.n_inter_ranges; ++i) {
+  for (std::size_t i = 0; i < p.inter_ranges.size(); ++i) {
     const InterRange& ir = p.inter_ranges[i];
-    const std::int32_t a = p.find_robot(ir.a), b = p.find_robot(ir.b);
-    if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= tr.size() || static_cast<std::size_t>(b) >= tr.size()) {
+    const std::optional<std::size_t> a = p.find_robot(ir.a), b = p.find_robot(ir.b);
+    if (!a || !b || *a >= tr.size() || *b >= tr.size()) {
       ++bad;
       continue;
     }
-    check(ir.range_m, dist3(tr[static_cast<std::size_t>(a)].data(), tr[static_cast<std::size_t>(b)].data()));
+    check(ir.range_m, dist3(tr[*a].data(), tr[*b].data()));
   }
   return bad;
 }

@@ -50,7 +50,7 @@ void trajectory_sequence(const CampaignOptions& opt, bool dropouts, std::vector<
       const double t1 = t0 + rng.uniform(1.0, 3.0);
       for (std::size_t e = 0; e < problems.size(); ++e)
         if (epochs[e].t_s >= t0 && epochs[e].t_s < t1) {
-          problems[e].robots[k].n_image_points = 0;
+          problems[e].robots[k].image_points.clear();
           lost[e][k] = true;
         }
       t0 = t1 + rng.uniform(2.0, 5.0);
@@ -63,10 +63,10 @@ namespace {
 TrackedRobot evaluate(const Result& r, std::size_t k, const Pose& truth) {
   TrackedRobot o;
   const RobotResult& rr = r.robots[k];
-  o.nonempty = r.status != SolveStatus::Infeasible && r.status != SolveStatus::InvalidProblem && rr.n_boxes > 0;
+  o.nonempty = r.status != SolveStatus::Infeasible && r.status != SolveStatus::InvalidProblem && rr.boxes.size() > 0;
   if (!o.nonempty) return o;
   o.contained = rr.contains(truth);
-  o.n_boxes = rr.n_boxes;
+  o.n_boxes = rr.boxes.size();
   o.wx = rr.hull[pose::kX].diam();
   o.wy = rr.hull[pose::kY].diam();
   o.wyaw = rr.hull[pose::kYaw].diam();

@@ -61,9 +61,9 @@ bool fill_epoch(boundloc::Problem& p) noexcept {
     prior[boundloc::pose::kRoll] = around(t[3], 0.01);  // IMU, +-0.01 rad
     prior[boundloc::pose::kPitch] = around(t[4], 0.01);
     prior[boundloc::pose::kYaw] = Interval(-3.2, 3.2);  // heading not measured
-    const std::int32_t idx = p.add_robot(static_cast<std::int32_t>(r + 1), prior);
-    if (idx < 0) return false;
-    boundloc::RobotInput& in = p.robots[static_cast<std::size_t>(idx)];
+    const std::optional<std::size_t> idx = p.add_robot(static_cast<std::int32_t>(r + 1), prior);
+    if (!idx) return false;
+    boundloc::RobotInput& in = p.robots[*idx];
     for (std::size_t k = 0; k < kLandmarksW.size(); ++k) {  // AprilTag corners, +-1.5 px
       double u = 0.0, v = 0.0;
       if (!boundloc::project_point(p.camera, t, kLandmarksW[k], u, v)) continue;
@@ -82,7 +82,7 @@ bool fill_epoch(boundloc::Problem& p) noexcept {
 
 void print_domain(const boundloc::RobotResult& r) noexcept {
   const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  std::printf("robot %d: %zu boxes in the subpaving%s\n", r.id, r.n_boxes, r.boxes_merged ? " (merged)" : "");
+  std::printf("robot %d: %zu boxes in the subpaving%s\n", r.id, r.boxes.size(), r.boxes_merged ? " (merged)" : "");
   for (std::size_t i = 0; i < 6; ++i)
     std::printf("  %-5s [%+.4f, %+.4f]  centre %+.4f  refined %+.4f\n", names[i], r.hull[i].lb(), r.hull[i].ub(),
                 r.center[i], r.refined[i]);
@@ -118,7 +118,7 @@ int main() {
     std::printf("epoch: infeasible, some measurement broke its bound\n");
     return 1;
   }
-  for (std::size_t r = 0; r < g_result.n_robots; ++r) {
+  for (std::size_t r = 0; r < g_result.robots.size(); ++r) {
     const boundloc::RobotResult& rr = g_result.robots[r];
     print_domain(rr);
     const Pose& t = kTruth[r];
@@ -132,7 +132,7 @@ int main() {
     ++failed;
   }
 
-  int epoch_checks = static_cast<int>(g_result.n_robots) + 1;  // each domain, no heap
+  int epoch_checks = static_cast<int>(g_result.robots.size()) + 1;  // each domain, no heap
 
   // The same epoch without a deadline (box budget only): deterministic on any host,
   // slow under emulation, so not the flight setting.
@@ -140,7 +140,7 @@ int main() {
   const boundloc::SolveStatus full = solver.solve(g_problem, g_workspace.view(), &clock, g_result);
   std::printf("epoch without deadline: status %s, %llu boxes\n", boundloc::to_string(full),
               static_cast<unsigned long long>(g_result.stats.boxes_processed));
-  for (std::size_t r = 0; r < g_result.n_robots; ++r, ++epoch_checks) {
+  for (std::size_t r = 0; r < g_result.robots.size(); ++r, ++epoch_checks) {
     const boundloc::RobotResult& rr = g_result.robots[r];
     std::printf("  robot %d: x [%+.4f, %+.4f] y [%+.4f, %+.4f] yaw [%+.4f, %+.4f]\n", rr.id,
                 rr.hull[boundloc::pose::kX].lb(), rr.hull[boundloc::pose::kX].ub(), rr.hull[boundloc::pose::kY].lb(),

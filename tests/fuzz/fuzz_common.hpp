@@ -47,10 +47,10 @@ struct Record : boundloc::codec::MavlinkSink, boundloc::codec::CoopSink {
     v.insert(v.end(), {6, static_cast<double>(f.msgid), static_cast<double>(f.wire_len)});
   }
   void on_coop(const boundloc::codec::CoopMessage& m, std::uint64_t) noexcept override {
-    FUZZ_CHECK(m.n_ranges <= boundloc::codec::kCoopMaxRanges &&
-               m.n_image_points <= boundloc::codec::kCoopMaxImagePoints);
+    FUZZ_CHECK(m.ranges.size() <= boundloc::codec::kCoopMaxRanges &&
+               m.image_points.size() <= boundloc::codec::kCoopMaxImagePoints);
     if (m.has_base_range) FUZZ_CHECK(m.base_range_m.lb() >= 0 && !m.base_range_m.is_empty());
-    v.insert(v.end(), {7, static_cast<double>(m.robot_id), static_cast<double>(m.n_ranges)});
+    v.insert(v.end(), {7, static_cast<double>(m.robot_id), static_cast<double>(m.ranges.size())});
   }
 };
 

@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   boundloc::sim::ReadError err;
   if (boundloc::sim::parse_problem(text, *p, err)) {
     FUZZ_CHECK(p->validate().ok());
-    for (std::size_t r = 0; r < p->n_robots; ++r)
+    for (std::size_t r = 0; r < p->robots.size(); ++r)
       for (std::size_t k = 0; k < 6; ++k) FUZZ_CHECK(!p->robots[r].prior[k].is_empty());
     return 0;
   }

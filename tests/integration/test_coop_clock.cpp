@@ -73,7 +73,7 @@ pipeline::AssemblerConfig team(std::size_t self) {
   r.altitude_kind = hal::AltitudeKind::LocalUp;
   r.attitude_bound_rad = kAttB, r.altitude_bound_m = kAltB, r.range_bound_m = kRngB;
   pipeline::AssemblerConfig c;
-  c.n_robots = 2;
+  (void)c.robots.resize(2);
   c.robots[0] = c.robots[1] = r;
   c.robots[0].robot_id = 1, c.robots[0].uwb_node = 1;
   c.robots[1].robot_id = 2, c.robots[1].uwb_node = 2;
@@ -145,9 +145,9 @@ Run run(double offset_s, double drift, double seconds) {
       next_b_send += 400'000;
       codec::CoopMessage m = b.own_message(clock_b.now_us(), seq_b++);
       m.t_send_us = clock_b.now_us();
-      if (m.n_echoes == 0)  // robot 2 has not heard robot 1 yet: no transfer, samples unused
-        unmapped += (m.has_attitude ? 1 : 0) + (m.has_altitude ? 1 : 0) + (m.has_base_range ? 1 : 0) + m.n_ranges +
-                    m.n_image_points;
+      if (m.echoes.size() == 0)  // robot 2 has not heard robot 1 yet: no transfer, samples unused
+        unmapped += (m.has_attitude ? 1 : 0) + (m.has_altitude ? 1 : 0) + (m.has_base_range ? 1 : 0) + m.ranges.size() +
+                    m.image_points.size();
       const std::size_t n = codec::encode_coop(m, buf);
       EXPECT_GT(n, 0u);
       EXPECT_EQ(::write(fd_b, buf, n), static_cast<ssize_t>(n));
@@ -172,10 +172,10 @@ Run run(double offset_s, double drift, double seconds) {
       const pipeline::AssembleStatus st = a.assemble(te, pr);
       ++out.epochs;
       const Truth t = truth(tau(te));
-      const std::int32_t k = pr.find_robot(2);
+      const std::optional<std::size_t> k = pr.find_robot(2);
       EXPECT_GE(k, 0);
-      if (k < 0) continue;
-      const RobotInput& r2 = pr.robots[static_cast<std::size_t>(k)];
+      if (!k) continue;
+      const RobotInput& r2 = pr.robots[*k];
       const PoseBox prior = team(0).robots[1].prior;
       const bool used = r2.prior[pose::kZ].diam() < prior[pose::kZ].diam() && r2.has_range_to_base;
       if (used) {

@@ -132,7 +132,7 @@ TEST(ReplayIntegration, SyntheticFlightThroughPtys) {
     EXPECT_TRUE(a.prior[pose::kPitch].contains(t.pitch));
     ASSERT_TRUE(a.has_range_to_base);
     EXPECT_TRUE(a.range_to_base_m.contains(d3(t.x, t.y, t.z, 0, 0, 0)));
-    ASSERT_EQ(e.p.n_inter_ranges, 1u);
+    ASSERT_EQ(e.p.inter_ranges.size(), 1u);
     EXPECT_TRUE(e.p.inter_ranges[0].range_m.contains(d3(t.x, t.y, t.z, r2.x, r2.y, r2.z)));
     EXPECT_LT(e.p.inter_ranges[0].range_m.diam(), 0.3);
     if (e.t > kSynthStartUs + 200'000) {

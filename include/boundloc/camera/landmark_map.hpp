@@ -33,6 +33,7 @@
 #include <string_view>
 
 #include "boundloc/camera/image_point.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc::camera {
 
@@ -89,17 +90,16 @@ class LandmarkMap {
   /// The tag with this id, or nullptr if the map has none.
   [[nodiscard]] const TagSurvey* find(std::uint32_t id) const noexcept;
   /// The tags added so far, in order of addition (view into the map).
-  [[nodiscard]] std::span<const TagSurvey> tags() const noexcept { return {tags_.data(), count_}; }
+  [[nodiscard]] std::span<const TagSurvey> tags() const noexcept { return tags_.span(); }
   /// Tag family of every tag in the map.
   [[nodiscard]] TagFamily family() const noexcept { return family_; }
   /// Sets the tag family (ids already added are not re-checked).
   void set_family(TagFamily f) noexcept { family_ = f; }
   /// Removes all tags (the family is kept).
-  void clear() noexcept { count_ = 0; }
+  void clear() noexcept { tags_.clear(); }
 
  private:
-  std::array<TagSurvey, kMaxTags> tags_{};
-  std::size_t count_ = 0;
+  StaticVector<TagSurvey, kMaxTags> tags_;
   TagFamily family_ = TagFamily::Tag36h11;
 };
 

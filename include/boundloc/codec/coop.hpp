@@ -45,6 +45,7 @@
 
 #include "boundloc/codec/frame_scanner.hpp"
 #include "boundloc/interval.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc::codec {
 
@@ -105,12 +106,9 @@ struct CoopMessage {
   std::int32_t altitude_dt_us = 0;    ///< earliest possible altitude capture minus t_epoch_us, µs
   Interval base_range_m;              ///< UWB range to the base station, metres
   std::int32_t base_range_dt_us = 0;  ///< earliest possible base range capture minus t_epoch_us, µs
-  std::uint8_t n_image_points = 0;    ///< used entries of image_points
-  std::array<CoopImagePoint, kCoopMaxImagePoints> image_points{};  ///< landmarks seen, first n_image_points valid
-  std::uint8_t n_ranges = 0;                                       ///< used entries of ranges
-  std::array<CoopRange, kCoopMaxRanges> ranges{};                  ///< ranges to teammates, first n_ranges valid
-  std::uint8_t n_echoes = 0;                                       ///< used entries of echoes
-  std::array<CoopEcho, kCoopMaxEchoes> echoes{};  ///< last message heard from each teammate, first n_echoes valid
+  StaticVector<CoopImagePoint, kCoopMaxImagePoints> image_points;  ///< landmarks seen
+  StaticVector<CoopRange, kCoopMaxRanges> ranges;                  ///< ranges to teammates
+  StaticVector<CoopEcho, kCoopMaxEchoes> echoes;                   ///< last message heard from each teammate
 };
 
 /// Encodes m; returns the frame length, or 0 when out is too small or a count exceeds

@@ -40,12 +40,14 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "boundloc/capacities.hpp"
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/hal/samples.hpp"
 #include "boundloc/pipeline/clock_offset.hpp"
 #include "boundloc/problem.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc::pipeline {
 
@@ -70,8 +72,7 @@ struct RobotSensorConfig {
 
 /// Team, timing and rate bounds of an EpochAssembler.
 struct AssemblerConfig {
-  std::array<RobotSensorConfig, kMaxRobots> robots{};  ///< the team's robots, first n_robots valid
-  std::size_t n_robots = 0;                            ///< used entries of robots
+  StaticVector<RobotSensorConfig, kMaxRobots> robots;  ///< the team's robots
   std::size_t self_index = 0;                          ///< which robot this assembler runs on
   std::uint32_t base_node = 0;                         ///< UWB node id of the base station
   std::uint64_t max_age_us = 200'000;                  ///< samples older (or newer) than this are dropped
@@ -207,12 +208,11 @@ class EpochAssembler {
     Alt alt;
     Rng base;
     std::array<Rng, kMaxRobots> peer{};
-    std::array<Img, kMaxObservationsPerRobot> img{};
-    std::size_t n_img = 0;
+    StaticVector<Img, kMaxObservationsPerRobot> img;
     std::uint64_t img_frame_us = 0;
   };
-  [[nodiscard]] int robot_of_node(std::uint32_t node) const noexcept;
-  [[nodiscard]] int robot_of_id(std::int32_t id) const noexcept;
+  [[nodiscard]] std::optional<std::size_t> robot_of_node(std::uint32_t node) const noexcept;
+  [[nodiscard]] std::optional<std::size_t> robot_of_id(std::int32_t id) const noexcept;
   /// The epoch window [t_epoch_us - slack_us, t_epoch_us].
   struct Epoch {
     std::uint64_t t_us = 0;      ///< latest possible epoch instant (host clock)

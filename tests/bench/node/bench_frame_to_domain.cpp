@@ -200,7 +200,7 @@ void play(const Flight& f, pipeline::EpochAssembler& a, OnFrame&& on_frame) {
 }
 
 void add_robot_widths(const Result& r, double& wx_sum, double& n) {
-  if (r.n_robots == 0 || r.robots[0].hull.is_empty()) return;
+  if (r.robots.size() == 0 || r.robots[0].hull.is_empty()) return;
   wx_sum += r.robots[0].hull[pose::kX].diam();
   n += 1;
 }

@@ -32,7 +32,7 @@ struct Tally {
   int n = 0, n_robots = 0, inside = 0, named = 0, wrongly_named = 0, empty = 0;
   void add_widths(const Result& r) {
     constexpr std::size_t kComp[3] = {pose::kX, pose::kY, pose::kYaw};
-    for (std::size_t k = 0; k < r.n_robots; ++k) {
+    for (std::size_t k = 0; k < r.robots.size(); ++k) {
       if (r.robots[k].hull.is_empty()) continue;
       for (std::size_t j = 0; j < 3; ++j) width[j] += r.robots[k].hull[kComp[j]].diam();
       ++n_robots;
@@ -66,7 +66,7 @@ void solve(const Problem& p, const test::Truth& truth, Tally& t, const Measureme
   bool in = true;
   for (std::size_t r = 0; r < truth.n; ++r) in = in && g_res.robots[r].contains(truth.pose[r]);
   t.inside += in ? 1 : 0;
-  for (std::size_t i = 0; i < g_res.n_outliers; ++i) {
+  for (std::size_t i = 0; i < g_res.outliers.size(); ++i) {
     if (bad != nullptr && same(g_res.outliers[i], *bad)) ++t.named;
     else ++t.wrongly_named;
   }

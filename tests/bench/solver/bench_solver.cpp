@@ -53,7 +53,7 @@ void run(benchmark::State& state, test::Scenario sc, double eps, SearchMode mode
     state.PauseTiming();
     boxes += static_cast<double>(g_res.stats.boxes_processed);
     calls += static_cast<double>(g_res.stats.contractor_calls);
-    for (std::size_t r = 0; r < g_res.n_robots; ++r) {
+    for (std::size_t r = 0; r < g_res.robots.size(); ++r) {
       const PoseBox& h = g_res.robots[r].hull;
       if (h.is_empty()) continue;
       wx += h[pose::kX].diam();

@@ -407,9 +407,9 @@ TEST(NodeIntegration, WholeFlightDomainsContainTheTruthInAllComponents) {
 
 TEST(NodeEpochLog, BoundsAreWrittenOutward) {
   auto res = std::make_unique<boundloc::Result>();
-  res->n_robots = 1;
+  (void)res->robots.resize(1);
   res->robots[0].id = 1;
-  res->robots[0].n_boxes = 1;
+  (void)res->robots[0].boxes.resize(1);
   // Values whose 6-digit forms round inward (up for a lower bound, down for an upper one).
   const double lo[6] = {1.0000006, -2.0000004, 0.1234567, -0.30000049, 1e-7 + 3e-13, -3.14159265358979};
   const double hi[6] = {1.0000096, -1.9999996, 0.1234571, 0.30000049, 2e-7 - 3e-13, 3.14159265358979};

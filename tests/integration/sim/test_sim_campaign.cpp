@@ -161,15 +161,15 @@ TEST(SimCampaign, ExportedProblemsReadBackExactlyWithTheirTruth) {
       ReadError re;
       ASSERT_TRUE(read_problem_file((dir / what / name).string(), p, re)) << re.text();
       const Problem& q = problems[i];
-      ASSERT_EQ(p.n_robots, q.n_robots);
-      ASSERT_EQ(p.n_landmarks, q.n_landmarks);
-      ASSERT_EQ(p.n_inter_ranges, q.n_inter_ranges);
+      ASSERT_EQ(p.robots.size(), q.robots.size());
+      ASSERT_EQ(p.landmarks.size(), q.landmarks.size());
+      ASSERT_EQ(p.inter_ranges.size(), q.inter_ranges.size());
       EXPECT_EQ(p.solver.epsilon_m, q.solver.epsilon_m);
       EXPECT_EQ(p.solver.epsilon_yaw_rad, q.solver.epsilon_yaw_rad);
-      for (std::size_t k = 0; k < p.n_robots; ++k) {
+      for (std::size_t k = 0; k < p.robots.size(); ++k) {
         for (std::size_t c = 0; c < 6; ++c) expect_same(p.robots[k].prior[c], q.robots[k].prior[c], "prior");
-        ASSERT_EQ(p.robots[k].n_image_points, q.robots[k].n_image_points);
-        for (std::size_t j = 0; j < p.robots[k].n_image_points; ++j) {
+        ASSERT_EQ(p.robots[k].image_points.size(), q.robots[k].image_points.size());
+        for (std::size_t j = 0; j < p.robots[k].image_points.size(); ++j) {
           EXPECT_EQ(p.robots[k].image_points[j].landmark_id, q.robots[k].image_points[j].landmark_id);
           expect_same(p.robots[k].image_points[j].u_px, q.robots[k].image_points[j].u_px, "u");
           expect_same(p.robots[k].image_points[j].v_px, q.robots[k].image_points[j].v_px, "v");
@@ -177,7 +177,7 @@ TEST(SimCampaign, ExportedProblemsReadBackExactlyWithTheirTruth) {
         EXPECT_EQ(p.robots[k].has_range_to_base, q.robots[k].has_range_to_base);
         expect_same(p.robots[k].range_to_base_m, q.robots[k].range_to_base_m, "range_to_base");
       }
-      for (std::size_t j = 0; j < p.n_inter_ranges; ++j)
+      for (std::size_t j = 0; j < p.inter_ranges.size(); ++j)
         expect_same(p.inter_ranges[j].range_m, q.inter_ranges[j].range_m, "inter");
       // the truth in the file satisfies the file's constraints
       const auto doc = nlohmann::json::parse(slurp(dir / what / name));
@@ -185,7 +185,7 @@ TEST(SimCampaign, ExportedProblemsReadBackExactlyWithTheirTruth) {
       std::array<bool, kMaxRobots> has{};
       read_truth(doc, truth, has);
       std::vector<Pose> t;
-      for (std::size_t k = 0; k < p.n_robots; ++k) {
+      for (std::size_t k = 0; k < p.robots.size(); ++k) {
         EXPECT_TRUE(has[k]);
         for (std::size_t c = 0; c < 6; ++c) EXPECT_EQ(truth[k][c], tr[i][k][c]);
         t.push_back(truth[k]);

@@ -93,16 +93,16 @@ class ScenarioGen {
   std::size_t corrupt(Problem& p, std::size_t n, Corrupt kind, std::array<MeasurementId, kMaxMeasurements>& ids) {
     std::array<MeasurementId, kMaxMeasurements> cand{};
     std::size_t n_cand = 0;
-    for (std::size_t r = 0; r < p.n_robots; ++r) {
+    for (std::size_t r = 0; r < p.robots.size(); ++r) {
       const RobotInput& ro = p.robots[r];
       if (kind != Corrupt::Range)
-        for (std::size_t o = 0; o < ro.n_image_points; ++o)
+        for (std::size_t o = 0; o < ro.image_points.size(); ++o)
           cand[n_cand++] = MeasurementId{MeasurementId::Kind::ImagePoint, ro.id, ro.image_points[o].landmark_id, 0, 0};
       if (kind != Corrupt::Pixel && ro.has_range_to_base)
         cand[n_cand++] = MeasurementId{MeasurementId::Kind::RangeToBase, ro.id, 0, 0, 0};
     }
     if (kind != Corrupt::Pixel)
-      for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
+      for (std::size_t i = 0; i < p.inter_ranges.size(); ++i)
         cand[n_cand++] = MeasurementId{MeasurementId::Kind::InterRange, 0, 0, p.inter_ranges[i].a, p.inter_ranges[i].b};
     std::size_t done = 0;
     for (; done < n && done < n_cand; ++done) {
@@ -114,8 +114,8 @@ class ScenarioGen {
       const double sign = uni(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
       switch (m.kind) {
         case MeasurementId::Kind::ImagePoint: {
-          RobotInput& ro = p.robots[static_cast<std::size_t>(p.find_robot(m.robot))];
-          for (std::size_t o = 0; o < ro.n_image_points; ++o) {
+          RobotInput& ro = p.robots[*p.find_robot(m.robot)];
+          for (std::size_t o = 0; o < ro.image_points.size(); ++o) {
             if (ro.image_points[o].landmark_id != m.landmark) continue;
             Interval& c = uni(0.0, 1.0) < 0.5 ? ro.image_points[o].u_px : ro.image_points[o].v_px;
             c = c + Interval(sign * uni(20.0, 60.0));
@@ -123,12 +123,12 @@ class ScenarioGen {
           break;
         }
         case MeasurementId::Kind::RangeToBase: {
-          RobotInput& ro = p.robots[static_cast<std::size_t>(p.find_robot(m.robot))];
+          RobotInput& ro = p.robots[*p.find_robot(m.robot)];
           ro.range_to_base_m = ro.range_to_base_m + Interval(sign * uni(0.3, 1.5));
           break;
         }
         case MeasurementId::Kind::InterRange:
-          for (std::size_t i = 0; i < p.n_inter_ranges; ++i)
+          for (std::size_t i = 0; i < p.inter_ranges.size(); ++i)
             if (p.inter_ranges[i].a == m.a && p.inter_ranges[i].b == m.b)
               p.inter_ranges[i].range_m = p.inter_ranges[i].range_m + Interval(sign * uni(0.3, 1.5));
           break;
@@ -189,8 +189,8 @@ class ScenarioGen {
       prior[pose::kPitch] = meas(mode, t[4], kAttErr);
       prior[pose::kYaw] = shift_turns(meas(mode, t[5], yaw_err), yaw_prior_turns);
       if (!yaw_prior.is_empty()) prior[pose::kYaw] = yaw_prior;
-      const std::int32_t ri = p.add_robot(static_cast<std::int32_t>(r + 1), prior);
-      RobotInput& ro = p.robots[static_cast<std::size_t>(ri)];
+      const std::optional<std::size_t> ri = p.add_robot(static_cast<std::int32_t>(r + 1), prior);
+      RobotInput& ro = p.robots[*ri];
       std::size_t n_obs = 3;
       if (sc == Scenario::TwoOneLandmark && r == 1) n_obs = 1;
       if (sc == Scenario::ThreeOneBlind && r == 2) n_obs = 0;
@@ -214,7 +214,7 @@ class ScenarioGen {
         (void)p.add_inter_range(static_cast<std::int32_t>(a + 1), static_cast<std::int32_t>(b + 1),
                                 meas(mode, d, kRangeErr, true));
       }
-    if (mode == ErrorMode::Gross && p.robots[0].n_image_points == 3) {
+    if (mode == ErrorMode::Gross && p.robots[0].image_points.size() == 3) {
       // Robot 1 sees the left and right landmarks swapped: from anywhere in front of the
       // wall that order is fixed, so no pose is consistent (a base range 1 m off alone
       // can be: it sometimes matches another pose exactly).
@@ -222,7 +222,7 @@ class ScenarioGen {
       std::swap(ro.image_points[0].u_px, ro.image_points[2].u_px);
       ro.range_to_base_m = ro.range_to_base_m + Interval(1.0);
     }
-    if (mode == ErrorMode::GrossShift && p.robots[0].n_image_points > 0) {
+    if (mode == ErrorMode::GrossShift && p.robots[0].image_points.size() > 0) {
       // Robot 1: base range 1 m long and one image point 40 px off.
       RobotInput& ro = p.robots[0];
       ro.range_to_base_m = ro.range_to_base_m + Interval(1.0);

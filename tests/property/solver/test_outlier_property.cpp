@@ -53,12 +53,12 @@ std::string name_of(const MeasurementId& m) {
 /// The truth in every robot's hull and in one of its boxes; every named outlier corrupted.
 void expect_sound(const Result& res, const test::Truth& truth, const Corrupted& bad, const std::string& what) {
   ASSERT_NE(res.status, SolveStatus::Infeasible) << what;
-  ASSERT_EQ(res.n_robots, truth.n) << what;
+  ASSERT_EQ(res.robots.size(), truth.n) << what;
   for (std::size_t r = 0; r < truth.n; ++r) {
     EXPECT_TRUE(contains_pose(res.robots[r].hull, truth.pose[r])) << what << " robot " << r;
     EXPECT_TRUE(res.robots[r].contains(truth.pose[r])) << what << " robot " << r;
   }
-  for (std::size_t i = 0; i < res.n_outliers; ++i)
+  for (std::size_t i = 0; i < res.outliers.size(); ++i)
     EXPECT_TRUE(bad.has(res.outliers[i])) << what << ": named " << name_of(res.outliers[i]) << ", not corrupted";
 }
 
@@ -91,8 +91,8 @@ TEST_P(OutlierGuarantee, TruthInsideAndNamedOnesCorrupted) {
     (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     expect_sound(g_res, truth, bad, std::string(c.name) + " problem " + std::to_string(i));
     if (HasFailure()) return;
-    named += static_cast<int>(g_res.n_outliers);
-    named_all += g_res.n_outliers == bad.n && bad.n > 0 ? 1 : 0;
+    named += static_cast<int>(g_res.outliers.size());
+    named_all += g_res.outliers.size() == bad.n && bad.n > 0 ? 1 : 0;
   }
   std::printf("%s: %d problems, %zu corrupted each, q %u: %d outliers named, %d problems with all named\n", c.name, n,
               c.n_corrupted, c.q, named, named_all);
@@ -174,7 +174,7 @@ TEST(OutlierManyMeasurements, OrderStatisticsFormKeepsTheTruth) {
     const ErrorMode mode = i % 2 ? ErrorMode::OnBounds : ErrorMode::Inside;
     ASSERT_TRUE(gen.make(Scenario::OneRobot, mode, 0.1, p, truth));
     RobotInput& ro = p.robots[0];
-    for (int j = 0; ro.n_image_points < 12 && j < 40; ++j) {
+    for (int j = 0; ro.image_points.size() < 12 && j < 40; ++j) {
       const std::array<double, 3> l{gen.uni(-2.5, 2.5), 8.0, gen.uni(0.6, 2.2)};
       double u = 0, v = 0;
       if (!project_point(p.camera, truth.pose[0], l, u, v) || u < 5 || u > 635 || v < 5 || v > 475) continue;
@@ -185,7 +185,7 @@ TEST(OutlierManyMeasurements, OrderStatisticsFormKeepsTheTruth) {
       ASSERT_TRUE(
           ro.add_image_point(id, gen.meas(mode, u, test::kPixErr, true), gen.meas(mode, v, test::kPixErr, true)));
     }
-    ASSERT_EQ(ro.n_image_points, 12u);
+    ASSERT_EQ(ro.image_points.size(), 12u);
     Corrupted bad;
     bad.n = gen.corrupt(p, 3, Corrupt::Any, bad.ids);
     p.solver.max_outliers = 3;
@@ -194,7 +194,7 @@ TEST(OutlierManyMeasurements, OrderStatisticsFormKeepsTheTruth) {
     (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     expect_sound(g_res, truth, bad, "many problem " + std::to_string(i));
     if (HasFailure()) return;
-    named += static_cast<int>(g_res.n_outliers);
+    named += static_cast<int>(g_res.outliers.size());
   }
   std::printf("many measurements: %d problems, 13 measurements, 3 corrupted, q 3: %d named\n", n, named);
 }
@@ -214,7 +214,7 @@ TEST(OutlierQ0, CorruptedMeasurementWithoutRelaxationIsNotTrusted) {
     Solver s;
     (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
     lost += g_res.status == SolveStatus::Infeasible || !g_res.robots[0].contains(truth.pose[0]) ? 1 : 0;
-    EXPECT_EQ(g_res.n_outliers, 0u);
+    EXPECT_EQ(g_res.outliers.size(), 0u);
   }
   EXPECT_EQ(lost, n);
 }

@@ -27,7 +27,7 @@ Result g_res;
 // Yaw is compared modulo 2 pi (the public contains_pose / RobotResult::contains).
 void expect_contains(const Result& res, const test::Truth& truth, const char* what, int i) {
   ASSERT_NE(res.status, SolveStatus::Infeasible) << what << " problem " << i;
-  ASSERT_EQ(res.n_robots, truth.n);
+  ASSERT_EQ(res.robots.size(), truth.n);
   for (std::size_t r = 0; r < truth.n; ++r) {
     EXPECT_TRUE(contains_pose(res.robots[r].hull, truth.pose[r])) << what << " problem " << i << " robot " << r;
     EXPECT_TRUE(res.robots[r].contains(truth.pose[r])) << what << " problem " << i << " robot " << r;
@@ -229,7 +229,7 @@ TEST_P(GuaranteeYaw, TruthNearPiInsideHullAndOneBox) {
     if (c.prior_kind == 3) gen.yaw_prior = whole_circle(i);
     ASSERT_TRUE(gen.make(scs[i % 4], c.mode, i % 4 == 0 ? 0.03 : 0.06, p, truth));
     ASSERT_TRUE(p.validate().ok());
-    for (std::size_t r = 0; r < p.n_robots; ++r) {
+    for (std::size_t r = 0; r < p.robots.size(); ++r) {
       const Interval y = p.robots[r].prior[pose::kYaw];
       crossing += y.contains(kPi.mid()) || y.contains(-kPi.mid()) ? 1 : 0;
     }
@@ -266,7 +266,7 @@ TEST_P(Infeasible, GrossViolationGivesEmpty) {
     EXPECT_EQ(s.solve(p, g_ws.view(), nullptr, g_res), SolveStatus::Infeasible) << i;
     EXPECT_EQ(g_res.status, SolveStatus::Infeasible);
     EXPECT_TRUE(g_res.robots[0].hull.is_empty());
-    EXPECT_EQ(g_res.robots[0].n_boxes, 0u);
+    EXPECT_EQ(g_res.robots[0].boxes.size(), 0u);
   }
 }
 

@@ -25,20 +25,20 @@ CoopMessage sample_message(std::mt19937& rng) {
   m.has_base_range = rng() % 2 != 0;
   const double d = u(0.5, 30);
   m.base_range_m = Interval(d - 0.1, d + 0.1);
-  m.n_image_points = static_cast<std::uint8_t>(rng() % (kCoopMaxImagePoints + 1));
-  for (std::size_t k = 0; k < m.n_image_points; ++k) {
+  (void)m.image_points.resize(static_cast<std::uint8_t>(rng() % (kCoopMaxImagePoints + 1)));
+  for (std::size_t k = 0; k < m.image_points.size(); ++k) {
     const double x = u(0, 640), y = u(0, 480);
     m.image_points[k] = {static_cast<std::uint16_t>(rng() % 600), Interval(x - 1, x + 1), Interval(y - 1, y + 1),
                          static_cast<std::int32_t>(rng() % 1000)};
   }
-  m.n_ranges = static_cast<std::uint8_t>(rng() % (kCoopMaxRanges + 1));
-  for (std::size_t k = 0; k < m.n_ranges; ++k) {
+  (void)m.ranges.resize(static_cast<std::uint8_t>(rng() % (kCoopMaxRanges + 1)));
+  for (std::size_t k = 0; k < m.ranges.size(); ++k) {
     const double x = u(0.3, 50);
     m.ranges[k] = {static_cast<std::uint8_t>(rng() % 8), Interval(x - 0.1, x + 0.1), -3};
   }
   m.t_send_us = m.t_epoch_us + rng() % 50'000;
-  m.n_echoes = static_cast<std::uint8_t>(rng() % (kCoopMaxEchoes + 1));
-  for (std::size_t k = 0; k < m.n_echoes; ++k)
+  (void)m.echoes.resize(static_cast<std::uint8_t>(rng() % (kCoopMaxEchoes + 1)));
+  for (std::size_t k = 0; k < m.echoes.size(); ++k)
     m.echoes[k] = {static_cast<std::uint8_t>(rng() % 8), static_cast<std::uint16_t>(rng()),
                    (std::uint64_t{rng()} << 32) | rng(), (std::uint64_t{rng()} << 32) | rng()};
   return m;
@@ -49,8 +49,8 @@ void expect_encloses(const CoopMessage& got, const CoopMessage& sent) {
   EXPECT_EQ(got.seq, sent.seq);
   EXPECT_EQ(got.t_epoch_us, sent.t_epoch_us);
   EXPECT_EQ(got.t_send_us, sent.t_send_us);
-  ASSERT_EQ(got.n_echoes, sent.n_echoes);
-  for (std::size_t k = 0; k < sent.n_echoes; ++k) EXPECT_EQ(got.echoes[k], sent.echoes[k]);
+  ASSERT_EQ(got.echoes.size(), sent.echoes.size());
+  for (std::size_t k = 0; k < sent.echoes.size(); ++k) EXPECT_EQ(got.echoes[k], sent.echoes[k]);
   ASSERT_EQ(got.has_attitude, sent.has_attitude);
   if (sent.has_attitude) {
     EXPECT_TRUE(sent.roll_rad.is_subset(got.roll_rad));
@@ -67,15 +67,15 @@ void expect_encloses(const CoopMessage& got, const CoopMessage& sent) {
   if (sent.has_base_range) {
     EXPECT_TRUE(sent.base_range_m.is_subset(got.base_range_m));
   }
-  ASSERT_EQ(got.n_image_points, sent.n_image_points);
-  for (std::size_t k = 0; k < sent.n_image_points; ++k) {
+  ASSERT_EQ(got.image_points.size(), sent.image_points.size());
+  for (std::size_t k = 0; k < sent.image_points.size(); ++k) {
     EXPECT_EQ(got.image_points[k].landmark_id, sent.image_points[k].landmark_id);
     EXPECT_TRUE(sent.image_points[k].u_px.is_subset(got.image_points[k].u_px));
     EXPECT_TRUE(sent.image_points[k].v_px.is_subset(got.image_points[k].v_px));
     EXPECT_EQ(got.image_points[k].dt_us, sent.image_points[k].dt_us);
   }
-  ASSERT_EQ(got.n_ranges, sent.n_ranges);
-  for (std::size_t k = 0; k < sent.n_ranges; ++k) {
+  ASSERT_EQ(got.ranges.size(), sent.ranges.size());
+  for (std::size_t k = 0; k < sent.ranges.size(); ++k) {
     EXPECT_EQ(got.ranges[k].peer_robot, sent.ranges[k].peer_robot);
     EXPECT_TRUE(sent.ranges[k].range_m.is_subset(got.ranges[k].range_m));
   }
@@ -107,11 +107,11 @@ TEST(Coop, MinimalMessageIsSmall) {
   m.z_m = Interval(1, 1.1);
   m.has_base_range = true;
   m.base_range_m = Interval(3, 3.2);
-  m.n_ranges = 1;
+  (void)m.ranges.resize(1);
   m.ranges[0].range_m = Interval(2, 2.1);
   std::uint8_t buf[kCoopMaxFrame];
   EXPECT_EQ(encode_coop(m, buf), 30u + 28 + 12 + 12 + 13);
-  m.n_echoes = 1;  // one teammate heard
+  (void)m.echoes.resize(1);  // one teammate heard
   EXPECT_EQ(encode_coop(m, buf), 30u + 28 + 12 + 12 + 13 + 19);
 }
 
@@ -175,9 +175,7 @@ TEST(Coop, EncoderRefusesInvalidInput) {
   m.z_m = Interval::entire();
   EXPECT_EQ(encode_coop(m, buf), 0u);
   m.z_m = Interval(1, 2);
-  m.n_ranges = kCoopMaxRanges + 1;
-  EXPECT_EQ(encode_coop(m, buf), 0u);
-  m.n_ranges = 0;
+  EXPECT_FALSE(m.ranges.resize(kCoopMaxRanges + 1));  // a count over capacity cannot be stated
   EXPECT_EQ(encode_coop(m, std::span<std::uint8_t>(buf, 10)), 0u);
 }
 

@@ -117,11 +117,11 @@ TEST(FrameScannerTime, CoopFramesBehindALongFalseHeaderKeepTheirReadTimes) {
   big.has_attitude = big.has_altitude = big.has_base_range = true;
   big.roll_rad = big.pitch_rad = big.yaw_rad = Interval(0.0, 0.1);
   big.z_m = big.base_range_m = Interval(1.0, 1.1);
-  big.n_image_points = kCoopMaxImagePoints;
+  (void)big.image_points.resize(kCoopMaxImagePoints);
   for (auto& ip : big.image_points) ip.u_px = ip.v_px = Interval(10.0, 11.0);
-  big.n_ranges = kCoopMaxRanges;
+  (void)big.ranges.resize(kCoopMaxRanges);
   for (auto& r : big.ranges) r.range_m = Interval(2.0, 2.1);
-  big.n_echoes = kCoopMaxEchoes;
+  (void)big.echoes.resize(kCoopMaxEchoes);
   std::uint8_t buf[kCoopMaxFrame];
   ASSERT_EQ(encode_coop(big, buf), kCoopMaxFrame);
   const Bytes fh(buf, buf + kCoopHeaderLen);

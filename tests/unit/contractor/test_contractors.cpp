@@ -49,12 +49,12 @@ TEST(CtcRobot, ContractsAgainstTheTeammatesItIsGiven) {
   // GIVEN robot 1 at (3, 4, 1.5) with only a range of 5 m +- 5 cm to robot 2 at (0, 0, 1.5)
   Problem p;
   const PoseBox prior = room_prior();
-  ASSERT_EQ(p.add_robot(1, prior), 0);
-  ASSERT_EQ(p.add_robot(2, prior), 1);
+  ASSERT_EQ(p.add_robot(1, prior), 0u);
+  ASSERT_EQ(p.add_robot(2, prior), 1u);
   ASSERT_TRUE(p.add_inter_range(1, 2, Interval(4.95, 5.05)));
   RobotModel m;
   build_robot_model(p, 0, m);
-  ASSERT_EQ(m.n_links, 1u);
+  ASSERT_EQ(m.links.size(), 1u);
   // Robot 1's own entry is empty: only the other ends of its links may be read.
   Box3 none;
   none.set_empty();
@@ -82,7 +82,7 @@ TEST(CtcRobot, RelaxedKeepsEveryPoseViolatingAtMostQRanges) {
   // range to robot 3 at (3, 10, 1.5) stated 8 m (true 6 m: violated)
   Problem p;
   const PoseBox prior = room_prior();
-  for (std::int32_t id = 1; id <= 3; ++id) ASSERT_GE(p.add_robot(id, prior), 0);
+  for (std::int32_t id = 1; id <= 3; ++id) ASSERT_TRUE(p.add_robot(id, prior).has_value());
   p.base_p_w = point3(0.0, 0.0, 1.5);
   p.robots[0].set_range_to_base(Interval(4.95, 5.05));
   ASSERT_TRUE(p.add_inter_range(1, 2, Interval(4.95, 5.05)));
@@ -180,7 +180,7 @@ TEST_P(Projection, NeverRemovesTheTruthAndContracts) {
     ASSERT_TRUE(p.validate().ok());
     RobotModel m;
     build_robot_model(p, 0, m);
-    ASSERT_EQ(m.n_obs, 1u);
+    ASSERT_EQ(m.obs.size(), 1u);
     // A box around the truth.
     PoseBox b = prior;
     b[pose::kX] = Interval(t[0] - 0.3, t[0] + 0.3);
@@ -373,7 +373,7 @@ Counts run(Perturb p, long n, std::uint64_t seed) {
     EXPECT_TRUE(pr.validate().ok()) << "draw " << i << ": defect " << defect(pr.camera.R_cam_robot);
     RobotModel m;
     build_robot_model(pr, 0, m);
-    if (m.n_obs != 1) continue;
+    if (m.obs.size() != 1) continue;
     ++c.draws;
     PoseBox pt;
     for (std::size_t k = 0; k < 6; ++k) pt[k] = Interval(t[k]);

@@ -26,13 +26,13 @@ int main() {
   const Result& r = boundloc_probe_result;
   const RobotWork& w = boundloc_probe_workspace.robots[1];
   const bool ok = p.camera.fx == 550.0 && p.camera.R_cam_robot[1] == -1.0 && p.solver.epsilon_m == 0.03 &&
-                  p.solver.refine && p.n_robots == 0 && entire(p.landmarks[kMaxLandmarks - 1].p_w[2]) &&
-                  entire(p.robots[kMaxRobots - 1].prior[pose::kYaw]) &&
-                  entire(p.robots[0].image_points[kMaxObservationsPerRobot - 1].v_px) && p.base_p_w[0].lb() == 0.0 &&
-                  r.status == SolveStatus::Running && r.check.index == -1 &&
-                  entire(r.robots[kMaxRobots - 1].boxes[kMaxSubpavingBoxes - 1][2]) &&
-                  entire(w.stack[kStackCapacity - 1][pose::kX]) && entire(w.accepted[0][pose::kYaw]) &&
-                  w.n_stack == 0 && entire(boundloc_probe_control[511][0]);
+                  p.solver.refine && p.robots.empty() && entire(p.landmarks.data()[kMaxLandmarks - 1].p_w[2]) &&
+                  entire(p.robots.data()[kMaxRobots - 1].prior[pose::kYaw]) &&
+                  entire(p.robots.data()[0].image_points.data()[kMaxObservationsPerRobot - 1].v_px) &&
+                  p.base_p_w[0].lb() == 0.0 && r.status == SolveStatus::Running && !r.check.index &&
+                  entire(r.robots.data()[kMaxRobots - 1].boxes.data()[kMaxSubpavingBoxes - 1][2]) &&
+                  entire(w.stack.data()[kStackCapacity - 1][pose::kX]) && entire(w.accepted.data()[0][pose::kYaw]) &&
+                  w.stack.empty() && entire(boundloc_probe_control[511][0]);
   std::printf("sizeof Problem %zu, Result %zu, SolverWorkspace<2> %zu bytes; defaults %s\n", sizeof(Problem),
               sizeof(Result), sizeof(SolverWorkspace<2>), ok ? "held" : "LOST");
   return ok ? 0 : 1;

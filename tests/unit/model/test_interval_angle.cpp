@@ -151,10 +151,9 @@ TEST(ContainsPose, PoseBoxAndSubpavingBoxModuloTwoPi) {
   EXPECT_TRUE(contains_pose(xy, p));
   RobotResult rr;
   rr.hull = b;
-  rr.boxes[0] = xy;
-  rr.n_boxes = 1;
+  ASSERT_TRUE(rr.boxes.push_back(xy));
   EXPECT_TRUE(rr.contains(p));
-  rr.n_boxes = 0;
+  rr.boxes.clear();
   EXPECT_FALSE(rr.contains(p));
 }
 

@@ -19,8 +19,8 @@ Problem valid() {
   prior[pose::kRoll] = Interval(-0.01, 0.01);
   prior[pose::kPitch] = Interval(-0.01, 0.01);
   prior[pose::kYaw] = Interval(1.2, 1.9);
-  EXPECT_EQ(p.add_robot(1, prior), 0);
-  EXPECT_EQ(p.add_robot(2, prior), 1);
+  EXPECT_EQ(p.add_robot(1, prior), 0u);
+  EXPECT_EQ(p.add_robot(2, prior), 1u);
   EXPECT_TRUE(p.robots[0].add_image_point(7, Interval(64.3, 65.3), Interval(280.1, 281.1)));
   p.robots[0].set_range_to_base(Interval(4.14, 4.24));
   EXPECT_TRUE(p.add_inter_range(1, 2, Interval(2.45, 2.55)));
@@ -31,9 +31,9 @@ TEST(Problem, ValidProblemIsOk) {
   const Problem p = valid();
   const ProblemCheck c = p.validate();
   EXPECT_TRUE(c.ok()) << to_string(c.error);
-  EXPECT_EQ(p.find_landmark(7), 0);
-  EXPECT_EQ(p.find_robot(2), 1);
-  EXPECT_EQ(p.find_robot(3), -1);
+  EXPECT_EQ(p.find_landmark(7), 0u);
+  EXPECT_EQ(p.find_robot(2), 1u);
+  EXPECT_EQ(p.find_robot(3), std::nullopt);
 }
 
 TEST(Problem, YawPriorsAnywhereOnTheRealLineAreValid) {
@@ -54,8 +54,8 @@ TEST(Problem, EachErrorNamesItsField) {
     void (*mutate)(Problem&);
     ProblemError e;
     ProblemField f;
-    int index;
-    int sub;
+    int index;  // -1: none (the check's index is nullopt)
+    int sub;    // -1: none
   };
   const C cases[] = {
       {[](Problem& p) { p.camera.fx = 0.0; }, ProblemError::BadCamera, ProblemField::Camera, -1, -1},
@@ -84,11 +84,7 @@ TEST(Problem, EachErrorNamesItsField) {
       {[](Problem& p) { p.inter_ranges[0].b = 1; }, ProblemError::SelfRange, ProblemField::InterRange, 0, -1},
       {[](Problem& p) { (void)p.add_inter_range(2, 1, Interval(1.0, 2.0)); }, ProblemError::DuplicateRange,
        ProblemField::InterRange, 1, -1},
-      {[](Problem& p) { p.n_landmarks = kMaxLandmarks + 1; }, ProblemError::TooMany, ProblemField::LandmarkCount, -1,
-       -1},
-      {[](Problem& p) { p.robots[0].n_image_points = kMaxObservationsPerRobot + 1; }, ProblemError::TooMany,
-       ProblemField::ImagePointCount, 0, -1},
-      {[](Problem& p) { p.n_robots = 0; }, ProblemError::NoRobot, ProblemField::RobotCount, -1, -1},
+      {[](Problem& p) { p.robots.clear(); }, ProblemError::NoRobot, ProblemField::RobotCount, -1, -1},
       {[](Problem& p) { p.solver.epsilon_m = -1.0; }, ProblemError::BadSettings, ProblemField::Solver, -1, -1},
       {[](Problem& p) { p.solver.epsilon_yaw_rad = std::numeric_limits<double>::quiet_NaN(); },
        ProblemError::BadSettings, ProblemField::Solver, -1, -1},
@@ -99,8 +95,9 @@ TEST(Problem, EachErrorNamesItsField) {
     const ProblemCheck r = p.validate();
     EXPECT_EQ(r.error, c.e) << to_string(r.error) << " / " << to_string(c.e);
     EXPECT_EQ(r.field, c.f) << to_string(r.field);
-    EXPECT_EQ(r.index, c.index) << to_string(c.e);
-    EXPECT_EQ(r.sub_index, c.sub) << to_string(c.e);
+    auto as_int = [](std::optional<std::size_t> i) { return i ? static_cast<int>(*i) : -1; };
+    EXPECT_EQ(as_int(r.index), c.index) << to_string(c.e);
+    EXPECT_EQ(as_int(r.sub_index), c.sub) << to_string(c.e);
     EXPECT_STRNE(to_string(r.error), "?");
   }
 }
@@ -109,8 +106,8 @@ TEST(Problem, CapacitiesRefuseInsteadOfOverflowing) {
   Problem p;
   for (std::size_t i = 0; i < kMaxLandmarks; ++i) EXPECT_TRUE(p.add_landmark(static_cast<std::int32_t>(i), Box3()));
   EXPECT_FALSE(p.add_landmark(999, Box3()));
-  for (std::size_t i = 0; i < kMaxRobots; ++i) EXPECT_GE(p.add_robot(static_cast<std::int32_t>(i), PoseBox()), 0);
-  EXPECT_EQ(p.add_robot(99, PoseBox()), -1);
+  for (std::size_t i = 0; i < kMaxRobots; ++i) EXPECT_EQ(p.add_robot(static_cast<std::int32_t>(i), PoseBox()), i);
+  EXPECT_EQ(p.add_robot(99, PoseBox()), std::nullopt);
   for (std::size_t i = 0; i < kMaxObservationsPerRobot; ++i)
     EXPECT_TRUE(p.robots[0].add_image_point(1, Interval(1.0), Interval(1.0)));
   EXPECT_FALSE(p.robots[0].add_image_point(1, Interval(1.0), Interval(1.0)));

@@ -67,8 +67,8 @@ TEST(ProblemCheckText, TruncatesAndTerminates) {
 
 TEST(ProblemCheckText, FromValidateOfARealProblem) {
   boundloc::Problem p = two_robot_problem();
+  (void)p.robots[1].image_points.resize(1);
   p.robots[1].image_points[0] = boundloc::ImagePoint{99, Interval(10.0, 11.0), Interval(20.0, 21.0)};
-  p.robots[1].n_image_points = 1;
   EXPECT_EQ(text(p.validate()), "unknown landmark id at robots[1].image_points[0]");
   p = two_robot_problem();
   p.robots[0].prior[boundloc::pose::kPitch] = Interval::empty();

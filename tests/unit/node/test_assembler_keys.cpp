@@ -47,9 +47,9 @@ void expect_same(const pipeline::AssemblerConfig& n, const pipeline::AssemblerCo
   EXPECT_EQ(n.max_speed_mps, r.max_speed_mps);
   EXPECT_EQ(n.max_vertical_speed_mps, r.max_vertical_speed_mps);
   EXPECT_EQ(n.max_angular_rate_rps, r.max_angular_rate_rps);
-  ASSERT_EQ(n.n_robots, r.n_robots);
+  ASSERT_EQ(n.robots.size(), r.robots.size());
   EXPECT_EQ(n.self_index, r.self_index);
-  for (std::size_t i = 0; i < n.n_robots; ++i) {
+  for (std::size_t i = 0; i < n.robots.size(); ++i) {
     const pipeline::RobotSensorConfig &a = n.robots[i], &b = r.robots[i];
     EXPECT_EQ(a.robot_id, b.robot_id);
     EXPECT_EQ(a.uwb_node, b.uwb_node);

@@ -17,7 +17,7 @@ inline void sync_clocks(pipeline::EpochAssembler& a, std::uint8_t teammate_id, s
   m.robot_id = teammate_id;
   m.t_epoch_us = t_us;
   m.t_send_us = t_us;
-  m.n_echoes = 1;
+  (void)m.echoes.resize(1);
   m.echoes[0] = {self_id, 0, t_us, t_us};
   a.on_coop(m, t_us);
 }

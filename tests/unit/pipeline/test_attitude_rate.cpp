@@ -57,7 +57,7 @@ std::array<double, 3> body_rate(std::mt19937_64& g, const Euler& e, int kind, do
 
 AssemblerConfig one_robot(hal::AltitudeKind kind, double offset_m) {
   AssemblerConfig c;
-  c.n_robots = 1;
+  (void)c.robots.resize(1);
   c.robots[0] = RobotSensorConfig{.robot_id = 1,
                                   .uwb_node = 1,
                                   .prior = PoseBox(std::array<Interval, 6>{

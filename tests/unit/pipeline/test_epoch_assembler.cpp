@@ -19,7 +19,7 @@ PoseBox wide_prior() {
 
 AssemblerConfig two_robots() {
   AssemblerConfig c;
-  c.n_robots = 2;
+  (void)c.robots.resize(2);
   c.robots[0].robot_id = 1;
   c.robots[0].uwb_node = 1;
   c.robots[0].prior = wide_prior();
@@ -87,7 +87,7 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   m.t_epoch_us = t - 50'000;
   m.has_altitude = true;
   m.z_m = Interval(1.2, 1.3);
-  m.n_ranges = 1;
+  (void)m.ranges.resize(1);
   m.ranges[0] = {1, Interval(2.45, 2.58), 0};
   test::sync_clocks(a, 2, 1, t - 60'000);
   a.on_coop(m, t);
@@ -100,7 +100,7 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   // two measurements of the 1-2 range are intersected
   ASSERT_EQ(st, AssembleStatus::Ok);
   ASSERT_TRUE(p.validate().ok()) << to_string(p.validate().error);
-  ASSERT_EQ(p.n_robots, 2u);
+  ASSERT_EQ(p.robots.size(), 2u);
   const RobotInput& r1 = p.robots[0];
   EXPECT_TRUE(r1.prior[pose::kRoll].contains(0.05));
   EXPECT_TRUE(r1.prior[pose::kRoll].contains(0.05 + 0.02 + 0.02));  // bound + 1 rad/s x 21 ms
@@ -109,14 +109,14 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   EXPECT_FALSE(r1.prior[pose::kZ].contains(1.5 + 0.05 + 0.0111));
   ASSERT_TRUE(r1.has_range_to_base);
   EXPECT_TRUE(r1.range_to_base_m.contains(4.2 + 0.1 + 0.012 - 1e-9));
-  ASSERT_EQ(r1.n_image_points, 1u);
+  ASSERT_EQ(r1.image_points.size(), 1u);
   EXPECT_EQ(r1.image_points[0].landmark_id, 7);
   EXPECT_TRUE(Interval(100 - 3.0, 101 + 3.0).is_subset(r1.image_points[0].u_px));  // 100 px/s x 30 ms
   EXPECT_TRUE(Interval(200 - 3.0, 201 + 3.0).is_subset(r1.image_points[0].v_px));
   EXPECT_TRUE(r1.image_points[0].u_px.is_subset(Interval(100 - 3.0 - 1e-9, 101 + 3.0 + 1e-9)));
   EXPECT_EQ(a.counters().image_aged, 0u);
   EXPECT_TRUE(p.robots[1].prior[pose::kZ].is_subset(Interval(1.2 - 0.06, 1.3 + 0.06)));
-  ASSERT_EQ(p.n_inter_ranges, 1u);
+  ASSERT_EQ(p.inter_ranges.size(), 1u);
   EXPECT_GE(p.inter_ranges[0].range_m.lb(), 2.45 - 0.2 - 1e-9);         // teammate's (widened 2 x 2 m/s x 50 ms)
   EXPECT_LE(p.inter_ranges[0].range_m.ub(), 2.5 + 0.1 + 0.024 + 1e-9);  // own, widened for 6 ms
   EXPECT_EQ(a.counters().unknown_node, 1u);
@@ -144,8 +144,8 @@ TEST(EpochAssembler, RangesMeasuredByAnotherNodeAreDropped) {
 
   // THEN none of them is given to robot 1, and each is counted
   EXPECT_FALSE(p.robots[0].has_range_to_base) << "base range of node 2 or 5 given to robot 1";
-  EXPECT_EQ(p.n_inter_ranges, 0u) << "range 5-2 given to robot 1 as its range to robot 2";
-  EXPECT_EQ(a.own_message(t, 1).n_ranges, 0u);
+  EXPECT_EQ(p.inter_ranges.size(), 0u) << "range 5-2 given to robot 1 as its range to robot 2";
+  EXPECT_EQ(a.own_message(t, 1).ranges.size(), 0u);
   EXPECT_EQ(a.counters().other_node, 4u);
 
   // AND the own node's ranges are still used
@@ -158,7 +158,7 @@ TEST(EpochAssembler, RangesMeasuredByAnotherNodeAreDropped) {
   ASSERT_EQ(a.assemble(t, p), AssembleStatus::Ok);
   ASSERT_TRUE(p.robots[0].has_range_to_base);
   EXPECT_TRUE(p.robots[0].range_to_base_m.contains(3.0));
-  EXPECT_EQ(p.n_inter_ranges, 1u);
+  EXPECT_EQ(p.inter_ranges.size(), 1u);
   EXPECT_EQ(a.counters().other_node, 4u);
 }
 
@@ -203,7 +203,7 @@ TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   rr.range_m = 2.0;
   a.on_range(rr);
   const codec::CoopMessage m = a.own_message(2'010'000, 5);
-  ASSERT_EQ(m.n_ranges, 1u);
+  ASSERT_EQ(m.ranges.size(), 1u);
   std::uint8_t buf[codec::kCoopMaxFrame];
   const std::size_t n = codec::encode_coop(m, buf);
   ASSERT_GT(n, 0u);
@@ -217,7 +217,7 @@ TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   dec.feed(std::span<const std::uint8_t>(buf, n), 2'011'000, sink);
   Problem p;
   ASSERT_EQ(b.assemble(2'010'000, p), AssembleStatus::Ok);
-  ASSERT_EQ(p.n_inter_ranges, 1u);
+  ASSERT_EQ(p.inter_ranges.size(), 1u);
   EXPECT_TRUE(p.inter_ranges[0].range_m.contains(2.0 + 0.1));
 }
 
@@ -245,23 +245,23 @@ TEST(EpochAssembler, WithoutARateImagePointsAreUsedOnlyAtTheirFrameTime) {
   Problem p;
   // WHEN assembled at the frame time THEN the point is used as it is
   ASSERT_EQ(a.assemble(t, p), AssembleStatus::Ok);
-  ASSERT_EQ(p.robots[0].n_image_points, 1u);
+  ASSERT_EQ(p.robots[0].image_points.size(), 1u);
   EXPECT_TRUE(as_given(p.robots[0].image_points[0].u_px, 100, 101));
   EXPECT_TRUE(as_given(p.robots[0].image_points[0].v_px, 200, 201));
   EXPECT_EQ(a.counters().image_aged, 0u);
   // WHEN assembled 1 us after or before THEN it is dropped and counted (not stale)
   ASSERT_EQ(a.assemble(t + 1, p), AssembleStatus::Ok);
-  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  EXPECT_EQ(p.robots[0].image_points.size(), 0u);
   ASSERT_EQ(a.assemble(t - 1, p), AssembleStatus::Ok);
-  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  EXPECT_EQ(p.robots[0].image_points.size(), 0u);
   EXPECT_EQ(a.counters().image_aged, 2u);
   EXPECT_EQ(a.counters().stale, 0u);
   // and own_message does not send it away from the frame time either
   codec::CoopMessage m = a.own_message(t + 20'000, 1);
-  EXPECT_EQ(m.n_image_points, 0u);
+  EXPECT_EQ(m.image_points.size(), 0u);
   EXPECT_EQ(a.counters().image_aged, 3u);
   m = a.own_message(t, 2);
-  ASSERT_EQ(m.n_image_points, 1u);
+  ASSERT_EQ(m.image_points.size(), 1u);
   EXPECT_EQ(m.image_points[0].dt_us, 0);
   // A rate that is not a bound (NaN, infinite, negative) counts as none.
   for (double bad : {std::numeric_limits<double>::quiet_NaN(), kInf, -5.0}) {
@@ -270,7 +270,7 @@ TEST(EpochAssembler, WithoutARateImagePointsAreUsedOnlyAtTheirFrameTime) {
     EpochAssembler b(c, scene());
     b.on_image_point(image_point(t));
     ASSERT_EQ(b.assemble(t + 10, p), AssembleStatus::Ok);
-    EXPECT_EQ(p.robots[0].n_image_points, 0u) << bad;
+    EXPECT_EQ(p.robots[0].image_points.size(), 0u) << bad;
     EXPECT_EQ(b.counters().image_aged, 1u) << bad;
   }
 }
@@ -284,7 +284,7 @@ TEST(EpochAssembler, ImagePointsAreWidenedByRateTimesWorstAge) {
   Problem p;
   for (std::int64_t age_us : {-100'000, -40'000, 25'000, 100'000}) {  // +-max_age included
     ASSERT_EQ(a.assemble(static_cast<std::uint64_t>(static_cast<std::int64_t>(t) + age_us), p), AssembleStatus::Ok);
-    ASSERT_EQ(p.robots[0].n_image_points, 1u) << age_us;
+    ASSERT_EQ(p.robots[0].image_points.size(), 1u) << age_us;
     const double w = 200.0 * static_cast<double>(age_us < 0 ? -age_us : age_us) * 1e-6;
     const Interval& u = p.robots[0].image_points[0].u_px;
     EXPECT_TRUE(Interval(100 - w, 101 + w).is_subset(u)) << age_us;
@@ -292,7 +292,7 @@ TEST(EpochAssembler, ImagePointsAreWidenedByRateTimesWorstAge) {
     EXPECT_TRUE(Interval(200 - w, 201 + w).is_subset(p.robots[0].image_points[0].v_px)) << age_us;
   }
   ASSERT_EQ(a.assemble(t + 100'001, p), AssembleStatus::Ok);  // beyond max_age: stale
-  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  EXPECT_EQ(p.robots[0].image_points.size(), 0u);
   EXPECT_EQ(a.counters().stale, 1u);
   EXPECT_EQ(a.counters().image_aged, 0u);
 }
@@ -303,7 +303,7 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
   codec::CoopMessage m;
   m.robot_id = 2;
   m.t_epoch_us = T;
-  m.n_image_points = 1;
+  (void)m.image_points.resize(1);
   m.image_points[0] = {7, Interval(300, 302), Interval(50, 52), -20'000};
   Problem p;
   {
@@ -317,11 +317,11 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
     a.on_coop(m, T + 1'000);
     constexpr double kClockPx = 0.004;
     ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);  // its frame time
-    ASSERT_EQ(p.robots[1].n_image_points, 1u);
+    ASSERT_EQ(p.robots[1].image_points.size(), 1u);
     EXPECT_TRUE(Interval(300, 302).is_subset(p.robots[1].image_points[0].u_px));
     EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(300 - kClockPx, 302 + kClockPx)));
     ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);  // 20 ms later: +-10 px
-    ASSERT_EQ(p.robots[1].n_image_points, 1u);
+    ASSERT_EQ(p.robots[1].image_points.size(), 1u);
     EXPECT_TRUE(Interval(290, 312).is_subset(p.robots[1].image_points[0].u_px));
     EXPECT_TRUE(p.robots[1].image_points[0].u_px.is_subset(Interval(290 - kClockPx, 312 + kClockPx)));
     EXPECT_TRUE(Interval(40, 62).is_subset(p.robots[1].image_points[0].v_px));
@@ -336,9 +336,9 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
     test::sync_clocks(a, 2, 1, T);
     a.on_coop(m, T + 1'000);
     ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
-    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(p.robots[1].image_points.size(), 0u);
     ASSERT_EQ(a.assemble(T - 20'000, p), AssembleStatus::Ok);
-    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(p.robots[1].image_points.size(), 0u);
     EXPECT_EQ(a.counters().image_aged, 2u);
   }
   {
@@ -350,12 +350,12 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
     codec::CoopMessage old_echo;
     old_echo.robot_id = 2;
     old_echo.t_send_us = T - 20'000;
-    old_echo.n_echoes = 1;
+    (void)old_echo.echoes.resize(1);
     old_echo.echoes[0] = {1, 0, T - 30'000, T - 25'000};
     a.on_coop(old_echo, T - 19'000);
     a.on_coop(m, T + 1'000);
     ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
-    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(p.robots[1].image_points.size(), 0u);
     EXPECT_EQ(a.counters().clock_rejected, 1u);
     EXPECT_EQ(a.counters().clock_transfers, 0u);
     test::sync_clocks(a, 2, 1, T);  // one of this run's: taken
@@ -368,7 +368,7 @@ TEST(EpochAssembler, TeammatesImagePointsAreAgedFromTheirCaptureTime) {
     EpochAssembler a(cfg, scene());
     a.on_coop(m, T + 1'000);
     ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
-    EXPECT_EQ(p.robots[1].n_image_points, 0u);
+    EXPECT_EQ(p.robots[1].image_points.size(), 0u);
     EXPECT_EQ(a.counters().clock_unknown, 1u);
   }
 }
@@ -381,7 +381,7 @@ TEST(EpochAssembler, AgingImagePointsNeedNoHeap) {
   codec::CoopMessage in;
   in.robot_id = 2;
   in.t_epoch_us = 1'000'000;
-  in.n_image_points = 1;
+  (void)in.image_points.resize(1);
   in.image_points[0] = {7, Interval(300, 302), Interval(50, 52), -5'000};
   test::sync_clocks(a, 2, 1, 1'000'000);
   test::AllocGuard g;
@@ -392,9 +392,9 @@ TEST(EpochAssembler, AgingImagePointsNeedNoHeap) {
     in.t_epoch_us = t;
     a.on_coop(in, t);
     if (a.assemble(t + 30'000, p) == AssembleStatus::Ok)
-      used += p.robots[0].n_image_points + p.robots[1].n_image_points;
+      used += p.robots[0].image_points.size() + p.robots[1].image_points.size();
     const codec::CoopMessage m = a.own_message(t + 30'000, static_cast<std::uint16_t>(k));
-    used += m.n_image_points;
+    used += m.image_points.size();
   }
   EXPECT_EQ(g.count(), 0u);
   EXPECT_EQ(used, 150u);  // own point in the problem and the message, the teammate's in the problem

@@ -15,7 +15,7 @@ constexpr double kTau = 6.283185307179586;
 
 AssemblerConfig one_robot(const Interval& prior_yaw, double yaw_bound) {
   AssemblerConfig c;
-  c.n_robots = 2;
+  (void)c.robots.resize(2);
   c.robots[0].robot_id = 1;
   c.robots[0].uwb_node = 1;
   c.robots[0].prior = PoseBox(std::array<Interval, 6>{Interval(-10, 10), Interval(-10, 10), Interval(0, 5),

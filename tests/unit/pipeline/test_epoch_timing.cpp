@@ -28,7 +28,7 @@ PoseBox wide_prior() {
 
 AssemblerConfig team(std::size_t self) {
   AssemblerConfig c;
-  c.n_robots = 2;
+  (void)c.robots.resize(2);
   for (std::size_t i = 0; i < 2; ++i) {
     RobotSensorConfig& r = c.robots[i];
     r.robot_id = static_cast<std::int32_t>(i + 1);
@@ -177,7 +177,7 @@ void check_robot(const RobotInput& r, const RobotTruth& t, std::uint64_t at_us, 
   else ++y.dropped;
   if (r.has_range_to_base) y.check(r.range_to_base_m, t.base.at(at_us), "base range", draw);
   else ++y.dropped;
-  if (r.n_image_points == 1) {
+  if (r.image_points.size() == 1) {
     y.check(r.image_points[0].u_px, t.u.at(at_us), "u", draw);
     y.check(r.image_points[0].v_px, t.v.at(at_us), "v", draw);
   } else if (want_image) {
@@ -237,10 +237,10 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
     if (a.assemble(t_e, p, kCam) != AssembleStatus::Ok) ++y.inconsistent;
     // THEN every interval holds the truth at e*, and the frame's own points are not widened
     check_robot(p.robots[0], own, e_star, y, k, true);
-    if (p.robots[0].n_image_points == 1 && p.robots[0].image_points[0].u_px.diam() <= 2 * kPx * (1 + 1e-12))
+    if (p.robots[0].image_points.size() == 1 && p.robots[0].image_points[0].u_px.diam() <= 2 * kPx * (1 + 1e-12))
       ++y.frame_exact;
     check_robot(p.robots[1], mate, e_star, y, k, false);
-    if (p.n_inter_ranges == 1) y.check(p.inter_ranges[0].range_m, dist.at(e_star), "inter range", k);
+    if (p.inter_ranges.size() == 1) y.check(p.inter_ranges[0].range_m, dist.at(e_star), "inter range", k);
     else ++y.dropped;
 
     // WHEN it assembles a camera-less epoch at an exact instant THEN the same holds there
@@ -249,7 +249,7 @@ TEST(EpochTiming, EveryIntervalContainsTheTruthAtTheTrueEpochInstant) {
     if (a.assemble(t2, p) != AssembleStatus::Ok) ++y.inconsistent;
     check_robot(p.robots[0], own, t2, y, k, false);
     check_robot(p.robots[1], mate, t2, y, k, false);
-    if (p.n_inter_ranges == 1) y.check(p.inter_ranges[0].range_m, dist.at(t2), "inter range", k);
+    if (p.inter_ranges.size() == 1) y.check(p.inter_ranges[0].range_m, dist.at(t2), "inter range", k);
   }
   EXPECT_EQ(g.count(), 0u);
   EXPECT_EQ(y.missed, 0u) << y.first_miss;
@@ -330,14 +330,14 @@ TEST(EpochTiming, FrameEpochAgesOtherSamplesAgainstTheWholeExposureWindow) {
   const Truth roll{0.1, -kW, t_f};
   EXPECT_TRUE(roll.at(t_f - 50'000).is_subset(p.robots[0].prior[pose::kRoll])) << p.robots[0].prior[pose::kRoll].ub();
   // and the frame's points are used as detected (age 0 at the true instant), not dropped
-  ASSERT_EQ(p.robots[0].n_image_points, 1u);
+  ASSERT_EQ(p.robots[0].image_points.size(), 1u);
   const Interval& u = p.robots[0].image_points[0].u_px;
   EXPECT_TRUE(ip.u_px.is_subset(u) && u.is_subset(Interval(300 - 1e-12, 303 + 1e-12))) << u.lb() << " " << u.ub();
   EXPECT_EQ(a.counters().image_aged, 0u);
   // WHEN an exact epoch at t_f is assembled (e.g. no frame) THEN the frame's points, whose
   // exposure may have been 50 ms earlier, are aged and dropped without a rate
   ASSERT_EQ(a.assemble(t_f, p), AssembleStatus::Ok);
-  EXPECT_EQ(p.robots[0].n_image_points, 0u);
+  EXPECT_EQ(p.robots[0].image_points.size(), 0u);
   EXPECT_EQ(a.counters().image_aged, 1u);
   // and without a latency the old behaviour is unchanged: exact frame time, points as detected
   AssemblerConfig c0 = c;
@@ -346,7 +346,7 @@ TEST(EpochTiming, FrameEpochAgesOtherSamplesAgainstTheWholeExposureWindow) {
   a0.on_attitude(s);
   a0.on_image_point(ip);
   ASSERT_EQ(a0.assemble(t_f, p), AssembleStatus::Ok);
-  ASSERT_EQ(p.robots[0].n_image_points, 1u);
+  ASSERT_EQ(p.robots[0].image_points.size(), 1u);
   EXPECT_NEAR(p.robots[0].prior[pose::kRoll].diam(), 2 * (kAttB + roll_drift(0.005)), 1e-9);
 }
 
@@ -381,8 +381,8 @@ TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
   b.on_image_point(ip);
   const codec::CoopMessage m = b.own_message(hi + 20'000, 3);
   ASSERT_TRUE(m.has_attitude && m.has_altitude && m.has_base_range);
-  ASSERT_EQ(m.n_ranges, 1u);
-  ASSERT_EQ(m.n_image_points, 1u);
+  ASSERT_EQ(m.ranges.size(), 1u);
+  ASSERT_EQ(m.image_points.size(), 1u);
   std::uint8_t buf[codec::kCoopMaxFrame];
   const std::size_t n = codec::encode_coop(m, buf);
   ASSERT_GT(n, 0u);
@@ -410,7 +410,7 @@ TEST(EpochTiming, CoopRoundTripMapsTheSendersWindowOntoTheReceiversOne) {
       same(ra.prior[pose::kZ], rb.prior[pose::kZ], kVz, "z");
       ASSERT_EQ(ra.has_range_to_base, rb.has_range_to_base) << off;
       if (ra.has_range_to_base) same(ra.range_to_base_m, rb.range_to_base_m, kV, "base");
-      if (ra.n_image_points == 1) same(ra.image_points[0].u_px, rb.image_points[0].u_px, kRate, "u");
+      if (ra.image_points.size() == 1) same(ra.image_points[0].u_px, rb.image_points[0].u_px, kRate, "u");
     }
   }
 }

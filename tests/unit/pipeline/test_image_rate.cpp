@@ -80,7 +80,7 @@ Problem one_landmark_scene() {
 
 AssemblerConfig robots_config(std::size_t n, std::uint64_t max_age_us, double rate) {
   AssemblerConfig c;
-  c.n_robots = n;
+  (void)c.robots.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     c.robots[i].robot_id = static_cast<std::int32_t>(i + 1);
     c.robots[i].uwb_node = static_cast<std::uint32_t>(i + 1);
@@ -276,11 +276,11 @@ TEST(ImageRate, WidenedPointContainsTheTruthAtTheEpochForAnyMotionWithinTheBound
     const std::uint64_t t_epoch = static_cast<std::uint64_t>(static_cast<std::int64_t>(t0) + a_us);
     ASSERT_EQ(asmb.assemble(t_epoch, *problem), AssembleStatus::Ok);
     if (bound->rate_px_per_s == 0.0 && a_us != 0) {  // no motion: a rate of 0 still means "frame time only"
-      EXPECT_EQ(problem->robots[0].n_image_points, 0u);
+      EXPECT_EQ(problem->robots[0].image_points.size(), 0u);
       EXPECT_EQ(e.u, f.u);
       continue;
     }
-    ASSERT_EQ(problem->robots[0].n_image_points, 1u) << "draw " << n;
+    ASSERT_EQ(problem->robots[0].image_points.size(), 1u) << "draw " << n;
     const ImagePoint& got = problem->robots[0].image_points[0];
     EXPECT_TRUE(got.u_px.contains(e.u) && got.v_px.contains(e.v))
         << "draw " << n << ": u " << e.u << " not in [" << got.u_px.lb() << ", " << got.u_px.ub() << "] or v " << e.v
@@ -330,14 +330,14 @@ TEST(ImageRate, UnwidenedUseMissesTheTruthUnderFastRotation) {
   // THEN the frame-time interval misses the truth by tens of pixels, the widened one holds it
   EXPECT_GT(std::fabs(e.u - f.u), 80.0);
   EXPECT_FALSE(ip.u_px.contains(e.u));
-  ASSERT_EQ(p->robots[0].n_image_points, 1u);
+  ASSERT_EQ(p->robots[0].image_points.size(), 1u);
   EXPECT_TRUE(p->robots[0].image_points[0].u_px.contains(e.u));
   EXPECT_TRUE(p->robots[0].image_points[0].v_px.contains(e.v));
   // and without a rate the point is not used at all
   EpochAssembler no_rate(robots_config(1, max_age_us, 0.0), one_landmark_scene());
   no_rate.on_image_point(ip);
   ASSERT_EQ(no_rate.assemble(t0 + 100'000, *p), AssembleStatus::Ok);
-  EXPECT_EQ(p->robots[0].n_image_points, 0u);
+  EXPECT_EQ(p->robots[0].image_points.size(), 0u);
   EXPECT_EQ(no_rate.counters().image_aged, 1u);
 }
 
@@ -370,7 +370,7 @@ TEST(ImageRate, TeammatesPointsHoldTheTruthAtTheReceiversEpoch) {
     sender.on_image_point(ip);
     const auto send_dt = static_cast<std::int64_t>(u01(rng) * static_cast<double>(max_age_us));
     const codec::CoopMessage m = sender.own_message(t0 + static_cast<std::uint64_t>(send_dt), 1);
-    ASSERT_EQ(m.n_image_points, 1u);
+    ASSERT_EQ(m.image_points.size(), 1u);
     EXPECT_EQ(m.image_points[0].dt_us, -send_dt);  // the frame time travels, not the epoch's
     std::uint8_t buf[codec::kCoopMaxFrame];
     const std::size_t len = codec::encode_coop(m, buf);
@@ -396,7 +396,7 @@ TEST(ImageRate, TeammatesPointsHoldTheTruthAtTheReceiversEpoch) {
     ASSERT_EQ(receiver.assemble(static_cast<std::uint64_t>(static_cast<std::int64_t>(t0) + a_us), *p),
               AssembleStatus::Ok);
     ASSERT_EQ(p->robots[0].id, 1);
-    ASSERT_EQ(p->robots[0].n_image_points, 1u) << n;
+    ASSERT_EQ(p->robots[0].image_points.size(), 1u) << n;
     EXPECT_TRUE(p->robots[0].image_points[0].u_px.contains(e.u)) << n;
     EXPECT_TRUE(p->robots[0].image_points[0].v_px.contains(e.v)) << n;
     ++checked;

@@ -49,7 +49,7 @@ LD dist(const Pose& a, const std::array<double, 3>& b) {
 int check_all_constraints(const Problem& p, const std::vector<Pose>& tr, const Room& room) {
   int checked = 0;
   EXPECT_TRUE(p.validate().ok());
-  for (std::size_t k = 0; k < p.n_robots; ++k) {
+  for (std::size_t k = 0; k < p.robots.size(); ++k) {
     const RobotInput& r = p.robots[k];
     const Pose& t = tr[k];
     for (std::size_t c = 0; c < 6; ++c, ++checked)
@@ -58,9 +58,9 @@ int check_all_constraints(const Problem& p, const std::vector<Pose>& tr, const R
       EXPECT_TRUE(inside(r.range_to_base_m, dist(t, room.base)));
       ++checked;
     }
-    for (std::size_t o = 0; o < r.n_image_points; ++o) {
+    for (std::size_t o = 0; o < r.image_points.size(); ++o) {
       const ImagePoint& ip = r.image_points[o];
-      const auto li = static_cast<std::size_t>(p.find_landmark(ip.landmark_id));
+      const auto li = *p.find_landmark(ip.landmark_id);
       EXPECT_LT(li, room.landmarks.size());
       if (li >= room.landmarks.size()) continue;
       LD u = 0, v = 0;
@@ -76,9 +76,9 @@ int check_all_constraints(const Problem& p, const std::vector<Pose>& tr, const R
       checked += 2;
     }
   }
-  for (std::size_t i = 0; i < p.n_inter_ranges; ++i, ++checked) {
+  for (std::size_t i = 0; i < p.inter_ranges.size(); ++i, ++checked) {
     const InterRange& ir = p.inter_ranges[i];
-    const auto a = static_cast<std::size_t>(p.find_robot(ir.a)), b = static_cast<std::size_t>(p.find_robot(ir.b));
+    const auto a = *p.find_robot(ir.a), b = *p.find_robot(ir.b);
     const std::array<double, 3> pb{tr[b][0], tr[b][1], tr[b][2]};
     EXPECT_TRUE(inside(ir.range_m, dist(tr[a], pb)));
   }
@@ -132,8 +132,8 @@ TEST(Scenario, TruthSatisfiesEveryConstraintOfEveryCampaign) {
       EXPECT_EQ(count_bound_violations(p, truths(c.scenario)), 0);
       ++configs;
       if (kind == CampaignKind::Reduced) {
-        EXPECT_EQ(p.robots[0].n_image_points, 3u);
-        EXPECT_EQ(p.robots[1].n_image_points, 1u);
+        EXPECT_EQ(p.robots[0].image_points.size(), 3u);
+        EXPECT_EQ(p.robots[1].image_points.size(), 1u);
       }
     }
   }
@@ -182,7 +182,7 @@ TEST(Scenario, SeedsReproduceAndDiffer) {
     for (std::size_t k = 0; k < 2; ++k) {
       EXPECT_EQ(pa.robots[k].range_to_base_m.lb(), pb.robots[k].range_to_base_m.lb());
       EXPECT_NE(pa.robots[k].range_to_base_m.lb(), pc.robots[k].range_to_base_m.lb());
-      for (std::size_t o = 0; o < pa.robots[k].n_image_points; ++o) {
+      for (std::size_t o = 0; o < pa.robots[k].image_points.size(); ++o) {
         EXPECT_EQ(pa.robots[k].image_points[o].u_px.lb(), pb.robots[k].image_points[o].u_px.lb());
         EXPECT_EQ(pa.robots[k].image_points[o].v_px.ub(), pb.robots[k].image_points[o].v_px.ub());
       }

@@ -182,7 +182,7 @@ TEST(ProblemJson, DefaultsAndUnknownFields) {
   EXPECT_EQ(p.solver.max_boxes, 0u);
   EXPECT_EQ(p.solver.deadline_us, 0u);
   EXPECT_EQ(p.solver.max_outliers, 0u);
-  EXPECT_EQ(p.n_inter_ranges, 0u);
+  EXPECT_EQ(p.inter_ranges.size(), 0u);
   EXPECT_EQ(p.robots[0].id, 5);
 }
 
@@ -296,18 +296,18 @@ void expect_same_problem(const Problem& a, const Problem& b) {
   for (std::size_t i = 0; i < 9; ++i) same_bits(a.camera.R_cam_robot[i], b.camera.R_cam_robot[i], "R_cam_robot");
   for (std::size_t i = 0; i < 3; ++i) same_bits(a.camera.t_cam_robot[i], b.camera.t_cam_robot[i], "t_cam_robot");
   for (std::size_t i = 0; i < 3; ++i) same_iv(a.base_p_w[i], b.base_p_w[i], "base");
-  ASSERT_EQ(a.n_landmarks, b.n_landmarks);
-  for (std::size_t l = 0; l < a.n_landmarks; ++l) {
+  ASSERT_EQ(a.landmarks.size(), b.landmarks.size());
+  for (std::size_t l = 0; l < a.landmarks.size(); ++l) {
     EXPECT_EQ(a.landmarks[l].id, b.landmarks[l].id);
     for (std::size_t i = 0; i < 3; ++i) same_iv(a.landmarks[l].p_w[i], b.landmarks[l].p_w[i], "landmark");
   }
-  ASSERT_EQ(a.n_robots, b.n_robots);
-  for (std::size_t r = 0; r < a.n_robots; ++r) {
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  for (std::size_t r = 0; r < a.robots.size(); ++r) {
     const RobotInput &x = a.robots[r], &y = b.robots[r];
     EXPECT_EQ(x.id, y.id);
     for (std::size_t k = 0; k < 6; ++k) same_iv(x.prior[k], y.prior[k], "prior");
-    ASSERT_EQ(x.n_image_points, y.n_image_points);
-    for (std::size_t o = 0; o < x.n_image_points; ++o) {
+    ASSERT_EQ(x.image_points.size(), y.image_points.size());
+    for (std::size_t o = 0; o < x.image_points.size(); ++o) {
       EXPECT_EQ(x.image_points[o].landmark_id, y.image_points[o].landmark_id);
       same_iv(x.image_points[o].u_px, y.image_points[o].u_px, "u");
       same_iv(x.image_points[o].v_px, y.image_points[o].v_px, "v");
@@ -315,8 +315,8 @@ void expect_same_problem(const Problem& a, const Problem& b) {
     EXPECT_EQ(x.has_range_to_base, y.has_range_to_base);
     if (x.has_range_to_base) same_iv(x.range_to_base_m, y.range_to_base_m, "range_to_base");
   }
-  ASSERT_EQ(a.n_inter_ranges, b.n_inter_ranges);
-  for (std::size_t i = 0; i < a.n_inter_ranges; ++i) {
+  ASSERT_EQ(a.inter_ranges.size(), b.inter_ranges.size());
+  for (std::size_t i = 0; i < a.inter_ranges.size(); ++i) {
     EXPECT_EQ(a.inter_ranges[i].a, b.inter_ranges[i].a);
     EXPECT_EQ(a.inter_ranges[i].b, b.inter_ranges[i].b);
     same_iv(a.inter_ranges[i].range_m, b.inter_ranges[i].range_m, "inter_range");
@@ -351,15 +351,15 @@ Problem awkward_problem() {
                             Interval(1.49, 1.51),  Interval(-0.01, 0.01),
                             Interval(-0.01, 0.01), Interval(-3.141592653589793, 3.141592653589793)};
   for (std::size_t k = 0; k < 6; ++k) prior[k] = comp[k];
-  const std::int32_t r0 = p.add_robot(1, prior);
-  const std::int32_t r1 = p.add_robot(2, prior);
-  const std::int32_t r2 = p.add_robot(30, prior);  // sees nothing, no base range
-  EXPECT_TRUE(r0 >= 0 && r1 >= 0 && r2 >= 0);
-  RobotInput& a = p.robots[static_cast<std::size_t>(r0)];
+  const std::optional<std::size_t> r0 = p.add_robot(1, prior);
+  const std::optional<std::size_t> r1 = p.add_robot(2, prior);
+  const std::optional<std::size_t> r2 = p.add_robot(30, prior);  // sees nothing, no base range
+  EXPECT_TRUE(r0.has_value() && r1.has_value() && r2.has_value());
+  RobotInput& a = p.robots[*r0];
   EXPECT_TRUE(a.add_image_point(10, Interval(64.3, 65.3), Interval(280.1, 281.1)));
   EXPECT_TRUE(a.add_image_point(-7, Interval(1e5 / 3.0, 1e5 / 3.0 + 1.0), Interval(0.0)));
   a.set_range_to_base(Interval(4.14, 4.24));
-  RobotInput& b = p.robots[static_cast<std::size_t>(r1)];
+  RobotInput& b = p.robots[*r1];
   EXPECT_TRUE(b.add_image_point(10, Interval(100.0, 101.5), Interval(200.25, 201.75)));
   b.set_range_to_base(Interval(0.0, 0.1));
   EXPECT_TRUE(p.add_inter_range(1, 2, Interval(1.6692623996734617, 1.7892625427246096)));
@@ -604,11 +604,11 @@ TEST(SequenceJson, EpochBoundsAreReadOutwardAndTheWriterRoundTrips) {
   EXPECT_EQ(back.t_s, seq.t_s);
   EXPECT_EQ(back.motion[1].max_yaw_rate_rps, 0.8);
   for (std::size_t k = 0; k < 3; ++k) {  // the same problem, read outward (at most one ulp wider)
-    ASSERT_EQ(back.epochs[k].n_robots, seq.epochs[k].n_robots);
-    for (std::size_t r = 0; r < seq.epochs[k].n_robots; ++r) {
+    ASSERT_EQ(back.epochs[k].robots.size(), seq.epochs[k].robots.size());
+    for (std::size_t r = 0; r < seq.epochs[k].robots.size(); ++r) {
       const RobotInput &a = seq.epochs[k].robots[r], &b = back.epochs[k].robots[r];
       EXPECT_TRUE(a.prior.is_subset(b.prior)) << k << " " << r;
-      EXPECT_EQ(a.n_image_points, b.n_image_points);
+      EXPECT_EQ(a.image_points.size(), b.image_points.size());
       EXPECT_TRUE(a.range_to_base_m.is_subset(b.range_to_base_m));
       EXPECT_LE(b.prior[pose::kX].diam() - a.prior[pose::kX].diam(), 1e-15);
     }

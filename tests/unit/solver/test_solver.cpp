@@ -50,14 +50,14 @@ TEST(Solver, CompleteSolveMeetsEpsilonAndReportsCounters) {
   Solver s;
   const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
   ASSERT_TRUE(st == SolveStatus::Complete) << to_string(st);
-  EXPECT_EQ(g_res.n_robots, 2u);
+  EXPECT_EQ(g_res.robots.size(), 2u);
   EXPECT_GT(g_res.stats.boxes_processed, 10u);
   EXPECT_GT(g_res.stats.contractor_calls, g_res.stats.boxes_processed);
   for (std::size_t r = 0; r < 2; ++r) {
     const RobotResult& rr = g_res.robots[r];
     EXPECT_EQ(rr.id, static_cast<std::int32_t>(r + 1));
-    ASSERT_GT(rr.n_boxes, 0u);
-    for (std::size_t i = 0; i < rr.n_boxes; ++i) {
+    ASSERT_GT(rr.boxes.size(), 0u);
+    for (std::size_t i = 0; i < rr.boxes.size(); ++i) {
       EXPECT_LT(rr.boxes[i][0].diam(), 0.03);
       EXPECT_LT(rr.boxes[i][1].diam(), 0.03);
       EXPECT_LT(rr.boxes[i][2].diam(), 0.03);
@@ -131,7 +131,7 @@ TEST(Solver, TinyEpsilonMergesBoxesInsteadOfDropping) {
   EXPECT_EQ(s.solve(p, g_ws.view(), nullptr, g_res), SolveStatus::CapacityReached);
   EXPECT_TRUE(g_res.stats.capacity_reached);
   EXPECT_TRUE(g_res.robots[0].boxes_merged);
-  EXPECT_EQ(g_res.robots[0].n_boxes, kMaxSubpavingBoxes);
+  EXPECT_EQ(g_res.robots[0].boxes.size(), kMaxSubpavingBoxes);
   EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
 }
 
@@ -143,8 +143,8 @@ TEST(Solver, BlindRobotYawIsNotBisected) {
   Solver s;
   (void)s.solve(p, g_ws.view(), nullptr, g_res);  // status checked through g_res
   const RobotResult& blind = g_res.robots[2];
-  ASSERT_GT(blind.n_boxes, 0u);
-  for (std::size_t i = 0; i < blind.n_boxes; ++i) EXPECT_EQ(blind.boxes[i][2], p.robots[2].prior[pose::kYaw]);
+  ASSERT_GT(blind.boxes.size(), 0u);
+  for (std::size_t i = 0; i < blind.boxes.size(); ++i) EXPECT_EQ(blind.boxes[i][2], p.robots[2].prior[pose::kYaw]);
   EXPECT_TRUE(blind.contains(t.pose[2]));
 }
 
@@ -180,12 +180,12 @@ TEST(Solver, EverySearchEndsWithEachEnclosureTheHullOfItsAcceptedBoxes) {
     ASSERT_TRUE(st == SolveStatus::Complete || st == SolveStatus::CapacityReached) << to_string(st);
     // THEN nothing is pending and each robot's enclosure is the hull of its accepted
     // boxes (the joint search no longer leaves a tuple there)
-    for (std::size_t r = 0; r < p.n_robots; ++r) {
+    for (std::size_t r = 0; r < p.robots.size(); ++r) {
       const RobotWork& w = g_ws.robots[r];
       PoseBox h;
       h.set_empty();
-      for (std::size_t i = 0; i < w.n_accepted; ++i) h.unite(w.accepted[i]);
-      EXPECT_EQ(w.n_stack, 0u);
+      for (const PoseBox& a : w.accepted) h.unite(a);
+      EXPECT_TRUE(w.stack.empty());
       EXPECT_EQ(w.enclosure, h) << (mode == SearchMode::Joint ? "joint" : "decoupled") << ", robot " << r;
     }
   }
@@ -215,15 +215,15 @@ TEST(SolverOutliers, OneBiasedBaseRangeIsToleratedAndNamed) {
   Solver s;
   const SolveStatus st0 = s.solve(p, g_ws.view(), nullptr, g_res);
   EXPECT_TRUE(st0 == SolveStatus::Infeasible || !g_res.robots[0].contains(t.pose[0]));
-  EXPECT_EQ(g_res.n_outliers, 0u);
+  EXPECT_EQ(g_res.outliers.size(), 0u);
   // WHEN one outlier is allowed, THEN the truth is inside; the range may be named, nothing
   // else (here the biased range fits two of the image points: it is not named)
   p.solver.max_outliers = 1;
   const SolveStatus st1 = s.solve(p, g_ws.view(), nullptr, g_res);
   ASSERT_EQ(st1, SolveStatus::Complete);
   EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
-  ASSERT_LE(g_res.n_outliers, 1u);
-  for (std::size_t i = 0; i < g_res.n_outliers; ++i) {
+  ASSERT_LE(g_res.outliers.size(), 1u);
+  for (std::size_t i = 0; i < g_res.outliers.size(); ++i) {
     EXPECT_EQ(g_res.outliers[i].kind, MeasurementId::Kind::RangeToBase);
     EXPECT_EQ(g_res.outliers[i].robot, 1);
   }
@@ -236,7 +236,7 @@ TEST(SolverOutliers, BiasedInterRangeIsNamedByItsPairAndTheTruthKept) {
   Problem p;
   test::Truth t;
   ASSERT_TRUE(gen.make(test::Scenario::TwoFull, test::ErrorMode::OnBounds, 0.03, p, t));
-  ASSERT_EQ(p.n_inter_ranges, 1u);
+  ASSERT_EQ(p.inter_ranges.size(), 1u);
   p.inter_ranges[0].range_m = p.inter_ranges[0].range_m - Interval(1.2);
   p.solver.max_outliers = 1;
   for (const SearchMode mode : {SearchMode::Decoupled, SearchMode::Joint}) {
@@ -245,12 +245,12 @@ TEST(SolverOutliers, BiasedInterRangeIsNamedByItsPairAndTheTruthKept) {
     (void)s.solve(p, g_ws.view(), nullptr, g_res);
     ASSERT_NE(g_res.status, SolveStatus::Infeasible);
     for (std::size_t r = 0; r < 2; ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r])) << r;
-    for (std::size_t i = 0; i < g_res.n_outliers; ++i) {
+    for (std::size_t i = 0; i < g_res.outliers.size(); ++i) {
       EXPECT_EQ(g_res.outliers[i].kind, MeasurementId::Kind::InterRange);
       EXPECT_EQ(g_res.outliers[i].a, 1);
       EXPECT_EQ(g_res.outliers[i].b, 2);
     }
-    EXPECT_LE(g_res.n_outliers, 1u);
+    EXPECT_LE(g_res.outliers.size(), 1u);
   }
 }
 
@@ -268,7 +268,7 @@ TEST(SolverOutliers, MoreViolationsThanQIsAProofOfEmpty) {
   Solver s;
   // THEN no pose violates at most one of them: empty
   EXPECT_EQ(s.solve(p, g_ws.view(), nullptr, g_res), SolveStatus::Infeasible);
-  EXPECT_EQ(g_res.n_outliers, 0u);
+  EXPECT_EQ(g_res.outliers.size(), 0u);
 }
 
 TEST(SolverYaw, HeadingNearPiWithAWholeCirclePriorIsNotAValid180DegreeError) {
@@ -369,12 +369,12 @@ TEST(Solver, CapacityFlagAgreesWithMergedBoxesAtEveryStop) {
     Solver s;
     const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
     bool any_merged = false;
-    for (std::size_t r = 0; r < g_res.n_robots; ++r) any_merged = any_merged || g_res.robots[r].boxes_merged;
+    for (std::size_t r = 0; r < g_res.robots.size(); ++r) any_merged = any_merged || g_res.robots[r].boxes_merged;
     if (any_merged) ++merged_stops;
     EXPECT_TRUE(!any_merged || g_res.stats.capacity_reached) << "budget " << budget;
     EXPECT_EQ(g_res.stats.box_budget_reached, st == SolveStatus::BudgetExhausted) << "budget " << budget;
     EXPECT_FALSE(g_res.stats.deadline_reached);
-    for (std::size_t r = 0; r < g_res.n_robots; ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r])) << budget;
+    for (std::size_t r = 0; r < g_res.robots.size(); ++r) EXPECT_TRUE(g_res.robots[r].contains(t.pose[r])) << budget;
   }
   EXPECT_GT(merged_stops, 0) << "no stop merged boxes: the test checks nothing";
 }

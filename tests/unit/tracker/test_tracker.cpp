@@ -95,7 +95,7 @@ void build(test::ScenarioGen& g, ErrorMode mode, int q, const Team& team, Proble
     prior[pose::kRoll] = g.meas(mode, t[3], test::kAttErr);
     prior[pose::kPitch] = g.meas(mode, t[4], test::kAttErr);
     prior[pose::kYaw] = g.meas(mode, t[5], test::kYawErr);
-    RobotInput& ro = p.robots[static_cast<std::size_t>(p.add_robot(static_cast<std::int32_t>(r + 1), prior))];
+    RobotInput& ro = p.robots[*p.add_robot(static_cast<std::int32_t>(r + 1), prior)];
     if (team.blind[r]) continue;
     for (std::size_t li = 0; li < 3; ++li) {
       double u = 0, v = 0;
@@ -157,7 +157,7 @@ Team start_team(test::ScenarioGen& g, int q) {
 
 void expect_contains(const Result& res, const Team& team, const char* what, int traj, int k) {
   ASSERT_NE(res.status, SolveStatus::Infeasible) << what << " trajectory " << traj << " epoch " << k;
-  ASSERT_EQ(res.n_robots, team.n);
+  ASSERT_EQ(res.robots.size(), team.n);
   for (std::size_t r = 0; r < team.n; ++r) {
     EXPECT_TRUE(contains_pose(res.robots[r].hull, team.pose[r]))
         << what << " traj " << traj << " epoch " << k << " robot " << r;
@@ -297,7 +297,7 @@ TEST(Tracker, DomainExistsInEpochsWithoutMeasurements) {
       ASSERT_NE(path, TrackPath::Violation);
       expect_contains(g_res, team, "blind", traj, k);
       const RobotResult& rr = g_res.robots[1];
-      ASSERT_GT(rr.n_boxes, 0u);
+      ASSERT_GT(rr.boxes.size(), 0u);
       const double wx = rr.hull[pose::kX].diam();
       if (team.blind[1]) {
         EXPECT_LE(wx, last_width + 2 * kVmax * 0.2 + 2 * kEps) << "traj " << traj << " epoch " << k;
@@ -347,7 +347,7 @@ TEST(Tracker, CarriedSetOverflowMergesAndKeepsTheTruth) {
     (void)g_tracker.solve(static_cast<std::uint64_t>(k) * kDtUs, p, m, g_ws.view(), nullptr, g_res);
     expect_contains(g_res, team, "overflow", 0, k);
     for (std::size_t r = 0; r < 2; ++r)
-      ASSERT_LE(g_tracker.track(static_cast<std::int32_t>(r + 1))->n_boxes, kMaxTrackBoxes);
+      ASSERT_LE(g_tracker.track(static_cast<std::int32_t>(r + 1))->boxes.size(), kMaxTrackBoxes);
   }
   EXPECT_GT(g_tracker.stats().boxes_merged, merged_before) << "the test should overflow the carried set";
 }

@@ -90,7 +90,8 @@ struct Teammate {
 };
 
 struct NodeConfig {
-  std::int32_t robot_id = -1;
+  std::int32_t robot_id = 0;
+  bool robot_id_set = false;
   std::uint32_t uwb_node = 0;
   bool uwb_node_set = false;
   std::vector<Teammate> teammates;
