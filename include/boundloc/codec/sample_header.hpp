@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// \file
-/// The header fields that every codec fills the same way in a decoded sample
+/// The header fields (hal::SampleHeader) that every codec fills the same way in a decoded sample
 /// (hal/samples.hpp): the arrival time, the source, the wire rounding bound and, where
 /// the protocol has one, the device's own time stamp. A codec knows only the arrival,
 /// so the capture time t_sample_us is set to t_rx_us, an upper bound (the assembler
 /// subtracts the configured transport latency). Flight code: constexpr, noexcept, no
 /// heap.
+#include <concepts>
 #include <cstdint>
 
 #include "boundloc/hal/samples.hpp"
@@ -15,10 +16,8 @@ namespace boundloc::codec {
 
 /// Sample types whose rounding bound is `quant_m` (metres) or `quant_rad` (radians).
 template <class S>
-concept QuantizedSample = requires(S s) {
-  s.quant_m;
-}
-|| requires(S s) { s.quant_rad; };
+concept QuantizedSample = std::derived_from<S, hal::SampleHeader> &&(
+    requires(S s) { s.quant_m; } || requires(S s) { s.quant_rad; });
 
 /// Sample types that carry the device's own time stamp `device_time_us`.
 template <class S>

@@ -38,13 +38,20 @@ struct SourceId {
   friend constexpr bool operator==(const SourceId&, const SourceId&) = default;
 };
 
+/// The fields every sample carries: its two times and its source. The sample types
+/// below derive from it (`s.t_rx_us` as a member of each).
+struct SampleHeader {
+  std::uint64_t t_sample_us = 0;  ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
+  std::uint64_t t_rx_us = 0;      ///< arrival time of the frame, µs of the host clock
+  SourceId source{};              ///< the device that produced it
+  /// Member-wise equality.
+  friend constexpr bool operator==(const SampleHeader&, const SampleHeader&) = default;
+};
+
 /// Attitude of the robot frame R in the world frame W (z up, R = x forward, y left,
 /// z up; R_WR = Rz(yaw) Ry(pitch) Rx(roll)). Angles in radians.
-struct AttitudeSample {
-  std::uint64_t t_sample_us = 0;     ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
-  std::uint64_t t_rx_us = 0;         ///< arrival time of the frame, µs of the host clock
+struct AttitudeSample : SampleHeader {
   std::uint64_t device_time_us = 0;  ///< the device's own time stamp, µs (0 when the protocol has none)
-  SourceId source{};                 ///< the device that produced it
   double roll_rad = 0.0;             ///< roll of R in W, radians
   double pitch_rad = 0.0;            ///< pitch of R in W, radians
   double yaw_rad = 0.0;              ///< yaw of R in W, radians
@@ -63,11 +70,8 @@ enum class AltitudeKind : std::uint8_t {
 };
 
 /// One altitude reading in metres.
-struct AltitudeSample {
-  std::uint64_t t_sample_us = 0;              ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
-  std::uint64_t t_rx_us = 0;                  ///< arrival time of the frame, µs of the host clock
+struct AltitudeSample : SampleHeader {
   std::uint64_t device_time_us = 0;           ///< the device's own time stamp, µs (0 when the protocol has none)
-  SourceId source{};                          ///< the device that produced it
   AltitudeKind kind = AltitudeKind::LocalUp;  ///< what altitude_m measures
   double altitude_m = 0.0;                    ///< the reading, metres (meaning per kind)
   /// Half-width of the wire rounding (e.g. 0.005 m for a centimetre field).
@@ -79,11 +83,8 @@ struct AltitudeSample {
 /// One UWB range between two antennas, identified by their module node ids
 /// (LinkTrack node id, DWM1001 anchor address); the assembler maps ids to robots and
 /// to the base station through its configuration.
-struct RangeSample {
-  std::uint64_t t_sample_us = 0;     ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
-  std::uint64_t t_rx_us = 0;         ///< arrival time of the frame, µs of the host clock
+struct RangeSample : SampleHeader {
   std::uint64_t device_time_us = 0;  ///< the device's own time stamp, µs (0 when the protocol has none)
-  SourceId source{};                 ///< the device that produced it
   std::uint32_t from_node = 0;  ///< id of the measuring module (from the wire, else the decoder's configured own id)
   std::uint32_t to_node = 0;    ///< id of the other module
   double range_m = 0.0;         ///< antenna-to-antenna distance, metres
@@ -98,11 +99,9 @@ struct RangeSample {
 };
 
 /// One landmark corner/centre seen by the camera: undistorted pixel intervals that
-/// contain the true projection (the camera path sizes them).
-struct ImagePointSample {
-  std::uint64_t t_sample_us = 0;  ///< frame exposure time (host clock)
-  std::uint64_t t_rx_us = 0;      ///< when the detection became available
-  SourceId source{};              ///< the device that produced it
+/// contain the true projection (the camera path sizes them). Header: t_sample_us is the
+/// frame exposure time, t_rx_us when the detection became available (host clock).
+struct ImagePointSample : SampleHeader {
   std::uint16_t landmark_id = 0;  ///< which landmark (id in the scene)
   Interval u_px;                  ///< undistorted column, pixels
   Interval v_px;                  ///< undistorted row, pixels
@@ -112,10 +111,7 @@ struct ImagePointSample {
 
 /// Position reported by a positioning device itself (DWM1001 tag), metres in the
 /// device's frame; quality 0..100 %.
-struct PositionSample {
-  std::uint64_t t_sample_us = 0;  ///< capture time, µs host clock (codecs set t_rx_us: an upper bound)
-  std::uint64_t t_rx_us = 0;      ///< arrival time of the frame, µs of the host clock
-  SourceId source{};              ///< the device that produced it
+struct PositionSample : SampleHeader {
   /// Position in the device's frame, metres.
   ///@{
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <concepts>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,12 @@ static_assert(!QuantizedSample<hal::ImagePointSample>);  // no rounding bound: n
 static_assert(DeviceTimedSample<hal::RangeSample> && DeviceTimedSample<hal::AttitudeSample> &&
               DeviceTimedSample<hal::AltitudeSample>);
 static_assert(!DeviceTimedSample<hal::PositionSample>);  // no device time: the 4-argument form does not compile
+// One header struct: the two times and the source, the same fields in every sample type.
+static_assert(std::derived_from<hal::AttitudeSample, hal::SampleHeader> &&
+              std::derived_from<hal::AltitudeSample, hal::SampleHeader> &&
+              std::derived_from<hal::RangeSample, hal::SampleHeader> &&
+              std::derived_from<hal::ImagePointSample, hal::SampleHeader> &&
+              std::derived_from<hal::PositionSample, hal::SampleHeader>);
 static_assert(make_sample<hal::AttitudeSample>(7, {hal::SourceKind::Autopilot, 2}, 0.25, 9).quant_rad == 0.25);
 static_assert(make_sample<hal::AttitudeSample>(7, {hal::SourceKind::Autopilot, 2}, 0.25, 9).device_time_us == 9);
 
