@@ -135,7 +135,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
   if (check_.ok()) {
     for (std::size_t i = 0; i < motion.size(); ++i)
       if (!motion_ok(motion[i])) {
-        check_ = ProblemCheck{ProblemError::BadSettings, ProblemField::Solver, static_cast<std::int32_t>(i), -1};
+        check_ = ProblemCheck{ProblemError::BadSettings, ProblemField::Solver, i, std::nullopt};
         break;
       }
   }

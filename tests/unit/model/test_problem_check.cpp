@@ -45,11 +45,11 @@ TEST(ProblemCheckText, NamesThePoseComponentOfAPrior) {
 }
 
 TEST(ProblemCheckText, ItemWithoutSubIndexAndFieldWithoutItem) {
-  EXPECT_EQ(text({ProblemError::SelfRange, ProblemField::InterRange, 2, -1}),
+  EXPECT_EQ(text({ProblemError::SelfRange, ProblemField::InterRange, 2, std::nullopt}),
             "range from a robot to itself at inter_ranges[2]");
   EXPECT_EQ(text({ProblemError::BadInterval, ProblemField::BaseStation, 0, 2}),
             "empty, reversed, NaN or infinite interval at base_station.position[2]");
-  EXPECT_EQ(text({ProblemError::NoRobot, ProblemField::RobotCount, -1, -1}), "no robot at robots");
+  EXPECT_EQ(text({ProblemError::NoRobot, ProblemField::RobotCount, std::nullopt, std::nullopt}), "no robot at robots");
   EXPECT_EQ(text({}), "ok");
 }
 

@@ -391,7 +391,8 @@ TEST(Tracker, BadMotionBoundsAreRejectedAndTracksKept) {
     mb[1].max_yaw_rate_rps = bad;
     const ProblemCheck c = g_tracker.start(kDtUs, p, mb, g_ws.view(), nullptr);
     EXPECT_EQ(c.error, ProblemError::BadSettings);
-    EXPECT_EQ(c.index, 1);
+    EXPECT_EQ(c.index, 1u);
+    EXPECT_FALSE(c.sub_index.has_value());  // "at solver[1]", no second index
     EXPECT_EQ(g_tracker.finish(g_res), TrackPath::InvalidProblem);
     EXPECT_NE(g_tracker.track(2), nullptr);
   }
