@@ -54,7 +54,7 @@ Integrity integrity_of(const RobotResult& r, const Pose& est, const AlertLimits&
   const PoseBox& h = r.hull;
   double rx = 0.0, ry = 0.0, hpl = 0.0;
   std::size_t used = 0;
-  for (std::size_t i = 0; i < r.n_boxes && i < kMaxSubpavingBoxes; ++i) {
+  for (std::size_t i = 0; i < r.boxes.size(); ++i) {
     // The truth lies in the hull and in one box: use their intersection.
     const Interval bx = intersect(r.boxes[i][0], h[pose::kX]), by = intersect(r.boxes[i][1], h[pose::kY]);
     if (bx.is_empty() || by.is_empty()) continue;

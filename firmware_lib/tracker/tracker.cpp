@@ -69,9 +69,9 @@ std::size_t grid_seeds(std::span<const XyYawBox> boxes, std::span<XyYawBox> cell
 
 void write_empty(Result& out) noexcept {
   out.status = SolveStatus::Infeasible;
-  for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
+  for (std::size_t r = 0; r < out.robots.size() && r < kMaxRobots; ++r) {
     out.robots[r].hull.set_empty();
-    out.robots[r].n_boxes = 0;
+    out.robots[r].boxes.clear();
     out.robots[r].refined_valid = false;
   }
 }
@@ -163,7 +163,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
   if (check_.ok()) {
     for (std::size_t i = 0; i < motion.size(); ++i)
       if (!motion_ok(motion[i])) {
-        check_ = ProblemCheck{ProblemError::BadSettings, ProblemField::Solver, static_cast<std::int32_t>(i), -1};
+        check_ = ProblemCheck{ProblemError::BadSettings, ProblemField::Solver, i, std::nullopt};
         break;
       }
   }
@@ -173,7 +173,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
   }
   t_us_ = t_us;
   bool any_carried = false;
-  for (std::size_t r = 0; r < epoch.n_robots; ++r) {
+  for (std::size_t r = 0; r < epoch.robots.size(); ++r) {
     const RobotInput& ri = epoch.robots[r];
     const MotionBounds* m = nullptr;
     for (const MotionBounds& mb : motion)
@@ -201,7 +201,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
     // cuts them to the prior).
     const Interval z = t->z_m + dz;
     std::size_t n = 0;
-    for (std::size_t b = 0; b < t->n_boxes && b < kMaxTrackBoxes; ++b) {
+    for (std::size_t b = 0; b < t->boxes.size(); ++b) {
       XyYawBox c = t->boxes[b];
       c[0] = c[0] + dx;
       c[1] = c[1] + dy;
@@ -232,7 +232,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
 }
 
 void Tracker::begin_attempt() noexcept {
-  const std::span<const RobotSeed> seeds(seeds_.data(), epoch_->n_robots);
+  const std::span<const RobotSeed> seeds(seeds_.data(), epoch_->robots.size());
   switch (attempt_) {
     case Attempt::Strict:  // the epoch with every measurement held (a copy: q = 0)
       work_ = *epoch_;
@@ -275,7 +275,7 @@ void Tracker::current_enclosure(Result& out) const noexcept {
     solver_.current_enclosure(out);
     return;
   }
-  out.n_robots = 0;
+  out.robots.clear();
   out.status = SolveStatus::InvalidProblem;
 }
 
@@ -284,7 +284,7 @@ TrackPath Tracker::finish(Result& out) noexcept {
   phase_ = Phase::Done;
   if (ph != Phase::Solving) {
     out.status = SolveStatus::InvalidProblem;
-    out.n_robots = 0;
+    out.robots.clear();
     out.check = check_;
     return TrackPath::InvalidProblem;
   }
@@ -314,7 +314,7 @@ TrackPath Tracker::finish(Result& out) noexcept {
   if (path == TrackPath::Reinit) ++stats_.reinit;
   if (infeasible || path == TrackPath::Reinit) reset();
   if (infeasible) return path;
-  for (std::size_t r = 0; r < out.n_robots && r < kMaxRobots; ++r) {
+  for (std::size_t r = 0; r < out.robots.size(); ++r) {
     const RobotResult& rr = out.robots[r];
     Track* t = find_or_add(rr.id);
     t->id = rr.id;
@@ -322,11 +322,11 @@ TrackPath Tracker::finish(Result& out) noexcept {
     t->t_us = t_us_;
     t->z_m = rr.hull[pose::kZ];
     std::size_t n = 0;
-    for (std::size_t b = 0; b < rr.n_boxes && b < kMaxSubpavingBoxes; ++b) scratch_[n++] = rr.boxes[b];
+    for (std::size_t b = 0; b < rr.boxes.size() && b < kMaxSubpavingBoxes; ++b) scratch_[n++] = rr.boxes[b];
     const std::size_t m = merge_boxes(scratch_, n, kMaxTrackBoxes);
     stats_.boxes_merged += n - m;
+    (void)t->boxes.resize(m);  // m <= kMaxTrackBoxes, the capacity
     for (std::size_t b = 0; b < m; ++b) t->boxes[b] = scratch_[b];
-    t->n_boxes = m;
   }
   return path;
 }

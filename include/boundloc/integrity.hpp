@@ -44,7 +44,7 @@ struct Integrity {
 
 /// Integrity of estimate est (a pose in W) against the domain of r (hull and subpaving);
 /// `has_domain` false (infeasible or invalid problem) gives an empty, flagged result. Work
-/// O(r.n_boxes), no heap.
+/// O(r.boxes.size()), no heap.
 [[nodiscard]] Integrity integrity_of(const RobotResult& r, const Pose& est, const AlertLimits& limits,
                                      bool has_domain) noexcept;
 

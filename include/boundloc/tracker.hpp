@@ -54,6 +54,7 @@
 #include "boundloc/problem.hpp"
 #include "boundloc/result.hpp"
 #include "boundloc/solver.hpp"
+#include "boundloc/static_vector.hpp"
 
 namespace boundloc {
 
@@ -115,8 +116,7 @@ struct Track {
   bool valid = false;                            ///< false: no carried domain
   std::uint64_t t_us = 0;                        ///< epoch time of the domain, µs
   Interval z_m;                                  ///< z enclosure at t_us, metres
-  std::array<XyYawBox, kMaxTrackBoxes> boxes{};  ///< (x, y, yaw) boxes, yaw in one representation
-  std::size_t n_boxes = 0;                       ///< boxes in use
+  StaticVector<XyYawBox, kMaxTrackBoxes> boxes;  ///< (x, y, yaw) boxes, yaw in one representation
 };
 
 /// Carries domains from epoch to epoch (one instance per team; not copyable).

@@ -24,7 +24,7 @@ FramePipeline::FramePipeline(pipeline::EpochAssembler& assembler, const camera::
   const pipeline::AssemblerConfig& c = asm_.config();
   // Degrees to radians rounded up: the bound only grows.
   const double yaw_rps = (Interval(c.track_max_yaw_rate_dps) * kPi / Interval(180.0)).ub();
-  for (std::size_t r = 0; r < c.n_robots && r < kMaxRobots; ++r) {
+  for (std::size_t r = 0; r < c.robots.size() && r < kMaxRobots; ++r) {
     MotionBounds& m = motion_[n_motion_++];
     m.id = c.robots[r].robot_id;
     m.max_speed_mps = c.track_max_speed_h_mps;
@@ -117,12 +117,12 @@ void FramePipeline::keep_domain(std::uint64_t t_us) {
   const SolveStatus st = result_->status;
   if (st == SolveStatus::Infeasible || st == SolveStatus::InvalidProblem || st == SolveStatus::Running) return;
   const std::int32_t self = asm_.config().robots[asm_.config().self_index].robot_id;
-  for (std::size_t i = 0; i < result_->n_robots; ++i) {
+  for (std::size_t i = 0; i < result_->robots.size(); ++i) {
     const RobotResult& r = result_->robots[i];
     if (r.id != self || r.hull.is_empty()) continue;
     // The subpaving's boxes (x, y, yaw) with the hull's z, roll, pitch; the hull alone
     // when they are many (each box costs a projection per tag).
-    const std::size_t n = r.n_boxes <= kRoiMaxBoxes ? r.n_boxes : 0;
+    const std::size_t n = r.boxes.size() <= kRoiMaxBoxes ? r.boxes.size() : 0;
     for (std::size_t b = 0; b < n; ++b) {
       PoseBox p = r.hull;
       p[pose::kX] = r.boxes[b][0];
@@ -162,7 +162,7 @@ void FramePipeline::carry_domain(std::uint64_t t_us) {
       const std::int32_t self = a.robots[a.self_index].robot_id;
       const PoseBox* prior = nullptr;
       if (probe_->assemble(t_us, *problem_, a.camera_latency_us) == pipeline::AssembleStatus::Ok)
-        for (std::size_t i = 0; i < problem_->n_robots; ++i)
+        for (std::size_t i = 0; i < problem_->robots.size(); ++i)
           if (problem_->robots[i].id == self) prior = &problem_->robots[i].prior;
       std::size_t kept = 0;
       for (std::size_t i = 0; prior != nullptr && i < carried_.size(); ++i) {
@@ -211,14 +211,14 @@ void iv(std::string& s, const Interval& i) {
 }  // namespace
 
 Pose published_estimate(const EpochReport& r, std::size_t i) noexcept {
-  if (r.result == nullptr || i >= r.result->n_robots) return Pose{};
+  if (r.result == nullptr || i >= r.result->robots.size()) return Pose{};
   const RobotResult& rr = r.result->robots[i];
   return rr.refined_valid ? rr.refined : rr.center;
 }
 
 Integrity own_integrity(const EpochReport& r, const AlertLimits& limits, Pose& est) noexcept {
   est = published_estimate(r, 0);
-  const bool has = r.result != nullptr && r.result->n_robots > 0 && r.status != SolveStatus::Infeasible &&
+  const bool has = r.result != nullptr && r.result->robots.size() > 0 && r.status != SolveStatus::Infeasible &&
                    r.status != SolveStatus::InvalidProblem;
   return integrity_of(has ? r.result->robots[0] : RobotResult{}, est, limits, has);
 }
@@ -238,9 +238,9 @@ std::string epoch_json(const EpochReport& r, std::int32_t self_id, const AlertLi
       r.observe.used, r.observe.unknown_id, r.image_points, r.detect_ms, r.solve_ms);
   if (r.result != nullptr) {
     static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-    for (std::size_t i = 0; i < r.result->n_robots; ++i) {
+    for (std::size_t i = 0; i < r.result->robots.size(); ++i) {
       const RobotResult& rr = r.result->robots[i];
-      app(s, "%s{\"id\":%d,\"boxes\":%zu,\"hull\":", i ? "," : "", rr.id, rr.n_boxes);
+      app(s, "%s{\"id\":%d,\"boxes\":%zu,\"hull\":", i ? "," : "", rr.id, rr.boxes.size());
       if (rr.hull[0].is_empty()) {
         app(s, "null");
       } else {

@@ -226,7 +226,7 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
     if (feasible) ++st.guaranteed;
     else ++st.empty;
     // Own robot is index 0; the estimate published is the log's (published_estimate()).
-    const bool have_own = feasible && r.n_robots > 0;
+    const bool have_own = feasible && r.robots.size() > 0;
     Pose est{};
     const Integrity in = own_integrity(rep, cfg_.alert_limits, est);
     if (in.flag) ++st.integrity_flags;

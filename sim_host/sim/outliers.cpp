@@ -37,7 +37,7 @@ bool corrupt(Problem& p, Fault f, std::mt19937_64& rng) {
     r.range_to_base_m = r.range_to_base_m + Interval(s * b);
     return true;
   }
-  if (r.n_image_points == 0) return false;
+  if (r.image_points.size() == 0) return false;
   const double d = std::uniform_real_distribution<double>(20.0, 60.0)(rng);
   r.image_points[0].u_px = r.image_points[0].u_px + Interval(s * d);
   return true;
@@ -51,9 +51,9 @@ QSolve solve(const Problem& p, const std::vector<Pose>& truth, Fault f, Solver& 
   q.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   q.boxes = static_cast<double>(res.stats.boxes_processed);
   q.wx = res.status == SolveStatus::Infeasible ? 0.0 : res.robots[0].hull[pose::kX].diam();
-  for (std::size_t k = 0; k < truth.size() && k < res.n_robots; ++k)
+  for (std::size_t k = 0; k < truth.size() && k < res.robots.size(); ++k)
     q.inside = q.inside && res.status != SolveStatus::Infeasible && res.robots[k].contains(truth[k]);
-  for (std::size_t i = 0; i < res.n_outliers; ++i) {
+  for (std::size_t i = 0; i < res.outliers.size(); ++i) {
     const MeasurementId& m = res.outliers[i];
     const bool hit = m.robot == p.robots[0].id && ((f == Fault::Range && m.kind == MeasurementId::Kind::RangeToBase) ||
                                                    (f == Fault::Pixel && m.kind == MeasurementId::Kind::ImagePoint &&

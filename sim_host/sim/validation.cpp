@@ -39,10 +39,10 @@ std::uint64_t inject_outliers(std::vector<Problem>& problems, std::uint64_t seed
       const std::size_t k = rng.uniform() < 0.5 ? 0 : 1;
       RobotInput& r = p.robots[k];
       const double sign = rng.uniform() < 0.5 ? -1.0 : 1.0;
-      const bool image = r.n_image_points > 0 && (rng.uniform() < 0.7 || !r.has_range_to_base);
+      const bool image = r.image_points.size() > 0 && (rng.uniform() < 0.7 || !r.has_range_to_base);
       const std::size_t o =
-          image ? std::min(r.n_image_points - 1,
-                           static_cast<std::size_t>(rng.uniform(0, static_cast<double>(r.n_image_points))))
+          image ? std::min(r.image_points.size() - 1,
+                           static_cast<std::size_t>(rng.uniform(0, static_cast<double>(r.image_points.size()))))
                 : 99;
       if ((!image && !r.has_range_to_base) || !hit.insert({k, o}).second) continue;
       if (image) {

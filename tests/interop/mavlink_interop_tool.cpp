@@ -236,8 +236,9 @@ int coop(const std::string& bin, const std::string& js) {
     m.t_epoch_us = 1'000'000u * static_cast<std::uint64_t>(i);
     m.has_altitude = true;
     m.z_m = Interval(1.0, 1.0 + 0.01 * (rng() % 10));
-    m.n_ranges = static_cast<std::uint8_t>(rng() % 3);
-    for (std::size_t k = 0; k < m.n_ranges; ++k) m.ranges[k] = {static_cast<std::uint8_t>(k), Interval(2.0, 2.2), -1};
+    (void)m.ranges.resize(static_cast<std::uint8_t>(rng() % 3));
+    for (std::size_t k = 0; k < m.ranges.size(); ++k)
+      m.ranges[k] = {static_cast<std::uint8_t>(k), Interval(2.0, 2.2), -1};
     sg.timestamp += 1 + rng() % 5000;
     const std::size_t n = encode_coop_signed(m, sg, out);
     frames.push_back({{"offset", bytes.size()}, {"length", n}, {"timestamp", std::to_string(sg.timestamp)}});

@@ -224,9 +224,9 @@ std::vector<std::uint32_t> pts_none() { return {}; }
 std::vector<std::uint32_t> tags_in(const Problem& p, const pipeline::AssemblerConfig& a) {
   std::vector<std::uint32_t> t;
   const std::int32_t self = a.robots[a.self_index].robot_id;
-  for (std::size_t i = 0; i < p.n_robots; ++i)
+  for (std::size_t i = 0; i < p.robots.size(); ++i)
     if (p.robots[i].id == self)
-      for (std::size_t k = 0; k < p.robots[i].n_image_points; ++k)
+      for (std::size_t k = 0; k < p.robots[i].image_points.size(); ++k)
         t.push_back(camera::tag_of_landmark(p.robots[i].image_points[k].landmark_id));
   std::sort(t.begin(), t.end());
   t.erase(std::unique(t.begin(), t.end()), t.end());
@@ -234,7 +234,7 @@ std::vector<std::uint32_t> tags_in(const Problem& p, const pipeline::AssemblerCo
 }
 
 void add_robot_widths(const Result& r, double& wx_sum, double& n) {
-  if (r.n_robots == 0 || r.robots[0].hull.is_empty()) return;
+  if (r.robots.size() == 0 || r.robots[0].hull.is_empty()) return;
   wx_sum += r.robots[0].hull[pose::kX].diam();
   n += 1;
 }

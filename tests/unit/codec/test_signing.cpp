@@ -74,7 +74,7 @@ CoopMessage message(std::uint8_t robot, double z) {
   m.t_send_us = 5'001'000;
   m.has_altitude = true;
   m.z_m = Interval(z - 0.02, z + 0.02);
-  m.n_ranges = 1;
+  (void)m.ranges.resize(1);
   m.ranges[0] = {1, Interval(2.0, 2.1), -5};
   return m;
 }

@@ -30,12 +30,12 @@ RobotResult domain(std::mt19937& rng, Pose& est) {
   RobotResult r;
   const double cx = 5 * U(rng), cy = 5 * U(rng), cz = 1 + U(rng), cyaw = 3 * U(rng);
   const double w = std::pow(10.0, -3.0 + 3.5 * W(rng));  // widths from 1 mm to 3 m
-  r.n_boxes = 1 + rng() % kMaxSubpavingBoxes;
+  (void)r.boxes.resize(1 + rng() % kMaxSubpavingBoxes);
   r.hull =
       PoseBox(std::array<Interval, 6>{Interval::empty(), Interval::empty(), Interval(cz - w * W(rng), cz + w * W(rng)),
                                       Interval(-0.1 * W(rng), 0.1 * W(rng)), Interval(-0.1 * W(rng), 0.05),
                                       Interval(cyaw - w * W(rng), cyaw + w * W(rng))});
-  for (std::size_t i = 0; i < r.n_boxes; ++i) {
+  for (std::size_t i = 0; i < r.boxes.size(); ++i) {
     const double x = cx + w * U(rng), y = cy + w * U(rng);
     r.boxes[i] = XyYawBox(
         std::array<Interval, 3>{Interval(x, x + w * W(rng) / 4), Interval(y, y + w * W(rng) / 4), r.hull[pose::kYaw]});
@@ -62,7 +62,7 @@ TEST(Integrity, ProtectionLevelsBoundEverySampledPoseOfEveryBox) {
     const Integrity in = integrity_of(r, est, AlertLimits{}, true);
     ASSERT_FALSE(in.empty);
     std::uniform_real_distribution<double> W(0.0, 1.0);
-    for (std::size_t i = 0; i < r.n_boxes; ++i) {
+    for (std::size_t i = 0; i < r.boxes.size(); ++i) {
       for (int s = 0; s < 8; ++s) {  // 4 corners in (x, y) with the z and yaw ends, then random points
         const Interval& bx = r.boxes[i][0];
         const Interval& by = r.boxes[i][1];
@@ -89,7 +89,7 @@ TEST(Integrity, ExactCornersAndYawWrap) {
   RobotResult r;
   r.hull = PoseBox(std::array<Interval, 6>{Interval(0, 3), Interval(0, 4), Interval(1, 2), Interval(-0.1, 0.1),
                                            Interval(-0.1, 0.1), Interval(3.0, 3.3)});
-  r.n_boxes = 1;
+  (void)r.boxes.resize(1);
   r.boxes[0] = XyYawBox(std::array<Interval, 3>{Interval(0, 3), Interval(0, 4), Interval(3.0, 3.3)});
   const Pose est{0, 0, 1.5, 0, 0, 3.1};
   const Integrity in = integrity_of(r, est, AlertLimits{5.0, 1.0, 0.5}, true);
@@ -166,7 +166,7 @@ TEST(Integrity, WireCovarianceEllipsoidsHoldEveryBoxCorner) {
     ASSERT_EQ(v.covariance, o.pose_covariance);
     const std::array<float, 3> pv{v.covariance[0], v.covariance[6], v.covariance[11]};
     const std::array<float, 3> av{v.covariance[15], v.covariance[18], v.covariance[20]};
-    for (std::size_t i = 0; i < r.n_boxes; ++i)
+    for (std::size_t i = 0; i < r.boxes.size(); ++i)
       for (int c = 0; c < 8; ++c) {
         const double x = c & 1 ? r.boxes[i][0].ub() : r.boxes[i][0].lb();
         const double y = c & 2 ? r.boxes[i][1].ub() : r.boxes[i][1].lb();

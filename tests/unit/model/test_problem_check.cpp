@@ -45,11 +45,11 @@ TEST(ProblemCheckText, NamesThePoseComponentOfAPrior) {
 }
 
 TEST(ProblemCheckText, ItemWithoutSubIndexAndFieldWithoutItem) {
-  EXPECT_EQ(text({ProblemError::SelfRange, ProblemField::InterRange, 2, -1}),
+  EXPECT_EQ(text({ProblemError::SelfRange, ProblemField::InterRange, 2, std::nullopt}),
             "range from a robot to itself at inter_ranges[2]");
   EXPECT_EQ(text({ProblemError::BadInterval, ProblemField::BaseStation, 0, 2}),
             "empty, reversed, NaN or infinite interval at base_station.position[2]");
-  EXPECT_EQ(text({ProblemError::NoRobot, ProblemField::RobotCount, -1, -1}), "no robot at robots");
+  EXPECT_EQ(text({ProblemError::NoRobot, ProblemField::RobotCount, std::nullopt, std::nullopt}), "no robot at robots");
   EXPECT_EQ(text({}), "ok");
 }
 
@@ -67,8 +67,8 @@ TEST(ProblemCheckText, TruncatesAndTerminates) {
 
 TEST(ProblemCheckText, FromValidateOfARealProblem) {
   boundloc::Problem p = two_robot_problem();
+  (void)p.robots[1].image_points.resize(1);
   p.robots[1].image_points[0] = boundloc::ImagePoint{99, Interval(10.0, 11.0), Interval(20.0, 21.0)};
-  p.robots[1].n_image_points = 1;
   EXPECT_EQ(text(p.validate()), "unknown landmark id at robots[1].image_points[0]");
   p = two_robot_problem();
   p.robots[0].prior[boundloc::pose::kPitch] = Interval::empty();
