@@ -224,7 +224,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
   }
   const std::uint8_t q = epoch.solver.max_outliers;
   attempt_ = !any_carried                                   ? Attempt::Alone
-             : policy_ == ViolationPolicy::Recover && q > 0 ? Attempt::Strict
+             : policy_ == ViolationPolicy::Recover && q > 0 ? Attempt::Relaxed
                                                             : Attempt::Tracked;
   phase_ = Phase::Solving;
   begin_attempt();
@@ -234,11 +234,6 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
 void Tracker::begin_attempt() noexcept {
   const std::span<const RobotSeed> seeds(seeds_.data(), epoch_->robots.size());
   switch (attempt_) {
-    case Attempt::Strict:  // the epoch with every measurement held (a copy: q = 0)
-      work_ = *epoch_;
-      work_.solver.max_outliers = 0;
-      (void)solver_.start(work_, seeds, ws_, clock_);
-      break;
     case Attempt::Tracked:
     case Attempt::Relaxed: (void)solver_.start(*epoch_, seeds, ws_, clock_); break;
     case Attempt::Alone:
@@ -248,14 +243,11 @@ void Tracker::begin_attempt() noexcept {
 }
 
 void Tracker::settle() noexcept {
-  // At most two moves (Strict -> Relaxed -> Reinit), each a new solver start.
+  // At most one move (Tracked or Relaxed -> Reinit), a new solver start.
   if (!solver_.done() || solver_.status() != SolveStatus::Infeasible) return;
   if (policy_ != ViolationPolicy::Recover) return;
-  if (attempt_ == Attempt::Strict || attempt_ == Attempt::Tracked) {
+  if (attempt_ == Attempt::Tracked || attempt_ == Attempt::Relaxed) {
     violated_ = true;
-    attempt_ = attempt_ == Attempt::Strict ? Attempt::Relaxed : Attempt::Reinit;
-    begin_attempt();
-  } else if (attempt_ == Attempt::Relaxed) {
     attempt_ = Attempt::Reinit;
     begin_attempt();
   }
@@ -296,7 +288,6 @@ TrackPath Tracker::finish(Result& out) noexcept {
   TrackPath path = TrackPath::Alone;
   switch (attempt_) {
     case Attempt::Alone: path = infeasible ? TrackPath::Infeasible : TrackPath::Alone; break;
-    case Attempt::Strict:
     case Attempt::Tracked:
       if (infeasible) {  // ViolationPolicy::ReportEmpty (Recover moved on)
         ++stats_.violations;

@@ -23,14 +23,13 @@
 /// - Alone (no robot of the epoch has a carried domain: first epoch, after a reset, no
 ///   motion bounds): the Solver's guarantee: the result holds the truth whenever at most
 ///   q = solver.max_outliers of the epoch's measurements violate their bounds.
-/// - Tracked: the result holds the truth whenever the history holds and the epoch's
-///   measurements hold, all of them (ViolationPolicy::Recover with q > 0: the first attempt
-///   is solved with q = 0) or all but q (ReportEmpty, or q = 0).
-/// - Relaxed (Recover, q > 0: the tracked epoch with every measurement held was proved
-///   empty, a proof that a measurement or the history is wrong; the epoch is solved again
-///   q-relaxed inside the same carried set): the result holds the truth whenever the
-///   history holds and at most q of the epoch's measurements violate their bounds.
-/// - Reinit (Recover: the tracked attempts were proved empty, a proof that the history or
+/// - Tracked (q = 0, or ReportEmpty): the result holds the truth whenever the history
+///   holds and at most q of the epoch's measurements violate their bounds.
+/// - Relaxed (Recover, q > 0: the epoch solved q-relaxed inside the carried set): the
+///   same guarantee as Tracked: whenever the history holds and at most q of the epoch's
+///   measurements violate their bounds. (Never a q = 0 attempt first: with one corrupted
+///   measurement that does not contradict the carried set, it would lose the truth.)
+/// - Reinit (Recover: the tracked attempt was proved empty, a proof that the history or
 ///   more than q measurements are wrong): every track is dropped, and the epoch is solved
 ///   alone in the same call; the Alone guarantee.
 /// - Violation (ReportEmpty, the file contract of formats/problem-v1.md "Sequences": the
@@ -39,8 +38,8 @@
 /// - Infeasible: the epoch alone is proved empty (a proof that more than q measurements
 ///   violate their bounds); every track is dropped.
 /// - InvalidProblem: nothing changes (the tracks are carried over the longer gap later).
-/// stats().violations counts the epochs with a proved contradiction (Relaxed, Reinit and
-/// Violation epochs, and Infeasible ones reached through a tracked attempt).
+/// stats().violations counts the epochs with a proved contradiction (Reinit and Violation
+/// epochs, and Infeasible ones reached through a tracked attempt).
 /// A stop at any step (budget, deadline, capacity) keeps each of these guarantees: the
 /// enclosure is then that of the attempt running. Each attempt runs under the epoch's
 /// budget (max_boxes, deadline_us from its own start), so an epoch takes at most three.
@@ -81,8 +80,8 @@ enum class ViolationPolicy : std::uint8_t {
   /// (formats/problem-v1.md "Sequences"; boundloc-solve). The epoch is solved with its
   /// solver.max_outliers.
   ReportEmpty,
-  /// Flight: tracked with every measurement held; then (q > 0) q-relaxed inside the
-  /// carried set; then the epoch alone, in the same epoch.
+  /// Flight: tracked (q-relaxed when q > 0) inside the carried set; on a contradiction
+  /// the epoch alone, in the same epoch.
   Recover,
 };
 
@@ -90,8 +89,8 @@ enum class ViolationPolicy : std::uint8_t {
 enum class TrackPath : std::uint8_t {
   Alone,           ///< no robot had a carried domain: the epoch solved alone
   Tracked,         ///< at least one robot solved inside its carried domain
-  Relaxed,         ///< Recover, q > 0: tracked q-relaxed after the strict attempt was empty
-  Reinit,          ///< Recover: the tracked attempts were empty; tracks dropped, the epoch alone
+  Relaxed,         ///< Recover, q > 0: tracked, q-relaxed inside the carried domain
+  Reinit,          ///< Recover: the tracked attempt was empty; tracks dropped, the epoch alone
   Violation,       ///< ReportEmpty: the carried set and the epoch contradict: result Infeasible, tracks dropped
   Infeasible,      ///< the epoch alone is infeasible: tracks dropped
   InvalidProblem,  ///< the Problem or a MotionBounds failed validation; tracks unchanged
@@ -137,8 +136,7 @@ class Tracker {
   /// equal time drops that robot's track): dilates each carried domain by the motion
   /// bounds over the elapsed time (plus 1 µs for the rounding of times) and starts the
   /// solver seeded with it. The epoch, ws and clock must outlive the epoch (finish()); the
-  /// epoch is not copied (except for the strict attempt of Recover with q > 0, a copy with
-  /// q = 0). A robot without MotionBounds is solved alone. Returns the validation outcome (motion bounds not finite or negative: error
+  /// epoch is not copied. A robot without MotionBounds is solved alone. Returns the validation outcome (motion bounds not finite or negative: error
   /// BadSettings, field Solver, index = the entry); when not ok, step() does nothing.
   /// Bounded work: robots * kMaxTrackBoxes.
   [[nodiscard]] ProblemCheck start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
@@ -172,15 +170,14 @@ class Tracker {
 
  private:
   enum class Phase : std::uint8_t { Idle, Solving, Invalid, Done };
-  /// The solve running: alone, tracked (epoch's q), strict (q = 0), relaxed, reinit.
-  enum class Attempt : std::uint8_t { Alone, Tracked, Strict, Relaxed, Reinit };
+  /// The solve running: alone, tracked (epoch's q), relaxed (Recover, q > 0), reinit.
+  enum class Attempt : std::uint8_t { Alone, Tracked, Relaxed, Reinit };
   Track* find_or_add(std::int32_t id) noexcept;
   void begin_attempt() noexcept;
   void settle() noexcept;
 
   Solver solver_;
   const Problem* epoch_ = nullptr;  // the caller's epoch
-  Problem work_;                    // the strict attempt's copy (Recover, q > 0)
   WorkspaceView ws_{};
   const hal::Clock* clock_ = nullptr;
   std::array<Track, kMaxRobots> tracks_{};

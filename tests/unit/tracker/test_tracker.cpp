@@ -464,29 +464,28 @@ void run_recover(test::Corrupt kind, ErrorMode mode, std::uint64_t seed, Recover
       ASSERT_NE(path, TrackPath::Infeasible) << "at most q = 1 bound is violated";
       bool inside = true;
       for (std::size_t r = 0; r < team.n; ++r) inside = inside && g_res.robots[r].contains(team.pose[r]);
-      if (path == TrackPath::Tracked && bad) {
-        // Tracked holds every measurement: with one corrupted it may miss the truth (the
-        // guarantee does not cover it); then the carried set may too, until a reinit.
-        c.tracked_corrupted_outside += !inside;
-        if (!inside) break;
-        continue;
-      }
-      if (!bad && path == TrackPath::Tracked) continue;  // history may hold a missed truth: skip
-      EXPECT_TRUE(inside) << to_string(path) << " traj " << traj << " epoch " << k;
+      // At most q = 1 bound violated and the motion within its bounds: every path holds the truth.
+      c.tracked_corrupted_outside += bad && !inside;
+      EXPECT_TRUE(inside) << to_string(path) << " traj " << traj << " epoch " << k << (bad ? " (corrupted)" : "");
     }
   }
   g_tracker.set_policy(ViolationPolicy::ReportEmpty);
 }
 
-TEST(Tracker, RecoverTriesTheRelaxedEpochThenReinitialises) {
+TEST(Tracker, RecoverSolvesCarriedEpochsRelaxedAndKeepsTheTruth) {
   RecoverCounts c;
   run_recover(test::Corrupt::Range, ErrorMode::Inside, 1313, c);
   run_recover(test::Corrupt::Pixel, ErrorMode::OnBounds, 1314, c);
   std::printf(
       "recover q=1: %d epochs, %d with a corrupted measurement; tracked %d, relaxed %d, reinit %d; corrupted epochs "
-      "tracked with the truth outside: %d\n",
+      "with the truth outside: %d\n",
       c.epochs, c.corrupted, c.tracked, c.relaxed, c.reinit, c.tracked_corrupted_outside);
-  EXPECT_GT(c.relaxed, 0) << "a corrupted measurement should contradict the carried set";
+  // q > 0: every carried epoch is solved q-relaxed inside the carried set, and with at most
+  // q bounds violated and the motion held that set is never proved empty.
+  EXPECT_EQ(c.tracked, 0);
+  EXPECT_GT(c.relaxed, 0);
+  EXPECT_EQ(c.reinit, 0) << "a reinit is a proof that more than q bounds were violated";
+  EXPECT_EQ(c.tracked_corrupted_outside, 0);
 }
 
 TEST(Tracker, RecoverOnAViolatedMotionBoundReinitialisesInTheSameEpoch) {
