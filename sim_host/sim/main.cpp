@@ -101,26 +101,14 @@ int main(int argc, char** argv) {
       ->add_option("PARTIAL", partials, "partial result files")
       ->required();
   app.require_subcommand(1);
-  app.add_option("--positions", opt.n_positions, "test positions used, evenly picked from the 50")
-      ->type_name("N")
-      ->transform(cli::integer<std::size_t>(1, 50))
-      ->capture_default_str();
-  app.add_option("--threads", opt.threads, "worker threads, 0 = all cores")
-      ->type_name("T")
-      ->transform(cli::integer(0u, 1024u))
-      ->capture_default_str();
-  app.add_option("--seed", opt.seed, "campaign seed")
-      ->type_name("S")
-      ->transform(cli::integer<std::uint64_t>(0))
-      ->capture_default_str();
-  app.add_option("--epochs", opt.trajectory_epochs, "trajectory epochs at 10 Hz")
-      ->type_name("N")
-      ->transform(cli::integer<std::size_t>(2, 100000))
-      ->capture_default_str();
-  app.add_option("--flights", opt.flights, "flights of the validation campaign")
-      ->type_name("N")
-      ->transform(cli::integer<std::size_t>(1, 100000000))
-      ->capture_default_str();
+  cli::checked(app, "--positions", opt.n_positions, "test positions used, evenly picked from the 50", "N",
+               cli::integer<std::size_t>(1, 50));
+  cli::checked(app, "--threads", opt.threads, "worker threads, 0 = all cores", "T", cli::integer(0u, 1024u));
+  cli::checked(app, "--seed", opt.seed, "campaign seed", "S", cli::integer<std::uint64_t>(0));
+  cli::checked(app, "--epochs", opt.trajectory_epochs, "trajectory epochs at 10 Hz", "N",
+               cli::integer<std::size_t>(2, 100000));
+  cli::checked(app, "--flights", opt.flights, "flights of the validation campaign", "N",
+               cli::integer<std::size_t>(1, 100000000));
   app.add_option("--shard", shard_text,
                  "compute shard K of N of the campaign and write <out>/<campaign>.part-K-of-N.txt (no report; "
                  "see merge)")

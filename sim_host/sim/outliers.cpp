@@ -146,8 +146,7 @@ void Study::outliers() {
       "u, either sign). With one corrupted measurement and q = 1 the guarantee holds: the truth must be inside. "
       "The width ratio is robot 1's x width over the clean q = 0 solve of the same configuration. A named "
       "measurement is one proved violated in every surviving box (Result::outliers).");
-  body_.paragraph(t.str().substr(1));
-  std::fprintf(out_, "%s", t.str().c_str());
+  emit_table(t.str());
 }
 
 }  // namespace boundloc::sim

@@ -309,6 +309,11 @@ void Study::check(const std::string& name, const std::vector<Outcome>& out) {
   std::fprintf(out_, "%s\n", line);
 }
 
+void Study::emit_table(const std::string& t) {
+  body_.paragraph(t.substr(1));
+  std::fprintf(out_, "%s", t.c_str());
+}
+
 void Study::section(const std::string& title) {
   body_.heading(2, title);
   std::fprintf(out_, "\n## %s\n", title.c_str());
@@ -322,8 +327,7 @@ void Study::single() {
   t.table({"width", "min", "mean", "95 %", "max"}, width_rows(widths(out, 0), kT1Single, true));
   body_.paragraph("Width of the hull of the pose domain, ours (paper), over the " + std::to_string(out.size()) +
                   " positions.");
-  body_.paragraph(t.str().substr(1));
-  std::fprintf(out_, "%s", t.str().c_str());
+  emit_table(t.str());
   const Room room = paper_room();
   report::SvgFigure f(1, 1, 620, 640);
   f.title("Fig. 3: single robot, three landmarks, " + std::to_string(out.size()) + " test positions",
@@ -352,8 +356,7 @@ void Study::coop() {
   t.table({"width", "min", "mean", "95 %", "max"}, width_rows(widths(out, -1), kT1Coop, true));
   body_.paragraph("Width of the hull of each robot's pose domain, ours (paper), over both robots of the " +
                   std::to_string(out.size()) + " ordered pairs.");
-  body_.paragraph(t.str().substr(1));
-  std::fprintf(out_, "%s", t.str().c_str());
+  emit_table(t.str());
   // Gain per robot w.r.t. the single-robot case at the same position.
   if (const auto* single = outcomes("single")) {
     std::size_t smaller = 0, larger = 0, n = 0;
@@ -567,8 +570,7 @@ void Study::timing() {
       " configurations), measured by the solver's clock (wall time) around solve() while the campaign ran on " +
       (opt_.wallclock ? std::to_string(opt_.threads) : std::string("-")) +
       " threads (0 = all cores); the paper's times are single-threaded on a 2014 2.8 GHz Core i7.");
-  body_.paragraph(t.str().substr(1));
-  std::fprintf(out_, "%s", t.str().c_str());
+  emit_table(t.str());
 }
 
 void Study::trajectory() {
@@ -926,8 +928,7 @@ void Study::tracking() {
       "guarantee: every bound of the epoch holds (alone), and of every epoch since the tracker's last reset "
       "(tracked); campaign 6 has epochs with tracking failures beyond the bound, so `truth outside, all` may "
       "count epochs after them. Widths and boxes are over the robot-epochs with a domain.");
-  body_.paragraph(t.str().substr(1));
-  std::fprintf(out_, "%s", t.str().c_str());
+  emit_table(t.str());
 }
 
 void Study::validation() {
@@ -1010,8 +1011,7 @@ void Study::validation() {
       "domain. The last column must be 0: a domain without the truth although at most q bounds (tracked: none "
       "since the tracker's last reset) were violated. Solve time " +
       wall(wall_ms / std::max<double>(1.0, static_cast<double>(epochs)), 2) + " ms per epoch (three solves).");
-  body_.paragraph(t.str().substr(1));
-  std::fprintf(out_, "%s", t.str().c_str());
+  emit_table(t.str());
 }
 
 }  // namespace boundloc::sim

@@ -61,6 +61,8 @@ class Study {
   [[nodiscard]] std::string wall(double v, int digits) const;
   void check(const std::string& name, const std::vector<Outcome>& out);
   void section(const std::string& title);
+  /// A table (text starting with a newline) into the report and on stdout.
+  void emit_table(const std::string& t);
   std::string fig(const std::string& file) const;
 
   CampaignOptions opt_;
