@@ -97,7 +97,9 @@ std::string_view map_error_text(MapError e) noexcept {
     case MapError::BadFamily: return "unknown tag family";
     case MapError::BadRecord: return "malformed record (expected 'tag' with 13 numbers, or 'family NAME')";
     case MapError::BadNumber: return "not a finite number";
-    case MapError::BadValue: return "value out of range (size <= 0, negative bound, rot_bound >= pi/2, bad facing/up)";
+    case MapError::BadValue:
+      return "value out of range (size <= 0, negative bound, a size, bound or coordinate over 1e6 m, rot_bound >= "
+             "pi/2, bad facing/up)";
     case MapError::UnknownTagId: return "tag id not in the family";
     case MapError::DuplicateTagId: return "tag id listed twice";
     case MapError::CapacityFull: return "too many tags (kMaxTags)";
@@ -108,11 +110,14 @@ std::string_view map_error_text(MapError e) noexcept {
 MapError LandmarkMap::add(const TagSurvey& tag) noexcept {
   if (tag.id >= family_id_count(family_)) return MapError::UnknownTagId;
   if (find(tag.id) != nullptr) return MapError::DuplicateTagId;
-  if (!(std::isfinite(tag.size_m) && tag.size_m > 0.0 && std::isfinite(tag.pos_bound_m) && tag.pos_bound_m >= 0.0 &&
+  if (!(std::isfinite(tag.size_m) && tag.size_m > 0.0 && tag.size_m <= kMaxMapCoordinateM &&
+        std::isfinite(tag.pos_bound_m) && tag.pos_bound_m >= 0.0 && tag.pos_bound_m <= kMaxMapCoordinateM &&
         std::isfinite(tag.rot_bound_rad) && tag.rot_bound_rad >= 0.0 && tag.rot_bound_rad < 1.5))
     return MapError::BadValue;
   for (double c : tag.p_w)
     if (!std::isfinite(c)) return MapError::BadNumber;
+  for (double c : tag.p_w)
+    if (!(std::fabs(c) <= kMaxMapCoordinateM)) return MapError::BadValue;
   // Orthonormal with det +1, to 1e-9.
   const auto& R = tag.R_w_tag;
   for (int i = 0; i < 3; ++i)

@@ -81,10 +81,15 @@ struct MapParseError {
   std::size_t line = 0;           ///< 1-based line number of the error (0 = whole file)
 };
 
+/// Largest size, position bound and |coordinate| of a tag, m: corner boxes stay finite
+/// (a 5e160 m tag gave infinite ones; found by fuzz_landmark_map).
+inline constexpr double kMaxMapCoordinateM = 1e6;
+
 /// A fixed-capacity landmark map (no heap).
 class LandmarkMap {
  public:
-  /// Adds a tag after checking it (finite values, size > 0, bounds >= 0,
+  /// Adds a tag after checking it (finite values, size > 0, bounds >= 0, each at most
+  /// kMaxMapCoordinateM,
   /// rotation orthonormal, id valid for the family and new).
   [[nodiscard]] MapError add(const TagSurvey& tag) noexcept;
   /// The tag with this id, or nullptr if the map has none.

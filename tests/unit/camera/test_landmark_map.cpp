@@ -123,6 +123,11 @@ TEST(LandmarkMap, RejectsBadFiles) {
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 1 1 0 0 0 1.6\n"), bc::MapError::BadValue);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 1 0 0 2 0 0\n"), bc::MapError::BadValue);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 0 1 0 0 0 0\n"), bc::MapError::BadValue);
+  // Sizes, bounds and coordinates over 1e6 m: their corner boxes would not be finite (fuzz).
+  EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 7 5e160 -1500.0 0.3 1e-3 1 8 0 0 0 1 0 0\n"),
+            bc::MapError::BadValue);
+  EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 2e6 0 0 0 0 1 1 0 0 0 0\n"), bc::MapError::BadValue);
+  EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 1 0.1 0 0 0 0 0 1 1 0 0 2e6 0\n"), bc::MapError::BadValue);
   EXPECT_EQ(parse_error("boundloc-landmarks 1\ntag 587 0.1 0 0 0 0 0 1 1 0 0 0 0\n", &line),
             bc::MapError::UnknownTagId);
   EXPECT_EQ(line, 2u);
