@@ -68,8 +68,10 @@ class StaticVector {
   [[nodiscard]] constexpr std::span<T> span() noexcept { return {items_.data(), size_}; }
   /// The values in use.
   [[nodiscard]] constexpr std::span<const T> span() const noexcept { return {items_.data(), size_}; }
-  constexpr operator std::span<T>() noexcept { return span(); }              // NOLINT: a view
-  constexpr operator std::span<const T>() const noexcept { return span(); }  // NOLINT: a view
+  /// The values in use, as a span (implicit: a view).
+  constexpr operator std::span<T>() noexcept { return span(); }  // NOLINT(google-explicit-constructor)
+  /// The values in use, as a span (implicit: a view).
+  constexpr operator std::span<const T>() const noexcept { return span(); }  // NOLINT(google-explicit-constructor)
 
   /// Appends v; false (nothing changed) when full.
   [[nodiscard]] constexpr bool push_back(const T& v) noexcept {
