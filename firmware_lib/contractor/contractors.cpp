@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "boundloc/contractors.hpp"
 
+#include "boundloc/interval_fast.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <type_traits>
 
 namespace boundloc {
 
@@ -147,6 +150,11 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
       ob.has_bearing = ob.alpha.diam() < kHalfPi.lb();
       ob.gamma = e[2] / sqrt(eh2);
       ob.has_elevation = !ob.gamma.is_unbounded();
+      ob.cos_alpha_lb = cos(Interval(ob.alpha.lb()));
+      ob.sin_alpha_lb = sin(Interval(ob.alpha.lb()));
+      ob.cos_alpha_ub = cos(Interval(ob.alpha.ub()));
+      ob.sin_alpha_ub = sin(Interval(ob.alpha.ub()));
+      ob.inv_gamma = ob.gamma.contains(0.0) ? Interval::entire() : recip(ob.gamma);
     }
   }
   m.has_base = ro.has_range_to_base;
@@ -163,19 +171,150 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
   }
 }
 
-bool ctc_range(Interval& x, Interval& y, Interval& z, Box3& q, const Interval& d_in) noexcept {
-  Interval* p[3] = {&x, &y, &z};
-  Interval d = d_in;
+namespace {
+
+/// The range constraint's backward part from a narrowed sum of squares: each square from
+/// the sum less the others, each difference from its square, then p = q + e (and q = p - e
+/// when Q is not const). The forward values e, s are those of the box.
+template <class Q>
+bool range_backward(Interval* const p[3], Q& q, Interval (&e)[3], Interval (&s)[3], const Interval& sum) noexcept {
+  bool ok = true;
+  for (std::size_t i = 0; ok && i < 3; ++i) {
+    ok = narrow(s[i], fast::sub(fast::sub(sum, s[(i + 1) % 3]), s[(i + 2) % 3])) && fast::bwd_sqr(s[i], e[i]) &&
+         narrow(*p[i], fast::add(q[i], e[i]));
+    if constexpr (!std::is_const_v<Q>) ok = ok && narrow(q[i], fast::sub(*p[i], e[i]));
+  }
+  return ok;
+}
+
+/// ctc_range() on p = (x, y, z); q (a Box3, const or not) is narrowed when it is not const.
+/// When the forward evaluation shows the constraint holding on the whole box (the squared
+/// distance's enclosure lies inside d²), the backward part could remove nothing: skipped.
+template <class Q>
+bool range_on(Interval* const p[3], Q& q, const Interval& d_in) noexcept {
   Interval e[3], s[3];
   for (std::size_t i = 0; i < 3; ++i) {
-    e[i] = *p[i] - q[i];
-    s[i] = sqr(e[i]);
+    e[i] = fast::sub(*p[i], q[i]);
+    s[i] = fast::sqr(e[i]);
   }
-  Interval sum = s[0] + s[1] + s[2];
-  bool ok = narrow(d, sqrt(sum)) && narrow(sum, sqr(intersect(d, kNonNeg)));
-  for (std::size_t i = 0; ok && i < 3; ++i)
-    ok = narrow(s[i], sum - s[(i + 1) % 3] - s[(i + 2) % 3]) && bwd_sqr(s[i], e[i]) && narrow(*p[i], q[i] + e[i]) &&
-         narrow(q[i], *p[i] - e[i]);
+  Interval sum = fast::add(fast::add(s[0], s[1]), s[2]);
+  Interval d = d_in;
+  if (!narrow(d, fast::sqrt(sum))) return false;
+  const Interval d2 = fast::sqr(intersect(d, kNonNeg));
+  if (sum.is_subset(d2)) return true;  // sum ∩ d² = sum: the backward part is the identity
+  return narrow(sum, d2) && range_backward(p, q, e, s, sum);
+}
+
+/// Range from the position of b to a fixed box q (base station, teammate): false (b empty) when proved empty.
+bool range_fixed(PoseBox& b, const Box3& q, const Interval& d) noexcept {
+  Interval* const p[3] = {&b[pose::kX], &b[pose::kY], &b[pose::kZ]};
+  if (range_on(p, q, d)) return true;
+  b.set_empty();
+  return false;
+}
+
+/// t ∩ [lo, +inf); false when empty.
+bool raise_lb(Interval& t, double lo) noexcept { return t.narrow(Interval::raw(std::max(t.lb(), lo), t.ub())); }
+
+/// p ∩ {v : ∃ α ∈ a, α v ∈ t}: one division when a has a sign (the quotient of fast::div
+/// holds t / α for every α ∈ a), else the kernel's mul_rev (two pieces when 0 ∈ a).
+bool narrow_quotient(Interval& p, const Interval& t, const Interval& a) noexcept {
+  if (a.lb() > 0.0 || a.ub() < 0.0) return p.narrow(fast::div(t, a));
+  p = mul_rev(a, t, p);
+  return !p.is_empty();
+}
+
+/// ctc_halfplane() with the fast operations. a p + c q >= 0 holds on the whole box when the
+/// forward sum's lower bound is >= 0: nothing to narrow. Otherwise t1 = a p rises to
+/// -max(c q) (and t2 likewise); a term whose bound did not move leaves its variable as it is.
+bool halfplane(const Interval& a, Interval& p, const Interval& c, Interval& q) noexcept {
+  Interval t1 = fast::mul(a, p), t2 = fast::mul(c, q);
+  const Interval sum = fast::add(t1, t2);
+  if (sum.lb() >= 0.0) return true;
+  if (sum.ub() < 0.0) return false;
+  const double t1_lb = t1.lb(), t2_lb = t2.lb();
+  if (!raise_lb(t1, -t2.ub()) || !raise_lb(t2, -t1.ub())) return false;
+  if (t1.lb() != t1_lb && !narrow_quotient(p, t1, a)) return false;
+  return t2.lb() == t2_lb || narrow_quotient(q, t2, c);
+}
+
+/// sin and cos of the two ends of a yaw interval, kept while the yaw does not change: the
+/// image points of a robot share them within a propagation round.
+struct YawTrig {
+  double lb = kInf, ub = -kInf;  // the yaw they belong to (none yet)
+  Interval s_lb, c_lb, s_ub, c_ub;
+  void update(const Interval& psi) noexcept {
+    if (psi.lb() == lb && psi.ub() == ub) return;
+    lb = psi.lb();
+    ub = psi.ub();
+    point_sincos(lb, s_lb, c_lb);
+    point_sincos(ub, s_ub, c_ub);
+  }
+};
+
+/// ctc_projection_polar() with the yaw's sines and cosines from trig.
+bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landmark, YawTrig& trig) noexcept {
+  Interval& psi = b[pose::kYaw];
+  // g = Rz(yaw) f: the camera centre offset in W (zero for a camera at the robot origin).
+  Interval g[3] = {Interval(0.0), Interval(0.0), Interval(0.0)};
+  Interval d[3];  // landmark minus camera centre, in W
+  if (o.camera_offset) {
+    const Interval cp = cos(psi), sp = sin(psi);
+    g[0] = fast::sub(fast::mul(cp, o.f[0]), fast::mul(sp, o.f[1]));
+    g[1] = fast::add(fast::mul(sp, o.f[0]), fast::mul(cp, o.f[1]));
+    g[2] = o.f[2];
+    for (std::size_t i = 0; i < 3; ++i) d[i] = fast::sub(fast::sub(l[i], b[i]), g[i]);
+  } else {
+    for (std::size_t i = 0; i < 3; ++i) d[i] = fast::sub(l[i], b[i]);
+  }
+  bool ok = true;
+  if (o.has_elevation) {
+    // d_z = gamma * |d_xy|
+    Interval sx = fast::sqr(d[0]), sy = fast::sqr(d[1]);
+    Interval h2 = fast::add(sx, sy);
+    Interval h = fast::sqrt(h2);
+    ok = narrow(d[2], fast::mul(o.gamma, h));
+    if (ok) {
+      // h ∩ d_z / gamma, as d_z times the enclosure of 1 / gamma when gamma has a sign.
+      const Interval h0 = h;
+      if (o.inv_gamma.is_unbounded()) h = mul_rev(o.gamma, d[2], h);
+      else h = intersect(h, fast::mul(d[2], o.inv_gamma));
+      // h unchanged: h2, sx, sy and d_xy would be narrowed by their own forward values only.
+      if (!(h == h0))
+        ok = narrow(h, kNonNeg) && narrow(h2, fast::sqr(h)) && narrow(sx, fast::sub(h2, sy)) &&
+             fast::bwd_sqr(sx, d[0]) && narrow(sy, fast::sub(h2, sx)) && fast::bwd_sqr(sy, d[1]);
+    }
+  }
+  if (ok && o.has_bearing) {
+    const Interval beta = fast::add(psi, o.alpha);  // horizontal bearing of d in W
+    if (beta.diam() < kPi.lb()) {
+      // Wedge between the bearings psi.lb + alpha.lb and psi.ub + alpha.ub (reals; their
+      // difference is at most beta's width): two half-planes through the camera centre,
+      // their normals from the angle-sum formulas on enclosures of the ends' sin and cos.
+      trig.update(psi);
+      const Interval c1 = fast::sub(fast::mul(trig.c_lb, o.cos_alpha_lb), fast::mul(trig.s_lb, o.sin_alpha_lb));
+      const Interval s1 = fast::add(fast::mul(trig.s_lb, o.cos_alpha_lb), fast::mul(trig.c_lb, o.sin_alpha_lb));
+      const Interval c2 = fast::sub(fast::mul(trig.c_ub, o.cos_alpha_ub), fast::mul(trig.s_ub, o.sin_alpha_ub));
+      const Interval s2 = fast::add(fast::mul(trig.s_ub, o.cos_alpha_ub), fast::mul(trig.c_ub, o.sin_alpha_ub));
+      ok = halfplane(-s1, d[0], c1, d[1]) && halfplane(s2, d[0], -c2, d[1]);
+    }
+    if (ok) ok = narrow_angle(psi, fast::sub(bearing(d[1], d[0]), o.alpha));
+  }
+  // Back to the robot position and the landmark: l - p = d + g.
+  for (std::size_t i = 0; ok && i < 3; ++i) {
+    const Interval dg = o.camera_offset ? fast::add(d[i], g[i]) : d[i];
+    ok = b[i].narrow(fast::sub(l[i], dg));
+    if (ok && narrow_landmark) ok = l[i].narrow(fast::add(b[i], dg));
+  }
+  if (!ok) b.set_empty();
+  return ok;
+}
+
+}  // namespace
+
+bool ctc_range(Interval& x, Interval& y, Interval& z, Box3& q, const Interval& d_in) noexcept {
+  Interval* const p[3] = {&x, &y, &z};
+  const bool ok = range_on(p, q, d_in);
   if (!ok) {
     x.set_empty();
     q.set_empty();
@@ -185,14 +324,7 @@ bool ctc_range(Interval& x, Interval& y, Interval& z, Box3& q, const Interval& d
 
 bool ctc_halfplane(const Interval& a_in, Interval& p, const Interval& c_in, Interval& q) noexcept {
   // The coefficients are constants of the constraint: only p and q are narrowed.
-  Interval t1 = a_in * p, t2 = c_in * q;
-  Interval s = t1 + t2;
-  bool ok = narrow(s, kNonNeg) && bwd_add(s, t1, t2);
-  if (ok) {
-    p = mul_rev(a_in, t1, p);
-    q = mul_rev(c_in, t2, q);
-    ok = !p.is_empty() && !q.is_empty();
-  }
+  const bool ok = halfplane(a_in, p, c_in, q);
   if (!ok) {
     p.set_empty();
     q.set_empty();
@@ -201,49 +333,8 @@ bool ctc_halfplane(const Interval& a_in, Interval& p, const Interval& c_in, Inte
 }
 
 bool ctc_projection_polar(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landmark) noexcept {
-  Interval& psi = b[pose::kYaw];
-  // g = Rz(yaw) f: the camera centre offset in W (zero for a camera at the robot origin).
-  Interval g[3] = {Interval(0.0), Interval(0.0), Interval(0.0)};
-  if (o.camera_offset) {
-    const Interval cp = cos(psi), sp = sin(psi);
-    g[0] = cp * o.f[0] - sp * o.f[1];
-    g[1] = sp * o.f[0] + cp * o.f[1];
-    g[2] = o.f[2];
-  }
-  Interval d[3];  // landmark minus camera centre, in W
-  for (std::size_t i = 0; i < 3; ++i) d[i] = l[i] - b[i] - g[i];
-  bool ok = true;
-  if (o.has_elevation) {
-    // d_z = gamma * |d_xy|
-    Interval sx = sqr(d[0]), sy = sqr(d[1]);
-    Interval h2 = sx + sy;
-    Interval h = sqrt(h2);
-    ok = narrow(d[2], o.gamma * h);
-    if (ok) {
-      h = mul_rev(o.gamma, d[2], h);
-      ok = narrow(h, kNonNeg) && narrow(h2, sqr(h)) && narrow(sx, h2 - sy) && bwd_sqr(sx, d[0]) &&
-           narrow(sy, h2 - sx) && bwd_sqr(sy, d[1]);
-    }
-  }
-  if (ok && o.has_bearing) {
-    const Interval beta = psi + o.alpha;  // horizontal bearing of d in W
-    if (beta.diam() < kPi.lb()) {
-      // Wedge between bearings beta.lb and beta.ub: two half-planes through the camera centre.
-      Interval c1, s1, c2, s2;
-      point_sincos(beta.lb(), s1, c1);
-      point_sincos(beta.ub(), s2, c2);
-      ok = ctc_halfplane(-s1, d[0], c1, d[1]) && ctc_halfplane(s2, d[0], -c2, d[1]);
-    }
-    if (ok) ok = narrow_angle(psi, bearing(d[1], d[0]) - o.alpha);
-  }
-  // Back to the robot position and the landmark: l - p = d + g.
-  for (std::size_t i = 0; ok && i < 3; ++i) {
-    const Interval dg = d[i] + g[i];
-    ok = b[i].narrow(l[i] - dg);
-    if (ok && narrow_landmark) ok = l[i].narrow(b[i] + dg);
-  }
-  if (!ok) b.set_empty();
-  return ok;
+  YawTrig trig;
+  return polar_on(b, l, o, narrow_landmark, trig);
 }
 
 bool ctc_projection_chain(PoseBox& b, Box3& l, const ObservationModel& o, const std::array<Interval, 9>& rc,
@@ -321,9 +412,8 @@ bool ctc_measurement(PoseBox& b, const RobotModel& m, std::size_t i, const Box3&
   } else if (i - m.obs.size() < m.links.size() + (m.has_base ? 1u : 0u)) {
     const bool base = m.has_base && i == m.obs.size();
     const std::size_t k = i - m.obs.size() - (m.has_base ? 1u : 0u);
-    Box3 q = base ? base_p_w : teammates[m.links[k].other];
     ++stats.contractor_calls;
-    ok = ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, base ? m.range_base_m : m.links[k].range_m);
+    ok = range_fixed(b, base ? base_p_w : teammates[m.links[k].other], base ? m.range_base_m : m.links[k].range_m);
   }
   if (!ok || b.is_empty()) {
     b.set_empty();
@@ -346,19 +436,18 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
   const bool chain = s.projection != ProjectionContractor::Polar;
   const std::size_t first_link = m.obs.size() + (m.has_base ? 1u : 0u);
   auto skipped = [skip](std::size_t i) noexcept { return ((skip >> i) & 1u) != 0; };
+  YawTrig trig;  // shared by the image points while the yaw does not move
   for (int round = 0; round < kMaxPropagationRounds; ++round) {
     const NormalisedWidths before = NormalisedWidths::of(b, s);
     ++stats.propagation_rounds;
     if (m.has_base && !skipped(m.obs.size())) {
-      Box3 q = base_p_w;
       ++stats.contractor_calls;
-      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.range_base_m)) break;
+      if (!range_fixed(b, base_p_w, m.range_base_m)) break;
     }
     for (std::size_t k = 0; k < m.links.size(); ++k) {
       if (skipped(first_link + k)) continue;
-      Box3 q = teammates[m.links[k].other];
       ++stats.contractor_calls;
-      if (!ctc_range(b[pose::kX], b[pose::kY], b[pose::kZ], q, m.links[k].range_m)) break;
+      if (!range_fixed(b, teammates[m.links[k].other], m.links[k].range_m)) break;
     }
     if (b.is_empty()) break;
     for (std::size_t o = 0; o < m.obs.size(); ++o) {
@@ -366,7 +455,7 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
       Box3 l = m.obs[o].l_w;
       if (polar) {
         ++stats.contractor_calls;
-        if (!ctc_projection_polar(b, l, m.obs[o], chain)) break;
+        if (!polar_on(b, l, m.obs[o], chain, trig)) break;
       }
       if (chain) {
         ++stats.contractor_calls;

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   test::ScenarioGen gen(2024u + static_cast<unsigned>(sc));
   static Problem p;
   test::Truth t;
-  unsigned long long boxes = 0, calls = 0;
+  unsigned long long boxes = 0, calls = 0, rounds = 0;
   for (int i = 0; i < n; ++i) {
     if (!gen.make(static_cast<test::Scenario>(sc), test::ErrorMode::Inside, eps, p, t)) return 1;
     p.solver.epsilon_yaw_rad = eps / 2.0;
@@ -36,10 +36,11 @@ int main(int argc, char** argv) {
     const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
     boxes += g_res.stats.boxes_processed;
     calls += g_res.stats.contractor_calls;
+    rounds += g_res.stats.propagation_rounds;
     if (n == 1) std::printf("status %s\n", to_string(st));
   }
-  std::printf("%d solve(s): mean boxes %.1f, mean contractor calls %.1f\n", n, static_cast<double>(boxes) / n,
-              static_cast<double>(calls) / n);
+  std::printf("%d solve(s): mean boxes %.1f, mean contractor calls %.1f, mean propagation rounds %.1f\n", n,
+              static_cast<double>(boxes) / n, static_cast<double>(calls) / n, static_cast<double>(rounds) / n);
   std::printf("sizeof Solver %zu, SolverWorkspace<2> %zu, SolverWorkspace<8> %zu, Result %zu, Problem %zu bytes\n",
               sizeof(Solver), sizeof(SolverWorkspace<2>), sizeof(SolverWorkspace<8>), sizeof(Result), sizeof(Problem));
   return 0;

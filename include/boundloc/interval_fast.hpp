@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// \file
+/// Cheap outward-rounded interval operations for the contractors' hot paths: the
+/// nearest result, moved outward without computing its rounding error.
+///
+/// How rounding stays outward. + - * / and sqrt are correctly rounded (IEEE 754, the
+/// default round-to-nearest mode that interval.hpp requires), so the exact value X of
+/// one operation lies strictly between pred(c) and succ(c) of its nearest double c.
+/// widen_up(c) = fl(c + fl(fl(|c| 2^-52) + eta)), eta the smallest subnormal: for a
+/// finite c in a binade [2^k, 2^(k+1)), k >= -1022, fl(|c| 2^-52) >= 2^(k-52) = ulp(c)
+/// by monotonicity of rounding, and below 2^-1022 the added eta is ulp(c); so the
+/// step e >= ulp(c) >= succ(c) - c, and fl(c + e) >= fl(succ(c)) = succ(c) > X, again
+/// by monotonicity. widen_down is the mirror image. The step is 1 or 2 ulp (the kernel's
+/// own operations, interval.hpp, are tight; these are at most 2 ulp wider per bound) and
+/// needs no branch, no error-free transformation and no rounding-mode switch.
+/// A zero result keeps the kernel's exactness: widen_down gives -eta exactly when c is
+/// zero; a sum that rounds to zero is exact (a nonzero sum of doubles below 2^-1021 is
+/// representable), so it stays 0; a zero product or quotient is recomputed by the kernel
+/// (exact when an operand is 0, else one step outward).
+/// An infinite or empty operand (or an overflow that would need the kernel's care) is
+/// handed to the kernel's operation, so every function here encloses what the kernel's
+/// does for every input, empty and unbounded ones included (tests/property/kernel).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "boundloc/interval.hpp"
+
+namespace boundloc::fast {
+
+/// Largest finite double.
+inline constexpr double kMaxFinite = std::numeric_limits<double>::max();
+/// The smallest subnormal double.
+inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
+
+/// A double >= succ(c) for finite c (+inf for c = +inf; NaN for c = -inf or NaN).
+[[nodiscard]] constexpr double widen_up(double c) noexcept { return c + (std::fabs(c) * 0x1p-52 + kEta); }
+/// A double <= pred(c) for finite c (-inf for c = -inf; NaN for c = +inf or NaN).
+[[nodiscard]] constexpr double widen_down(double c) noexcept { return c - (std::fabs(c) * 0x1p-52 + kEta); }
+
+/// True when both bounds of a are finite (false for the empty interval).
+[[nodiscard]] constexpr bool finite(const Interval& a) noexcept { return a.mag() <= kMaxFinite; }
+
+/// a + b, outward (the kernel's a + b where an end is infinite or a lower end overflows).
+[[nodiscard]] constexpr Interval add(const Interval& a, const Interval& b) noexcept {
+  const double lo = widen_down(a.lb() + b.lb()), hi = widen_up(a.ub() + b.ub());
+  if (!(lo <= hi)) return a + b;                                        // NaN: an empty operand or an overflow
+  return Interval::raw(lo == -kEta ? 0.0 : lo, hi == kEta ? 0.0 : hi);  // a zero sum is exact
+}
+/// a - b, outward.
+[[nodiscard]] constexpr Interval sub(const Interval& a, const Interval& b) noexcept {
+  const double lo = widen_down(a.lb() - b.ub()), hi = widen_up(a.ub() - b.lb());
+  if (!(lo <= hi)) return a - b;
+  return Interval::raw(lo == -kEta ? 0.0 : lo, hi == kEta ? 0.0 : hi);
+}
+/// a * b, outward: the hull of the four end products (the kernel's a * b unless both are finite).
+[[nodiscard]] constexpr Interval mul(const Interval& a, const Interval& b) noexcept {
+  if (!(finite(a) && finite(b))) return a * b;  // 0 * inf and the empty set
+  const double p1 = a.lb() * b.lb(), p2 = a.lb() * b.ub(), p3 = a.ub() * b.lb(), p4 = a.ub() * b.ub();
+  const double lo = widen_down(std::min(std::min(p1, p2), std::min(p3, p4)));
+  const double hi = widen_up(std::max(std::max(p1, p2), std::max(p3, p4)));
+  // NaN: every product overflowed to the same infinity; -eta or eta: a zero product.
+  if (!(lo <= hi) || lo == -kEta || hi == kEta) return a * b;
+  return Interval::raw(lo, hi);
+}
+/// a * k for a point k (a double), outward.
+[[nodiscard]] constexpr Interval mul(const Interval& a, double k) noexcept {
+  if (!(finite(a) && std::fabs(k) <= kMaxFinite)) return a * Interval(k);
+  const double p1 = a.lb() * k, p2 = a.ub() * k;
+  const double lo = widen_down(std::min(p1, p2)), hi = widen_up(std::max(p1, p2));
+  if (!(lo <= hi) || lo == -kEta || hi == kEta) return a * Interval(k);
+  return Interval::raw(lo, hi);
+}
+/// a / b, outward; the kernel's a / b (extended rules) when 0 ∈ b or an end is infinite.
+[[nodiscard]] constexpr Interval div(const Interval& a, const Interval& b) noexcept {
+  if (!(finite(a) && finite(b) && (b.lb() > 0.0 || b.ub() < 0.0))) return a / b;
+  const double q1 = a.lb() / b.lb(), q2 = a.lb() / b.ub(), q3 = a.ub() / b.lb(), q4 = a.ub() / b.ub();
+  const double lo = widen_down(std::min(std::min(q1, q2), std::min(q3, q4)));
+  const double hi = widen_up(std::max(std::max(q1, q2), std::max(q3, q4)));
+  if (!(lo <= hi) || lo == -kEta || hi == kEta) return a / b;
+  return Interval::raw(lo, hi);
+}
+/// x², outward (lower bound clamped to 0).
+[[nodiscard]] constexpr Interval sqr(const Interval& a) noexcept {
+  if (a.is_empty()) return a;
+  const double m = a.mig(), mm = a.mag();
+  return Interval::raw(std::max(0.0, widen_down(m * m)), mm == 0.0 ? 0.0 : widen_up(mm * mm));
+}
+/// Square root of a ∩ [0, +inf), outward.
+[[nodiscard]] inline Interval sqrt(const Interval& a) noexcept {
+  if (!(a.ub() >= 0.0) || a.is_empty()) return Interval::empty();
+  const double lo = std::max(0.0, widen_down(std::sqrt(std::max(a.lb(), 0.0))));
+  return Interval::raw(lo, a.ub() == 0.0 ? 0.0 : widen_up(std::sqrt(a.ub())));
+}
+/// bwd_sqr with the operations above: narrows x to {x : x² ∈ z}; false when empty.
+[[nodiscard]] inline bool bwd_sqr(const Interval& z, Interval& x) noexcept {
+  const Interval r = fast::sqrt(z);
+  x = hull(intersect(x, r), intersect(x, -r));
+  return !x.is_empty();
+}
+
+}  // namespace boundloc::fast
