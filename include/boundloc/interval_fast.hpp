@@ -11,8 +11,8 @@
 /// finite c in a binade [2^k, 2^(k+1)), k >= -1022, fl(|c| 2^-52) >= 2^(k-52) = ulp(c)
 /// by monotonicity of rounding, and below 2^-1022 the added eta is ulp(c); so the
 /// step e >= ulp(c) >= succ(c) - c, and fl(c + e) >= fl(succ(c)) = succ(c) > X, again
-/// by monotonicity. widen_down is the mirror image. The step is 1 or 2 ulp (the kernel's
-/// own operations, interval.hpp, are tight; these are at most 2 ulp wider per bound) and
+/// by monotonicity. widen_down is the mirror image. The step is 1 or 2 ulp, 3 just above
+/// the underflow threshold (the kernel's own operations, interval.hpp, are tight) and
 /// needs no branch, no error-free transformation and no rounding-mode switch.
 /// A zero result keeps the kernel's exactness: widen_down gives -eta exactly when c is
 /// zero; a sum that rounds to zero is exact (a nonzero sum of doubles below 2^-1021 is
@@ -85,6 +85,7 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
 [[nodiscard]] constexpr Interval sqr(const Interval& a) noexcept {
   if (a.is_empty()) return a;
   const double m = a.mig(), mm = a.mag();
+  if (!(m * m <= kMaxFinite)) return boundloc::sqr(a);  // the lower end overflows
   return Interval::raw(std::max(0.0, widen_down(m * m)), mm == 0.0 ? 0.0 : widen_up(mm * mm));
 }
 /// Square root of a ∩ [0, +inf), outward.

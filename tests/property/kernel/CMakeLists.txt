@@ -13,7 +13,7 @@ if(NOT BOUNDLOC_MPFI_INCLUDE_DIR OR NOT BOUNDLOC_MPFI_LIBRARY OR NOT BOUNDLOC_MP
   return()
 endif()
 boundloc_add_gtest(test_kernel_property
-  SOURCES test_forward_property.cpp test_backward_property.cpp
+  SOURCES test_forward_property.cpp test_backward_property.cpp test_fast_property.cpp
   LIBS boundloc::core ${BOUNDLOC_MPFI_LIBRARY} ${BOUNDLOC_MPFR_LIBRARY} ${BOUNDLOC_GMP_LIBRARY}
   LABELS "property;host-only" TIMEOUT 600)
 target_include_directories(test_kernel_property PRIVATE ${BOUNDLOC_MPFI_INCLUDE_DIR})
