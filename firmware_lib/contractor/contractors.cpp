@@ -71,7 +71,7 @@ bool narrow_angle(Interval& psi, const Interval& theta) noexcept {
     // k * 2 pi for a small integer k: the nearest products moved one ulp outward.
     const Interval shift = k >= 0.0 ? Interval::raw(rnd::next_down(k * kTwoPi.lb()), rnd::next_up(k * kTwoPi.ub()))
                                     : Interval::raw(rnd::next_down(k * kTwoPi.ub()), rnd::next_up(k * kTwoPi.lb()));
-    r.unite(intersect(psi, theta + shift));
+    r.unite(intersect(psi, fast::add(theta, shift)));
   }
   psi = r;
   return !psi.is_empty();
@@ -238,17 +238,18 @@ bool halfplane(const Interval& a, Interval& p, const Interval& c, Interval& q) n
   return t2.lb() == t2_lb || narrow_quotient(q, t2, c);
 }
 
-/// sin and cos of the two ends of a yaw interval, kept while the yaw does not change: the
-/// image points of a robot share them within a propagation round.
+/// Enclosures of sin and cos of the two ends of a yaw interval psi, kept while the yaw
+/// does not change: the image points of a robot share them within a propagation round.
+/// (Reusing them for a narrower yaw would be sound but, tried with half the width, costs
+/// a fifth more boxes: the wedge's edges must follow the yaw.)
 struct YawTrig {
-  double lb = kInf, ub = -kInf;  // the yaw they belong to (none yet)
+  Interval psi = Interval::empty();  // the yaw they belong to (none yet)
   Interval s_lb, c_lb, s_ub, c_ub;
-  void update(const Interval& psi) noexcept {
-    if (psi.lb() == lb && psi.ub() == ub) return;
-    lb = psi.lb();
-    ub = psi.ub();
-    point_sincos(lb, s_lb, c_lb);
-    point_sincos(ub, s_ub, c_ub);
+  void update(const Interval& yaw) noexcept {
+    if (yaw == psi) return;
+    psi = yaw;
+    point_sincos(psi.lb(), s_lb, c_lb);
+    point_sincos(psi.ub(), s_ub, c_ub);
   }
 };
 

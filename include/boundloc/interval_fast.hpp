@@ -29,33 +29,44 @@
 
 namespace boundloc::fast {
 
+/// Inlined into the contractors (each is a handful of instructions).
+#if defined(__GNUC__)
+#define BOUNDLOC_FAST_INLINE [[gnu::always_inline]] inline
+#else
+#define BOUNDLOC_FAST_INLINE inline
+#endif
+
 /// Largest finite double.
 inline constexpr double kMaxFinite = std::numeric_limits<double>::max();
 /// The smallest subnormal double.
 inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
 
 /// A double >= succ(c) for finite c (+inf for c = +inf; NaN for c = -inf or NaN).
-[[nodiscard]] constexpr double widen_up(double c) noexcept { return c + (std::fabs(c) * 0x1p-52 + kEta); }
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr double widen_up(double c) noexcept {
+  return c + (std::fabs(c) * 0x1p-52 + kEta);
+}
 /// A double <= pred(c) for finite c (-inf for c = -inf; NaN for c = +inf or NaN).
-[[nodiscard]] constexpr double widen_down(double c) noexcept { return c - (std::fabs(c) * 0x1p-52 + kEta); }
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr double widen_down(double c) noexcept {
+  return c - (std::fabs(c) * 0x1p-52 + kEta);
+}
 
 /// True when both bounds of a are finite (false for the empty interval).
 [[nodiscard]] constexpr bool finite(const Interval& a) noexcept { return a.mag() <= kMaxFinite; }
 
 /// a + b, outward (the kernel's a + b where an end is infinite or a lower end overflows).
-[[nodiscard]] constexpr Interval add(const Interval& a, const Interval& b) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval add(const Interval& a, const Interval& b) noexcept {
   const double lo = widen_down(a.lb() + b.lb()), hi = widen_up(a.ub() + b.ub());
   if (!(lo <= hi)) return a + b;                                        // NaN: an empty operand or an overflow
   return Interval::raw(lo == -kEta ? 0.0 : lo, hi == kEta ? 0.0 : hi);  // a zero sum is exact
 }
 /// a - b, outward.
-[[nodiscard]] constexpr Interval sub(const Interval& a, const Interval& b) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval sub(const Interval& a, const Interval& b) noexcept {
   const double lo = widen_down(a.lb() - b.ub()), hi = widen_up(a.ub() - b.lb());
   if (!(lo <= hi)) return a - b;
   return Interval::raw(lo == -kEta ? 0.0 : lo, hi == kEta ? 0.0 : hi);
 }
 /// a * b, outward: the hull of the four end products (the kernel's a * b unless both are finite).
-[[nodiscard]] constexpr Interval mul(const Interval& a, const Interval& b) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval mul(const Interval& a, const Interval& b) noexcept {
   if (!(finite(a) && finite(b))) return a * b;  // 0 * inf and the empty set
   const double p1 = a.lb() * b.lb(), p2 = a.lb() * b.ub(), p3 = a.ub() * b.lb(), p4 = a.ub() * b.ub();
   const double lo = widen_down(std::min(std::min(p1, p2), std::min(p3, p4)));
@@ -65,7 +76,7 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
   return Interval::raw(lo, hi);
 }
 /// a * k for a point k (a double), outward.
-[[nodiscard]] constexpr Interval mul(const Interval& a, double k) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval mul(const Interval& a, double k) noexcept {
   if (!(finite(a) && std::fabs(k) <= kMaxFinite)) return a * Interval(k);
   const double p1 = a.lb() * k, p2 = a.ub() * k;
   const double lo = widen_down(std::min(p1, p2)), hi = widen_up(std::max(p1, p2));
@@ -73,7 +84,7 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
   return Interval::raw(lo, hi);
 }
 /// a / b, outward; the kernel's a / b (extended rules) when 0 ∈ b or an end is infinite.
-[[nodiscard]] constexpr Interval div(const Interval& a, const Interval& b) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval div(const Interval& a, const Interval& b) noexcept {
   if (!(finite(a) && finite(b) && (b.lb() > 0.0 || b.ub() < 0.0))) return a / b;
   const double q1 = a.lb() / b.lb(), q2 = a.lb() / b.ub(), q3 = a.ub() / b.lb(), q4 = a.ub() / b.ub();
   const double lo = widen_down(std::min(std::min(q1, q2), std::min(q3, q4)));
@@ -82,14 +93,14 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
   return Interval::raw(lo, hi);
 }
 /// x², outward (lower bound clamped to 0).
-[[nodiscard]] constexpr Interval sqr(const Interval& a) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval sqr(const Interval& a) noexcept {
   if (a.is_empty()) return a;
   const double m = a.mig(), mm = a.mag();
   if (!(m * m <= kMaxFinite)) return boundloc::sqr(a);  // the lower end overflows
   return Interval::raw(std::max(0.0, widen_down(m * m)), mm == 0.0 ? 0.0 : widen_up(mm * mm));
 }
 /// Square root of a ∩ [0, +inf), outward.
-[[nodiscard]] inline Interval sqrt(const Interval& a) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE Interval sqrt(const Interval& a) noexcept {
   if (!(a.ub() >= 0.0) || a.is_empty()) return Interval::empty();
   const double lo = std::max(0.0, widen_down(std::sqrt(std::max(a.lb(), 0.0))));
   return Interval::raw(lo, a.ub() == 0.0 ? 0.0 : widen_up(std::sqrt(a.ub())));

@@ -25,9 +25,9 @@ std::int64_t ulps_between(double a, double b) {
 
 /// Edge intervals: zeros, subnormals, powers of two, the largest doubles, infinities.
 std::vector<Interval> edges() {
-  const double v[] = {0.0,      -0.0,     kDenorm, -kDenorm, 0x1p-1022, -0x1p-1022, 0x1p-1021, 1.0,  -1.0,
-                      0x1p-53,  0.5,      2.0,     3.0,      -3.0,      1e-300,     1e300,     kMax, -kMax,
-                      0x1p1023, -0x1p1023, kInf,   -kInf};
+  const double v[] = {0.0,  -0.0,    kDenorm,  -kDenorm,  0x1p-1022, -0x1p-1022, 0x1p-1021, 1.0,
+                      -1.0, 0x1p-53, 0.5,      2.0,       3.0,       -3.0,       1e-300,    1e300,
+                      kMax, -kMax,   0x1p1023, -0x1p1023, kInf,      -kInf};
   std::vector<Interval> e;
   for (double a : v)
     for (double b : v)

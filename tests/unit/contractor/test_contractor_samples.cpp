@@ -45,8 +45,8 @@ TEST(CtcRangeSamples, KeepsEveryPointAtAMeasuredRange) {
     const Interval dist = sqrt(sqr(Interval(p[0]) - Interval(q[0])) + sqr(Interval(p[1]) - Interval(q[1])) +
                                sqr(Interval(p[2]) - Interval(q[2])));
     const double w = r.coin(0.5) ? 0.05 : 1.0;
-    const Interval d = r.coin(0.5) ? Interval(dist.lb(), dist.ub() + r.uni(0.0, w))
-                                   : Interval(dist.lb() - r.uni(0.0, w), dist.ub());
+    const Interval d =
+        r.coin(0.5) ? Interval(dist.lb(), dist.ub() + r.uni(0.0, w)) : Interval(dist.lb() - r.uni(0.0, w), dist.ub());
     const double bw = r.coin(0.5) ? 0.03 : 2.0;
     Interval x = around(r, p[0], bw), y = around(r, p[1], bw), z = around(r, p[2], 0.01);
     Box3 qb(std::array<Interval, 3>{around(r, q[0], 0.05), around(r, q[1], 0.05), Interval(q[2])});
@@ -121,7 +121,8 @@ TEST(CtcRobotSamples, KeepsTheTruthOnEveryBound) {
       const std::array<double, 3> l{-2.0 + 2.0 * k + r.uni(-0.3, 0.3), 8.0, 1.2 + r.uni(-0.5, 0.5)};
       double u = 0, v = 0;
       if (!project_point(p.camera, t, l, u, v)) continue;
-      ASSERT_TRUE(p.add_landmark(10 + k, Box3(std::array<Interval, 3>{Interval(l[0]), Interval(l[1]), Interval(l[2])})));
+      ASSERT_TRUE(
+          p.add_landmark(10 + k, Box3(std::array<Interval, 3>{Interval(l[0]), Interval(l[1]), Interval(l[2])})));
       // The computed pixel is within a few ulps of the exact one: a 1e-9 px margin keeps
       // it inside while the bound stays as close as a sample can be.
       const Interval um = r.coin(0.5) ? Interval(u - 1e-9, u + 1.0) : Interval(u - 1.0, u + 1e-9);
