@@ -52,7 +52,7 @@ namespace {
 /// Direction of the vector (x, y) as an interval not cut at -pi when the box lies
 /// left of the origin (then in (0, 2 pi)); [-pi, pi] when the box meets the origin.
 Interval bearing(const Interval& y, const Interval& x) noexcept {
-  if (x.ub() < 0.0 && y.lb() < 0.0 && y.ub() > 0.0) return atan2_corners(-y, -x) + kPi;
+  if (x.ub() < 0.0 && y.lb() < 0.0 && y.ub() > 0.0) return fast::add(atan2_corners(-y, -x), kPi);
   return atan2_corners(y, x);
 }
 
@@ -241,7 +241,8 @@ bool halfplane(const Interval& a, Interval& p, const Interval& c, Interval& q) n
 /// Enclosures of sin and cos of the two ends of a yaw interval psi, kept while the yaw
 /// does not change: the image points of a robot share them within a propagation round.
 /// (Reusing them for a narrower yaw would be sound but, tried with half the width, costs
-/// a fifth more boxes: the wedge's edges must follow the yaw.)
+/// a fifth more boxes; turning them by the yaw's change with Taylor enclosures cost as
+/// many instructions as libm's sincos.)
 struct YawTrig {
   Interval psi = Interval::empty();  // the yaw they belong to (none yet)
   Interval s_lb, c_lb, s_ub, c_ub;

@@ -97,16 +97,18 @@ namespace rnd {
 /// Maximum libm error, in ulp, that the elementary functions are widened by.
 inline constexpr int kLibmUlps = 4;
 
-/// y moved kLibmUlps doubles down: a lower bound of a libm result y.
+/// y moved kLibmUlps doubles down: a lower bound of a libm result y. Away from zero and
+/// the largest doubles the k-th double below is k steps on the bit pattern (the ordering
+/// of doubles of one sign is that of their patterns); elsewhere next_down is applied k times.
 [[nodiscard]] constexpr double libm_down(double y) noexcept {
+  constexpr auto k = static_cast<std::uint64_t>(kLibmUlps);
+  if (y >= 0x1p-1000 && y < kInf) return std::bit_cast<double>(std::bit_cast<std::uint64_t>(y) - k);
+  if (y <= -0x1p-1000 && y >= -0x1p1023) return std::bit_cast<double>(std::bit_cast<std::uint64_t>(y) + k);
   for (int i = 0; i < kLibmUlps; ++i) y = next_down(y);
   return y;
 }
 /// y moved kLibmUlps doubles up: an upper bound of a libm result y.
-[[nodiscard]] constexpr double libm_up(double y) noexcept {
-  for (int i = 0; i < kLibmUlps; ++i) y = next_up(y);
-  return y;
-}
+[[nodiscard]] constexpr double libm_up(double y) noexcept { return -libm_down(-y); }
 
 /// a + b rounded down (needs the default round-to-nearest mode, like everything
 /// here): the nearest sum, moved one ulp down only when the exact

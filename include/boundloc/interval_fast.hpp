@@ -14,10 +14,11 @@
 /// by monotonicity. widen_down is the mirror image. The step is 1 or 2 ulp, 3 just above
 /// the underflow threshold (the kernel's own operations, interval.hpp, are tight) and
 /// needs no branch, no error-free transformation and no rounding-mode switch.
-/// A zero result keeps the kernel's exactness: widen_down gives -eta exactly when c is
-/// zero; a sum that rounds to zero is exact (a nonzero sum of doubles below 2^-1021 is
-/// representable), so it stays 0; a zero product or quotient is recomputed by the kernel
-/// (exact when an operand is 0, else one step outward).
+/// Sums need no eta: a sum that rounds below 2^-1022 in magnitude is exact (both terms
+/// are multiples of eta, and so is the sum, which is then representable: Hauser), so
+/// widen_sum_up(c) = fl(c + fl(|c| 2^-52)) steps only where the rounding could err, and a
+/// zero sum stays 0 as in the kernel. A zero product or quotient (widen_down gives -eta
+/// exactly when c is zero) is recomputed by the kernel: exact when an operand is 0.
 /// An infinite or empty operand (or an overflow that would need the kernel's care) is
 /// handed to the kernel's operation, so every function here encloses what the kernel's
 /// does for every input, empty and unbounded ones included (tests/property/kernel).
@@ -50,20 +51,30 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
   return c - (std::fabs(c) * 0x1p-52 + kEta);
 }
 
+/// A double >= the exact sum whose nearest double is c (finite): succ(c) for |c| >= 2^-1022
+/// (as widen_up, without eta), c itself below, where the sum was exact.
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr double widen_sum_up(double c) noexcept {
+  return c + std::fabs(c) * 0x1p-52;
+}
+/// A double <= the exact sum whose nearest double is c (the mirror image of widen_sum_up).
+[[nodiscard]] BOUNDLOC_FAST_INLINE constexpr double widen_sum_down(double c) noexcept {
+  return c - std::fabs(c) * 0x1p-52;
+}
+
 /// True when both bounds of a are finite (false for the empty interval).
 [[nodiscard]] constexpr bool finite(const Interval& a) noexcept { return a.mag() <= kMaxFinite; }
 
 /// a + b, outward (the kernel's a + b where an end is infinite or a lower end overflows).
 [[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval add(const Interval& a, const Interval& b) noexcept {
-  const double lo = widen_down(a.lb() + b.lb()), hi = widen_up(a.ub() + b.ub());
-  if (!(lo <= hi)) return a + b;                                        // NaN: an empty operand or an overflow
-  return Interval::raw(lo == -kEta ? 0.0 : lo, hi == kEta ? 0.0 : hi);  // a zero sum is exact
+  const double lo = widen_sum_down(a.lb() + b.lb()), hi = widen_sum_up(a.ub() + b.ub());
+  if (!(lo <= hi)) return a + b;  // NaN: an empty operand or an overflow
+  return Interval::raw(lo, hi);
 }
 /// a - b, outward.
 [[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval sub(const Interval& a, const Interval& b) noexcept {
-  const double lo = widen_down(a.lb() - b.ub()), hi = widen_up(a.ub() - b.lb());
+  const double lo = widen_sum_down(a.lb() - b.ub()), hi = widen_sum_up(a.ub() - b.lb());
   if (!(lo <= hi)) return a - b;
-  return Interval::raw(lo == -kEta ? 0.0 : lo, hi == kEta ? 0.0 : hi);
+  return Interval::raw(lo, hi);
 }
 /// a * b, outward: the hull of the four end products (the kernel's a * b unless both are finite).
 [[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval mul(const Interval& a, const Interval& b) noexcept {

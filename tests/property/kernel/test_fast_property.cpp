@@ -3,7 +3,8 @@
 // each result must contain the oracle's enclosure of the exact range, and the kernel's
 // own (tight) result, and be at most 3 ulp wider than the kernel's on each finite side
 // (so a wrong fallback to the entire line or a missing widening both show). The
-// widening step itself is checked against next_up / next_down on every binade's edges.
+// widening step itself is checked against next_up / next_down on every binade's edges, and
+// so is the kernel's libm widening (rnd::libm_up / libm_down, stepped on the bit pattern).
 #include <algorithm>
 #include <functional>
 
@@ -110,6 +111,15 @@ TEST(FastKernelProperty, WideningStepsPastTheNeighbour) {
     const bool down_ok = d <= rnd::next_down(x) && (x == -kMax || d >= down3(x));
     if (!(up_ok && down_ok) && ++bad <= 10)
       ADD_FAILURE() << "widen of " << Stats::hex(x) << ": up " << Stats::hex(u) << ", down " << Stats::hex(d);
+    // The kernel's libm widening: exactly kLibmUlps steps of next_up / next_down.
+    double lu = x, ld = x;
+    for (int k = 0; k < rnd::kLibmUlps; ++k) {
+      lu = rnd::next_up(lu);
+      ld = rnd::next_down(ld);
+    }
+    if (!(rnd::libm_up(x) == lu && rnd::libm_down(x) == ld) && ++bad <= 10)
+      ADD_FAILURE() << "libm widening of " << Stats::hex(x) << ": up " << Stats::hex(rnd::libm_up(x)) << ", down "
+                    << Stats::hex(rnd::libm_down(x));
   }
   EXPECT_EQ(bad, 0);
   EXPECT_EQ(fast::widen_up(kInf), kInf);
