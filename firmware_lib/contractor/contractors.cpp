@@ -77,14 +77,6 @@ bool narrow_angle(Interval& psi, const Interval& theta) noexcept {
   return !psi.is_empty();
 }
 
-/// sin and cos of a single double: the range of a degenerate interval is one value, so
-/// no extremum test is needed; the libm value is widened like the kernel does.
-void point_sincos(double x, Interval& s, Interval& c) noexcept {
-  const double sv = std::sin(x), cv = std::cos(x);
-  s = Interval::raw(std::max(-1.0, rnd::libm_down(sv)), std::min(1.0, rnd::libm_up(sv)));
-  c = Interval::raw(std::max(-1.0, rnd::libm_down(cv)), std::min(1.0, rnd::libm_up(cv)));
-}
-
 }  // namespace
 
 bool enclose_inverse(const std::array<double, 9>& a, std::array<Interval, 9>& inv) noexcept {
@@ -150,10 +142,10 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& m) noe
       ob.has_bearing = ob.alpha.diam() < kHalfPi.lb();
       ob.gamma = e[2] / sqrt(eh2);
       ob.has_elevation = !ob.gamma.is_unbounded();
-      ob.cos_alpha_lb = cos(Interval(ob.alpha.lb()));
-      ob.sin_alpha_lb = sin(Interval(ob.alpha.lb()));
-      ob.cos_alpha_ub = cos(Interval(ob.alpha.ub()));
-      ob.sin_alpha_ub = sin(Interval(ob.alpha.ub()));
+      ob.cos_alpha_lb = std::cos(ob.alpha.lb());
+      ob.sin_alpha_lb = std::sin(ob.alpha.lb());
+      ob.cos_alpha_ub = std::cos(ob.alpha.ub());
+      ob.sin_alpha_ub = std::sin(ob.alpha.ub());
       ob.inv_gamma = ob.gamma.contains(0.0) ? Interval::entire() : recip(ob.gamma);
     }
   }
@@ -238,19 +230,21 @@ bool halfplane(const Interval& a, Interval& p, const Interval& c, Interval& q) n
   return t2.lb() == t2_lb || narrow_quotient(q, t2, c);
 }
 
-/// Enclosures of sin and cos of the two ends of a yaw interval psi, kept while the yaw
-/// does not change: the image points of a robot share them within a propagation round.
-/// (Reusing them for a narrower yaw would be sound but, tried with half the width, costs
-/// a fifth more boxes; turning them by the yaw's change with Taylor enclosures cost as
-/// many instructions as libm's sincos.)
+/// libm's sin and cos of the two ends of a yaw interval psi, kept while the yaw does not
+/// change: the image points of a robot share them within a propagation round. (Reusing
+/// them for a narrower yaw would be sound but, tried with half the width, costs a fifth
+/// more boxes; turning them by the yaw's change with Taylor enclosures cost as many
+/// instructions as libm's sincos.)
 struct YawTrig {
   Interval psi = Interval::empty();  // the yaw they belong to (none yet)
-  Interval s_lb, c_lb, s_ub, c_ub;
+  double s_lb = 0.0, c_lb = 1.0, s_ub = 0.0, c_ub = 1.0;
   void update(const Interval& yaw) noexcept {
     if (yaw == psi) return;
     psi = yaw;
-    point_sincos(psi.lb(), s_lb, c_lb);
-    point_sincos(psi.ub(), s_ub, c_ub);
+    s_lb = std::sin(psi.lb());
+    c_lb = std::cos(psi.lb());
+    s_ub = std::sin(psi.ub());
+    c_ub = std::cos(psi.ub());
   }
 };
 
@@ -294,10 +288,9 @@ bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landma
       // difference is at most beta's width): two half-planes through the camera centre,
       // their normals from the angle-sum formulas on enclosures of the ends' sin and cos.
       trig.update(psi);
-      const Interval c1 = fast::sub(fast::mul(trig.c_lb, o.cos_alpha_lb), fast::mul(trig.s_lb, o.sin_alpha_lb));
-      const Interval s1 = fast::add(fast::mul(trig.s_lb, o.cos_alpha_lb), fast::mul(trig.c_lb, o.sin_alpha_lb));
-      const Interval c2 = fast::sub(fast::mul(trig.c_ub, o.cos_alpha_ub), fast::mul(trig.s_ub, o.sin_alpha_ub));
-      const Interval s2 = fast::add(fast::mul(trig.s_ub, o.cos_alpha_ub), fast::mul(trig.c_ub, o.sin_alpha_ub));
+      Interval c1, s1, c2, s2;
+      fast::cos_sin_of_sum(trig.c_lb, trig.s_lb, o.cos_alpha_lb, o.sin_alpha_lb, c1, s1);
+      fast::cos_sin_of_sum(trig.c_ub, trig.s_ub, o.cos_alpha_ub, o.sin_alpha_ub, c2, s2);
       ok = halfplane(-s1, d[0], c1, d[1]) && halfplane(s2, d[0], -c2, d[1]);
     }
     if (ok) ok = narrow_angle(psi, fast::sub(bearing(d[1], d[0]), o.alpha));

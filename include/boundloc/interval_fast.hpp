@@ -123,4 +123,23 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
   return !x.is_empty();
 }
 
+/// Error bound of cos_sin_of_sum(): above 2^-47 (see there).
+inline constexpr double kAngleSumErr = 2e-14;
+
+/// Enclosures c, s of cos(a + b) and sin(a + b) (a + b the real sum of two doubles) from
+/// ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b), with one error
+/// bound for the whole evaluation instead of an outward step on each operation. Each libm
+/// value is within rnd::kLibmUlps = 4 ulp <= 2^-50 of the exact one (|value| <= 1, the
+/// kernel's libm assumption, interval.hpp); a product of two such values is then within
+/// 2^-49 + 2^-100 of the exact product, plus 2^-53 for its rounding; the sum of two
+/// products, at most 2 in magnitude, rounds by 2^-52 more: in all below 2^-47 (7.2e-15).
+/// kAngleSumErr covers that and the rounding of the bounds themselves (at most 2^-52).
+BOUNDLOC_FAST_INLINE void cos_sin_of_sum(double ca, double sa, double cb, double sb, Interval& c,
+                                         Interval& s) noexcept {
+  static_assert(rnd::kLibmUlps == 4, "kAngleSumErr assumes libm within 4 ulp");
+  const double cv = ca * cb - sa * sb, sv = sa * cb + ca * sb;
+  c = Interval::raw(std::max(-1.0, cv - kAngleSumErr), std::min(1.0, cv + kAngleSumErr));
+  s = Interval::raw(std::max(-1.0, sv - kAngleSumErr), std::min(1.0, sv + kAngleSumErr));
+}
+
 }  // namespace boundloc::fast

@@ -195,5 +195,37 @@ TEST(FastKernelProperty, BwdSqrKeepsEveryRoot) {
   EXPECT_EQ(bad, 0);
 }
 
+TEST(FastKernelProperty, CosSinOfSumHoldsTheExactValues) {
+  // cos(a + b), sin(a + b) in 2200-bit MPFR (a + b exact there, whatever the exponents)
+  // must lie in the enclosures, for yaw-like angles, angles near multiples of pi/2 and large ones.
+  Gen g(seed() ^ 0x5a5a);
+  mpfr_t x, y, r;
+  mpfr_inits2(2200, x, y, r, static_cast<mpfr_ptr>(nullptr));
+  long bad = 0;
+  const long n = count(20000);  // about 5 s: the huge angles need all 2200 bits
+  for (long i = 0; i < n; ++i) {
+    const int k = g.irange(0, 9);
+    const double a = k < 5 ? g.uni(-7.0, 7.0) : (k < 8 ? g.near_half_pi_multiple() : g.value(Profile::Trig, false));
+    const double b = k % 2 == 0 ? g.uni(-1.6, 1.6) : g.near_half_pi_multiple();
+    Interval c, s;
+    fast::cos_sin_of_sum(std::cos(a), std::sin(a), std::cos(b), std::sin(b), c, s);
+    mpfr_set_d(x, a, MPFR_RNDN);
+    mpfr_set_d(y, b, MPFR_RNDN);
+    mpfr_add(x, x, y, MPFR_RNDN);  // exact: 2200 bits span every pair of exponents
+    mpfr_cos(r, x, MPFR_RNDN);
+    const bool c_ok = mpfr_cmp_d(r, c.lb()) >= 0 && mpfr_cmp_d(r, c.ub()) <= 0;
+    mpfr_sin(r, x, MPFR_RNDN);
+    const bool s_ok = mpfr_cmp_d(r, s.lb()) >= 0 && mpfr_cmp_d(r, s.ub()) <= 0;
+    if (!(c_ok && s_ok) && ++bad <= 10)
+      ADD_FAILURE() << "cos_sin_of_sum(" << Stats::hex(a) << ", " << Stats::hex(b) << "): cos " << str(c) << ", sin "
+                    << str(s);
+    // Not loose either: the bound is 2e-14 per side.
+    if ((c.diam() > 4.1e-14 || s.diam() > 4.1e-14) && ++bad <= 10) ADD_FAILURE() << "too wide";
+  }
+  mpfr_clears(x, y, r, static_cast<mpfr_ptr>(nullptr));
+  EXPECT_EQ(bad, 0);
+  std::printf("[fast] cos_sin_of_sum: %ld angle pairs checked\n", n);
+}
+
 }  // namespace fast_property
 }  // namespace
