@@ -43,12 +43,26 @@ XyYawBox xy_yaw_of(const PoseBox& b) noexcept {
   return XyYawBox(std::array<Interval, 3>{b[pose::kX], b[pose::kY], b[pose::kYaw]});
 }
 
-/// Hull volume growth (normalised units) of merging b into a.
-double merge_cost(const XyYawBox& a, const XyYawBox& b, const double scale[3]) noexcept {
+/// Widths of the x, y and yaw sides of a pose box or an (x, y, yaw) box, in plain double
+/// (the merge choice is a heuristic: it needs no rounding direction, and a full subpaving
+/// scans every stored box per accept, so this runs kMaxSubpavingBoxes times per box).
+template <std::size_t N>
+void xy_yaw_sides(const Box<N>& b, double lo[3], double hi[3]) noexcept {
+  constexpr std::size_t k[3] = {N == 6 ? pose::kX : 0u, N == 6 ? pose::kY : 1u, N == 6 ? pose::kYaw : 2u};
+  for (std::size_t i = 0; i < 3; ++i) {
+    lo[i] = b[k[i]].lb();
+    hi[i] = b[k[i]].ub();
+  }
+}
+
+/// Hull volume growth (normalised units) of merging the box with sides [blo, bhi] into the
+/// box with sides [alo, ahi]; inv_scale holds 1 / epsilon per side.
+double merge_cost(const double alo[3], const double ahi[3], const double blo[3], const double bhi[3],
+                  const double inv_scale[3]) noexcept {
   double va = 1.0, vh = 1.0;
   for (std::size_t i = 0; i < 3; ++i) {
-    va *= a[i].diam() / scale[i] + kMergeSideFloor;
-    vh *= hull(a[i], b[i]).diam() / scale[i] + kMergeSideFloor;
+    va *= (ahi[i] - alo[i]) * inv_scale[i] + kMergeSideFloor;
+    vh *= (std::max(ahi[i], bhi[i]) - std::min(alo[i], blo[i])) * inv_scale[i] + kMergeSideFloor;
   }
   return vh - va;
 }
@@ -58,18 +72,15 @@ void push_merge(StaticVector<Box<N>, kMaxSubpavingBoxes>& arr, const Box<N>& b, 
                 const double scale[3]) noexcept {
   if (arr.push_back(b)) return;
   // Full: merge into the box whose hull grows least (coarser, nothing dropped).
+  const double inv_scale[3] = {1.0 / scale[0], 1.0 / scale[1], 1.0 / scale[2]};
+  double blo[3], bhi[3];
+  xy_yaw_sides(b, blo, bhi);
   std::size_t best = 0;
   double best_cost = kInf;
   for (std::size_t i = 0; i < arr.size(); ++i) {
-    XyYawBox a, c;
-    if constexpr (N == 6) {
-      a = xy_yaw_of(arr[i]);
-      c = xy_yaw_of(b);
-    } else {
-      a = arr[i];
-      c = b;
-    }
-    const double cost = merge_cost(a, c, scale);
+    double alo[3], ahi[3];
+    xy_yaw_sides(arr[i], alo, ahi);
+    const double cost = merge_cost(alo, ahi, blo, bhi, inv_scale);
     if (cost < best_cost) {
       best_cost = cost;
       best = i;
