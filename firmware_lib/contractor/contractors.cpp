@@ -172,8 +172,11 @@ template <class Q>
 bool range_backward(Interval* const p[3], Q& q, Interval (&e)[3], Interval (&s)[3], const Interval& sum) noexcept {
   bool ok = true;
   for (std::size_t i = 0; ok && i < 3; ++i) {
-    ok = narrow(s[i], fast::sub(fast::sub(sum, s[(i + 1) % 3]), s[(i + 2) % 3])) && fast::bwd_sqr(s[i], e[i]) &&
-         narrow(*p[i], fast::add(q[i], e[i]));
+    const Interval s0 = s[i];
+    ok = narrow(s[i], fast::sub(fast::sub(sum, s[(i + 1) % 3]), s[(i + 2) % 3]));
+    // An unchanged square gives back its difference and its ends (sqrt(e²) ⊇ |e|, q + (p - q) ⊇ p).
+    if (!ok || s[i] == s0) continue;
+    ok = fast::bwd_sqr(s[i], e[i]) && narrow(*p[i], fast::add(q[i], e[i]));
     if constexpr (!std::is_const_v<Q>) ok = ok && narrow(q[i], fast::sub(*p[i], e[i]));
   }
   return ok;
