@@ -16,6 +16,10 @@ constexpr Interval kNonNeg = Interval::raw(0.0, kInf);
 /// narrow_angle() leaves psi as it is when theta is at least this wide (radians, just
 /// under 2 pi: theta then covers nearly the whole circle, so little would be removed).
 constexpr double kNarrowAngleMaxWidth = 6.28;
+/// narrow_angle() tests its shifts in plain double when psi and theta lie within this of 0
+/// (radians), and skips those missing psi by more than kNarrowAngleSkip.
+constexpr double kNarrowAngleNearZero = 1e3;
+constexpr double kNarrowAngleSkip = 1e-6;  ///< see kNarrowAngleNearZero
 /// narrow_angle() leaves psi as it is when more than this many whole turns separate the
 /// first and the last shift of theta that could meet it (a bounded loop, at most 5 shifts).
 constexpr double kNarrowAngleMaxTurns = 4.0;
@@ -66,8 +70,14 @@ bool narrow_angle(Interval& psi, const Interval& theta) noexcept {
   const double kmin = std::floor((psi.lb() - theta.ub()) / kTwoPi.lb());
   const double kmax = std::ceil((psi.ub() - theta.lb()) / kTwoPi.lb());
   if (kmax - kmin > kNarrowAngleMaxTurns) return true;
+  // Near zero a shift that misses psi by more than kNarrowAngleSkip in plain double (whose
+  // error is below 1e-12 there) misses it in interval arithmetic too: skipped.
+  const bool near_zero = psi.mag() < kNarrowAngleNearZero && theta.mag() < kNarrowAngleNearZero;
   Interval r = Interval::empty();
   for (double k = kmin; k <= kmax; k += 1.0) {
+    if (near_zero && (theta.lb() + k * kTwoPi.lb() > psi.ub() + kNarrowAngleSkip ||
+                      theta.ub() + k * kTwoPi.ub() < psi.lb() - kNarrowAngleSkip))
+      continue;
     // k * 2 pi for a small integer k: the nearest products moved one ulp outward.
     const Interval shift = k >= 0.0 ? Interval::raw(rnd::next_down(k * kTwoPi.lb()), rnd::next_up(k * kTwoPi.ub()))
                                     : Interval::raw(rnd::next_down(k * kTwoPi.ub()), rnd::next_up(k * kTwoPi.lb()));
