@@ -78,18 +78,20 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
 }
 /// a * b, outward: the hull of the four end products (the kernel's a * b unless both are finite).
 [[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval mul(const Interval& a, const Interval& b) noexcept {
-  if (!(finite(a) && finite(b))) return a * b;  // 0 * inf and the empty set
   const double p1 = a.lb() * b.lb(), p2 = a.lb() * b.ub(), p3 = a.ub() * b.lb(), p4 = a.ub() * b.ub();
+  // An infinite end (the empty set included) or an overflow makes the sum inf or NaN.
+  const double all = (p1 + p2) + (p3 + p4);
+  if (!(all - all == 0.0)) return a * b;
   const double lo = widen_down(std::min(std::min(p1, p2), std::min(p3, p4)));
   const double hi = widen_up(std::max(std::max(p1, p2), std::max(p3, p4)));
-  // NaN: every product overflowed to the same infinity; -eta or eta: a zero product.
+  // -eta or eta: a zero product, exact or not (the kernel decides).
   if (!(lo <= hi) || lo == -kEta || hi == kEta) return a * b;
   return Interval::raw(lo, hi);
 }
 /// a * k for a point k (a double), outward.
 [[nodiscard]] BOUNDLOC_FAST_INLINE constexpr Interval mul(const Interval& a, double k) noexcept {
-  if (!(finite(a) && std::fabs(k) <= kMaxFinite)) return a * Interval(k);
   const double p1 = a.lb() * k, p2 = a.ub() * k;
+  if (!((p1 + p2) - (p1 + p2) == 0.0)) return a * Interval(k);  // as in mul(a, b)
   const double lo = widen_down(std::min(p1, p2)), hi = widen_up(std::max(p1, p2));
   if (!(lo <= hi) || lo == -kEta || hi == kEta) return a * Interval(k);
   return Interval::raw(lo, hi);
