@@ -53,7 +53,9 @@ void process_box(const SearchContext& c, std::size_t r) noexcept {
   PoseBox b = w.stack.back();
   w.stack.pop_back();
   ++c.stats->boxes_processed;
-  if (!c.contract_in_team(r, b)) return;
+  // A filtered robot (RobotSeed::filter) keeps only boxes meeting its seeds, before and
+  // after the contraction; the others are the same search as alone.
+  if (!c.meets_filter(r, b) || !c.contract_in_team(r, b) || !c.meets_filter(r, b)) return;
   if (c.is_small(r, b)) {
     // chain_all() holds every image point: not with outliers allowed.
     if (s.polish_accepted && s.max_outliers == 0 && s.projection == ProjectionContractor::Polar &&

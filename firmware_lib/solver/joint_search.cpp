@@ -36,6 +36,12 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
     (void)c.ws.robots[r].stack.resize(n_tuples_);  // fewer
   }
   ++c.stats->boxes_processed;
+  auto meets_filters = [&]() {  // filtered robots (RobotSeed::filter): the tuple must meet their seeds
+    for (std::size_t r = 0; r < c.n_robots; ++r)
+      if (!c.meets_filter(r, t[r])) return false;
+    return true;
+  };
+  if (!meets_filters()) return Progress::Box;
   std::array<Box3, kMaxRobots> q;  // the tuple's positions: the teammates of each robot
   const std::span<const Box3> teammates(q.data(), c.n_robots);
   for (int round = 0; round < kMaxPropagationRounds; ++round) {
@@ -60,6 +66,7 @@ SearchStrategy::Progress JointSearch::advance(const SearchContext& c) noexcept {
     }
     if (sh < s.stop_ratio) break;
   }
+  if (!meets_filters()) return Progress::Box;
   bool all_small = true;
   std::size_t br = 0, bk = pose::kX;
   double bw = -1.0;

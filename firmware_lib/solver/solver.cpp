@@ -138,6 +138,16 @@ class YawArc {
   double cut_ = 0.0;
 };
 
+/// b ∩ c, the yaw taken modulo 2 pi inside b's representation; false when empty.
+bool meet_pose(PoseBox& b, const PoseBox& c) noexcept {
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (k == pose::kYaw) continue;
+    if (!b[k].narrow(c[k])) return false;
+  }
+  if (!covers_circle(c[pose::kYaw])) b[pose::kYaw] = detail::intersect_in(b[pose::kYaw], c[pose::kYaw]);
+  return !b[pose::kYaw].is_empty();
+}
+
 }  // namespace
 
 bool SearchContext::contract(std::size_t r, PoseBox& b, std::span<const Box3> teammates) const noexcept {
@@ -180,7 +190,45 @@ void SearchContext::accept(std::size_t r, const PoseBox& b) const noexcept {
   const SolverSettings& s = problem->solver;
   const double scale[3] = {s.epsilon_m, s.epsilon_m, s.epsilon_yaw_rad};
   RobotWork& w = ws.robots[r];
-  push_merge(w.accepted, b, w.merged, scale);
+  if (w.filter.empty()) {
+    push_merge(w.accepted, b, w.merged, scale);
+    return;
+  }
+  // A box below epsilon in x and y (a leaf) is cut to one box, the hull of its parts in the
+  // filter seeds, so a leaf stays one box; a wider one (kept whole, or of a robot with too
+  // few measurements to bisect) keeps its part in each seed (at most filter.size() boxes).
+  if (b[pose::kX].diam() < s.epsilon_m && b[pose::kY].diam() < s.epsilon_m) {
+    PoseBox c = b;
+    if (cut_to_filter(r, c)) push_merge(w.accepted, c, w.merged, scale);
+    return;
+  }
+  for (const PoseBox& f : w.filter) {
+    PoseBox c = b;
+    if (meet_pose(c, f)) push_merge(w.accepted, c, w.merged, scale);
+  }
+}
+
+bool SearchContext::meets_filter(std::size_t r, const PoseBox& b) const noexcept {
+  const RobotWork& w = ws.robots[r];
+  if (w.filter.empty()) return true;
+  for (const PoseBox& f : w.filter) {
+    PoseBox c = b;
+    if (meet_pose(c, f)) return true;
+  }
+  return false;
+}
+
+bool SearchContext::cut_to_filter(std::size_t r, PoseBox& b) const noexcept {
+  const RobotWork& w = ws.robots[r];
+  if (w.filter.empty()) return !b.is_empty();
+  PoseBox h;
+  h.set_empty();
+  for (const PoseBox& f : w.filter) {
+    PoseBox c = b;
+    if (meet_pose(c, f)) h.unite(c);  // yaw in b's representation: one hull
+  }
+  b = h;
+  return !b.is_empty();
 }
 
 void SearchContext::update_enclosure(std::size_t r) const noexcept {
@@ -189,7 +237,10 @@ void SearchContext::update_enclosure(std::size_t r) const noexcept {
   PoseBox h;
   h.set_empty();
   for (const PoseBox& a : w.accepted) h.unite(a);
-  for (const PoseBox& p : w.stack) h.unite(p);
+  for (const PoseBox& p : w.stack) {
+    PoseBox c = p;
+    if (cut_to_filter(r, c)) h.unite(c);
+  }
   w.enclosure = h;
 }
 
@@ -198,16 +249,6 @@ ProblemCheck Solver::start(const Problem& problem, WorkspaceView ws, const hal::
 }
 
 namespace {
-
-/// b ∩ c, the yaw taken modulo 2 pi inside b's representation; false when empty.
-bool meet_pose(PoseBox& b, const PoseBox& c) noexcept {
-  for (std::size_t k = 0; k < 6; ++k) {
-    if (k == pose::kYaw) continue;
-    if (!b[k].narrow(c[k])) return false;
-  }
-  if (!covers_circle(c[pose::kYaw])) b[pose::kYaw] = detail::intersect_in(b[pose::kYaw], c[pose::kYaw]);
-  return !b[pose::kYaw].is_empty();
-}
 
 /// Puts robot w's seeds, each cut to prior, on its stack (merging the last ones when it is
 /// full) and sets its enclosure to their hull; empty when no seed meets the prior.
@@ -252,7 +293,17 @@ ProblemCheck Solver::start(const Problem& problem, std::span<const RobotSeed> se
     w.accepted.clear();
     w.merged = false;
     w.kept_whole = false;
-    if (r < seeds.size() && seeds[r].seeded) {
+    w.filter = {};
+    if (r < seeds.size() && seeds[r].seeded && seeds[r].filter) {
+      // Searched as alone from the prior; the seeds only remove (cut after the search's start).
+      bool meets = false;
+      for (const PoseBox& f : seeds[r].boxes) {
+        PoseBox c = problem.robots[r].prior;
+        meets = meets || meet_pose(c, f);
+      }
+      seeded_empty = seeded_empty || !meets;
+      w.filter = seeds[r].boxes;
+    } else if (r < seeds.size() && seeds[r].seeded) {
       // The seeds' hull (their yaw in their own representation); the search starts from
       // the seeds cut to the contracted hull (DecoupledSearch::start()).
       stack_seeds(w, seeds[r], problem.robots[r].prior);
@@ -285,6 +336,16 @@ ProblemCheck Solver::start(const Problem& problem, std::span<const RobotSeed> se
     (void)w.stack.resize(n);
   }
   search_->start(ctx_);
+  // Filtered robots: the search has stacked the contracted prior, as alone; their
+  // enclosure (read by teammates' range links) is cut to the filter seeds now.
+  for (std::size_t r = 0; r < ctx_.n_robots; ++r) {
+    RobotWork& w = ws.robots[r];
+    if (w.filter.empty() || ctx_.cut_to_filter(r, w.enclosure)) continue;
+    for (std::size_t k = 0; k < ctx_.n_robots; ++k) ws.robots[k].enclosure.set_empty();
+    for (std::size_t k = 0; k < ctx_.n_robots; ++k) ws.robots[k].stack.clear();
+    end_search(End::Infeasible);
+    return check;
+  }
   phase_ = Phase::Search;
   return check;
 }
@@ -385,8 +446,12 @@ void Solver::current_enclosure(Result& out) const noexcept {
     PoseBox h;
     h.set_empty();
     if (!infeasible) {
-      auto box = [&](std::size_t i) -> const PoseBox& {
-        return i < w.accepted.size() ? w.accepted[i] : w.stack[i - w.accepted.size()];
+      // Pending boxes cut to the robot's filter seeds (an empty cut holds no pose: skipped).
+      auto box = [&](std::size_t i) -> PoseBox {
+        if (i < w.accepted.size()) return w.accepted[i];
+        PoseBox c = w.stack[i - w.accepted.size()];
+        if (!ctx_.cut_to_filter(r, c)) c.set_empty();
+        return c;
       };
       const std::size_t n = w.accepted.size() + w.stack.size();
       // Yaw on the circle: every box's yaw shifted by whole turns onto one short arc.
@@ -395,7 +460,9 @@ void Solver::current_enclosure(Result& out) const noexcept {
       arc.choose();
       double lo = kInf, hi = -kInf;
       for (std::size_t i = 0; i < n; ++i) {
-        const Interval& y = box(i)[pose::kYaw];
+        const PoseBox bi = box(i);
+        if (bi.is_empty()) continue;
+        const Interval& y = bi[pose::kYaw];
         const double k = arc.turns(y);
         // Only picks the representation; the hull itself is built from shift_turns below.
         lo = std::min(lo, y.lb() + k * kTwoPi.lb());
@@ -404,6 +471,7 @@ void Solver::current_enclosure(Result& out) const noexcept {
       const double centre_turns = n == 0 ? 0.0 : turns_to_centre(0.5 * lo + 0.5 * hi);
       for (std::size_t i = 0; i < n; ++i) {
         PoseBox b = box(i);
+        if (b.is_empty()) continue;
         b[pose::kYaw] = shift_turns(b[pose::kYaw], arc.turns(b[pose::kYaw]) + centre_turns);
         h.unite(b);
         push_merge(rr.boxes, xy_yaw_of(b), rr.boxes_merged, scale);

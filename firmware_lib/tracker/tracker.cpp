@@ -218,7 +218,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
       c[pose::kYaw] = covers_circle(cells_[b][2]) ? canonical_yaw(cells_[b][2]) : cells_[b][2];
       seed_boxes_[r][b] = c;
     }
-    seeds_[r] = RobotSeed{true, std::span<const PoseBox>(seed_boxes_[r].data(), n)};
+    seeds_[r] = RobotSeed{true, std::span<const PoseBox>(seed_boxes_[r].data(), n), true};
     carried_[r] = true;
     any_carried = true;
   }

@@ -35,6 +35,9 @@ struct RobotWork {
   PoseBox enclosure;
   bool merged = false;      ///< accepted boxes were merged (subpaving full)
   bool kept_whole = false;  ///< a box was accepted unbisected (stack full)
+  /// Filter seeds (RobotSeed::filter), empty when the robot is not filtered: a box that
+  /// meets none of them is dropped, an accepted one is cut to those it meets.
+  std::span<const PoseBox> filter;
 };
 
 /// Caller-side view of a workspace (the capacity erased).
@@ -79,8 +82,15 @@ struct SearchContext {
   [[nodiscard]] std::size_t choose_bisection(std::size_t r, const PoseBox& b) const noexcept;
   /// Appends b to robot r's accepted boxes, merging when they are full (nothing dropped).
   void accept(std::size_t r, const PoseBox& b) const noexcept;
-  /// Sets robot r's enclosure to the hull of its accepted and pending boxes.
+  /// Sets robot r's enclosure to the hull of its accepted and pending boxes (pending ones
+  /// cut to the robot's filter seeds).
   void update_enclosure(std::size_t r) const noexcept;
+  /// False when robot r is filtered and b meets none of its filter seeds (b then holds no
+  /// pose of the result); true otherwise.
+  [[nodiscard]] bool meets_filter(std::size_t r, const PoseBox& b) const noexcept;
+  /// b cut to the hull of its parts in robot r's filter seeds (b itself when unfiltered);
+  /// false when empty.
+  [[nodiscard]] bool cut_to_filter(std::size_t r, PoseBox& b) const noexcept;
 };
 
 /// One search strategy of the Solver: how boxes are taken from the stacks, contracted,
@@ -139,12 +149,20 @@ class JointSearch final : public SearchStrategy {
   std::size_t n_tuples_ = 0;  // pending tuples (each robot's stack size)
 };
 
-/// Initial boxes of one robot for the seeded Solver::start() (e.g. a carried domain).
+/// Boxes that hold one robot's pose, for the seeded Solver::start() (e.g. a carried domain).
 struct RobotSeed {
   bool seeded = false;  ///< false: the robot starts from its prior, as in the unseeded start()
-  /// The boxes the search starts from (seeded: none means no pose of the robot is kept).
-  /// Only poses inside their union and the robot's prior (yaw modulo 2 pi) are kept.
+  /// The boxes (seeded: none means no pose of the robot is kept). Only poses inside their
+  /// union and the robot's prior (yaw modulo 2 pi) are kept.
   std::span<const PoseBox> boxes;
+  /// false: the search starts from the boxes (copied). true: the search starts from the
+  /// prior, exactly as the unseeded start(), and the boxes only remove: a box meeting none
+  /// of them is dropped before it is contracted or bisected, and every box of the result
+  /// (accepted or pending) is cut to the hull of its parts in them. For a robot without
+  /// range links this result lies inside the unseeded result; with links, the teammates'
+  /// enclosures differ, so only up to a box of the search. The boxes are not copied: they
+  /// must outlive the solve.
+  bool filter = false;
 };
 
 /// The any-time SIVIA. Holds no buffer of its own beyond a few counters; all

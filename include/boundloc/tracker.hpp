@@ -11,11 +11,15 @@
 ///   tracker.solve(t_us, problem, motion, ws.view(), &clock, result);
 /// or step by step: start(); while (step(64)) { ...current_enclosure(r)... }; finish(r).
 ///
-/// Each robot with a carried domain and MotionBounds is searched from its carried boxes,
-/// each dilated by the motion bounds and cut to the epoch's prior (the seeded
-/// Solver::start()): its domain lies inside that set and is found by the same search as
-/// the epoch alone from other first boxes (measured: at most 1.4 epsilon wider than the
-/// epoch alone; not proved, the two searches bisect different boxes).
+/// Each robot with a carried domain and MotionBounds is solved by the epoch-alone search
+/// with its carried boxes, each dilated by the motion bounds, as a filter (the seeded
+/// Solver::start(), RobotSeed::filter): a box meeting none of them is dropped, and the
+/// result is cut to them. So its domain lies inside the dilated carried set, and for a
+/// robot without range links inside the epoch-alone domain too (the alone search's boxes,
+/// fewer of them). With range links each robot searches against its teammates' enclosures,
+/// which are tighter when tracked; the contractors' stopping rule is not monotone, so a
+/// bound may lie outside the alone hull's by up to a box of the search (measured in
+/// test_tracker: at most 1.37 epsilon, mean width 0.95-0.97 of alone).
 ///
 /// Guarantee, by the path an epoch takes (TrackPath). "The history holds" means: the
 /// motion bounds held since each robot's carried epoch, and that carried domain held the
@@ -135,7 +139,7 @@ class Tracker {
   /// Prepares epoch t_us (µs, strictly after each robot's previous epoch; an earlier or
   /// equal time drops that robot's track): dilates each carried domain by the motion
   /// bounds over the elapsed time (plus 1 µs for the rounding of times) and starts the
-  /// solver seeded with it. The epoch, ws and clock must outlive the epoch (finish()); the
+  /// solver filtered by it. The epoch, ws and clock must outlive the epoch (finish()); the
   /// epoch is not copied. A robot without MotionBounds is solved alone. Returns the validation outcome (motion bounds not finite or negative: error
   /// BadSettings, field Solver, index = the entry); when not ok, step() does nothing.
   /// Bounded work: robots * kMaxTrackBoxes.

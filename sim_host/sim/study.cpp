@@ -921,8 +921,8 @@ void Study::tracking() {
       fmt(motion[0].max_speed_mps, 1) + " m/s horizontal, " + fmt(motion[0].max_vertical_speed_mps, 1) +
       " m/s vertical, " + fmt(motion[0].max_yaw_rate_rps, 1) + " rad/s yaw (the truth's largest: " + fmt(rates[0], 3) +
       " m/s, " + fmt(rates[1], 3) + " m/s, " + fmt(rates[2], 3) +
-      " rad/s), the search seeded with the dilated carried "
-      "subpaving inside the epoch's priors. `dropouts`: the same flight with each robot's camera lost for 1-3 s "
+      " rad/s), each epoch searched as alone, keeping only the boxes that meet the dilated carried "
+      "subpaving (RobotSeed::filter). `dropouts`: the same flight with each robot's camera lost for 1-3 s "
       "windows, 2-5 s "
       "apart (ranges kept). Available: robot-epochs with a domain of at most 1 m in x and y. The premise of the "
       "guarantee: every bound of the epoch holds (alone), and of every epoch since the tracker's last reset "

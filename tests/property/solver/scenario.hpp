@@ -124,13 +124,17 @@ class ScenarioGen {
         }
         case MeasurementId::Kind::RangeToBase: {
           RobotInput& ro = p.robots[*p.find_robot(m.robot)];
-          ro.range_to_base_m = ro.range_to_base_m + Interval(sign * uni(0.3, 1.5));
+          const double bias = uni(0.3, 1.5);  // too short only while the range stays >= 0 (a valid problem)
+          ro.range_to_base_m = ro.range_to_base_m + Interval(ro.range_to_base_m.lb() < bias ? bias : sign * bias);
           break;
         }
         case MeasurementId::Kind::InterRange:
           for (std::size_t i = 0; i < p.inter_ranges.size(); ++i)
-            if (p.inter_ranges[i].a == m.a && p.inter_ranges[i].b == m.b)
-              p.inter_ranges[i].range_m = p.inter_ranges[i].range_m + Interval(sign * uni(0.3, 1.5));
+            if (p.inter_ranges[i].a == m.a && p.inter_ranges[i].b == m.b) {
+              const double bias = uni(0.3, 1.5);  // too short only while the range stays >= 0
+              Interval& d = p.inter_ranges[i].range_m;
+              d = d + Interval(d.lb() < bias ? bias : sign * bias);
+            }
           break;
       }
     }

@@ -144,6 +144,95 @@ TEST(SolverSeeds, SeedsOutsideThePriorProveTheEpochEmpty) {
   const std::array<RobotSeed, 2> none{RobotSeed{}, RobotSeed{true, {}}};
   ASSERT_TRUE(s.start(p, none, g_ws.view(), nullptr).ok());
   EXPECT_EQ(s.status(), SolveStatus::Infeasible) << "a seeded robot without a seed keeps no pose";
+  const std::array<RobotSeed, 2> filter{RobotSeed{}, RobotSeed{true, std::span<const PoseBox>(&far, 1), true}};
+  ASSERT_TRUE(s.start(p, filter, g_ws.view(), nullptr).ok());
+  EXPECT_EQ(s.status(), SolveStatus::Infeasible) << "a filter outside the prior";
+  const std::array<RobotSeed, 2> no_filter{RobotSeed{}, RobotSeed{true, {}, true}};
+  ASSERT_TRUE(s.start(p, no_filter, g_ws.view(), nullptr).ok());
+  EXPECT_EQ(s.status(), SolveStatus::Infeasible) << "a filter without a box";
+}
+
+/// Four filter seeds around robot r's truth (a 2 x 2 grid, 0.3 m wide, not centred on
+/// it), in the prior's other components, yaw stated a whole turn away.
+std::array<PoseBox, 4> filter_seeds(const Problem& p, const test::Truth& t, std::size_t r, double shift) {
+  std::array<PoseBox, 4> f{};
+  const Pose& x = t.pose[r];
+  for (std::size_t i = 0; i < 4; ++i) {
+    f[i] = p.robots[r].prior;
+    const double x0 = x[0] - 0.2 + shift + 0.15 * static_cast<double>(i % 2);
+    const double y0 = x[1] - 0.1 - shift + 0.15 * static_cast<double>(i / 2);
+    f[i][pose::kX] = Interval(x0, x0 + 0.15);
+    f[i][pose::kY] = Interval(y0, y0 + 0.15);
+    f[i][pose::kYaw] = shift_turns(Interval(x[5] - 0.25, x[5] + 0.25), 1.0);
+  }
+  return f;
+}
+
+TEST(SolverSeeds, FilterKeepsTheTruthInsideTheSeedsAtEveryStop) {
+  // GIVEN every scenario, errors inside and exactly on the bounds, both searches, each
+  // robot filtered by seeds holding its truth, and stops after any number of boxes
+  int runs = 0;
+  for (const test::Scenario sc : {test::Scenario::OneRobot, test::Scenario::TwoFull, test::Scenario::TwoOneLandmark,
+                                  test::Scenario::ThreeOneBlind})
+    for (const test::ErrorMode em : {test::ErrorMode::Inside, test::ErrorMode::OnBounds})
+      for (const SearchMode mode : {SearchMode::Decoupled, SearchMode::Joint})
+        for (int k = 0; k < 4; ++k) {
+          test::ScenarioGen gen(500 + static_cast<std::uint64_t>(runs));
+          Problem p;
+          test::Truth t;
+          ASSERT_TRUE(gen.make(sc, em, 0.05, p, t));
+          p.solver.mode = mode;
+          p.solver.max_boxes = k == 0 ? 0 : static_cast<std::uint64_t>(1 + 37 * k * k);
+          static std::array<std::array<PoseBox, 4>, 3> boxes;
+          std::array<RobotSeed, 3> seeds{};
+          for (std::size_t r = 0; r < t.n; ++r) {
+            boxes[r] = filter_seeds(p, t, r, 0.02 * static_cast<double>(k));
+            seeds[r] = RobotSeed{true, std::span<const PoseBox>(boxes[r]), true};
+          }
+          Solver s;
+          // WHEN it is solved with the filter
+          ASSERT_TRUE(s.start(p, std::span<const RobotSeed>(seeds.data(), t.n), g_ws.view(), nullptr).ok());
+          while (s.step(16)) {}
+          s.finish(g_res);
+          ++runs;
+          // THEN every truth is inside, and every domain inside its seeds' hull
+          ASSERT_NE(g_res.status, SolveStatus::Infeasible) << "run " << runs;
+          for (std::size_t r = 0; r < t.n; ++r) {
+            EXPECT_TRUE(g_res.robots[r].contains(t.pose[r])) << "run " << runs << " robot " << r;
+            Box3 h;
+            h.set_empty();
+            for (const PoseBox& b : boxes[r]) h.unite(position_of(b));
+            EXPECT_TRUE(g_res.robots[r].hull[pose::kX].is_subset(h[0])) << "run " << runs << " robot " << r;
+            EXPECT_TRUE(g_res.robots[r].hull[pose::kY].is_subset(h[1])) << "run " << runs << " robot " << r;
+          }
+        }
+  std::printf("filtered solves: %d\n", runs);
+}
+
+TEST(SolverSeeds, FilterOnOneRobotLiesInsideTheUnseededDomain) {
+  // GIVEN one robot, errors inside and on the bounds, seeds holding its truth
+  for (int k = 0; k < 16; ++k) {
+    test::ScenarioGen gen(600 + static_cast<std::uint64_t>(k));
+    Problem p;
+    test::Truth t;
+    ASSERT_TRUE(gen.make(test::Scenario::OneRobot, k % 2 == 0 ? test::ErrorMode::Inside : test::ErrorMode::OnBounds,
+                         0.03, p, t));
+    Solver s;
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);
+    const PoseBox alone = g_res.robots[0].hull;
+    const std::uint64_t alone_boxes = g_res.stats.boxes_processed;
+    const std::array<PoseBox, 4> boxes = filter_seeds(p, t, 0, 0.01 * static_cast<double>(k % 5));
+    const std::array<RobotSeed, 1> seeds{RobotSeed{true, std::span<const PoseBox>(boxes), true}};
+    // WHEN it is solved with the filter
+    ASSERT_TRUE(s.start(p, seeds, g_ws.view(), nullptr).ok());
+    while (s.step(64)) {}
+    s.finish(g_res);
+    // THEN the domain holds the truth and lies inside the unseeded one, for fewer boxes
+    EXPECT_TRUE(g_res.robots[0].contains(t.pose[0])) << k;
+    EXPECT_TRUE(g_res.robots[0].hull[pose::kX].is_subset(alone[pose::kX])) << k;
+    EXPECT_TRUE(g_res.robots[0].hull[pose::kY].is_subset(alone[pose::kY])) << k;
+    EXPECT_LE(g_res.stats.boxes_processed, alone_boxes) << k;
+  }
 }
 
 TEST(Solver, BoxBudgetStopsAndSaysSo) {

@@ -182,14 +182,16 @@ struct Widths {
   int n = 0;
 };
 
-/// Runs trajectories; checks containment every epoch and the width against the epoch alone.
-void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* what, Widths& w) {
+/// Runs trajectories of n robots (2: linked by a range); checks containment every epoch and
+/// the width against the epoch alone.
+void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* what, Widths& w, std::size_t n = 2) {
   test::ScenarioGen g(seed);
   const auto m = motion();
   static Problem p;
   for (int traj = 0; traj < kTrajectories; ++traj) {
     g_tracker.reset();
     Team team = start_team(g, q);
+    team.n = n;
     std::array<double, 2> heading{g.uni(-kPi, kPi), g.uni(-kPi, kPi)};
     std::array<double, 2> yaw_rate{kWmax, -kWmax};
     for (int k = 0; k < kEpochs; ++k) {
@@ -199,21 +201,27 @@ void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* 
       ASSERT_EQ(path, k == 0 ? TrackPath::Alone : TrackPath::Tracked) << what << " traj " << traj << " epoch " << k;
       expect_contains(g_res, team, what, traj, k);
       (void)g_solver.solve(p, g_ws.view(), nullptr, g_alone);
-      // Up to epsilon: each bound of the tracked hull within one accepted box (below
-      // epsilon) of the epoch-alone hull's, allowed twice over: the two searches bisect
-      // and stop propagating on different boxes (measured: at most 1.43 epsilon).
+      // One robot: the tracked search is the alone search with boxes outside the carried
+      // set dropped (RobotSeed::filter), so its x, y hull lies inside the alone hull
+      // exactly; the yaw hull is stated on an arc chosen to within two of YawArc's 256
+      // bins. Two robots linked by a range: each searches against the other's enclosure,
+      // which is tighter when tracked, and the contractors' stopping is not monotone, so
+      // only up to a box of the search: each bound within epsilon of the alone hull's,
+      // allowed twice over (measured: at most 1.37 epsilon).
+      const double tol = n == 1 ? 0.0 : 2 * kEps;
+      const double yaw_tol = n == 1 ? 2 * 6.2832 / 256 : 2 * kEps;
       for (std::size_t r = 0; r < team.n; ++r)
         for (std::size_t c : {pose::kX, pose::kY, pose::kYaw}) {
           const Interval& ht = g_res.robots[r].hull[c];
           const Interval& ha = g_alone.robots[r].hull[c];
           const double wt = ht.diam(), wa = ha.diam();
           if (c == pose::kYaw) {
-            EXPECT_LE(wt, wa + 2 * kEps) << what << " traj " << traj << " epoch " << k << " robot " << r;
+            EXPECT_LE(wt, wa + yaw_tol) << what << " traj " << traj << " epoch " << k << " robot " << r;
             continue;
           }
-          EXPECT_GE(ht.lb(), ha.lb() - 2 * kEps)
+          EXPECT_GE(ht.lb(), ha.lb() - tol)
               << what << " traj " << traj << " epoch " << k << " robot " << r << " c " << c;
-          EXPECT_LE(ht.ub(), ha.ub() + 2 * kEps)
+          EXPECT_LE(ht.ub(), ha.ub() + tol)
               << what << " traj " << traj << " epoch " << k << " robot " << r << " c " << c;
           w.extra_max = std::max(w.extra_max, wt - wa);
           w.side_max = std::max({w.side_max, ha.lb() - ht.lb(), ht.ub() - ha.ub()});
@@ -237,6 +245,18 @@ TEST(Tracker, TruthInsideEveryTrackedDomainErrorsOnBounds) {
   run(ErrorMode::OnBounds, false, 0, 1302, "on bounds", w);
   std::printf("on bounds: tracked/alone width mean %.3f, max excess %.4f m, per side %.4f m\n", w.ratio_sum / w.n,
               w.extra_max, w.side_max);
+}
+
+TEST(Tracker, OneRobotTrackedHullLiesInsideTheAloneHull) {
+  // GIVEN one robot (no range link), errors inside and exactly on the bounds, motion
+  // inside and at its bounds
+  Widths w;
+  run(ErrorMode::Inside, false, 0, 1311, "one robot, inside", w, 1);
+  run(ErrorMode::OnBounds, true, 1, 1312, "one robot, on bounds, wrap", w, 1);
+  // THEN (in run) every tracked x, y hull lies inside the alone hull
+  std::printf("one robot: tracked/alone width mean %.3f, max excess %.4f m, per side %.4f m\n", w.ratio_sum / w.n,
+              w.extra_max, w.side_max);
+  EXPECT_LE(w.side_max, 0.0);
 }
 
 TEST(Tracker, MotionExactlyAtItsBoundsAcrossTheYawWrap) {
@@ -460,6 +480,7 @@ void run_recover(test::Corrupt kind, ErrorMode mode, std::uint64_t seed, Recover
       c.tracked += path == TrackPath::Tracked;
       c.relaxed += path == TrackPath::Relaxed;
       c.reinit += path == TrackPath::Reinit;
+      ASSERT_NE(path, TrackPath::InvalidProblem) << to_string(g_res.check.error) << " traj " << traj << " epoch " << k;
       ASSERT_NE(path, TrackPath::Violation) << "Recover never reports an empty epoch";
       ASSERT_NE(path, TrackPath::Infeasible) << "at most q = 1 bound is violated";
       bool inside = true;
