@@ -15,7 +15,7 @@ constexpr std::size_t kSeedGrid = 4;
 
 /// [-r, r] for r = bound * dt, rounded up.
 Interval symmetric(double bound, const Interval& dt_s) noexcept {
-  const double r = (Interval(bound) * dt_s).ub();
+  const double r = (Interval(bound) * dt_s).mag();  // dt_s may reach below 0 (overlapping windows)
   return Interval(-r, r);
 }
 
@@ -152,7 +152,7 @@ Track* Tracker::find_or_add(std::int32_t id) noexcept {
 void Tracker::set_policy(ViolationPolicy p) noexcept { policy_ = p; }
 
 ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
-                            WorkspaceView ws, const hal::Clock* clock) noexcept {
+                            WorkspaceView ws, const hal::Clock* clock, std::uint64_t t_window_us) noexcept {
   carried_.fill(false);
   seeds_.fill(RobotSeed{});
   violated_ = false;
@@ -172,6 +172,7 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
     return check_;
   }
   t_us_ = t_us;
+  t_window_us_ = t_window_us;
   bool any_carried = false;
   for (std::size_t r = 0; r < epoch.robots.size(); ++r) {
     const RobotInput& ri = epoch.robots[r];
@@ -186,9 +187,12 @@ ProblemCheck Tracker::start(std::uint64_t t_us, const Problem& epoch, std::span<
       t->valid = false;
       continue;
     }
-    // Elapsed time, each epoch time known to half a microsecond.
+    // Elapsed time between the two instants, each in its window [t - window, t] (each end
+    // known to half a microsecond).
     const double us = static_cast<double>(t_us - t->t_us);
-    const Interval dt_s = Interval(std::max(0.0, us - 1.0), us + 1.0) / Interval(1e6);
+    const Interval dt_s =
+        Interval(us - static_cast<double>(t_window_us) - 1.0, us + static_cast<double>(t->window_us) + 1.0) /
+        Interval(1e6);
     Interval dx = symmetric(m->max_speed_mps, dt_s), dy = dx;
     Interval dz = symmetric(m->max_vertical_speed_mps, dt_s);
     const Interval dyaw = symmetric(m->max_yaw_rate_rps, dt_s);
@@ -311,6 +315,7 @@ TrackPath Tracker::finish(Result& out) noexcept {
     t->id = rr.id;
     t->valid = true;
     t->t_us = t_us_;
+    t->window_us = t_window_us_;
     t->z_m = rr.hull[pose::kZ];
     std::size_t n = 0;
     for (std::size_t b = 0; b < rr.boxes.size() && b < kMaxSubpavingBoxes; ++b) scratch_[n++] = rr.boxes[b];
@@ -323,8 +328,8 @@ TrackPath Tracker::finish(Result& out) noexcept {
 }
 
 TrackPath Tracker::solve(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
-                         WorkspaceView ws, const hal::Clock* clock, Result& out) noexcept {
-  if (!start(t_us, epoch, motion, ws, clock).ok()) return finish(out);
+                         WorkspaceView ws, const hal::Clock* clock, Result& out, std::uint64_t t_window_us) noexcept {
+  if (!start(t_us, epoch, motion, ws, clock, t_window_us).ok()) return finish(out);
   // Bounded: the solver's budget and capacities end each of at most three attempts.
   while (step(256)) {}
   return finish(out);

@@ -118,6 +118,7 @@ struct Track {
   std::int32_t id = 0;                           ///< robot id
   bool valid = false;                            ///< false: no carried domain
   std::uint64_t t_us = 0;                        ///< epoch time of the domain, µs
+  std::uint64_t window_us = 0;                   ///< the domain's instant lies in [t_us - window_us, t_us]
   Interval z_m;                                  ///< z enclosure at t_us, metres
   StaticVector<XyYawBox, kMaxTrackBoxes> boxes;  ///< (x, y, yaw) boxes, yaw in one representation
 };
@@ -137,14 +138,15 @@ class Tracker {
   [[nodiscard]] ViolationPolicy policy() const noexcept { return policy_; }
 
   /// Prepares epoch t_us (µs, strictly after each robot's previous epoch; an earlier or
-  /// equal time drops that robot's track): dilates each carried domain by the motion
-  /// bounds over the elapsed time (plus 1 µs for the rounding of times) and starts the
-  /// solver filtered by it. The epoch, ws and clock must outlive the epoch (finish()); the
+  /// equal time drops that robot's track). The epoch's instant lies in [t_us - t_window_us,
+  /// t_us] (e.g. a frame's exposure before its stamp; 0: at t_us). Dilates each carried
+  /// domain by the motion bounds over the largest time between the two windows (plus 1 µs
+  /// for the rounding of times) and starts the solver filtered by it. The epoch, ws and clock must outlive the epoch (finish()); the
   /// epoch is not copied. A robot without MotionBounds is solved alone. Returns the validation outcome (motion bounds not finite or negative: error
   /// BadSettings, field Solver, index = the entry); when not ok, step() does nothing.
   /// Bounded work: robots * kMaxTrackBoxes.
   [[nodiscard]] ProblemCheck start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
-                                   WorkspaceView ws, const hal::Clock* clock) noexcept;
+                                   WorkspaceView ws, const hal::Clock* clock, std::uint64_t t_window_us = 0) noexcept;
 
   /// Processes up to n boxes (the Solver's step; an attempt proved empty starts the next
   /// one, see ViolationPolicy). Returns true while work remains.
@@ -163,7 +165,7 @@ class Tracker {
 
   /// start(), step() until done, finish(). InvalidProblem when start() fails.
   TrackPath solve(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion, WorkspaceView ws,
-                  const hal::Clock* clock, Result& out) noexcept;
+                  const hal::Clock* clock, Result& out, std::uint64_t t_window_us = 0) noexcept;
 
   /// The carried domain of robot id (nullptr when none).
   [[nodiscard]] const Track* track(std::int32_t id) const noexcept;
@@ -194,6 +196,7 @@ class Tracker {
   std::array<XyYawBox, kMaxSubpavingBoxes> scratch_{};  // a result's boxes being merged
   ProblemCheck check_{};
   std::uint64_t t_us_ = 0;
+  std::uint64_t t_window_us_ = 0;
   Phase phase_ = Phase::Idle;
   Attempt attempt_ = Attempt::Alone;
   ViolationPolicy policy_ = ViolationPolicy::ReportEmpty;

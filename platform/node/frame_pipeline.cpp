@@ -95,8 +95,9 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   const hal::Clock* deadline_clock = deadline_us > 0 ? &clock : nullptr;
   if (out.assemble == pipeline::AssembleStatus::Ok && asm_.config().track) {
     out.tracking = true;
+    // With an image the epoch is the frame's exposure, somewhere in its latency window.
     out.path = tracker_->solve(t_us, *problem_, std::span<const MotionBounds>(motion_.data(), n_motion_), ws_->view(),
-                               deadline_clock, *result_);
+                               deadline_clock, *result_, image != nullptr ? asm_.config().camera_latency_us : 0);
     out.status = result_->status;
   } else if (out.assemble == pipeline::AssembleStatus::Ok) {
     out.status = solver_.solve(*problem_, ws_->view(), deadline_clock, *result_);

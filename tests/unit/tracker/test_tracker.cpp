@@ -534,6 +534,35 @@ TEST(Tracker, RecoverOnAViolatedMotionBoundReinitialisesInTheSameEpoch) {
   expect_contains(g_res, team, "reinit", 0, 1);
 }
 
+TEST(Tracker, EpochWindowsWidenTheCarriedSet) {
+  // GIVEN epochs whose instants lie in windows before their stamps (a camera's exposure
+  // before the frame is stamped): epoch 0 stamped 0.5 s after its instant, epoch 1 at its
+  // stamp 0.2 s later, so 0.7 s pass while the stamps say 0.2 s; both robots move at the
+  // speed bound the whole time
+  for (int trial = 0; trial < 6; ++trial) {
+    Fixture f(1320 + static_cast<std::uint64_t>(trial));
+    auto [g, m, team] = std::tie(f.g, f.m, f.team);
+    Problem& p = f.p;
+    constexpr std::uint64_t kWindowUs = 500'000, kStampGapUs = 200'000;
+    build(g, ErrorMode::OnBounds, 0, team, p);
+    ASSERT_EQ(g_tracker.solve(kWindowUs, p, m, g_ws.view(), nullptr, g_res, kWindowUs), TrackPath::Alone);
+    const double dt = 1e-6 * static_cast<double>(kWindowUs + kStampGapUs);
+    for (std::size_t r = 0; r < team.n; ++r) {
+      const double h = g.uni(-kPi, kPi);
+      team.pose[r][0] += kVmax * dt * std::cos(h);
+      team.pose[r][1] = std::clamp(team.pose[r][1] + kVmax * dt * std::sin(h), 1.0, 6.0);
+    }
+    build(g, ErrorMode::OnBounds, 0, team, p);
+    // WHEN epoch 1 is tracked with its window
+    const TrackPath path = g_tracker.solve(kWindowUs + kStampGapUs, p, m, g_ws.view(), nullptr, g_res, kWindowUs);
+    // THEN the carried set was dilated over 0.7 s, not 0.2 s: tracked, truth inside
+    EXPECT_EQ(path, TrackPath::Tracked) << "trial " << trial;
+    expect_contains(g_res, team, "windows", trial, 1);
+    ASSERT_NE(g_tracker.track(1), nullptr);
+    EXPECT_EQ(g_tracker.track(1)->window_us, kWindowUs);
+  }
+}
+
 TEST(Tracker, NoHeapPerEpoch) {
   for (const ViolationPolicy policy : {ViolationPolicy::ReportEmpty, ViolationPolicy::Recover}) {
     Fixture f(1312);
