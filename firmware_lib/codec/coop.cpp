@@ -12,14 +12,19 @@
 namespace boundloc::codec {
 namespace {
 
-constexpr std::uint8_t kFlagAttitude = 0x01, kFlagAltitude = 0x02, kFlagBaseRange = 0x04, kFlagSigned = 0x80;
-constexpr std::uint8_t kSectionFlags = 0x07;
+constexpr std::uint8_t kFlagAttitude = 0x01, kFlagAltitude = 0x02, kFlagBaseRange = 0x04, kFlagDomain = 0x08,
+                       kFlagSigned = 0x80;
+constexpr std::uint8_t kSectionFlags = 0x0F;
 constexpr double kTwoPi = 6.283185307179586;
+// Bounds of a shared domain's angles, rad (floats, so that outward rounding stays inside).
+constexpr double kDomainTiltLimit = 4.0, kDomainYawLimit = 16.0;
 
+// Body length without the domain section (which follows the echoes).
 std::size_t body_len(std::uint8_t flags, std::size_t n_img, std::size_t n_rng, std::size_t n_echo) noexcept {
   return kCoopHeaderLen - 8 + ((flags & kFlagAttitude) ? 28 : 0) + ((flags & kFlagAltitude) ? 12 : 0) +
          ((flags & kFlagBaseRange) ? 12 : 0) + 22 * n_img + 13 * n_rng + 19 * n_echo;
 }
+std::size_t domain_len(std::size_t n_boxes) noexcept { return kCoopDomainLen + kCoopDomainBoxLen * n_boxes; }
 // Version 1: a 20-byte header, no echoes; only its length and checksum are checked.
 constexpr std::uint8_t kVersion1 = 1;
 constexpr std::size_t kV1HeaderLen = 20;
@@ -38,6 +43,23 @@ float round_up(double x) noexcept {
 }
 
 bool valid(const Interval& i) noexcept { return !i.is_empty() && std::isfinite(i.lb()) && std::isfinite(i.ub()); }
+bool within(const Interval& i, double lim) noexcept { return valid(i) && i.lb() >= -lim && i.ub() <= lim; }
+
+// The values a decoder accepts in a domain section (the limits are floats: a value within
+// them stays within after the outward rounding to f32).
+bool domain_ok(const CoopDomain& d) noexcept {
+  if (d.status > SolveStatus::CapacityReached || d.boxes.size() > kCoopMaxDomainBoxes) return false;
+  for (std::size_t k = 0; k < 3; ++k)
+    if (!within(d.hull[k], kCoopMaxDomainCoordM)) return false;
+  if (!within(d.hull[pose::kRoll], kDomainTiltLimit) || !within(d.hull[pose::kPitch], kDomainTiltLimit) ||
+      !within(d.hull[pose::kYaw], kDomainYawLimit))
+    return false;
+  for (std::size_t b = 0; b < d.boxes.size(); ++b)
+    if (!within(d.boxes[b][0], kCoopMaxDomainCoordM) || !within(d.boxes[b][1], kCoopMaxDomainCoordM) ||
+        !within(d.boxes[b][2], kDomainYawLimit))
+      return false;
+  return true;
+}
 
 std::uint8_t* put_interval(std::uint8_t* p, const Interval& i) noexcept {
   wire::put_f32(p, round_down(i.lb()));
@@ -84,15 +106,17 @@ std::size_t encode_impl(const CoopMessage& m, const CoopSigning* sign, std::span
     return 0;
   const std::uint8_t flags =
       static_cast<std::uint8_t>((m.has_attitude ? kFlagAttitude : 0) | (m.has_altitude ? kFlagAltitude : 0) |
-                                (m.has_base_range ? kFlagBaseRange : 0));
+                                (m.has_base_range ? kFlagBaseRange : 0) | (m.has_domain ? kFlagDomain : 0));
   if (m.has_attitude && !(valid(m.roll_rad) && valid(m.pitch_rad) && valid(m.yaw_rad))) return 0;
   if (m.has_altitude && !valid(m.z_m)) return 0;
   if (m.has_base_range && !valid(m.base_range_m)) return 0;
+  if (m.has_domain && !domain_ok(m.domain)) return 0;
   for (std::size_t k = 0; k < m.image_points.size(); ++k)
     if (!valid(m.image_points[k].u_px) || !valid(m.image_points[k].v_px)) return 0;
   for (std::size_t k = 0; k < m.ranges.size(); ++k)
     if (!valid(m.ranges[k].range_m)) return 0;
-  const std::size_t blen = body_len(flags, m.image_points.size(), m.ranges.size(), m.echoes.size());
+  const std::size_t blen = body_len(flags, m.image_points.size(), m.ranges.size(), m.echoes.size()) +
+                           (m.has_domain ? domain_len(m.domain.boxes.size()) : 0);
   const std::size_t total = 8 + blen + 2 + (sign != nullptr ? kCoopSignatureLen : 0);
   if (out.size() < total) return 0;
   std::uint8_t* o = out.data();
@@ -149,6 +173,17 @@ std::size_t encode_impl(const CoopMessage& m, const CoopSigning* sign, std::span
     wire::put_u64(p + 11, e.t_rx_us);
     p += 19;
   }
+  if (m.has_domain) {
+    const CoopDomain& d = m.domain;
+    wire::put_i32(p, d.dt_us);
+    wire::put_u32(p + 4, d.span_us);
+    p[8] = static_cast<std::uint8_t>(d.status);
+    p[9] = static_cast<std::uint8_t>(d.boxes.size());
+    p += 10;
+    for (std::size_t k = 0; k < 6; ++k) p = put_interval(p, d.hull[k]);
+    for (std::size_t b = 0; b < d.boxes.size(); ++b)
+      for (std::size_t k = 0; k < 3; ++k) p = put_interval(p, d.boxes[b][k]);
+  }
   wire::put_u16(p, crc16(std::span<const std::uint8_t>(o + 2, 6 + blen)));
   if (sign != nullptr) {
     p += 2;
@@ -176,8 +211,17 @@ Verdict CoopDecoder::check(std::span<const std::uint8_t> buf) noexcept {
     if (blen < kCoopHeaderLen - 8 || total > kCoopMaxFrame) return Verdict::bad(DropReason::BadLength);
     if (buf.size() < kCoopHeaderLen) return Verdict::need_more();
     if (buf[17] > kCoopMaxImagePoints || buf[18] > kCoopMaxRanges || buf[19] > kCoopMaxEchoes ||
-        (buf[16] & ~(kSectionFlags | kFlagSigned)) != 0 || body_len(buf[16], buf[17], buf[18], buf[19]) != blen)
+        (buf[16] & ~(kSectionFlags | kFlagSigned)) != 0)
       return Verdict::bad(DropReason::BadLength);
+    std::size_t expect = body_len(buf[16], buf[17], buf[18], buf[19]);
+    if (buf[16] & kFlagDomain) {  // its box count is in the section, right after the echoes
+      const std::size_t at = 8 + expect + 9;
+      if (blen < expect + kCoopDomainLen) return Verdict::bad(DropReason::BadLength);
+      if (buf.size() <= at) return Verdict::need_more();
+      if (buf[at] > kCoopMaxDomainBoxes) return Verdict::bad(DropReason::BadLength);
+      expect += domain_len(buf[at]);
+    }
+    if (expect != blen) return Verdict::bad(DropReason::BadLength);
     if (buf[16] & kFlagSigned) total += kCoopSignatureLen;
   }
   if (buf.size() < total) return Verdict::need_more();
@@ -269,6 +313,22 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     e.t_send_us = wire::u64(p + 3);
     e.t_rx_us = wire::u64(p + 11);
     p += 19;
+  }
+  if (ok && (flags & kFlagDomain)) {
+    CoopDomain& d = m.domain;
+    m.has_domain = true;
+    d.dt_us = wire::i32(p);
+    d.span_us = wire::u32(p + 4);
+    d.status = static_cast<SolveStatus>(p[8]);
+    const bool fits = d.boxes.resize(p[9]);  // check() bounded it by the capacity
+    BOUNDLOC_ASSERT(fits);
+    p += 10;
+    bool read = true;
+    for (std::size_t k = 0; k < 6; ++k) read = get_interval(p, d.hull[k]) && read;
+    for (std::size_t b = 0; b < d.boxes.size(); ++b)
+      for (std::size_t k = 0; k < 3; ++k) read = get_interval(p, d.boxes[b][k]) && read;
+    ok = read && domain_ok(d);
+    if (!ok) ++bad_domains_;
   }
   if (!ok) {  // structurally valid, checksum good, values impossible: reject whole
     ++counters_.bad_value;

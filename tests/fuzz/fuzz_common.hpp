@@ -58,6 +58,16 @@ struct Record : boundloc::codec::MavlinkSink, boundloc::codec::CoopSink {
     FUZZ_CHECK(m.ranges.size() <= boundloc::codec::kCoopMaxRanges &&
                m.image_points.size() <= boundloc::codec::kCoopMaxImagePoints);
     if (m.has_base_range) FUZZ_CHECK(m.base_range_m.lb() >= 0 && !m.base_range_m.is_empty());
+    if (m.has_domain) {  // every bound finite and ordered, the counts within capacity
+      const auto ok = [](const boundloc::Interval& i) {
+        return !i.is_empty() && std::isfinite(i.lb()) && std::isfinite(i.ub()) && i.lb() <= i.ub();
+      };
+      FUZZ_CHECK(m.domain.boxes.size() <= boundloc::codec::kCoopMaxDomainBoxes);
+      FUZZ_CHECK(m.domain.status <= boundloc::SolveStatus::CapacityReached);
+      for (std::size_t k = 0; k < 6; ++k) FUZZ_CHECK(ok(m.domain.hull[k]));
+      for (const auto& b : m.domain.boxes) FUZZ_CHECK(ok(b[0]) && ok(b[1]) && ok(b[2]));
+      v.insert(v.end(), {8, m.domain.hull[0].lb(), static_cast<double>(m.domain.boxes.size())});
+    }
     v.insert(v.end(), {7, static_cast<double>(m.robot_id), static_cast<double>(m.ranges.size())});
   }
 };

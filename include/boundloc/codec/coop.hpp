@@ -12,7 +12,7 @@
 ///  4  seq u16
 ///  6  body_len u16 (bytes from offset 8 up to, not including, the CRC)
 ///  8  t_epoch_us u64
-/// 16  flags u8 (bit0 attitude, bit1 altitude, bit2 base range, bit7 signed)
+/// 16  flags u8 (bit0 attitude, bit1 altitude, bit2 base range, bit3 domain, bit7 signed)
 /// 17  n_image_points u8 (<= kCoopMaxImagePoints)
 /// 18  n_ranges u8 (<= kCoopMaxRanges)
 /// 19  n_echoes u8 (<= kCoopMaxEchoes)
@@ -23,6 +23,8 @@
 ///     image point × n: landmark u16 · u f32 lo, hi · v f32 lo, hi · dt_us i32
 ///     range × n: peer robot u8 · f32 lo, hi · dt_us i32
 ///     echo × n: robot u8 · seq u16 · t_send_us u64 · t_rx_us u64
+///     [domain]     dt_us i32 · span_us u32 · status u8 · n_boxes u8 (<= kCoopMaxDomainBoxes) ·
+///                  hull x, y, z, roll, pitch, yaw f32 lo, hi (48) · box × n_boxes: x, y, yaw f32 lo, hi (24)
 ///  .. crc u16: CRC-16/MCRF4XX over bytes 2 .. end of body
 ///  [signed] link_id u8 · timestamp u48 · sig 6 bytes
 /// ```
@@ -43,7 +45,18 @@
 /// two-way time transfer (as in NTP and MAVLink TIMESYNC; pipeline/clock_offset.hpp).
 /// Intervals travel as float32 rounded outward (lo down, hi up), so a decoded interval
 /// contains the sent one. Size: 30 bytes + 28 + 12 + 12 + 22 per image point + 13 per
-/// range + 19 per echo, at most kCoopMaxFrame bytes.
+/// range + 19 per echo + 58 + 24 per domain box, at most kCoopMaxFrame bytes.
+///
+/// The domain section (flag bit 3, optional; a frame without it is byte for byte the frame
+/// of before): the sender's guaranteed domain of ITSELF (its solver's result for its own
+/// robot), holding the true pose at one instant in [t_epoch_us + dt_us, t_epoch_us + dt_us
+/// + span_us] of the sender's clock, as the hull of all six components and up to
+/// kCoopMaxDomainBoxes boxes of (x, y, yaw) whose union holds the pose (the subpaving,
+/// merged into hulls when larger: never dropped). status is the SolveStatus of that epoch,
+/// one with an enclosure (Running .. CapacityReached); an empty domain is not sent. The
+/// decoder refuses the whole frame (bad_value, bad_domains()) when a bound is not finite, a
+/// lo exceeds its hi, |x|, |y|, |z| > kCoopMaxDomainCoordM, |roll|, |pitch| > 4 or |yaw| >
+/// 16 rad, or the status is another; n_boxes over the capacity is a bad length.
 ///
 /// Version 1 (no t_send_us and no echoes; byte 19 reserved, header 20 bytes) is not
 /// accepted: a whole, checksum-valid version-1 frame is skipped and counted
@@ -56,6 +69,8 @@
 #include "boundloc/codec/frame_scanner.hpp"
 #include "boundloc/codec/signing.hpp"
 #include "boundloc/interval.hpp"
+#include "boundloc/problem.hpp"
+#include "boundloc/result.hpp"
 #include "boundloc/static_vector.hpp"
 
 namespace boundloc::codec {
@@ -68,11 +83,20 @@ inline constexpr std::size_t kCoopMaxImagePoints = 16;
 inline constexpr std::size_t kCoopMaxRanges = 8;
 /// Capacity of echoes (one per teammate) in one message.
 inline constexpr std::size_t kCoopMaxEchoes = 8;
+/// Capacity of (x, y, yaw) boxes of a shared domain.
+inline constexpr std::size_t kCoopMaxDomainBoxes = 8;
+/// Largest |x|, |y|, |z| bound of a shared domain, metres.
+inline constexpr double kCoopMaxDomainCoordM = 1e6;
 /// Fixed header length (magic to t_send_us), bytes.
 inline constexpr std::size_t kCoopHeaderLen = 28;
+/// Length of a domain section without its boxes, bytes.
+inline constexpr std::size_t kCoopDomainLen = 58;
+/// Length of one box of a domain section, bytes.
+inline constexpr std::size_t kCoopDomainBoxLen = 24;
 /// Largest frame (all sections, full counts, CRC), bytes.
-inline constexpr std::size_t kCoopMaxFrame =
-    kCoopHeaderLen + 28 + 12 + 12 + 22 * kCoopMaxImagePoints + 13 * kCoopMaxRanges + 19 * kCoopMaxEchoes + 2;
+inline constexpr std::size_t kCoopMaxFrame = kCoopHeaderLen + 28 + 12 + 12 + 22 * kCoopMaxImagePoints +
+                                             13 * kCoopMaxRanges + 19 * kCoopMaxEchoes + kCoopDomainLen +
+                                             kCoopDomainBoxLen * kCoopMaxDomainBoxes + 2;
 
 /// Length of the signature of a signed frame (link id, 48-bit timestamp, 48-bit signature), bytes.
 inline constexpr std::size_t kCoopSignatureLen = 13;
@@ -120,6 +144,17 @@ struct CoopEcho {
   friend constexpr bool operator==(const CoopEcho&, const CoopEcho&) = default;
 };
 
+/// The sender's own pose domain at one instant (the domain section of the file comment).
+struct CoopDomain {
+  /// Earliest possible instant at which the domain holds minus t_epoch_us, µs (sender's clock).
+  std::int32_t dt_us = 0;
+  std::uint32_t span_us = 0;                   ///< the instant lies in [T + dt_us, T + dt_us + span_us], µs
+  SolveStatus status = SolveStatus::Complete;  ///< the sender's solve status of that epoch (one with an enclosure)
+  PoseBox hull;                                ///< x, y, z (m), roll, pitch, yaw (rad) in W; yaw an arc
+  /// (x, y, yaw) boxes whose union holds the pose (with the hull); none: the hull alone.
+  StaticVector<XyYawBox, kCoopMaxDomainBoxes> boxes;
+};
+
 /// One robot's measurements for one epoch, as intervals that contain the truth.
 struct CoopMessage {
   std::uint8_t robot_id = 0;     ///< sender's robot id
@@ -139,10 +174,12 @@ struct CoopMessage {
   StaticVector<CoopImagePoint, kCoopMaxImagePoints> image_points;  ///< landmarks seen
   StaticVector<CoopRange, kCoopMaxRanges> ranges;                  ///< ranges to teammates
   StaticVector<CoopEcho, kCoopMaxEchoes> echoes;                   ///< last message heard from each teammate
+  bool has_domain = false;                                         ///< domain is set (the domain section)
+  CoopDomain domain;                                               ///< the sender's own domain
 };
 
 /// Encodes m; returns the frame length, or 0 when out is too small or a count exceeds
-/// its capacity, or an interval is empty/NaN.
+/// its capacity, or an interval is empty/NaN, or the domain is one the decoder refuses.
 [[nodiscard]] std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept;
 /// Same, signed with s (flag bit 7 and a 13-byte signature); 0 also when s.timestamp exceeds 48 bits.
 [[nodiscard]] std::size_t encode_coop_signed(const CoopMessage& m, const CoopSigning& s,
@@ -183,6 +220,8 @@ class CoopDecoder {
   [[nodiscard]] std::uint32_t forged() const noexcept { return forged_; }
   /// Authentic frames dropped by the timestamp rule (replayed, or a new stream too old, or the stream table full).
   [[nodiscard]] std::uint32_t replayed() const noexcept { return replayed_; }
+  /// Frames refused for an impossible domain section (also in bad_value).
+  [[nodiscard]] std::uint32_t bad_domains() const noexcept { return bad_domains_; }
   /// Signed frames delivered (verified when a key is set).
   [[nodiscard]] std::uint32_t signed_frames() const noexcept { return signed_frames_; }
   /// Bytes buffered towards the next frame.
@@ -198,7 +237,8 @@ class CoopDecoder {
  private:
   CoopAuth auth_;
   DecoderCounters counters_;
-  std::uint32_t old_versions_ = 0, unsigned_rejected_ = 0, forged_ = 0, replayed_ = 0, signed_frames_ = 0;
+  std::uint32_t old_versions_ = 0, unsigned_rejected_ = 0, forged_ = 0, replayed_ = 0, signed_frames_ = 0,
+                bad_domains_ = 0;
   SignStreams streams_;
   CoopMessage msg_;
   FrameScanner<kCoopMaxSignedFrame> scanner_;

@@ -50,6 +50,11 @@ TEST(CodecAlloc, NoHeapInDecodersAndEncoders) {
   CoopMessage cm;
   cm.has_altitude = true;
   cm.z_m = Interval(1, 2);
+  cm.has_domain = true;  // with a shared domain of two boxes
+  for (std::size_t k = 0; k < 6; ++k) cm.domain.hull[k] = Interval(-0.5, 0.5);
+  (void)cm.domain.boxes.resize(2);
+  cm.domain.boxes[0] = cm.domain.boxes[1] =
+      XyYawBox(std::array<Interval, 3>{Interval(0, 0.5), Interval(0, 0.5), Interval(0, 0.5)});
 
   test::AllocGuard g;
   for (int i = 0; i < 20; ++i) {

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
+
 #include "boundloc/codec/checksum.hpp"
 #include "boundloc/codec/coop.hpp"
 #include "codec_test_util.hpp"
@@ -37,6 +40,22 @@ CoopMessage sample_message(std::mt19937& rng) {
     m.ranges[k] = {static_cast<std::uint8_t>(rng() % 8), Interval(x - 0.1, x + 0.1), -3};
   }
   m.t_send_us = m.t_epoch_us + rng() % 50'000;
+  m.has_domain = rng() % 3 != 0;
+  if (m.has_domain) {
+    const double x = u(-50, 50), y = u(-50, 50), yaw = u(-3.1, 3.1);
+    m.domain.dt_us = -static_cast<std::int32_t>(rng() % 40'000);
+    m.domain.span_us = static_cast<std::uint32_t>(rng() % 30'000);
+    m.domain.status = static_cast<SolveStatus>(rng() % 5);
+    m.domain.hull = PoseBox(std::array<Interval, 6>{Interval(x, x + u(0, 2)), Interval(y, y + u(0, 2)),
+                                                    Interval(1.1, 1.1 + u(0, 0.3)), Interval(-0.1, 0.1 + u(0, 0.1)),
+                                                    Interval(-0.07, 0.05), Interval(yaw, yaw + u(0, 1))});
+    (void)m.domain.boxes.resize(rng() % (kCoopMaxDomainBoxes + 1));
+    for (std::size_t b = 0; b < m.domain.boxes.size(); ++b) {
+      const double bx = x + u(0, 1.5), by = y + u(0, 1.5), byaw = yaw + u(0, 0.8);
+      m.domain.boxes[b] = XyYawBox(std::array<Interval, 3>{Interval(bx, bx + u(0, 0.5)), Interval(by, by + u(0, 0.5)),
+                                                           Interval(byaw, byaw + u(0, 0.2))});
+    }
+  }
   (void)m.echoes.resize(static_cast<std::uint8_t>(rng() % (kCoopMaxEchoes + 1)));
   for (std::size_t k = 0; k < m.echoes.size(); ++k)
     m.echoes[k] = {static_cast<std::uint8_t>(rng() % 8), static_cast<std::uint16_t>(rng()),
@@ -79,6 +98,20 @@ void expect_encloses(const CoopMessage& got, const CoopMessage& sent) {
     EXPECT_EQ(got.ranges[k].peer_robot, sent.ranges[k].peer_robot);
     EXPECT_TRUE(sent.ranges[k].range_m.is_subset(got.ranges[k].range_m));
   }
+  ASSERT_EQ(got.has_domain, sent.has_domain);
+  if (sent.has_domain) {
+    const CoopDomain &g = got.domain, &s = sent.domain;
+    EXPECT_EQ(g.dt_us, s.dt_us);
+    EXPECT_EQ(g.span_us, s.span_us);
+    EXPECT_EQ(g.status, s.status);
+    for (std::size_t k = 0; k < 6; ++k) {
+      EXPECT_TRUE(s.hull[k].is_subset(g.hull[k])) << k;  // rounded outward
+      EXPECT_LT(g.hull[k].diam() - s.hull[k].diam(), 1e-4) << k;
+    }
+    ASSERT_EQ(g.boxes.size(), s.boxes.size());
+    for (std::size_t b = 0; b < s.boxes.size(); ++b)
+      for (std::size_t k = 0; k < 3; ++k) EXPECT_TRUE(s.boxes[b][k].is_subset(g.boxes[b][k])) << b << " " << k;
+  }
 }
 
 TEST(Coop, RoundTripEnclosesWhatWasSent) {
@@ -96,6 +129,204 @@ TEST(Coop, RoundTripEnclosesWhatWasSent) {
                                   << " len " << d.counters().bad_length << " hdr " << d.counters().bad_header;
     expect_encloses(c.coops[0], m);
   }
+}
+
+/// A message with a full domain section (kCoopMaxDomainBoxes boxes) and an altitude.
+CoopMessage domain_message() {
+  CoopMessage m;
+  m.robot_id = 3;
+  m.seq = 9;
+  m.t_epoch_us = 5'000'000;
+  m.t_send_us = 5'001'000;
+  m.has_altitude = true;
+  m.z_m = Interval(1.0, 1.2);
+  m.has_domain = true;
+  m.domain.dt_us = -33'000;
+  m.domain.span_us = 33'000;
+  m.domain.status = SolveStatus::DeadlineReached;
+  m.domain.hull = PoseBox(std::array<Interval, 6>{Interval(1.0, 2.0), Interval(-3.0, -2.5), Interval(1.0, 1.2),
+                                                  Interval(-0.1, 0.1), Interval(-0.05, 0.05), Interval(2.9, 3.5)});
+  (void)m.domain.boxes.resize(kCoopMaxDomainBoxes);
+  for (std::size_t b = 0; b < m.domain.boxes.size(); ++b) {
+    const double x = 1.0 + 0.1 * static_cast<double>(b);
+    m.domain.boxes[b] =
+        XyYawBox(std::array<Interval, 3>{Interval(x, x + 0.2), Interval(-3.0, -2.5), Interval(2.9, 3.5)});
+  }
+  return m;
+}
+
+TEST(Coop, DomainRoundTripContainsTheSentBoxes) {
+  // GIVEN a message with a full domain section whose yaw crosses +pi
+  const CoopMessage m = domain_message();
+  std::uint8_t buf[kCoopMaxFrame];
+  const std::size_t n = encode_coop(m, buf);
+  // THEN its size is the header's, the largest domain section included
+  ASSERT_EQ(n, 30u + 12 + kCoopDomainLen + kCoopDomainBoxLen * kCoopMaxDomainBoxes);
+  EXPECT_LE(n, kCoopMaxFrame);
+  EXPECT_EQ(buf[16], 0x0A);  // altitude and domain
+  // WHEN decoded THEN every sent box lies in its decoded box, and nothing is counted as dropped
+  CoopDecoder d;
+  test::Collect c;
+  d.feed(std::span<const std::uint8_t>(buf, n), 1, c);
+  ASSERT_EQ(c.coops.size(), 1u);
+  expect_encloses(c.coops[0], m);
+  EXPECT_EQ(d.bad_domains(), 0u);
+  EXPECT_EQ(d.counters().bad_value, 0u);
+  // AND signed frames carry it too
+  const CoopSigning sg{{}, 1, 1234};
+  std::uint8_t sbuf[kCoopMaxSignedFrame];
+  const std::size_t sn = encode_coop_signed(m, sg, sbuf);
+  ASSERT_EQ(sn, n + kCoopSignatureLen);
+  CoopAuth auth;
+  auth.has_key = true;
+  CoopDecoder ds(auth);
+  test::Collect cs;
+  ds.feed(std::span<const std::uint8_t>(sbuf, sn), 1, cs);
+  ASSERT_EQ(cs.coops.size(), 1u);
+  expect_encloses(cs.coops[0], m);
+}
+
+TEST(Coop, FramesWithoutADomainAreAsBefore) {
+  // The fuzz seed v2-echo (after its chunking byte): a frame of before the domain section.
+  const std::vector<std::uint8_t> before = test::hex(
+      "b1 0c 02 02 2a 00 4c 00 38 90 9b 00 00 00 00 00 06 00 01 01 20 94 9b 00 00 00 00 00 00 00 a0 3f "
+      "00 00 c0 3f e0 b1 ff ff 00 00 40 40 00 00 50 40 e0 b1 ff ff 01 00 00 00 40 00 00 10 40 d0 8a ff "
+      "ff 01 07 00 e0 80 99 00 00 00 00 00 10 f6 99 00 00 00 00 00 d1 62");
+  CoopDecoder d;
+  test::Collect c;
+  d.feed(before, 1, c);
+  ASSERT_EQ(c.coops.size(), 1u);
+  EXPECT_FALSE(c.coops[0].has_domain);
+  std::uint8_t buf[kCoopMaxFrame];
+  const std::size_t n = encode_coop(c.coops[0], buf);
+  EXPECT_EQ(std::vector<std::uint8_t>(buf, buf + n), before);
+}
+
+/// Rewrites body_len and the CRC of an unsigned frame f (its last two bytes) after a change.
+void reseal(std::vector<std::uint8_t>& f) {
+  const std::size_t blen = f.size() - 10;
+  f[6] = static_cast<std::uint8_t>(blen);
+  f[7] = static_cast<std::uint8_t>(blen >> 8);
+  const std::uint16_t crc = crc16(std::span<const std::uint8_t>(f.data() + 2, 6 + blen));
+  f[8 + blen] = static_cast<std::uint8_t>(crc);
+  f[8 + blen + 1] = static_cast<std::uint8_t>(crc >> 8);
+}
+
+/// Messages a fresh decoder d delivers from bytes.
+std::size_t decoded(CoopDecoder& d, const std::vector<std::uint8_t>& bytes) {
+  test::Collect c;
+  d.feed(bytes, 1, c);
+  return c.coops.size();
+}
+
+void put_f32(std::vector<std::uint8_t>& f, std::size_t at, float v) {
+  std::uint32_t u = 0;
+  std::memcpy(&u, &v, 4);
+  for (std::size_t i = 0; i < 4; ++i) f[at + i] = static_cast<std::uint8_t>(u >> (8 * i));
+}
+
+TEST(Coop, EveryTruncatedOrImpossibleDomainIsRefused) {
+  const CoopMessage m = domain_message();
+  std::uint8_t buf[kCoopMaxFrame];
+  const std::size_t n = encode_coop(m, buf);
+  ASSERT_GT(n, 0u);
+  const std::vector<std::uint8_t> good(buf, buf + n);
+  const std::size_t dom = n - 2 - (kCoopDomainLen + kCoopDomainBoxLen * kCoopMaxDomainBoxes);  // section start
+  // Truncation: no prefix is delivered; each is followed by a good frame, which is.
+  for (std::size_t len = 0; len < n; ++len) {
+    std::vector<std::uint8_t> s(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(len));
+    s.insert(s.end(), good.begin(), good.end());
+    CoopDecoder d;
+    test::Collect c;
+    d.feed(s, 1, c);
+    ASSERT_EQ(c.coops.size(), 1u) << "prefix of " << len << " bytes";
+    expect_encloses(c.coops[0], m);
+  }
+  // A section cut short with a consistent length and CRC: a bad length.
+  {
+    std::vector<std::uint8_t> f(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(dom + 20));
+    f.resize(f.size() + 2);
+    reseal(f);
+    CoopDecoder d;
+    EXPECT_EQ(decoded(d, f), 0u);
+    EXPECT_GE(d.counters().bad_length, 1u);
+  }
+  // More boxes than the capacity (length consistent with the count): a bad length.
+  {
+    std::vector<std::uint8_t> f = good;
+    f[dom + 9] = kCoopMaxDomainBoxes + 1;
+    f.insert(f.end() - 2, kCoopDomainBoxLen, 0);
+    reseal(f);
+    CoopDecoder d;
+    EXPECT_EQ(decoded(d, f), 0u);
+    EXPECT_GE(d.counters().bad_length, 1u);
+    EXPECT_EQ(d.bad_domains(), 0u);
+  }
+  // Impossible values with a good CRC: refused whole, counted as bad domains.
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  struct Case {
+    const char* what;
+    std::size_t at;  // offset in the section
+    float v;
+  };
+  const Case cases[] = {
+      {"hull x lo NaN", 10, nan},
+      {"hull x hi inf", 14, inf},
+      {"hull y lo > hi", 18, 0.0f},
+      {"hull z beyond 1e6 m", 30, 2e6f},
+      {"hull roll beyond 4 rad", 38, 5.0f},
+      {"hull pitch -inf", 42, -inf},
+      {"hull yaw beyond 16 rad", 54, 17.f},
+      {"box 0 x NaN", 58, nan},
+      {"box 3 y lo > hi", 58 + 72 + 8, 9.f},
+      {"box 7 yaw hi inf", 58 + 168 + 20, inf},
+  };
+  for (const Case& k : cases) {
+    std::vector<std::uint8_t> f = good;
+    put_f32(f, dom + k.at, k.v);
+    reseal(f);
+    CoopDecoder d;
+    EXPECT_EQ(decoded(d, f), 0u) << k.what;
+    EXPECT_EQ(d.bad_domains(), 1u) << k.what;
+    EXPECT_EQ(d.counters().bad_value, 1u) << k.what;
+  }
+  for (std::uint8_t status : {std::uint8_t{5}, std::uint8_t{6}, std::uint8_t{7}, std::uint8_t{255}}) {
+    std::vector<std::uint8_t> f = good;
+    f[dom + 8] = status;  // Infeasible, InvalidProblem, unknown
+    reseal(f);
+    CoopDecoder d;
+    EXPECT_EQ(decoded(d, f), 0u) << int{status};
+    EXPECT_EQ(d.bad_domains(), 1u) << int{status};
+  }
+  // Garbage: every single-byte change of the section is refused (the CRC), and the next frame is read.
+  std::mt19937 rng(7);
+  for (std::size_t at = dom; at < n; ++at) {
+    std::vector<std::uint8_t> f = good;
+    f[at] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+    f.insert(f.end(), good.begin(), good.end());
+    CoopDecoder d;
+    ASSERT_EQ(decoded(d, f), 1u) << "byte " << at;
+  }
+}
+
+TEST(Coop, EncoderRefusesADomainTheDecoderWouldRefuse) {
+  std::uint8_t buf[kCoopMaxFrame];
+  CoopMessage m = domain_message();
+  ASSERT_GT(encode_coop(m, buf), 0u);
+  m.domain.hull[pose::kX] = Interval::empty();
+  EXPECT_EQ(encode_coop(m, buf), 0u);
+  m = domain_message();
+  m.domain.hull[pose::kYaw] = Interval(0.0, 20.0);
+  EXPECT_EQ(encode_coop(m, buf), 0u);
+  m = domain_message();
+  m.domain.boxes[2][1] = Interval(-kInf, 0.0);
+  EXPECT_EQ(encode_coop(m, buf), 0u);
+  m = domain_message();
+  m.domain.status = SolveStatus::Infeasible;
+  EXPECT_EQ(encode_coop(m, buf), 0u);
+  m = domain_message();
+  m.domain.hull[pose::kY] = Interval(-1e6, 1e6);  // at the limits: carried
+  EXPECT_GT(encode_coop(m, buf), 0u);
 }
 
 TEST(Coop, MinimalMessageIsSmall) {

@@ -122,6 +122,11 @@ TEST(FrameScannerTime, CoopFramesBehindALongFalseHeaderKeepTheirReadTimes) {
   (void)big.ranges.resize(kCoopMaxRanges);
   for (auto& r : big.ranges) r.range_m = Interval(2.0, 2.1);
   (void)big.echoes.resize(kCoopMaxEchoes);
+  big.has_domain = true;
+  for (std::size_t k = 0; k < 6; ++k) big.domain.hull[k] = Interval(0.0, 0.1);
+  (void)big.domain.boxes.resize(kCoopMaxDomainBoxes);
+  for (auto& b : big.domain.boxes)
+    b = XyYawBox(std::array<Interval, 3>{Interval(0.0, 0.1), Interval(0.0, 0.1), Interval(0.0, 0.1)});
   std::uint8_t buf[kCoopMaxFrame];
   ASSERT_EQ(encode_coop(big, buf), kCoopMaxFrame);
   const Bytes fh(buf, buf + kCoopHeaderLen);
@@ -136,7 +141,8 @@ TEST(FrameScannerTime, CoopFramesBehindALongFalseHeaderKeepTheirReadTimes) {
     frames.push_back({Bytes(buf, buf + n), 1});
   }
   CoopDecoder d;
-  expect_times(d, script(fh, kCoopMaxFrame, frames), "coop");
+  // The filler's byte at the domain's box count says kCoopMaxDomainBoxes: the false length holds.
+  expect_times(d, script(fh, kCoopMaxFrame, frames, kCoopMaxDomainBoxes), "coop");
   EXPECT_EQ(d.counters().frames_ok, 3u);
 }
 
