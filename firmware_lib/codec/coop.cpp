@@ -45,9 +45,10 @@ float round_up(double x) noexcept {
 bool valid(const Interval& i) noexcept { return !i.is_empty() && std::isfinite(i.lb()) && std::isfinite(i.ub()); }
 bool within(const Interval& i, double lim) noexcept { return valid(i) && i.lb() >= -lim && i.ub() <= lim; }
 
-// The values a decoder accepts in a domain section (the limits are floats: a value within
-// them stays within after the outward rounding to f32).
-bool domain_ok(const CoopDomain& d) noexcept {
+}  // namespace
+
+// The limits are floats: a value within them stays within after the outward rounding to f32.
+bool coop_domain_ok(const CoopDomain& d) noexcept {
   if (d.status > SolveStatus::CapacityReached || d.boxes.size() > kCoopMaxDomainBoxes) return false;
   for (std::size_t k = 0; k < 3; ++k)
     if (!within(d.hull[k], kCoopMaxDomainCoordM)) return false;
@@ -60,6 +61,8 @@ bool domain_ok(const CoopDomain& d) noexcept {
       return false;
   return true;
 }
+
+namespace {
 
 std::uint8_t* put_interval(std::uint8_t* p, const Interval& i) noexcept {
   wire::put_f32(p, round_down(i.lb()));
@@ -110,7 +113,7 @@ std::size_t encode_impl(const CoopMessage& m, const CoopSigning* sign, std::span
   if (m.has_attitude && !(valid(m.roll_rad) && valid(m.pitch_rad) && valid(m.yaw_rad))) return 0;
   if (m.has_altitude && !valid(m.z_m)) return 0;
   if (m.has_base_range && !valid(m.base_range_m)) return 0;
-  if (m.has_domain && !domain_ok(m.domain)) return 0;
+  if (m.has_domain && !coop_domain_ok(m.domain)) return 0;
   for (std::size_t k = 0; k < m.image_points.size(); ++k)
     if (!valid(m.image_points[k].u_px) || !valid(m.image_points[k].v_px)) return 0;
   for (std::size_t k = 0; k < m.ranges.size(); ++k)
@@ -327,7 +330,7 @@ void CoopDecoder::on_frame(std::span<const std::uint8_t> f, std::uint64_t t_rx_u
     for (std::size_t k = 0; k < 6; ++k) read = get_interval(p, d.hull[k]) && read;
     for (std::size_t b = 0; b < d.boxes.size(); ++b)
       for (std::size_t k = 0; k < 3; ++k) read = get_interval(p, d.boxes[b][k]) && read;
-    ok = read && domain_ok(d);
+    ok = read && coop_domain_ok(d);
     if (!ok) ++bad_domains_;
   }
   if (!ok) {  // structurally valid, checksum good, values impossible: reject whole

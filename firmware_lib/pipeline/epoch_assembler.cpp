@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <span>
 
 #include "boundloc/interval_elem.hpp"
+#include "boundloc/tracker.hpp"
 
 namespace boundloc::pipeline {
 namespace {
@@ -47,6 +50,14 @@ EulerDrift euler_drift(const Interval& pitch, double w_rps, double age_s) noexce
   const double q = (Interval(d.pitch) / Interval(c)).ub();
   if (std::isfinite(q)) d.roll_yaw = q;
   return d;
+}
+
+/// Every bound finite, none empty.
+template <std::size_t N>
+bool finite_box(const Box<N>& b) noexcept {
+  for (std::size_t k = 0; k < N; ++k)
+    if (b[k].is_empty() || b[k].is_unbounded()) return false;
+  return true;
 }
 
 }  // namespace
@@ -227,6 +238,79 @@ void EpochAssembler::on_coop(const codec::CoopMessage& m, std::uint64_t t_rx_us)
     const codec::CoopImagePoint& p = m.image_points[k];
     if (window(p.dt_us, cfg_.camera_latency_us, w)) add_image(st, p.landmark_id, p.u_px, p.v_px, w.t_us, w.slack_us);
   }
+  if (m.has_domain && cfg_.share_domain) {
+    const codec::CoopDomain& d = m.domain;
+    bool usable = d.status <= SolveStatus::CapacityReached && finite_box(d.hull);
+    for (std::size_t b = 0; usable && b < d.boxes.size(); ++b) usable = finite_box(d.boxes[b]);
+    if (!usable) {
+      ++counters_.domain_refused;
+    } else if (window(d.dt_us, d.span_us, w) && (!st.domain.valid || w.t_us >= st.domain.t_us)) {
+      st.domain.valid = true;  // the latest: a message that overtook it may be older
+      st.domain.t_us = w.t_us;
+      st.domain.slack_us = w.slack_us;
+      st.domain.status = d.status;
+      st.domain.hull = d.hull;
+      st.domain.boxes = d.boxes;
+    }
+  }
+}
+
+void EpochAssembler::set_own_domain(const RobotResult& r, SolveStatus status, std::uint64_t t_us,
+                                    std::uint64_t slack_us) noexcept {
+  own_domain_.valid = false;
+  if (status > SolveStatus::CapacityReached || !finite_box(r.hull)) return;
+  own_domain_.valid = true;
+  own_domain_.t_us = t_us;
+  own_domain_.slack_us = slack_us > t_us ? t_us : slack_us;
+  own_domain_.status = status;
+  own_domain_.hull = r.hull;
+  // Morton neighbours merged into their hulls (tracker.hpp): the union only grows.
+  const std::size_t n = std::min(r.boxes.size(), merge_scratch_.size());
+  std::copy_n(r.boxes.data(), n, merge_scratch_.data());
+  const std::size_t m = merge_boxes(merge_scratch_, n, codec::kCoopMaxDomainBoxes);
+  own_domain_.boxes.clear();
+  for (std::size_t k = 0; k < m; ++k) (void)own_domain_.boxes.push_back(merge_scratch_[k]);
+}
+
+void EpochAssembler::apply_shared(std::size_t i, Epoch e, PoseBox& prior) noexcept {
+  const Shared& d = state_[i].domain;
+  if (!d.valid || !cfg_.share_domain) return;
+  const std::uint64_t worst = worst_age_us(d, e);
+  if (worst > cfg_.domain_max_age_us) {
+    ++counters_.domain_stale;
+    return;
+  }
+  const double a = rnd::next_up(static_cast<double>(worst) * 1e-6);
+  const double h = rnd::next_up(cfg_.track_max_speed_h_mps * a);
+  const double v = rnd::next_up(cfg_.track_max_speed_v_mps * a);
+  const double yaw_rps = (Interval(cfg_.track_max_yaw_rate_dps) * kPi / Interval(180.0)).ub();
+  double w_yaw = rnd::next_up(yaw_rps * a);
+  const EulerDrift dr = euler_drift(d.hull[pose::kPitch], cfg_.max_angular_rate_rps, a);
+  if (dr.bounded()) w_yaw = std::min(w_yaw, dr.roll_yaw);  // both bound the same change
+  if (!(std::isfinite(h) && std::isfinite(v) && std::isfinite(w_yaw))) return;
+  PoseBox dil = d.hull;
+  dil[pose::kX] = widen(d.hull[pose::kX], h);
+  dil[pose::kY] = widen(d.hull[pose::kY], h);
+  dil[pose::kZ] = widen(d.hull[pose::kZ], v);
+  dil[pose::kPitch] = widen(d.hull[pose::kPitch], dr.pitch);
+  dil[pose::kRoll] = dr.bounded() ? widen(d.hull[pose::kRoll], dr.roll_yaw) : Interval::entire();
+  dil[pose::kYaw] = widen(d.hull[pose::kYaw], w_yaw);
+  bool ok = true;
+  if (!d.boxes.empty()) {  // the union of the boxes holds the pose: so does their hull, dilated
+    XyYawBox bh = d.boxes[0];
+    for (const XyYawBox& b : d.boxes) bh.unite(b);
+    ok = dil[pose::kX].narrow(widen(bh[0], h)) && dil[pose::kY].narrow(widen(bh[1], h)) &&
+         narrow_yaw(dil[pose::kYaw], widen(bh[2], w_yaw));
+  }
+  PoseBox met = prior;
+  for (std::size_t k = 0; ok && k < pose::kYaw; ++k) ok = met[k].narrow(dil[k]);
+  ok = ok && narrow_yaw(met[pose::kYaw], dil[pose::kYaw]);
+  if (!ok) {  // a bound is violated somewhere (this robot's or the teammate's): not used
+    ++counters_.domain_conflicts;
+    return;
+  }
+  prior = met;
+  ++counters_.domains_used;
 }
 
 bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s) noexcept {
@@ -234,15 +318,19 @@ bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s) noexcept {
   return age(s, e, age_s, worst_us);
 }
 
-bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us) noexcept {
-  if (!s.valid) return false;
+std::uint64_t EpochAssembler::worst_age_us(const Timed& s, Epoch e) noexcept {
   // sup |epoch - capture| over epoch in [e_lo, e.t_us] and capture in [lo, s.t_us]:
   // max(e.t_us - lo, s.t_us - e_lo), at least one of them >= 0.
   const std::uint64_t lo = s.t_us > s.slack_us ? s.t_us - s.slack_us : 0;
   const std::uint64_t e_lo = e.t_us > e.slack_us ? e.t_us - e.slack_us : 0;
   const std::uint64_t a = e.t_us > lo ? e.t_us - lo : 0;
   const std::uint64_t b = s.t_us > e_lo ? s.t_us - e_lo : 0;
-  const std::uint64_t worst = a > b ? a : b;
+  return a > b ? a : b;
+}
+
+bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us) noexcept {
+  if (!s.valid) return false;
+  const std::uint64_t worst = worst_age_us(s, e);
   if (worst > cfg_.max_age_us) {
     ++counters_.stale;
     return false;
@@ -293,6 +381,7 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
     }
     if (age(st.alt, ep, dt))
       consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));
+    if (i != cfg_.self_index && consistent) apply_shared(i, ep, prior);
     const std::optional<std::size_t> idx = out.add_robot(rc.robot_id, prior);
     if (!idx) {
       ++counters_.full;
@@ -391,6 +480,20 @@ codec::CoopMessage EpochAssembler::own_message(std::uint64_t t_epoch_us, std::ui
     if (!image_at(st.img[k], ep, false, u, v)) continue;
     (void)m.image_points.push_back(
         {static_cast<std::uint16_t>(st.img[k].landmark), st.img[k].u, st.img[k].v, dt_of(st.img[k])});
+  }
+  // The own domain, while young enough for a receiver to use it (dt fits the wire's i32).
+  const Shared& od = own_domain_;
+  if (cfg_.share_domain && od.valid && worst_age_us(od, ep) <= cfg_.domain_max_age_us &&
+      od.slack_us <= 0xFFFF'FFFFull) {
+    const std::int64_t lo = static_cast<std::int64_t>(od.t_us - od.slack_us) - static_cast<std::int64_t>(t_epoch_us);
+    if (lo >= INT32_MIN && lo <= INT32_MAX) {
+      m.domain.dt_us = static_cast<std::int32_t>(lo);
+      m.domain.span_us = static_cast<std::uint32_t>(od.slack_us);
+      m.domain.status = od.status;
+      m.domain.hull = od.hull;
+      m.domain.boxes = od.boxes;
+      m.has_domain = codec::coop_domain_ok(m.domain);  // else the frame could not be sent at all
+    }
   }
   return m;
 }

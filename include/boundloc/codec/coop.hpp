@@ -178,6 +178,9 @@ struct CoopMessage {
   CoopDomain domain;                                               ///< the sender's own domain
 };
 
+/// True when a decoder accepts the domain section of d (the limits of the file comment).
+[[nodiscard]] bool coop_domain_ok(const CoopDomain& d) noexcept;
+
 /// Encodes m; returns the frame length, or 0 when out is too small or a count exceeds
 /// its capacity, or an interval is empty/NaN, or the domain is one the decoder refuses.
 [[nodiscard]] std::size_t encode_coop(const CoopMessage& m, std::span<std::uint8_t> out) noexcept;

@@ -36,6 +36,24 @@
 /// carry (each message echoes the last one heard from every teammate, with its receive
 /// time) and widened by clock_drift_ppm over time. Until a transfer with a teammate has
 /// been made, its samples are not used (counters().clock_unknown).
+///
+/// Shared domains (share_domain). Each robot sends its own latest domain (set_own_domain(),
+/// the tracker's result for itself) in own_message(), holding its true pose at one instant of
+/// a stated window on its clock. The receiver keeps each teammate's latest one, maps the
+/// window onto its own clock through the offset interval (so the clock's uncertainty and any
+/// transport latency only lengthen the window), and at each epoch dilates it by the motion
+/// bounds over the worst age between that window and the epoch window: x, y by
+/// track_max_speed_h_mps, z by track_max_speed_v_mps, yaw by track_max_yaw_rate_dps (and by
+/// the Euler-rate bound of max_angular_rate_rps when tighter), roll and pitch by the Euler
+/// rates as for attitude samples. Whenever the teammate's domain held its pose and it moved
+/// within those bounds, the dilated set holds its pose at the epoch, whatever the latency:
+/// it is intersected into the teammate's prior (the hull, then the hull of the dilated
+/// boxes), and so bounds the other end of every range to that teammate. An intersection of
+/// sets that each hold the truth is idempotent: a domain that was itself narrowed by this
+/// robot's earlier messages adds no false confidence (unlike fusing covariances, nothing is
+/// counted twice); the guarantee of an epoch then rests also on the teammate's domain. A
+/// dilated domain that misses the prior is not used (counters().domain_conflicts); older than
+/// domain_max_age_us it is not used either (counters().domain_stale).
 /// No heap; work per call is bounded by the capacities.
 #include <array>
 #include <cstddef>
@@ -47,6 +65,7 @@
 #include "boundloc/hal/samples.hpp"
 #include "boundloc/pipeline/clock_offset.hpp"
 #include "boundloc/problem.hpp"
+#include "boundloc/result.hpp"
 #include "boundloc/static_vector.hpp"
 
 namespace boundloc::pipeline {
@@ -109,6 +128,11 @@ struct AssemblerConfig {
   double track_max_speed_h_mps = 2.0;    ///< bound on every robot's horizontal speed norm, m/s
   double track_max_speed_v_mps = 1.0;    ///< bound on every robot's |dz/dt|, m/s
   double track_max_yaw_rate_dps = 60.0;  ///< bound on every robot's |d yaw/dt|, degrees/s
+  /// Shared domains (file comment): own_message() carries the own domain, and teammates'
+  /// domains narrow their priors; false: neither.
+  bool share_domain = true;
+  /// A teammate's shared domain older (or newer) than this at an epoch is not used, µs.
+  std::uint64_t domain_max_age_us = 1'000'000;
 };
 
 /// Counters of what the assembler dropped (part of the interface).
@@ -127,9 +151,13 @@ struct AssemblerCounters {
   /// Teammates' samples not used because their time could not be put on this robot's
   /// clock: no clock transfer with that teammate yet (or a window before the clock's origin).
   std::uint32_t clock_unknown = 0;
-  std::uint32_t clock_transfers = 0;  ///< two-way transfers taken into a teammate's clock offset
-  std::uint32_t clock_rejected = 0;   ///< transfers with impossible stamps, ignored
-  std::uint32_t clock_resets = 0;     ///< transfers that contradicted the kept offset and replaced it
+  std::uint32_t clock_transfers = 0;   ///< two-way transfers taken into a teammate's clock offset
+  std::uint32_t clock_rejected = 0;    ///< transfers with impossible stamps, ignored
+  std::uint32_t clock_resets = 0;      ///< transfers that contradicted the kept offset and replaced it
+  std::uint32_t domains_used = 0;      ///< teammates' priors narrowed by their shared domain (per epoch and teammate)
+  std::uint32_t domain_stale = 0;      ///< shared domains not used: older than domain_max_age_us at an epoch
+  std::uint32_t domain_conflicts = 0;  ///< shared domains not used: the dilated domain misses the prior
+  std::uint32_t domain_refused = 0;    ///< shared domains not kept: empty or not finite, or a status without enclosure
 };
 
 /// Outcome of EpochAssembler::assemble().
@@ -180,6 +208,13 @@ class EpochAssembler {
   /// a caller that sends later may set it again just before encoding (no later than the
   /// frame leaves: a later stamp gives a tighter offset).
   [[nodiscard]] codec::CoopMessage own_message(std::uint64_t t_epoch_us, std::uint16_t seq) noexcept;
+  /// Keeps r, this robot's domain from a solve with status `status`, holding its true pose at
+  /// one instant in [t_us − slack_us, t_us] (own clock), for own_message() (with
+  /// share_domain): its hull and its boxes (yaw in one representation), neighbours merged
+  /// into their hulls down to codec::kCoopMaxDomainBoxes (merge_boxes(), none dropped). An
+  /// empty hull or a status without enclosure (Infeasible, InvalidProblem) clears it: nothing
+  /// is sent. Bounded work: O(n log n) in n = r.boxes.size().
+  void set_own_domain(const RobotResult& r, SolveStatus status, std::uint64_t t_us, std::uint64_t slack_us) noexcept;
   /// Echoes of own messages sent before t_us (own clock) are rejected from now on: a node
   /// sets its start time, so that echoes of a previous run (or of a clock before a reboot)
   /// are never taken as transfers. Replays of recorded messages need not call it.
@@ -210,7 +245,13 @@ class EpochAssembler {
     std::int32_t landmark;
     Interval u, v;
   };
+  struct Shared : Timed {
+    SolveStatus status = SolveStatus::Complete;
+    PoseBox hull;
+    StaticVector<XyYawBox, codec::kCoopMaxDomainBoxes> boxes;
+  };
   struct RobotState {
+    Shared domain;  ///< a teammate's latest shared domain (the own entry is unused)
     Att att;
     Alt alt;
     Rng base;
@@ -225,6 +266,10 @@ class EpochAssembler {
     std::uint64_t t_us = 0;      ///< latest possible epoch instant (host clock)
     std::uint64_t slack_us = 0;  ///< the instant lies in [t_us - slack_us, t_us]
   };
+  /// Worst |e - c| over e in the epoch window and c in the sample's capture window, µs.
+  [[nodiscard]] static std::uint64_t worst_age_us(const Timed& s, Epoch e) noexcept;
+  /// Narrows prior by teammate i's shared domain dilated to epoch e (the file comment).
+  void apply_shared(std::size_t i, Epoch e, PoseBox& prior) noexcept;
   /// Worst |e - c| of a sample (e in the epoch window, c in its capture window), or false if stale.
   [[nodiscard]] bool age(const Timed& s, Epoch e, double& age_s) noexcept;
   /// age() plus the worst age in whole microseconds.
@@ -247,8 +292,10 @@ class EpochAssembler {
   };
   std::array<ClockOffset, kMaxRobots> clock_{};  ///< per robot index; the own entry is unused
   std::array<Heard, kMaxRobots> heard_{};
-  std::uint64_t clock_start_us_ = 0;  ///< echoed send times before it are rejected
-  hal::AttitudeSample last_att_{};    ///< raw own attitude for the rangefinder projection
+  std::uint64_t clock_start_us_ = 0;                          ///< echoed send times before it are rejected
+  Shared own_domain_;                                         ///< set_own_domain(), for own_message()
+  std::array<XyYawBox, kMaxSubpavingBoxes> merge_scratch_{};  ///< set_own_domain()'s boxes being merged
+  hal::AttitudeSample last_att_{};                            ///< raw own attitude for the rangefinder projection
   bool has_last_att_ = false;
   AssemblerCounters counters_;
 };

@@ -400,5 +400,43 @@ TEST(EpochAssembler, AgingImagePointsNeedNoHeap) {
   EXPECT_EQ(used, 150u);  // own point in the problem and the message, the teammate's in the problem
 }
 
+TEST(EpochAssembler, SharingDomainsNeedsNoHeap) {
+  // GIVEN two robots' assemblers with a clock transfer, robot 2 with a domain of 40 boxes
+  const AssemblerConfig cfg = two_robots();
+  AssemblerConfig c2 = cfg;
+  c2.self_index = 1;
+  EpochAssembler a(cfg, scene()), b(c2, scene());
+  test::sync_clocks(a, 2, 1, 1'000'000);
+  static RobotResult r;  // large: static storage
+  r.id = 2;
+  r.hull = wide_prior();
+  (void)r.boxes.resize(40);
+  for (std::size_t k = 0; k < r.boxes.size(); ++k) {
+    const double x = -10.0 + 0.5 * static_cast<double>(k);
+    r.boxes[k] = XyYawBox(std::array<Interval, 3>{Interval(x, x + 0.5), Interval(-1, 1), Interval(-0.1, 0.1)});
+  }
+  Problem p;
+  std::uint8_t buf[codec::kCoopMaxFrame];
+  codec::CoopDecoder dec;
+  AssemblerSink sink(a);
+  // WHEN robot 2 keeps, sends and robot 1 receives and uses it, epoch after epoch
+  test::AllocGuard g;
+  std::uint32_t sent_boxes = 0;
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    const std::uint64_t t = 1'000'000 + 100'000 * k;
+    b.set_own_domain(r, SolveStatus::Complete, t, 0);
+    const codec::CoopMessage m = b.own_message(t + 10'000, static_cast<std::uint16_t>(k));
+    sent_boxes += static_cast<std::uint32_t>(m.domain.boxes.size());
+    const std::size_t n = codec::encode_coop(m, buf);
+    dec.feed(std::span<const std::uint8_t>(buf, n), t + 20'000, sink);
+    (void)a.assemble(t + 30'000, p);
+  }
+  // THEN no heap, the boxes merged to the capacity, and each epoch used the domain
+  EXPECT_EQ(g.count(), 0u);
+  EXPECT_EQ(sent_boxes, 20 * codec::kCoopMaxDomainBoxes);
+  EXPECT_EQ(a.counters().domains_used, 20u);
+  EXPECT_TRUE(p.robots[1].prior[pose::kX].is_subset(Interval(-10.1, 10.1)));
+}
+
 }  // namespace
 }  // namespace boundloc::pipeline
