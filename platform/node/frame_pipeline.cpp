@@ -108,7 +108,20 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   }
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   out.result = result_.get();
+  share_domain(t_us, image != nullptr ? asm_.config().camera_latency_us : 0);
   keep_domain(t_us);
+}
+
+void FramePipeline::share_domain(std::uint64_t t_us, std::uint64_t slack_us) noexcept {
+  // The own robot's domain goes into the next cooperative messages (own_message()); it
+  // holds at the epoch's true instant, in [t_us - slack_us, t_us]. None: nothing is sent.
+  const std::int32_t self = asm_.config().robots[asm_.config().self_index].robot_id;
+  for (std::size_t i = 0; i < result_->robots.size(); ++i)
+    if (result_->robots[i].id == self) {
+      asm_.set_own_domain(result_->robots[i], result_->status, t_us, slack_us);
+      return;
+    }
+  asm_.clear_own_domain();
 }
 
 void FramePipeline::keep_domain(std::uint64_t t_us) {

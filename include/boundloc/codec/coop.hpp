@@ -56,7 +56,9 @@
 /// one with an enclosure (Running .. CapacityReached); an empty domain is not sent. The
 /// decoder refuses the whole frame (bad_value, bad_domains()) when a bound is not finite, a
 /// lo exceeds its hi, |x|, |y|, |z| > kCoopMaxDomainCoordM, |roll|, |pitch| > 4 or |yaw| >
-/// 16 rad, or the status is another; n_boxes over the capacity is a bad length.
+/// 16 rad, or the status is another; n_boxes over the capacity is a bad length. A decoder
+/// of before the section drops such frames whole (an unknown flag): a team mixing both
+/// versions runs with coop_share_domain = 0.
 ///
 /// Version 1 (no t_send_us and no echoes; byte 19 reserved, header 20 bytes) is not
 /// accepted: a whole, checksum-valid version-1 frame is skipped and counted

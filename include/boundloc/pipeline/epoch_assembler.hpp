@@ -215,6 +215,8 @@ class EpochAssembler {
   /// empty hull or a status without enclosure (Infeasible, InvalidProblem) clears it: nothing
   /// is sent. Bounded work: O(n log n) in n = r.boxes.size().
   void set_own_domain(const RobotResult& r, SolveStatus status, std::uint64_t t_us, std::uint64_t slack_us) noexcept;
+  /// Forgets the own domain (own_message() sends none until the next set_own_domain()).
+  void clear_own_domain() noexcept { own_domain_.valid = false; }
   /// Echoes of own messages sent before t_us (own clock) are rejected from now on: a node
   /// sets its start time, so that echoes of a previous run (or of a clock before a reboot)
   /// are never taken as transfers. Replays of recorded messages need not call it.

@@ -186,3 +186,27 @@ TEST(AssemblerKeys, TrackingKeysOnByDefaultReadUpAndChecked) {
   EXPECT_FALSE(node::parse_node_config(std::string(kNodeHead) + "track = 2\n", "", c, err));
   EXPECT_EQ(err, "line 10: track: expected 0 or 1");
 }
+
+TEST(AssemblerKeys, SharedDomainKeysOnByDefaultAndChecked) {
+  // GIVEN no key, then both in the node's file and in the replay's JSON
+  Problem scene;
+  const pipeline::AssemblerConfig d = node_assembler("", scene);
+  EXPECT_TRUE(d.share_domain) << "shared domains are on by default";
+  EXPECT_EQ(d.domain_max_age_us, 1'000'000u);
+  const pipeline::AssemblerConfig n = node_assembler("coop_share_domain = 0\ncoop_domain_max_age_ms = 2500\n", scene);
+  std::string err;
+  const pipeline::AssemblerConfig r = replay_assembler(
+      R"({"self_robot": 1, "coop_share_domain": false, "coop_domain_max_age_ms": 2500, "robots": [{"id": 1}]})", scene,
+      err);
+  // THEN both read them the same way
+  for (const pipeline::AssemblerConfig* a : {&n, &r}) {
+    EXPECT_FALSE(a->share_domain);
+    EXPECT_EQ(a->domain_max_age_us, 2'500'000u);
+  }
+  // AND a bad value names its key
+  node::NodeConfig c;
+  EXPECT_FALSE(node::parse_node_config(std::string(kNodeHead) + "coop_share_domain = 2\n", "", c, err));
+  EXPECT_EQ(err, "line 10: coop_share_domain: expected 0 or 1");
+  EXPECT_FALSE(node::parse_node_config(std::string(kNodeHead) + "coop_domain_max_age_ms = 0\n", "", c, err));
+  EXPECT_EQ(err, "line 10: coop_domain_max_age_ms: must be > 0");
+}

@@ -101,8 +101,16 @@ struct MavCount final : codec::MavlinkSink {
   }
 };
 struct CoopCount final : codec::CoopSink {
-  std::size_t own = 0, other = 0;
-  void on_coop(const codec::CoopMessage& m, std::uint64_t) noexcept override { (m.robot_id == 1 ? own : other)++; }
+  std::size_t own = 0, other = 0, with_domain = 0;
+  PoseBox last_hull;
+  void on_coop(const codec::CoopMessage& m, std::uint64_t) noexcept override {
+    (m.robot_id == 1 ? own : other)++;
+    if (!m.has_domain) return;
+    ++with_domain;  // the epoch's own domain, at the epoch's instant (no frame: no slack)
+    EXPECT_EQ(m.domain.dt_us, 0);
+    EXPECT_EQ(m.domain.span_us, 0u);
+    last_hull = m.domain.hull;
+  }
 };
 
 }  // namespace
@@ -172,7 +180,29 @@ TEST(Node, RunsOnInMemoryStreams) {
   cd.feed(to_team, 0, cc);
   EXPECT_EQ(cc.own, 4u);
   EXPECT_EQ(cc.other, 0u);
+  // and each message carried that epoch's own domain: robot 1's z from its altitude
+  EXPECT_EQ(cc.with_domain, 4u);
+  EXPECT_TRUE(cc.last_hull[pose::kZ].contains(1.0) && cc.last_hull[pose::kZ].is_subset(Interval(0.5, 1.5)));
   EXPECT_TRUE(uwb.written().empty());
+}
+
+TEST(Node, SendsNoDomainWhenSwitchedOff) {
+  // GIVEN coop_share_domain = 0
+  node::NodeConfig cfg;
+  std::string err;
+  ASSERT_TRUE(node::parse_node_config(std::string(kConfig) + "coop_share_domain = 0\n", "", cfg, err)) << err;
+  node::Node n(cfg, node::fallback_camera(), camera::LandmarkMap{});
+  ASSERT_TRUE(n.setup(err)) << err;
+  platform::PosixClock clock;
+  MemoryStream uwb(clock), ap(clock), coop(clock);
+  const volatile std::sig_atomic_t stop = 0;
+  // WHEN it runs two epochs THEN its messages carry no domain
+  EXPECT_EQ(n.run({uwb, ap, &coop}, clock, nullptr, nullptr, stop, 2).epochs, 2);
+  codec::CoopDecoder cd;
+  CoopCount cc;
+  cd.feed(coop.written(), 0, cc);
+  EXPECT_EQ(cc.own, 2u);
+  EXPECT_EQ(cc.with_domain, 0u);
 }
 
 TEST(Node, StopsAtOnceWhenAskedBeforeTheFirstEpoch) {

@@ -10,7 +10,7 @@
 ///
 /// Values are decimals read outward (formats/problem-v1.md, decimals): bounds, speeds,
 /// rates and latencies up, the other numbers to nearest. Times in ms become whole µs
-/// (latencies rounded up, max_age_ms truncated) and are at most 86400000 (a day).
+/// (latencies rounded up, max_age_ms and coop_domain_max_age_ms truncated) and are at most 86400000 (a day).
 ///
 ///     key                     scope  value                 field
 ///     base_node               team   node id 0..2^32-1     base_node
@@ -25,6 +25,8 @@
 ///     track_max_speed_h_mps   team   >= 0, up              track_max_speed_h_mps
 ///     track_max_speed_v_mps   team   >= 0, up              track_max_speed_v_mps
 ///     track_max_yaw_rate_dps  team   >= 0, up              track_max_yaw_rate_dps
+///     coop_share_domain       team   0 or 1                share_domain
+///     coop_domain_max_age_ms  team   > 0                   domain_max_age_us
 ///     attitude_bound_rad      robot  >= 0, up              attitude_bound_rad
 ///     use_yaw                 robot  0 or 1                use_yaw
 ///     yaw_bound_rad           robot  >= 0, up              yaw_bound_rad

@@ -70,6 +70,8 @@ class FramePipeline {
   static constexpr std::size_t kRoiMaxBoxes = 8;
   void keep_domain(std::uint64_t t_us);
   void carry_domain(std::uint64_t t_us);
+  /// Gives the assembler this robot's domain of the epoch for its cooperative messages.
+  void share_domain(std::uint64_t t_us, std::uint64_t slack_us) noexcept;
 
   pipeline::EpochAssembler& asm_;
   const camera::CameraModel& cam_;

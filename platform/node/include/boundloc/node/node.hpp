@@ -28,6 +28,9 @@
 ///     coop_port = /dev/ttyUSB1 115200       # cooperative messages (both ways) [none]
 ///     coop_clock_drift_ppm = 100   # bound on the drift between this robot's clock and any
 ///                                  # teammate's (two crystals of +-50 ppm: 100), ppm [100]
+///     coop_share_domain = 1        # send the own domain in each coop message and intersect
+///                                  # teammates' (dilated over their age) into their priors [1]
+///     coop_domain_max_age_ms = 1000  # teammates' domains older than this are not used [1000]
 ///     camera = folder:/data/frames          # frame source (see frame_source.hpp) [none]
 ///     camera_time = source | aligned        # frame time: the source's clock, or the first
 ///                                           # frame put at the first serial byte [source]
