@@ -11,7 +11,7 @@
 
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/pipeline/epoch_assembler.hpp"
-#include "support/alloc_guard.hpp"
+#include "clock_sync.hpp"
 
 namespace boundloc::pipeline {
 namespace shared_domain_test {
@@ -184,6 +184,86 @@ TEST(SharedDomain, DilatedOverTheTransferredAgeItHoldsTheTeammatesTruePose) {
     EXPECT_EQ(us.counters().domain_conflicts, 0u) << trial;
   }
   std::printf("shared domain property: %d trials, domain used in %d, stale in %d\n", n_trials, used, stale);
+}
+
+/// Robot 2's message at T whose domain holds at T exactly, x in [x_lo, x_lo + 1].
+codec::CoopMessage domain_at(std::uint64_t T, double x_lo, SolveStatus st = SolveStatus::Complete) {
+  codec::CoopMessage m;
+  m.robot_id = 2;
+  m.t_epoch_us = m.t_send_us = T;
+  m.has_domain = true;
+  m.domain.status = st;
+  m.domain.hull = PoseBox(std::array<Interval, 6>{Interval(x_lo, x_lo + 1), Interval(0, 1), Interval(1, 2),
+                                                  Interval(-0.1, 0.1), Interval(-0.1, 0.1), Interval(0, 0.5)});
+  return m;
+}
+
+TEST(SharedDomain, StaleConflictingOrUnusableDomainsAreNotUsedAndCounted) {
+  const std::uint64_t T = 10'000'000;
+  const AssemblerConfig cfg = team(0, 35.0);
+  const Interval prior_x = cfg.robots[1].prior[pose::kX];
+  Problem p;
+  {
+    // GIVEN a domain at T WHEN assembled within and beyond domain_max_age_us
+    EpochAssembler a(cfg, Problem{});
+    test::sync_clocks(a, 2, 1, T);
+    a.on_coop(domain_at(T, 3.0), T + 1'000);
+    ASSERT_EQ(a.assemble(T + 500'000, p), AssembleStatus::Ok);
+    // THEN it is used, dilated by 1 m/s over 0.5 s (plus the clock's microseconds)
+    EXPECT_TRUE(Interval(2.5, 4.5).is_subset(p.robots[1].prior[pose::kX]));
+    EXPECT_TRUE(p.robots[1].prior[pose::kX].is_subset(Interval(2.499, 4.501)));
+    ASSERT_EQ(a.assemble(T + cfg.domain_max_age_us + 10, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].prior[pose::kX], prior_x);
+    EXPECT_EQ(a.counters().domains_used, 1u);
+    EXPECT_EQ(a.counters().domain_stale, 1u);
+    // AND an older domain arriving later does not replace it
+    a.on_coop(domain_at(T - 100'000, -3.0), T + 2'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_TRUE(p.robots[1].prior[pose::kX].is_subset(Interval(2.99, 4.01)));
+  }
+  {
+    // GIVEN a domain outside the prior THEN the prior is kept, the conflict counted
+    EpochAssembler a(cfg, Problem{});
+    test::sync_clocks(a, 2, 1, T);
+    a.on_coop(domain_at(T, 100.0), T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].prior[pose::kX], prior_x);
+    EXPECT_EQ(a.counters().domain_conflicts, 1u);
+  }
+  {
+    // GIVEN a domain of a status without enclosure, or one not finite THEN it is not kept
+    EpochAssembler a(cfg, Problem{});
+    test::sync_clocks(a, 2, 1, T);
+    a.on_coop(domain_at(T, 3.0, SolveStatus::Infeasible), T + 1'000);
+    codec::CoopMessage m = domain_at(T, 3.0);
+    m.domain.hull[pose::kZ] = Interval::entire();
+    a.on_coop(m, T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].prior[pose::kX], prior_x);
+    EXPECT_EQ(a.counters().domain_refused, 2u);
+  }
+  {
+    // GIVEN no clock transfer THEN its time is unknown: not kept
+    EpochAssembler a(cfg, Problem{});
+    a.on_coop(domain_at(T, 3.0), T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].prior[pose::kX], prior_x);
+    EXPECT_EQ(a.counters().clock_unknown, 1u);
+  }
+  {
+    // GIVEN share_domain off THEN a received domain is ignored and none is sent
+    AssemblerConfig off = cfg;
+    off.share_domain = false;
+    EpochAssembler a(off, Problem{});
+    test::sync_clocks(a, 2, 1, T);
+    a.on_coop(domain_at(T, 3.0), T + 1'000);
+    ASSERT_EQ(a.assemble(T, p), AssembleStatus::Ok);
+    EXPECT_EQ(p.robots[1].prior[pose::kX], prior_x);
+    RobotResult r;
+    r.hull = cfg.robots[0].prior;
+    a.set_own_domain(r, SolveStatus::Complete, T, 0);
+    EXPECT_FALSE(a.own_message(T, 1).has_domain);
+  }
 }
 
 }  // namespace shared_domain_test
