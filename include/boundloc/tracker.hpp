@@ -11,11 +11,15 @@
 ///   tracker.solve(t_us, problem, motion, ws.view(), &clock, result);
 /// or step by step: start(); while (step(64)) { ...current_enclosure(r)... }; finish(r).
 ///
-/// Each robot with a carried domain and MotionBounds is searched from its carried boxes,
-/// each dilated by the motion bounds and cut to the epoch's prior (the seeded
-/// Solver::start()): its domain lies inside that set and is found by the same search as
-/// the epoch alone from other first boxes (measured: at most 1.4 epsilon wider than the
-/// epoch alone; not proved, the two searches bisect different boxes).
+/// Each robot with a carried domain and MotionBounds is solved by the epoch-alone search
+/// with its carried boxes, each dilated by the motion bounds, as a filter (the seeded
+/// Solver::start(), RobotSeed::filter): a box meeting none of them is dropped, and the
+/// result is cut to them. So its domain lies inside the dilated carried set, and for a
+/// robot without range links inside the epoch-alone domain too (the alone search's boxes,
+/// fewer of them). With range links each robot searches against its teammates' enclosures,
+/// which are tighter when tracked; the contractors' stopping rule is not monotone, so a
+/// bound may lie outside the alone hull's by up to a box of the search (measured in
+/// test_tracker: at most 1.37 epsilon, mean width 0.95-0.97 of alone).
 ///
 /// Guarantee, by the path an epoch takes (TrackPath). "The history holds" means: the
 /// motion bounds held since each robot's carried epoch, and that carried domain held the
@@ -114,6 +118,7 @@ struct Track {
   std::int32_t id = 0;                           ///< robot id
   bool valid = false;                            ///< false: no carried domain
   std::uint64_t t_us = 0;                        ///< epoch time of the domain, µs
+  std::uint64_t window_us = 0;                   ///< the domain's instant lies in [t_us - window_us, t_us]
   Interval z_m;                                  ///< z enclosure at t_us, metres
   StaticVector<XyYawBox, kMaxTrackBoxes> boxes;  ///< (x, y, yaw) boxes, yaw in one representation
 };
@@ -133,14 +138,15 @@ class Tracker {
   [[nodiscard]] ViolationPolicy policy() const noexcept { return policy_; }
 
   /// Prepares epoch t_us (µs, strictly after each robot's previous epoch; an earlier or
-  /// equal time drops that robot's track): dilates each carried domain by the motion
-  /// bounds over the elapsed time (plus 1 µs for the rounding of times) and starts the
-  /// solver seeded with it. The epoch, ws and clock must outlive the epoch (finish()); the
+  /// equal time drops that robot's track). The epoch's instant lies in [t_us - t_window_us,
+  /// t_us] (e.g. a frame's exposure before its stamp; 0: at t_us). Dilates each carried
+  /// domain by the motion bounds over the largest time between the two windows (plus 1 µs
+  /// for the rounding of times) and starts the solver filtered by it. The epoch, ws and clock must outlive the epoch (finish()); the
   /// epoch is not copied. A robot without MotionBounds is solved alone. Returns the validation outcome (motion bounds not finite or negative: error
   /// BadSettings, field Solver, index = the entry); when not ok, step() does nothing.
   /// Bounded work: robots * kMaxTrackBoxes.
   [[nodiscard]] ProblemCheck start(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion,
-                                   WorkspaceView ws, const hal::Clock* clock) noexcept;
+                                   WorkspaceView ws, const hal::Clock* clock, std::uint64_t t_window_us = 0) noexcept;
 
   /// Processes up to n boxes (the Solver's step; an attempt proved empty starts the next
   /// one, see ViolationPolicy). Returns true while work remains.
@@ -159,7 +165,7 @@ class Tracker {
 
   /// start(), step() until done, finish(). InvalidProblem when start() fails.
   TrackPath solve(std::uint64_t t_us, const Problem& epoch, std::span<const MotionBounds> motion, WorkspaceView ws,
-                  const hal::Clock* clock, Result& out) noexcept;
+                  const hal::Clock* clock, Result& out, std::uint64_t t_window_us = 0) noexcept;
 
   /// The carried domain of robot id (nullptr when none).
   [[nodiscard]] const Track* track(std::int32_t id) const noexcept;
@@ -190,6 +196,7 @@ class Tracker {
   std::array<XyYawBox, kMaxSubpavingBoxes> scratch_{};  // a result's boxes being merged
   ProblemCheck check_{};
   std::uint64_t t_us_ = 0;
+  std::uint64_t t_window_us_ = 0;
   Phase phase_ = Phase::Idle;
   Attempt attempt_ = Attempt::Alone;
   ViolationPolicy policy_ = ViolationPolicy::ReportEmpty;
