@@ -1,12 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 // The decoupled search (the Solver's default).
 //
-// Each robot gets its own depth-first SIVIA over (x, y, yaw); z, roll and pitch are
-// contracted but never bisected (they are measured). While robot r is searched, each
-// inter-robot range is contracted against the other robot's current enclosure (hull of
-// its accepted and pending boxes), which holds that robot's true position, so no
-// solution of the joint CSP is lost. Robots with more image points are searched first,
-// so their tight enclosures help the others. After all searches, a coupling pass
+// Each robot gets its own SIVIA over (x, y, yaw); z, roll and pitch are contracted but
+// never bisected (they are measured). While robot r is searched, each inter-robot range
+// is contracted against the other robot's current enclosure (hull of its accepted and
+// pending boxes, updated every kRefreshBoxes of its boxes and when its stack runs empty),
+// which holds that robot's true position, so no solution of the joint CSP is lost.
+//
+// Order of work (any-time quality, issue 15): the robots take one box each in turn, those
+// with more image points first, so that at any stop every robot has had its share of the
+// budget. Within a robot the widest pending box (largest side in epsilon units) goes
+// next: the stack is a binary max-heap, so the coarse boxes that set the hull are refined
+// first. A breadth-like frontier outgrows a fixed stack, so when the heap reaches
+// kStackCapacity - kDiveReserve boxes the narrowest of its leaves is searched depth-first
+// above it (a dive of at most about log2(width / epsilon) boxes per side) before the
+// heap resumes. The order changes which boxes are processed when, never which are kept.
+// After all searches, a coupling pass
 // re-contracts every accepted box against the others' new enclosures, repeated until no
 // enclosure shrinks by more than the stopping ratio (at most kMaxCouplingRounds rounds).
 //
@@ -34,6 +43,25 @@ namespace {
 
 /// Rounds of the chain contractor over all image points in the polish of a small set.
 constexpr int kPolishRounds = 2;
+/// Stack entries kept free for a depth-first dive (see the file comment).
+constexpr std::size_t kDiveReserve = kStackCapacity / 4;
+/// A robot's enclosure is recomputed after this many of its boxes (O(boxes) each time).
+constexpr std::uint32_t kRefreshBoxes = 8;
+
+/// The heap's order: the largest side in epsilon units (yaw only when it is bisected).
+class NarrowerThan {
+ public:
+  NarrowerThan(const SolverSettings& s, bool yaw) noexcept
+      : per_m_(1.0 / s.epsilon_m), per_rad_(yaw ? 1.0 / s.epsilon_yaw_rad : 0.0) {}
+  /// Plain double: only the order of work depends on it.
+  [[nodiscard]] double key(const PoseBox& b) const noexcept {
+    return std::max(std::max(b[pose::kX].diam(), b[pose::kY].diam()) * per_m_, b[pose::kYaw].diam() * per_rad_);
+  }
+  bool operator()(const PoseBox& a, const PoseBox& b) const noexcept { return key(a) < key(b); }
+
+ private:
+  double per_m_, per_rad_;  // the epsilons' inverses (0: yaw not bisected)
+};
 
 /// The robot's own image points through the chain contractor; false when b is proved empty.
 bool chain_all(const RobotModel& m, PoseBox& b, SolveStats& stats) noexcept {
@@ -100,8 +128,12 @@ void DecoupledSearch::start(const SearchContext& c) noexcept {
   for (std::size_t r = 0; r < c.n_robots; ++r) {
     order_[r] = static_cast<std::uint8_t>(r);
     RobotWork& w = c.ws.robots[r];
-    if (!w.stack.empty()) continue;  // seeded: Solver::start() stacked the seeds
-    (void)w.stack.push_back(w.enclosure);
+    if (w.stack.empty()) (void)w.stack.push_back(w.enclosure);  // else seeded: Solver::start() stacked the seeds
+    std::make_heap(w.stack.begin(), w.stack.end(), NarrowerThan(c.problem->solver, w.model.yaw_constrained()));
+    heap_size_[r] = w.stack.size();
+    searching_[r] = true;
+    since_refresh_[r] = 0;
+    accepted_hull_[r].set_empty();
   }
   // More image points first, then robots with a base range. Insertion sort: stable,
   // no temporary buffer (std::stable_sort allocates).
@@ -132,16 +164,71 @@ SearchStrategy::Progress DecoupledSearch::advance(const SearchContext& c) noexce
 }
 
 SearchStrategy::Progress DecoupledSearch::search_robot(const SearchContext& c) noexcept {
-  const std::size_t r = order_[order_pos_];
-  RobotWork& w = c.ws.robots[r];
-  if (!w.stack.empty()) {
-    process_box(c, r);
-    return Progress::Box;
+  for (std::size_t i = 0; i < c.n_robots; ++i) {  // the next robot still searched, in turn
+    const std::size_t r = order_[order_pos_];
+    if (++turn_boxes_ >= 1 + c.ws.robots[r].model.obs.size() || !searching_[r]) {
+      order_pos_ = order_pos_ + 1 == c.n_robots ? 0 : order_pos_ + 1;
+      turn_boxes_ = 0;
+    }
+    if (!searching_[r]) continue;
+    RobotWork& w = c.ws.robots[r];
+    if (!w.stack.empty()) {
+      next_box(c, r);
+      return Progress::Box;
+    }
+    searching_[r] = false;
+    c.update_enclosure(r);
+    return w.enclosure.is_empty() ? Progress::Infeasible : Progress::Moved;
   }
-  c.update_enclosure(r);
-  if (w.enclosure.is_empty()) return Progress::Infeasible;
-  if (++order_pos_ == c.n_robots) stage_ = Stage::Couple;
+  stage_ = Stage::Couple;
   return Progress::Moved;
+}
+
+void DecoupledSearch::next_box(const SearchContext& c, std::size_t r) noexcept {
+  RobotWork& w = c.ws.robots[r];
+  std::size_t& h = heap_size_[r];
+  const NarrowerThan less(c.problem->solver, w.model.yaw_constrained());
+  PoseBox* const heap = w.stack.begin();
+  // The box to process goes to the top of the stack, just above the heap, where
+  // process_box() takes it and puts its halves.
+  bool into_heap = false;
+  if (w.stack.size() == h) {
+    if (h + kDiveReserve >= kStackCapacity) {
+      // A dive into the narrowest leaf (the narrowest box is a leaf of a max-heap).
+      std::size_t m = h > 16 ? h - 16 : h / 2;
+      double km = less.key(heap[m]);
+      for (std::size_t i = m + 1; i < h; ++i) {  // at most h / 2 + 1 keys
+        const double k = less.key(heap[i]);
+        if (k < km) {
+          km = k;
+          m = i;
+        }
+      }
+      std::swap(heap[m], heap[h - 1]);
+      --h;
+      if (m < h) std::push_heap(heap, heap + m + 1, less);  // the last leaf, moved into m, sifts up
+    } else {
+      std::pop_heap(heap, heap + h, less);
+      --h;
+      into_heap = true;
+    }
+  }
+  const std::size_t n_accepted = w.accepted.size();
+  process_box(c, r);
+  if (w.accepted.size() > n_accepted) accepted_hull_[r].unite(w.accepted.back());
+  while (into_heap && h < w.stack.size()) std::push_heap(heap, heap + ++h, less);  // at most 2 halves
+  // Only teammates read the enclosure during the search (range links).
+  // Every kRefreshBoxes boxes, or a quarter of the stack's size: at most 4 unions per box.
+  if (w.model.links.size() == 0 || ++since_refresh_[r] < std::max<std::size_t>(kRefreshBoxes, w.stack.size() / 4))
+    return;
+  since_refresh_[r] = 0;
+  if (w.merged) {  // a merge grew a box inside the subpaving: the hull is recomputed
+    c.update_enclosure(r);
+    return;
+  }
+  PoseBox e = accepted_hull_[r];
+  for (const PoseBox& p : w.stack) e.unite(p);  // at most kStackCapacity boxes
+  w.enclosure = e;
 }
 
 bool DecoupledSearch::couple_pass(const SearchContext& c) noexcept {

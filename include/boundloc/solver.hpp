@@ -28,7 +28,7 @@ namespace boundloc {
 /// accepted boxes. Lives in the caller's SolverWorkspace.
 struct RobotWork {
   RobotModel model;                                    ///< precomputed constraints
-  StaticVector<PoseBox, kStackCapacity> stack;         ///< pending boxes (LIFO)
+  StaticVector<PoseBox, kStackCapacity> stack;         ///< pending boxes (order: the search's)
   StaticVector<PoseBox, kMaxSubpavingBoxes> accepted;  ///< accepted boxes (outer subpaving)
   /// Hull of accepted and pending boxes (the robot's current enclosure): kept current by
   /// the decoupled search; the joint search leaves the contracted prior until it ends.
@@ -106,10 +106,11 @@ class SearchStrategy {
   ~SearchStrategy() = default;
 };
 
-/// The default search: one depth-first SIVIA per robot over (x, y, yaw), robots with
-/// more image points first, each range link contracted against the teammate's current
-/// enclosure; then coupling passes over the accepted boxes until the enclosures stop
-/// shrinking, and a chain-contractor polish of small solution sets.
+/// The default search: one SIVIA per robot over (x, y, yaw), widest box first within the
+/// fixed stack, the robots taking one box each in turn (more image points first), each
+/// range link contracted against the teammate's current enclosure; then coupling passes
+/// over the accepted boxes until the enclosures stop shrinking, and a chain-contractor
+/// polish of small solution sets.
 class DecoupledSearch final : public SearchStrategy {
  public:
   void start(const SearchContext& c) noexcept override;
@@ -118,12 +119,20 @@ class DecoupledSearch final : public SearchStrategy {
  private:
   enum class Stage : std::uint8_t { Robots, Couple };
   [[nodiscard]] Progress search_robot(const SearchContext& c) noexcept;
+  void next_box(const SearchContext& c, std::size_t r) noexcept;
   [[nodiscard]] bool couple_pass(const SearchContext& c) noexcept;
   [[nodiscard]] bool polish_small_sets(const SearchContext& c) noexcept;
 
   Stage stage_ = Stage::Robots;
-  std::array<std::uint8_t, kMaxRobots> order_{};  // search order of the robots
-  std::size_t order_pos_ = 0;
+  std::array<std::uint8_t, kMaxRobots> order_{};  // turn order of the robots
+  std::size_t order_pos_ = 0;                     // whose turn it is (index in order_)
+  std::size_t turn_boxes_ = 0;                    // boxes of this turn (1 + the robot's image points per turn)
+  std::array<bool, kMaxRobots> searching_{};      // the robot's stack has not run empty yet
+  // stack[0, heap_size_[r]) is a max-heap by widest normalised side; above it, a depth-first
+  // dive (LIFO) into one box, taken when the heap nears the stack's capacity.
+  std::array<std::size_t, kMaxRobots> heap_size_{};
+  std::array<std::uint32_t, kMaxRobots> since_refresh_{};  // boxes since the enclosure was updated
+  std::array<PoseBox, kMaxRobots> accepted_hull_{};        // hull of the accepted boxes (until merged)
 };
 
 /// The paper's joint SIVIA (algorithm 1), the reference: one search over tuples of all

@@ -4,9 +4,16 @@
 // decoupled search (default) and the joint reference search. Each iteration solves
 // the next of a fixed set of random problems; counters give the means per solve.
 //   build/<dir>/tests/bench/solver/bench_solver --benchmark_filter=Decoupled
+// --anytime prints the any-time profile instead (anytime_profile()).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "boundloc/solver.hpp"
@@ -72,15 +79,77 @@ void run(benchmark::State& state, test::Scenario sc, double eps, SearchMode mode
   state.counters["wyaw_deg"] = wyaw / n_rob * 57.29577951308232;
 }
 
+struct S {
+  test::Scenario sc;
+  const char* name;
+};
+const S scs[] = {{test::Scenario::OneRobot, "OneRobot"},
+                 {test::Scenario::TwoFull, "TwoFull"},
+                 {test::Scenario::TwoOneLandmark, "TwoOneLandmark"},
+                 {test::Scenario::ThreeOneBlind, "ThreeOneBlind"}};
+
+/// The any-time profile (issue 15): per scenario at eps 0.03, the hull widths of the
+/// enclosure (current_enclosure()) after 10 %, 25 % and 50 % of the boxes the full solve of
+/// the same problem processes, as ratios of sums over robots and problems to the final
+/// widths (x, y, yaw), and the worst robot's x ratio (robot index r over all problems).
+void anytime_profile() {
+  constexpr std::array<double, 3> kFractions = {0.10, 0.25, 0.50};
+  std::printf("%-15s %8s %8s %9s |", "scenario", "boxes", "ms", "wx_cm");
+  for (double f : kFractions) std::printf(" %3.0f%%: x     y     yaw   worst_x |", 100.0 * f);
+  std::printf("\n");
+  for (const S& sc : scs) {
+    const auto& ps = problems(sc.sc, 0.03);
+    using W = std::array<double, 3>;
+    std::array<W, kMaxRobots> fin{};
+    std::array<std::array<W, kMaxRobots>, kFractions.size()> at{};
+    double boxes = 0.0, ms = 0.0;
+    std::size_t n_rob = 0;
+    auto add = [](W& w, const Result& res, std::size_t r) {
+      const PoseBox& h = res.robots[r].hull;
+      if (h.is_empty()) return;
+      w[0] += h[pose::kX].diam();
+      w[1] += h[pose::kY].diam();
+      w[2] += h[pose::kYaw].diam();
+    };
+    for (const Problem& p0 : ps) {
+      Problem p = p0;
+      Solver s;
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)s.solve(p, g_ws.view(), nullptr, g_res);
+      ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const std::uint64_t n = g_res.stats.boxes_processed;
+      boxes += static_cast<double>(n);
+      n_rob = g_res.robots.size();
+      for (std::size_t r = 0; r < n_rob; ++r) add(fin[r], g_res, r);
+      for (std::size_t f = 0; f < kFractions.size(); ++f) {
+        const auto stop = static_cast<std::uint64_t>(kFractions[f] * static_cast<double>(n));
+        Solver a;
+        (void)a.start(p, g_ws.view(), nullptr);
+        while (a.stats().boxes_processed < stop && a.step(1)) {}
+        a.current_enclosure(g_res);
+        for (std::size_t r = 0; r < n_rob; ++r) add(at[f][r], g_res, r);
+      }
+    }
+    W tot{};
+    for (std::size_t r = 0; r < n_rob; ++r)
+      for (std::size_t k = 0; k < 3; ++k) tot[k] += fin[r][k];
+    const double np = static_cast<double>(ps.size());
+    std::printf("%-15s %8.0f %8.3f %9.2f |", sc.name, boxes / np, ms / np,
+                100.0 * tot[0] / np / static_cast<double>(n_rob));
+    for (std::size_t f = 0; f < kFractions.size(); ++f) {
+      W a{};
+      double worst = 0.0;
+      for (std::size_t r = 0; r < n_rob; ++r) {
+        for (std::size_t k = 0; k < 3; ++k) a[k] += at[f][r][k];
+        worst = std::max(worst, at[f][r][0] / fin[r][0]);
+      }
+      std::printf("      %5.2f %5.2f %5.2f %7.2f |", a[0] / tot[0], a[1] / tot[1], a[2] / tot[2], worst);
+    }
+    std::printf("\n");
+  }
+}
+
 void register_all() {
-  struct S {
-    test::Scenario sc;
-    const char* name;
-  };
-  const S scs[] = {{test::Scenario::OneRobot, "OneRobot"},
-                   {test::Scenario::TwoFull, "TwoFull"},
-                   {test::Scenario::TwoOneLandmark, "TwoOneLandmark"},
-                   {test::Scenario::ThreeOneBlind, "ThreeOneBlind"}};
   for (const S& s : scs)
     for (double eps : {0.03, 0.06}) {
       const std::string e = eps < 0.045 ? "/eps0.03" : "/eps0.06";
@@ -109,6 +178,11 @@ void register_all() {
 }  // namespace boundloc
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--anytime") == 0) {
+      boundloc::anytime_profile();
+      return 0;
+    }
   boundloc::register_all();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
