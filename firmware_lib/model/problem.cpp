@@ -156,7 +156,8 @@ ProblemCheck Problem::validate() const noexcept {
   }
   const SolverSettings& s = solver;
   if (!(std::isfinite(s.epsilon_m) && s.epsilon_m > 0.0 && std::isfinite(s.epsilon_yaw_rad) &&
-        s.epsilon_yaw_rad > 0.0 && s.stop_ratio >= 0.0 && s.stop_ratio < 1.0))
+        s.epsilon_yaw_rad > 0.0 && s.stop_ratio >= 0.0 && s.stop_ratio < 1.0 && s.epsilon_rel >= 0.0 &&
+        s.epsilon_rel < 1.0))
     return fail(ProblemError::BadSettings, ProblemField::Solver);
   return ProblemCheck{};
 }

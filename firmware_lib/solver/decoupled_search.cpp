@@ -217,10 +217,10 @@ void DecoupledSearch::next_box(const SearchContext& c, std::size_t r) noexcept {
   process_box(c, r);
   if (w.accepted.size() > n_accepted) accepted_hull_[r].unite(w.accepted.back());
   while (into_heap && h < w.stack.size()) std::push_heap(heap, heap + ++h, less);  // at most 2 halves
-  // Only teammates read the enclosure during the search (range links).
-  // Every kRefreshBoxes boxes, or a quarter of the stack's size: at most 4 unions per box.
-  if (w.model.links.size() == 0 || ++since_refresh_[r] < std::max<std::size_t>(kRefreshBoxes, w.stack.size() / 4))
-    return;
+  // During the search the enclosure is read by teammates (range links) and by epsilon_rel;
+  // refreshed every kRefreshBoxes boxes, or a quarter of the stack's size: at most 4 unions per box.
+  const bool read = w.model.links.size() > 0 || c.problem->solver.epsilon_rel > 0.0;
+  if (!read || ++since_refresh_[r] < std::max<std::size_t>(kRefreshBoxes, w.stack.size() / 4)) return;
   since_refresh_[r] = 0;
   if (w.merged) {  // a merge grew a box inside the subpaving: the hull is recomputed
     c.update_enclosure(r);

@@ -163,8 +163,15 @@ bool SearchContext::is_small(std::size_t r, const PoseBox& b) const noexcept {
   const std::size_t n = m.n_measurements();
   const bool xy_free = s.max_outliers == 0 ? n == 0 : n <= std::size_t{s.max_outliers} + 1;
   if (xy_free) return true;
-  const bool xy = b[pose::kX].diam() < s.epsilon_m && b[pose::kY].diam() < s.epsilon_m;
-  return xy && (!m.yaw_constrained() || b[pose::kYaw].diam() < s.epsilon_yaw_rad);
+  double eps_m = s.epsilon_m, eps_yaw = s.epsilon_yaw_rad;
+  const PoseBox& e = ws.robots[r].enclosure;  // a sound superset of the robot's domain
+  // Decoupled search only: the joint search leaves the enclosures at the contracted priors.
+  if (s.epsilon_rel > 0.0 && s.mode == SearchMode::Decoupled && !e.is_empty()) {
+    eps_m = std::max(eps_m, s.epsilon_rel * std::max(e[pose::kX].diam(), e[pose::kY].diam()));
+    eps_yaw = std::max(eps_yaw, s.epsilon_rel * e[pose::kYaw].diam());
+  }
+  const bool xy = b[pose::kX].diam() < eps_m && b[pose::kY].diam() < eps_m;
+  return xy && (!m.yaw_constrained() || b[pose::kYaw].diam() < eps_yaw);
 }
 
 std::size_t SearchContext::choose_bisection(std::size_t r, const PoseBox& b) const noexcept {

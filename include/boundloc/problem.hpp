@@ -160,6 +160,13 @@ struct SolverSettings {
   double epsilon_m = 0.03;
   /// SIVIA precision on yaw, radians (the file default: epsilon read as radians).
   double epsilon_yaw_rad = 0.03;
+  /// Relative precision (library setting; not in formats/problem-v1.md): a box is also not
+  /// bisected when its x, y widths are below epsilon_rel times the larger of the x, y widths
+  /// of the robot's current enclosure (its yaw width below epsilon_rel times the enclosure's).
+  /// Stops paving a wide domain (a ring around the base when no landmark is in view) finer
+  /// than any user reads it. In [0, 1); 0: epsilon_m and epsilon_yaw_rad alone. Decoupled
+  /// search only. The default leaves bench_solver's four scenarios' hulls as they were (issue 15).
+  double epsilon_rel = 0.01;
   /// Maximum boxes processed (0 = no limit).
   std::uint64_t max_boxes = 0;
   /// Wall-time budget in microseconds of the injected clock (0 = none).
@@ -194,7 +201,7 @@ enum class ProblemError : std::uint8_t {
   DuplicateRange,        ///< two inter-robot ranges for the same pair
   TooMany,               ///< a count exceeds its capacity
   NoRobot,               ///< the problem has no robot
-  BadSettings,           ///< epsilon not finite and > 0, or stop_ratio outside [0, 1)
+  BadSettings,           ///< epsilon not finite and > 0, or stop_ratio or epsilon_rel outside [0, 1)
 };
 
 /// Which field an error is about.

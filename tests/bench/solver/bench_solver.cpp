@@ -4,7 +4,8 @@
 // decoupled search (default) and the joint reference search. Each iteration solves
 // the next of a fixed set of random problems; counters give the means per solve.
 //   build/<dir>/tests/bench/solver/bench_solver --benchmark_filter=Decoupled
-// --anytime prints the any-time profile instead (anytime_profile()).
+// --anytime prints the any-time profile instead (anytime_profile()), --visibility the cost
+// per landmarks in view (visibility_profile()); BOUNDLOC_BENCH_EPS_REL sets epsilon_rel.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -53,6 +54,7 @@ void run(benchmark::State& state, test::Scenario sc, double eps, SearchMode mode
     p.solver.projection = proj;
     if (const char* e = std::getenv("BOUNDLOC_BENCH_STOP_RATIO")) p.solver.stop_ratio = std::atof(e);
     if (const char* e = std::getenv("BOUNDLOC_BENCH_POLISH")) p.solver.polish_accepted = std::atoi(e) != 0;
+    if (const char* e = std::getenv("BOUNDLOC_BENCH_EPS_REL")) p.solver.epsilon_rel = std::atof(e);
     Solver s;
     const boundloc::SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
     benchmark::DoNotOptimize(st);
@@ -94,7 +96,7 @@ const S scs[] = {{test::Scenario::OneRobot, "OneRobot"},
 /// widths (x, y, yaw), and the worst robot's x ratio (robot index r over all problems).
 void anytime_profile() {
   constexpr std::array<double, 3> kFractions = {0.10, 0.25, 0.50};
-  std::printf("%-15s %8s %8s %9s |", "scenario", "boxes", "ms", "wx_cm");
+  std::printf("%-15s %8s %8s %7s %7s %8s |", "scenario", "boxes", "ms", "wx_cm", "wy_cm", "wyaw_deg");
   for (double f : kFractions) std::printf(" %3.0f%%: x     y     yaw   worst_x |", 100.0 * f);
   std::printf("\n");
   for (const S& sc : scs) {
@@ -113,6 +115,7 @@ void anytime_profile() {
     };
     for (const Problem& p0 : ps) {
       Problem p = p0;
+      if (const char* e = std::getenv("BOUNDLOC_BENCH_EPS_REL")) p.solver.epsilon_rel = std::atof(e);
       Solver s;
       const auto t0 = std::chrono::steady_clock::now();
       (void)s.solve(p, g_ws.view(), nullptr, g_res);
@@ -134,8 +137,9 @@ void anytime_profile() {
     for (std::size_t r = 0; r < n_rob; ++r)
       for (std::size_t k = 0; k < 3; ++k) tot[k] += fin[r][k];
     const double np = static_cast<double>(ps.size());
-    std::printf("%-15s %8.0f %8.3f %9.2f |", sc.name, boxes / np, ms / np,
-                100.0 * tot[0] / np / static_cast<double>(n_rob));
+    const double nr = np * static_cast<double>(n_rob);
+    std::printf("%-15s %8.0f %8.3f %7.2f %7.2f %8.3f |", sc.name, boxes / np, ms / np, 100.0 * tot[0] / nr,
+                100.0 * tot[1] / nr, tot[2] / nr * 57.29577951308232);
     for (std::size_t f = 0; f < kFractions.size(); ++f) {
       W a{};
       double worst = 0.0;
@@ -146,6 +150,46 @@ void anytime_profile() {
       std::printf("      %5.2f %5.2f %5.2f %7.2f |", a[0] / tot[0], a[1] / tot[1], a[2] / tot[2], worst);
     }
     std::printf("\n");
+  }
+}
+
+/// Epochs that see little (issue 15): one robot of the paper's room solved alone with 3, 2,
+/// 1 or 0 of its image points kept (and two robots with none), at eps 0.03 m, for each
+/// epsilon_rel: mean time, boxes processed, hull widths and result boxes per class.
+void visibility_profile() {
+  constexpr int kN = 32;
+  std::printf("%-10s %7s %8s %8s %8s %8s %9s %7s\n", "class", "eps_rel", "ms", "boxes", "wx_cm", "wy_cm", "wyaw_deg",
+              "n_box");
+  for (int cls = 3; cls >= -1; --cls) {  // -1: two robots, no landmark in view
+    for (double rel : {0.0, 0.005, 0.01, 0.02}) {
+      test::ScenarioGen gen(77u + static_cast<unsigned>(cls + 1));
+      double ms = 0.0, boxes = 0.0, wx = 0.0, wy = 0.0, wyaw = 0.0, nb = 0.0, n_rob = 0.0;
+      Problem p;
+      test::Truth t;
+      for (int i = 0; i < kN; ++i) {
+        (void)gen.make(cls < 0 ? test::Scenario::TwoFull : test::Scenario::OneRobot, test::ErrorMode::Inside, 0.03, p,
+                       t);
+        p.solver.epsilon_yaw_rad = 0.015;
+        p.solver.epsilon_rel = rel;
+        for (RobotInput& ro : p.robots) (void)ro.image_points.resize(static_cast<std::size_t>(std::max(cls, 0)));
+        Solver s;
+        const auto t0 = std::chrono::steady_clock::now();
+        (void)s.solve(p, g_ws.view(), nullptr, g_res);
+        ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        boxes += static_cast<double>(g_res.stats.boxes_processed);
+        for (const RobotResult& rr : g_res.robots) {
+          if (rr.hull.is_empty()) continue;
+          wx += rr.hull[pose::kX].diam();
+          wy += rr.hull[pose::kY].diam();
+          wyaw += rr.hull[pose::kYaw].diam();
+          nb += static_cast<double>(rr.boxes.size());
+          n_rob += 1.0;
+        }
+      }
+      std::printf("%-10s %7.3f %8.3f %8.0f %8.2f %8.2f %9.2f %7.0f\n",
+                  cls < 0 ? "0+0 (two)" : std::to_string(cls).c_str(), rel, ms / kN, boxes / kN, 100.0 * wx / n_rob,
+                  100.0 * wy / n_rob, wyaw / n_rob * 57.29577951308232, nb / n_rob);
+    }
   }
 }
 
@@ -181,6 +225,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::strcmp(argv[i], "--anytime") == 0) {
       boundloc::anytime_profile();
+      return 0;
+    } else if (std::strcmp(argv[i], "--visibility") == 0) {
+      boundloc::visibility_profile();
       return 0;
     }
   boundloc::register_all();

@@ -22,7 +22,7 @@ using test::ErrorMode;
 using test::Scenario;
 
 constexpr int kProblems = test::kSlowBuild ? 2 : 6;  // per scenario, error mode and q
-constexpr int kStops = 6;                              // random stops per problem
+constexpr int kStops = 6;                            // random stops per problem
 /// Relaxed (q = 1) full solves pave weak geometry finely: the reference solve stops here.
 constexpr std::uint64_t kRelaxedBudget = 3000;
 

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdio>
+#include <limits>
 
 #include "boundloc/assert.hpp"
 #include "boundloc/interval_angle.hpp"
@@ -158,6 +159,49 @@ TEST(Solver, BoxBudgetStopsAndSaysSo) {
   EXPECT_FALSE(g_res.stats.deadline_reached);
   EXPECT_EQ(g_res.stats.boxes_processed, 5u);
   EXPECT_TRUE(g_res.robots[0].contains(t.pose[0]));
+}
+
+TEST(SolverEpsilonRel, OutsideZeroToOneIsABadSetting) {
+  test::ScenarioGen gen(4);
+  Problem p;
+  test::Truth t;
+  ASSERT_TRUE(gen.make(test::Scenario::OneRobot, test::ErrorMode::Inside, 0.03, p, t));
+  for (const double bad : {-0.01, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    p.solver.epsilon_rel = bad;
+    const ProblemCheck c = p.validate();
+    EXPECT_EQ(c.error, ProblemError::BadSettings) << bad;
+    EXPECT_EQ(c.field, ProblemField::Solver) << bad;
+  }
+}
+
+TEST(SolverEpsilonRel, ARobotSeeingNoLandmarkStopsPavingItsRingAtTheRelativeSize) {
+  // GIVEN one robot with no landmark in view (its base range alone: a ring 6-8 m wide)
+  test::ScenarioGen gen(41);
+  Problem p;
+  test::Truth t;
+  for (int i = 0; i < 4; ++i) {
+    ASSERT_TRUE(
+        gen.make(test::Scenario::OneRobot, i % 2 ? test::ErrorMode::OnBounds : test::ErrorMode::Inside, 0.03, p, t));
+    (void)p.robots[0].image_points.resize(0);
+    // WHEN it is solved with epsilon_rel 0 and with the default
+    p.solver.epsilon_rel = 0.0;
+    Solver s;
+    const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
+    ASSERT_TRUE(st == SolveStatus::Complete || st == SolveStatus::CapacityReached) << to_string(st);
+    const std::uint64_t fine_boxes = g_res.stats.boxes_processed;
+    const PoseBox fine = g_res.robots[0].hull;
+    p.solver.epsilon_rel = SolverSettings{}.epsilon_rel;
+    (void)s.solve(p, g_ws.view(), nullptr, g_res);
+    // THEN the default processes at most half the boxes, keeps the truth, and its hull is
+    // no wider than the fine one by more than one relative box (1 % of the ring's extent)
+    EXPECT_LT(2 * g_res.stats.boxes_processed, fine_boxes) << i;
+    EXPECT_TRUE(g_res.robots[0].contains(t.pose[0])) << i;
+    for (const std::size_t k : {pose::kX, pose::kY})
+      EXPECT_LE(g_res.robots[0].hull[k].diam(), fine[k].diam() * 1.01 + 1e-9) << i << " side " << k;
+    std::printf("no landmark, problem %d: %llu boxes with epsilon_rel 0, %llu with %.3f\n", i,
+                static_cast<unsigned long long>(fine_boxes),
+                static_cast<unsigned long long>(g_res.stats.boxes_processed), p.solver.epsilon_rel);
+  }
 }
 
 TEST(Solver, DeadlineFromTheInjectedClock) {
