@@ -53,9 +53,10 @@ class NarrowerThan {
  public:
   NarrowerThan(const SolverSettings& s, bool yaw) noexcept
       : per_m_(1.0 / s.epsilon_m), per_rad_(yaw ? 1.0 / s.epsilon_yaw_rad : 0.0) {}
-  /// Plain double: only the order of work depends on it.
+  /// Plain double, widths unrounded: only the order of work depends on it.
   [[nodiscard]] double key(const PoseBox& b) const noexcept {
-    return std::max(std::max(b[pose::kX].diam(), b[pose::kY].diam()) * per_m_, b[pose::kYaw].diam() * per_rad_);
+    const double wx = b[pose::kX].ub() - b[pose::kX].lb(), wy = b[pose::kY].ub() - b[pose::kY].lb();
+    return std::max(std::max(wx, wy) * per_m_, (b[pose::kYaw].ub() - b[pose::kYaw].lb()) * per_rad_);
   }
   bool operator()(const PoseBox& a, const PoseBox& b) const noexcept { return key(a) < key(b); }
 
