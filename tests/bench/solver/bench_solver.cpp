@@ -10,7 +10,7 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -93,7 +93,8 @@ const S scs[] = {{test::Scenario::OneRobot, "OneRobot"},
 /// The any-time profile (issue 15): per scenario at eps 0.03, the hull widths of the
 /// enclosure (current_enclosure()) after 10 %, 25 % and 50 % of the boxes the full solve of
 /// the same problem processes, as ratios of sums over robots and problems to the final
-/// widths (x, y, yaw), and the worst robot's x ratio (robot index r over all problems).
+/// widths (x, y, yaw), and the worst robot's x ratio (robot index r over all problems);
+/// also the full solve's mean boxes, CPU time and hull widths.
 void anytime_profile() {
   constexpr std::array<double, 3> kFractions = {0.10, 0.25, 0.50};
   std::printf("%-15s %8s %8s %7s %7s %8s |", "scenario", "boxes", "ms", "wx_cm", "wy_cm", "wyaw_deg");
@@ -117,9 +118,9 @@ void anytime_profile() {
       Problem p = p0;
       if (const char* e = std::getenv("BOUNDLOC_BENCH_EPS_REL")) p.solver.epsilon_rel = std::atof(e);
       Solver s;
-      const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t t0 = std::clock();
       (void)s.solve(p, g_ws.view(), nullptr, g_res);
-      ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ms += 1000.0 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
       const std::uint64_t n = g_res.stats.boxes_processed;
       boxes += static_cast<double>(n);
       n_rob = g_res.robots.size();
@@ -155,7 +156,7 @@ void anytime_profile() {
 
 /// Epochs that see little (issue 15): one robot of the paper's room solved alone with 3, 2,
 /// 1 or 0 of its image points kept (and two robots with none), at eps 0.03 m, for each
-/// epsilon_rel: mean time, boxes processed, hull widths and result boxes per class.
+/// epsilon_rel: mean CPU time, boxes processed, hull widths and result boxes per class.
 void visibility_profile() {
   constexpr int kN = 32;
   std::printf("%-10s %7s %8s %8s %8s %8s %9s %7s\n", "class", "eps_rel", "ms", "boxes", "wx_cm", "wy_cm", "wyaw_deg",
@@ -173,9 +174,9 @@ void visibility_profile() {
         p.solver.epsilon_rel = rel;
         for (RobotInput& ro : p.robots) (void)ro.image_points.resize(static_cast<std::size_t>(std::max(cls, 0)));
         Solver s;
-        const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t t0 = std::clock();
         (void)s.solve(p, g_ws.view(), nullptr, g_res);
-        ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        ms += 1000.0 * static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
         boxes += static_cast<double>(g_res.stats.boxes_processed);
         for (const RobotResult& rr : g_res.robots) {
           if (rr.hull.is_empty()) continue;
