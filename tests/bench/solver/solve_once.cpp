@@ -5,7 +5,9 @@
 // argument 2: epsilon (m; epsilon_yaw = epsilon / 2); argument 3: "joint" for the joint search,
 // anything else for the decoupled one; argument 4: solve the first N problems of the
 // benchmark's seeded set (the instruction count divided by N is the mean per solve).
+// BOUNDLOC_BENCH_EPS_REL sets epsilon_rel, BOUNDLOC_BENCH_KEEP_IMAGE_POINTS=k keeps k image points per robot.
 // Also prints the static memory of the solver for 2 and 8 robots.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -32,6 +34,10 @@ int main(int argc, char** argv) {
     p.solver.epsilon_yaw_rad = eps / 2.0;
     if (joint) p.solver.mode = SearchMode::Joint;
     if (const char* e = std::getenv("BOUNDLOC_BENCH_STOP_RATIO")) p.solver.stop_ratio = std::atof(e);
+    if (const char* e = std::getenv("BOUNDLOC_BENCH_EPS_REL")) p.solver.epsilon_rel = std::atof(e);
+    if (const char* e = std::getenv("BOUNDLOC_BENCH_KEEP_IMAGE_POINTS"))  // landmarks in view per robot
+      for (RobotInput& ro : p.robots)
+        (void)ro.image_points.resize(std::min(ro.image_points.size(), static_cast<std::size_t>(std::atoi(e))));
     Solver s;
     const SolveStatus st = s.solve(p, g_ws.view(), nullptr, g_res);
     boxes += g_res.stats.boxes_processed;
