@@ -7,9 +7,10 @@
 // pending boxes, updated every kRefreshBoxes of its boxes and when its stack runs empty),
 // which holds that robot's true position, so no solution of the joint CSP is lost.
 //
-// Order of work (any-time quality, issue 15): the robots take one box each in turn, those
-// with more image points first, so that at any stop every robot has had its share of the
-// budget. Within a robot the widest pending box (largest side in epsilon units) goes
+// Order of work (any-time quality, issue 15): the robots take turns, those with more
+// image points first, each turn 1 + the robot's image points boxes (a robot that sees more
+// finishes sooner and its tight enclosure then helps the others through the range links),
+// so that at any stop every robot has had its share of the budget. Within a robot the widest pending box (largest side in epsilon units) goes
 // next: the stack is a binary max-heap, so the coarse boxes that set the hull are refined
 // first. A breadth-like frontier outgrows a fixed stack, so when the heap reaches
 // kStackCapacity - kDiveReserve boxes the narrowest of its leaves is searched depth-first

@@ -107,10 +107,10 @@ class SearchStrategy {
 };
 
 /// The default search: one SIVIA per robot over (x, y, yaw), widest box first within the
-/// fixed stack, the robots taking one box each in turn (more image points first), each
-/// range link contracted against the teammate's current enclosure; then coupling passes
-/// over the accepted boxes until the enclosures stop shrinking, and a chain-contractor
-/// polish of small solution sets.
+/// fixed stack, the robots taking turns of 1 + their image points boxes (more image points
+/// first), each range link contracted against the teammate's current enclosure; then
+/// coupling passes over the accepted boxes until the enclosures stop shrinking, and a
+/// chain-contractor polish of small solution sets.
 class DecoupledSearch final : public SearchStrategy {
  public:
   void start(const SearchContext& c) noexcept override;

@@ -190,6 +190,14 @@ TEST(SolverEpsilonRel, ARobotSeeingNoLandmarkStopsPavingItsRingAtTheRelativeSize
     ASSERT_TRUE(st == SolveStatus::Complete || st == SolveStatus::CapacityReached) << to_string(st);
     const std::uint64_t fine_boxes = g_res.stats.boxes_processed;
     const PoseBox fine = g_res.robots[0].hull;
+    // The ring's frontier outgrows the stack: the depth-first dives keep every box bisectable.
+    EXPECT_FALSE(g_ws.robots[0].kept_whole) << i;
+    // Stopped inside those dives, the enclosure still holds the truth.
+    Solver part;
+    ASSERT_TRUE(part.start(p, g_ws.view(), nullptr).ok());
+    for (std::uint64_t k = 0; k < fine_boxes / 2 + 7 * static_cast<std::uint64_t>(i); ++k) part.step(1);
+    part.current_enclosure(g_res);
+    EXPECT_TRUE(g_res.robots[0].contains(t.pose[0])) << i;
     p.solver.epsilon_rel = SolverSettings{}.epsilon_rel;
     (void)s.solve(p, g_ws.view(), nullptr, g_res);
     // THEN the default processes at most half the boxes, keeps the truth, and its hull is
