@@ -226,7 +226,7 @@ void DecoupledSearch::next_box(const SearchContext& c, std::size_t r) noexcept {
   const bool read = w.model.links.size() > 0 || c.problem->solver.epsilon_rel > 0.0;
   if (!read || ++since_refresh_[r] < std::max<std::size_t>(kRefreshBoxes, w.stack.size() / 4)) return;
   since_refresh_[r] = 0;
-  if (w.merged) {  // a merge grew a box inside the subpaving: the hull is recomputed
+  if (w.merged || !w.filter.empty()) {  // a merge grew a box, or boxes are cut to the filter: recomputed
     c.update_enclosure(r);
     return;
   }
