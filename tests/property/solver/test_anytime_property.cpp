@@ -40,17 +40,14 @@ void expect_truth_inside(const Result& res, const test::Truth& truth, const std:
 
 /// A problem of the scenario; with q = 1 one measurement is pushed outside its bounds.
 void make(test::ScenarioGen& gen, Scenario sc, ErrorMode mode, std::uint32_t q, Problem& p, test::Truth& truth) {
-  for (int attempt = 0; attempt < 10; ++attempt) {  // a corrupted range may come out negative: drawn again
-    ASSERT_TRUE(gen.make(sc, mode, 0.03, p, truth));
-    p.solver.epsilon_yaw_rad = 0.015;
-    p.solver.max_outliers = q;
-    if (q == 0) return;
-    std::array<MeasurementId, kMaxMeasurements> ids;
-    (void)gen.corrupt(p, 1, test::Corrupt::Any, ids);
-    p.solver.max_boxes = kRelaxedBudget;
-    if (p.validate().ok()) return;
-  }
-  FAIL() << "no valid corrupted problem in 10 draws";
+  ASSERT_TRUE(gen.make(sc, mode, 0.03, p, truth));
+  p.solver.epsilon_yaw_rad = 0.015;
+  p.solver.max_outliers = q;
+  if (q == 0) return;
+  std::array<MeasurementId, kMaxMeasurements> ids;
+  (void)gen.corrupt(p, 1, test::Corrupt::Any, ids);
+  p.solver.max_boxes = kRelaxedBudget;
+  ASSERT_TRUE(p.validate().ok());
 }
 
 TEST(AnyTimeOrder, StoppedAtRandomStepsEveryRobotEnclosesItsTruth) {
