@@ -401,22 +401,31 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
     }
   }
   // Inter-robot ranges: both ends may have measured the pair; both intervals contain
-  // the truth, so their intersection does.
+  // the truth, so their intersection does. With outliers allowed (q > 0) two disjoint
+  // measurements prove one of them violated, not the epoch: their hull is used, which is
+  // violated only when both are, so the problem never counts more violated bounds than
+  // the raw measurements have.
   for (std::size_t i = 0; i < cfg_.robots.size(); ++i) {
     for (std::size_t j = i + 1; j < cfg_.robots.size(); ++j) {
       Interval r = Interval::entire();
+      Interval either = Interval::empty();
       bool have = false;
       double dt = 0.0;
       const double two_v = 2.0 * cfg_.max_speed_mps;  // both ends move
       if (age(state_[i].peer[j], ep, dt)) {
-        r = intersect(r, widen(state_[i].peer[j].r, rnd::next_up(two_v * dt)));
+        const Interval m = widen(state_[i].peer[j].r, rnd::next_up(two_v * dt));
+        r = intersect(r, m);
+        either = hull(either, m);
         have = true;
       }
       if (age(state_[j].peer[i], ep, dt)) {
-        r = intersect(r, widen(state_[j].peer[i].r, rnd::next_up(two_v * dt)));
+        const Interval m = widen(state_[j].peer[i].r, rnd::next_up(two_v * dt));
+        r = intersect(r, m);
+        either = hull(either, m);
         have = true;
       }
       if (!have) continue;
+      if (r.is_empty() && out.solver.max_outliers > 0) r = either;
       r = intersect(r, Interval(0.0, kInf));
       if (r.is_empty()) {
         consistent = false;

@@ -193,6 +193,43 @@ TEST(EpochAssembler, ContradictionIsReportedNotHidden) {
   EXPECT_EQ(a.counters().inconsistent, 1u);
 }
 
+TEST(EpochAssembler, DisjointRangeEndsAreOneOutlierWhenOutliersAreAllowed) {
+  // GIVEN robot 1's own range to robot 2 (2.5 m) and robot 2's of the same pair 1.3 m
+  // longer (non-line-of-sight at its end), so the two intervals are disjoint
+  for (const std::uint8_t q : {std::uint8_t{0}, std::uint8_t{1}}) {
+    Problem sc = scene();
+    sc.solver.max_outliers = q;
+    EpochAssembler a(two_robots(), sc);
+    const std::uint64_t t = 10'000'000;
+    hal::RangeSample rr;
+    rr.t_sample_us = t - 5'000;
+    rr.from_node = 1;
+    rr.to_node = 2;
+    rr.range_m = 2.5;
+    a.on_range(rr);
+    codec::CoopMessage m;
+    m.robot_id = 2;
+    m.t_epoch_us = t - 10'000;
+    (void)m.ranges.resize(1);
+    m.ranges[0] = {1, Interval(3.75, 3.85), 0};
+    test::sync_clocks(a, 2, 1, t - 60'000);
+    a.on_coop(m, t);
+    // WHEN the epoch is assembled
+    Problem p;
+    const AssembleStatus st = a.assemble(t, p);
+    if (q == 0) {
+      // THEN with q = 0 the epoch is a proved contradiction
+      EXPECT_EQ(st, AssembleStatus::Inconsistent);
+      continue;
+    }
+    // THEN with q = 1 it is one measurement holding both ends (the truth is in one)
+    ASSERT_EQ(st, AssembleStatus::Ok);
+    ASSERT_EQ(p.inter_ranges.size(), 1u);
+    EXPECT_TRUE(p.inter_ranges[0].range_m.contains(2.5));
+    EXPECT_TRUE(p.inter_ranges[0].range_m.contains(3.8));
+  }
+}
+
 TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   const AssemblerConfig cfg = two_robots();
   EpochAssembler a(cfg, scene());
