@@ -226,7 +226,11 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       if (ok && c.budget_fraction > 1.0) return fail("budget_fraction: must be in (0, 1]");
     } else if (key == "epsilon_m") ok = positive(c.epsilon_m, Round::Nearest);
     else if (key == "epsilon_yaw_rad") ok = positive(c.epsilon_yaw_rad, Round::Nearest);
-    else if (key == "heading_offset_rad") {
+    else if (key == "max_outliers") {
+      ok = num(1, "an integer") && whole(v[0], 0.0, 64.0);
+      if (!ok) return fail("max_outliers: expected an integer 0..64");
+      c.max_outliers = static_cast<std::uint32_t>(v[0]);
+    } else if (key == "heading_offset_rad") {
       ok = num(1, "one number");
       if (ok) c.heading_offset_rad = v[0];
     } else if (key == "coop_key" || key == "mavlink_key") {
@@ -366,6 +370,7 @@ bool build_scene(const NodeConfig& c, const camera::CameraModel& cam, const came
   for (std::size_t i = 0; i < 6; ++i) prior[i] = Interval(c.prior[2 * i], c.prior[2 * i + 1]);
   scene.solver.epsilon_m = c.epsilon_m;
   scene.solver.epsilon_yaw_rad = c.epsilon_yaw_rad;
+  scene.solver.max_outliers = c.max_outliers;
   scene.solver.deadline_us = c.deadline_us();
   a = c.assembler;
   a.robots.clear();

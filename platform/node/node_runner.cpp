@@ -122,6 +122,10 @@ void Node::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clo
   pipe_->epoch(t_us, image, clock, deadline_us, out);
 }
 
+codec::CoopMessage Node::own_message(std::uint64_t t_us, std::uint16_t seq) noexcept {
+  return assembler_->own_message(t_us, seq);
+}
+
 NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, std::FILE* diag,
                     const volatile std::sig_atomic_t& stop, long max_epochs) {
   NodeStats st;

@@ -8,7 +8,8 @@ if(CMAKE_CROSSCOMPILING OR NOT TARGET boundloc_camera OR NOT BOUNDLOC_APRILTAG_T
   message(STATUS "boundloc: flight tools skipped (need camera, node, sim_common, arena)")
   return()
 endif()
-add_library(boundloc_flight STATIC flight_gen.cpp flight_replay.cpp flight_figure.cpp problem_json_bridge.cpp)
+add_library(boundloc_flight STATIC flight_gen.cpp flight_replay.cpp flight_figure.cpp problem_json_bridge.cpp
+  team_replay.cpp team_figure.cpp)
 target_include_directories(boundloc_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(boundloc_flight PUBLIC boundloc_node boundloc_replay boundloc_render boundloc_arena boundloc_mcap
   boundloc_sim_common PRIVATE boundloc_report boundloc_flags)
@@ -18,3 +19,5 @@ target_compile_definitions(boundloc-flight-gen PRIVATE
   BOUNDLOC_DEFAULT_ARENA_DIR="${BOUNDLOC_SHARED_DIR}/data/miluv-config")
 add_executable(boundloc-flight-replay replay_main.cpp)
 target_link_libraries(boundloc-flight-replay PRIVATE boundloc_flight boundloc_cli boundloc_flags)
+add_executable(boundloc-team-replay team_main.cpp)
+target_link_libraries(boundloc-team-replay PRIVATE boundloc_flight boundloc_cli boundloc_flags)

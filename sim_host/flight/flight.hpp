@@ -19,10 +19,19 @@
 #include <string>
 #include <vector>
 
+namespace boundloc::mcap {
+class Reader;
+}
+namespace boundloc::replay {
+struct DeviceReport;
+}
+
 namespace boundloc::flight {
 
 struct FlightOptions {
   std::uint32_t seed = 1;
+  int robots = 2;      ///< UAVs of the team: 2 or 3
+  bool faults = true;  ///< the scripted faults (scripted_faults()); false: a clean flight
   double seconds = 12.0;
   double frame_period_s = 0.2;
   int jpeg_quality = 85;
@@ -33,9 +42,37 @@ struct FlightOptions {
 struct Pose6 {
   double x, y, z, roll, pitch, yaw;
 };
-/// True pose of robot 1 / robot 2 at t seconds after the start.
+/// True pose of robot 1 / 2 / 3 at t seconds after the start.
 Pose6 robot1_pose(double t_s);
 Pose6 robot2_pose(double t_s);
+Pose6 robot3_pose(double t_s);
+Pose6 robot_pose(std::int32_t id, double t_s);
+
+/// Log time of the flight's first message, µs (the recording host's clock).
+inline constexpr std::uint64_t kFlightStartUs = 10'000'000;
+/// The tag whose surveyed position (the recorded map) is off (tag_survey fault).
+inline constexpr std::int32_t kSurveyFaultTag = 9;
+
+/// One scripted fault, as labelled in the recording (metadata "boundloc.faults", entry
+/// "faults": a JSON array of these, with start_us/end_us on the log clock besides).
+///  kind uwb_nlos: the ranges of `robot`'s UWB module to the base ("base_range") or to
+///       robot `other` ("inter_range") are `magnitude` m too long in [start_s, end_s);
+///  tag_survey: tag `other`'s surveyed centre (the recorded map) is `magnitude` m off along
+///       the tag's x axis; the frames are rendered with the true position;
+///  camera_dropout: no frames from `robot`'s camera in [start_s, end_s);
+///  coop_link_loss: no cooperative message gets through (robot 0: every link);
+///  clock_offset: `robot`'s clock is `magnitude` s ahead of the log clock (every time it
+///       sends: autopilot/UWB time fields, cooperative messages) all flight long.
+struct FaultLabel {
+  std::string kind;
+  std::int32_t robot = 0;
+  std::string measurement;
+  std::int32_t other = 0;
+  double start_s = 0, end_s = 0, magnitude = 0;
+  std::string unit;
+};
+std::vector<FaultLabel> scripted_faults(const FlightOptions& opt);
+std::string faults_json(const std::vector<FaultLabel>& faults, std::uint64_t start_us);
 
 /// Writes the recording to `mcap_path` and, if `data_dir` is non-empty, the node's files
 /// there (calibration.yaml, landmarks.txt, node.conf). False and err on failure.
@@ -69,6 +106,11 @@ struct ReplaySummary {
   std::vector<double> detect_ms, solve_ms, total_ms;
   std::vector<std::string> device_lines;
 };
+
+/// One line of what a replayed serial device carried and decoded.
+std::string device_line(const replay::DeviceReport& d);
+/// Opens a recording; false and err ("path: why") when it does not parse.
+bool open_recording(const std::string& mcap_path, mcap::Reader& rec, std::string& err);
 
 /// Replays a flight recording end to end; false and err on bad input.
 bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, ReplaySummary& out, std::string& err);

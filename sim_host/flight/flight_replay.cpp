@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <set>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,12 +26,22 @@ namespace {
 
 class FlightObserver final : public replay::ReplayObserver {
  public:
-  FlightObserver(node::Node& n, bool deadline, std::FILE* out)
-      : node_(n), cfg_(n.config()), deadline_(deadline), out_(out) {}
-  void on_attitude(const hal::AttitudeSample& s) noexcept override { node_.sink().on_attitude(s); }
-  void on_altitude(const hal::AltitudeSample& s) noexcept override { node_.sink().on_altitude(s); }
-  void on_range(const hal::RangeSample& s) noexcept override { node_.sink().on_range(s); }
-  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override { node_.sink().on_coop(m, t); }
+  /// `others`: topics of the other robots' devices in a team recording (not this node's).
+  FlightObserver(node::Node& n, bool deadline, std::FILE* out, std::set<std::string> others)
+      : node_(n), cfg_(n.config()), deadline_(deadline), out_(out), others_(std::move(others)) {}
+  void on_serial_message(const std::string& topic, std::uint64_t) override { mine_ = !others_.count(topic); }
+  void on_attitude(const hal::AttitudeSample& s) noexcept override {
+    if (mine_) node_.sink().on_attitude(s);
+  }
+  void on_altitude(const hal::AltitudeSample& s) noexcept override {
+    if (mine_) node_.sink().on_altitude(s);
+  }
+  void on_range(const hal::RangeSample& s) noexcept override {
+    if (mine_) node_.sink().on_range(s);
+  }
+  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override {
+    if (mine_) node_.sink().on_coop(m, t);
+  }
   void on_truth(std::uint64_t t_us, const std::string& json) override {
     ++sum.truth_samples;
     truth_t_ = t_us;
@@ -40,7 +51,8 @@ class FlightObserver final : public replay::ReplayObserver {
       truth_ = nlohmann::json();
     }
   }
-  void on_camera_frame(const std::string&, std::uint64_t t_us, const std::vector<std::uint8_t>& data) override {
+  void on_camera_frame(const std::string& topic, std::uint64_t t_us, const std::vector<std::uint8_t>& data) override {
+    if (others_.count(topic)) return;
     ++sum.frames;
     cv::Mat img;
     std::string img_err;
@@ -124,18 +136,32 @@ class FlightObserver final : public replay::ReplayObserver {
   bool deadline_;
   std::FILE* out_;
   platform::PosixClock clock_;
+  std::set<std::string> others_;
+  bool mine_ = true;
   nlohmann::json truth_;
   std::uint64_t truth_t_ = ~0ull;
 };
 
 }  // namespace
 
+std::string device_line(const replay::DeviceReport& d) {
+  char b[256];
+  std::snprintf(b, sizeof b, "%-12s %-8s messages %llu bytes %llu frames_ok %u bad_crc %u samples %u", d.name.c_str(),
+                d.protocol.c_str(), static_cast<unsigned long long>(d.messages),
+                static_cast<unsigned long long>(d.bytes_read), d.counters.frames_ok, d.counters.bad_checksum,
+                d.counters.samples);
+  return b;
+}
+
+bool open_recording(const std::string& mcap_path, mcap::Reader& rec, std::string& err) {
+  if (rec.open(mcap_path)) return true;
+  err = mcap_path + ": " + rec.error();
+  return false;
+}
+
 bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, ReplaySummary& out, std::string& err) {
   mcap::Reader rec;
-  if (!rec.open(mcap_path)) {
-    err = mcap_path + ": " + rec.error();
-    return false;
-  }
+  if (!open_recording(mcap_path, rec, err)) return false;
   const mcap::Metadata* md = nullptr;
   for (const auto& m : rec.metadata())
     if (m.name == "boundloc.flight") md = &m;
@@ -171,7 +197,13 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
       return false;
     }
   }
-  FlightObserver obs(*nd, opt.use_deadline, f);
+  // Robot 1's node: in a team recording the channels of the other robots are not its own.
+  std::set<std::string> others;
+  for (const auto& [id, ch] : rec.channels()) {
+    const auto it = ch.metadata.find("robot");
+    if (it != ch.metadata.end() && it->second != std::to_string(cfg.robot_id)) others.insert(ch.topic);
+  }
+  FlightObserver obs(*nd, opt.use_deadline, f, others);
   const replay::RecordingCheck check = replay::check_recording(rec, 0, acfg.robots[acfg.self_index].robot_id);
   replay::Replayer r;
   if (!r.load(rec, err)) return false;
@@ -181,14 +213,8 @@ bool replay_flight(const std::string& mcap_path, const ReplayOptions& opt, Repla
   if (!ran) return false;
   out = std::move(obs.sum);
   out.warnings = check.warnings;
-  for (const auto& d : r.devices()) {
-    char b[256];
-    std::snprintf(b, sizeof b, "%-10s %-8s messages %llu bytes %llu frames_ok %u bad_crc %u samples %u", d.name.c_str(),
-                  d.protocol.c_str(), static_cast<unsigned long long>(d.messages),
-                  static_cast<unsigned long long>(d.bytes_read), d.counters.frames_ok, d.counters.bad_checksum,
-                  d.counters.samples);
-    out.device_lines.push_back(b);
-  }
+  for (const auto& d : r.devices())
+    if (!others.count(d.topic)) out.device_lines.push_back(device_line(d));
   // Per-robot figures.
   for (std::size_t i = 0; i < acfg.robots.size(); ++i) {
     RobotSummary rs;

@@ -8,6 +8,7 @@
 ///   the bytes of one read(), log_time = receive time (host monotonic clock, ns);
 ///   protocol is one of nlink, mavlink, benewake, dwm1001, coop; a dwm1001 channel may
 ///   add self_node (the tag's UWB node id, the measuring node of its ranges; default 0);
+///   in a team recording any channel may add robot (the robot id whose device it is);
 /// - camera frames on "/camera/<name>", encoding "boundloc.image.jpeg" (one compressed
 ///   image per message, log_time = exposure time);
 /// - the truth (simulator recordings) on "/truth", encoding "json":

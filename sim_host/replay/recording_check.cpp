@@ -2,6 +2,7 @@
 #include "recording_check.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -112,11 +113,18 @@ RecordingCheck check_recording(const mcap::Reader& rec, std::uint64_t epoch_peri
     }
   }
   // Rules 4 and 5, on the MAVLink channels.
-  const std::vector<TruthAngles> truth = self_robot >= 0 ? truth_angles(rec, self_robot) : std::vector<TruthAngles>{};
+  const std::vector<TruthAngles> self_truth =
+      self_robot >= 0 ? truth_angles(rec, self_robot) : std::vector<TruthAngles>{};
   for (const auto& [id, msgs] : serial) {
     const mcap::Channel& ch = rec.channels().at(id);
     const auto p = ch.metadata.find("protocol");
     if (p == ch.metadata.end() || p->second != "mavlink") continue;
+    // A channel's "robot" metadata names whose autopilot it is (team recordings).
+    const auto rb = ch.metadata.find("robot");
+    const int robot = rb == ch.metadata.end() ? self_robot : std::atoi(rb->second.c_str());
+    const std::vector<TruthAngles> own_truth =
+        robot == self_robot || self_robot < 0 ? std::vector<TruthAngles>{} : truth_angles(rec, robot);
+    const std::vector<TruthAngles>& truth = robot == self_robot || self_robot < 0 ? self_truth : own_truth;
     codec::MavlinkDecoder dec;
     FrameLog log;
     for (std::size_t i = 0; i < msgs.size(); ++i) {
@@ -148,8 +156,7 @@ RecordingCheck check_recording(const mcap::Reader& rec, std::uint64_t epoch_peri
                              " (rule 5 of recording.hpp: only orientation 25, downward, is an altitude)");
     if (n_unconverted * 2 > n_compared)
       out.warnings.push_back("channel " + ch.topic + ": " + std::to_string(n_unconverted) + " of " +
-                             std::to_string(n_compared) + " ATTITUDE messages match robot " +
-                             std::to_string(self_robot) +
+                             std::to_string(n_compared) + " ATTITUDE messages match robot " + std::to_string(robot) +
                              "'s truth better without the NED conversion, first in "
                              "message " +
                              std::to_string(first_unconverted) +

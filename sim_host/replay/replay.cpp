@@ -142,6 +142,7 @@ bool Replayer::run(const ReplayOptions& opt, ReplayObserver& obs, std::string& e
       continue;
     }
     ++dev->report.messages;
+    obs.on_serial_message(ch.topic, t_us);
     // Write in pieces the pty can hold and read everything back before going on, so
     // bytes reach the decoder in recorded order with their recorded time.
     std::size_t off = 0;

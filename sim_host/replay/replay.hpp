@@ -33,6 +33,9 @@ class ReplayObserver : public codec::MavlinkSink, public codec::CoopSink {
   /// Called at each epoch time (multiples of the epoch period from the first message),
   /// after every byte recorded before it has been decoded.
   virtual void on_epoch(std::uint64_t /*t_epoch_us*/) {}
+  /// Called before the bytes of a serial message recorded at t_us on `topic` are decoded
+  /// (the samples they give follow), so an observer can tell the devices apart.
+  virtual void on_serial_message(const std::string& /*topic*/, std::uint64_t /*t_us*/) {}
   /// Called once at the end of a successful run, after the last on_epoch().
   virtual void on_end() {}
 };

@@ -96,7 +96,8 @@ struct Outcome {
   std::vector<std::string> truth;                     ///< truth JSON at each frame written to the folder
   std::vector<std::uint64_t> truth_t_us, frame_t_us;  ///< recorded times of the truth samples and of the frames
   std::size_t vpe = 0;                          ///< VISION_POSITION_ESTIMATE frames the node sent to the autopilot
-  double vpe_first_x = NAN, vpe_first_y = NAN;  ///< first estimate, NED (x north = W x, y east = -W y)
+  double vpe_first_x = NAN, vpe_first_y = NAN;  ///< first narrow estimate, NED (x north = W x, y east = -W y)
+  std::size_t vpe_first_index = 0;              ///< its index among the estimates sent
   std::size_t coop_out = 0;                     ///< cooperative messages the node broadcast
 };
 
@@ -105,7 +106,11 @@ struct VpeSink final : boundloc::codec::MavlinkSink {
   void on_frame(const boundloc::codec::MavFrame& f) noexcept override {
     if (f.msgid != boundloc::codec::mavmsg::kVisionPositionEstimate) return;
     const auto v = boundloc::codec::unpack_vision_position_estimate(f);
-    if (o->vpe++ == 0) o->vpe_first_x = v.x, o->vpe_first_y = v.y;
+    ++o->vpe;
+    // The first estimate whose 3-sigma box is within 0.5 m in x (radius^2 / 3; a q-relaxed first epoch
+    // stopped by its deadline may still be the whole arena, centred at 0).
+    if (std::isnan(o->vpe_first_x) && v.covariance[0] < 0.25f / 3.0f)
+      o->vpe_first_x = v.x, o->vpe_first_y = v.y, o->vpe_first_index = o->vpe - 1;
   }
 };
 struct CoopCount final : boundloc::codec::CoopSink {
@@ -306,10 +311,21 @@ TEST(NodeIntegration, RunsOnPtysAndFolderCameraAndStopsOnSigterm) {
     if (l.find("\"image\":true") != std::string::npos && l.find("\"tags\":0") == std::string::npos) ++with_tags;
   EXPECT_GE(with_tags, 8u) << o.log;
   EXPECT_NE(o.err.find("stopped: epochs"), std::string::npos) << o.err;
-  // One VISION_POSITION_ESTIMATE per guaranteed epoch, near robot 1's start (W (1.0, -0.6) -> NED (1.0, 0.6)).
+  // One VISION_POSITION_ESTIMATE per guaranteed epoch; the first narrow one near robot 1's
+  // truth at its epoch (W (x, y) -> NED (x, -y)).
   EXPECT_EQ(o.vpe, guaranteed(ls));
-  EXPECT_NEAR(o.vpe_first_x, 1.0, 0.5);
-  EXPECT_NEAR(o.vpe_first_y, 0.6, 0.5);
+  ASSERT_FALSE(std::isnan(o.vpe_first_x)) << "no estimate narrower than 0.5 m";
+  std::size_t k = 0;
+  for (std::size_t n = 0; k < ls.size(); ++k)
+    if (guaranteed({ls[k]}) == 1 && n++ == o.vpe_first_index) break;
+  ASSERT_LT(k, o.truth.size());
+  const std::string& tr = o.truth[k];
+  const auto t1 = tr.find("{\"id\":1,");
+  ASSERT_NE(t1, std::string::npos) << tr;
+  const double tx = std::strtod(tr.c_str() + tr.find("\"x\":", t1) + 4, nullptr);
+  const double ty = std::strtod(tr.c_str() + tr.find("\"y\":", t1) + 4, nullptr);
+  EXPECT_NEAR(o.vpe_first_x, tx, 0.5) << "epoch " << k;
+  EXPECT_NEAR(o.vpe_first_y, -ty, 0.5) << "epoch " << k;
   EXPECT_EQ(o.coop_out, ls.size());  // this robot's cooperative message each epoch
 }
 

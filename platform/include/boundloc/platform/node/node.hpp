@@ -109,6 +109,10 @@ class Node {
   void epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clock, std::uint64_t deadline_us,
              EpochReport& out);
 
+  /// The epoch assembler (after setup()): its counters and teammates' clock offsets.
+  [[nodiscard]] const pipeline::EpochAssembler& assembler() const noexcept { return *assembler_; }
+  /// This robot's cooperative message at t_us (EpochAssembler::own_message), as run() sends it.
+  [[nodiscard]] codec::CoopMessage own_message(std::uint64_t t_us, std::uint16_t seq) noexcept;
   /// The onboard loop (after setup()): a reader thread moves the ports' bytes into a fixed
   /// ring (receive times within kReadTimeoutMs while the loop detects and solves) and
   /// sends the queued frames; the loop decodes the ring, and per camera frame (or per

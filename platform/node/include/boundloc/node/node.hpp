@@ -48,6 +48,8 @@
 ///     frame_period_ms = 200        # camera frame period; one epoch per frame [200]
 ///     budget_fraction = 0.5        # solver deadline = fraction x frame period [0.5]
 ///     epsilon_m = 0.05   epsilon_yaw_rad = 0.02
+///     max_outliers = 0             # q: the domain holds every pose that violates at most q
+///                                  # bounds (solver.max_outliers, the q-relaxed solver) [0]
 ///     heading_offset_rad = 0       # yaw_W = h0 - yaw_NED
 ///     log = path | -               # epoch log (JSON lines) [-: stdout]
 ///     coop_key = <64 hex digits>   # team key of the cooperative link [none: unsigned]; or
@@ -146,6 +148,7 @@ struct NodeConfig {
   double image_rate_px_s = 0.0;
   double frame_period_ms = 200, budget_fraction = 0.5;
   double epsilon_m = 0.05, epsilon_yaw_rad = 0.02;
+  std::uint32_t max_outliers = 0;  ///< solver.max_outliers (q)
   double heading_offset_rad = 0.0;
   bool coop_key_set = false;                ///< coop_key or coop_key_file given
   std::array<std::uint8_t, 32> coop_key{};  ///< the team key
