@@ -3,15 +3,34 @@
 # The main job: installs the host tools' packages (toolchain/install-deps.sh --main: no
 # test suite, no cross toolchain), builds the replay alone (preset "main", build/main,
 # apart from the test command's build/host-release), then replays the bundled two-UAV
-# flight end to end (rendered frames -> AprilTag -> drivers -> epoch assembly -> solver),
-# prints each epoch's domain and point estimate, checks them against the recorded truth
-# and writes a figure of the domains.
-# Exit 0: the truth was inside every domain.
+# team flight end to end: one node per UAV (its rendered frames -> AprilTag, its UWB and
+# autopilot bytes -> ptys -> the real drivers -> epoch assembly -> solver with q = 1 and
+# its deadline, on its own clock), the nodes' cooperative messages over a radio link
+# model, the scripted faults labelled in the recording. It prints per robot: the truth
+# check in every epoch whose labelled faults stay within q (and the epochs beyond q),
+# availability, widths, protection levels, the outliers named against the labels and the
+# cooperation gain, and writes the figure (build/main/team-domains.svg).
+#   bash sim_host/run_main.sh            the bundled two-UAV team (tests/data/flight)
+#   bash sim_host/run_main.sh --three    a three-UAV team, generated first (build/main/flight3.mcap)
+# Exit 0: the truth was inside every domain of every epoch the labels put within q.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+three=0
+case "${1:-}" in
+  "") ;;
+  --three) three=1 ;;
+  *) echo "usage: bash sim_host/run_main.sh [--three]" >&2; exit 2 ;;
+esac
 bash toolchain/install-deps.sh --main
 cmake --preset main >/dev/null
 cmake --build --preset main -j "$(nproc)"
-out=build/main/flight-domains.svg
-./build/main/sim_host/flight/boundloc-flight-replay tests/data/flight/flight.mcap --svg "$out"
-echo "figure of the domains along the trajectory: $out"
+bin=build/main/sim_host/flight
+rec=tests/data/flight/flight.mcap
+out=build/main/team-domains.svg
+if [ "$three" = 1 ]; then
+  rec=build/main/flight3.mcap
+  out=build/main/team3-domains.svg
+  "$bin/boundloc-flight-gen" "$rec" --robots 3 --seed 1
+fi
+"$bin/boundloc-team-replay" "$rec" --svg "$out" --epochs "${out%.svg}-epochs.jsonl"
+echo "figure of the domains along the trajectory and the protection levels: $out"

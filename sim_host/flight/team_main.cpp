@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
       }
       if (e.flag) ++flags;
       named += e.named, named_lab += e.named_labelled;
+      if (e.over_q) named_over += e.named - e.named_labelled;
       if (!e.alone_empty) ++alone_avail;
       if (!e.empty && !e.alone_empty) {  // the gain: epochs where both have a domain
         cwx.push_back(e.h[0][1] - e.h[0][0]);
@@ -128,8 +129,10 @@ int main(int argc, char** argv) {
         avail, n, n ? 100.0 * static_cast<double>(avail) / static_cast<double>(n) : 0.0, r.hal_m, r.val_m, n - flags);
     std::printf("  hull width x mean %.3f m p95 %.3f m, y mean %.3f m p95 %.3f m; HPL mean %.3f m p95 %.3f m\n",
                 mean(wx), pct(wx, 95), mean(wy), pct(wy, 95), mean(hpl), pct(hpl, 95));
-    std::printf("  outliers named by the solver: %zu, covered by a label %zu, not covered %zu\n", named, named_lab,
-                named - named_lab);
+    std::printf(
+        "  outliers named by the solver (Result::outliers): %zu, covered by a label %zu, not covered %zu (%zu of "
+        "them in epochs beyond q)\n",
+        named, named_lab, named - named_lab, named_over);
     std::printf("  %s\n", r.assembler_line.c_str());
     if (!awx.empty())
       std::printf(

@@ -270,17 +270,30 @@ class TeamObserver final : public replay::ReplayObserver {
       const auto& past = sum_.robots[i].epochs;
       e.over_q = e.labelled > m.cfg.max_outliers || (carried && !past.empty() && past.back().over_q);
     }
+    std::string named = "[";
     for (const MeasurementId& o : r.outliers) {
       ++e.named;
-      if (label_covers(sum_.faults, o, t_us, m.hold_us)) ++e.named_labelled;
+      const bool lab = label_covers(sum_.faults, o, t_us, m.hold_us);
+      if (lab) ++e.named_labelled;
+      char b[96];
+      if (o.kind == MeasurementId::Kind::ImagePoint)
+        std::snprintf(b, sizeof b, "{\"image_point\":[%d,%d],\"labelled\":%s}", o.robot, o.landmark,
+                      lab ? "true" : "false");
+      else if (o.kind == MeasurementId::Kind::RangeToBase)
+        std::snprintf(b, sizeof b, "{\"base_range\":%d,\"labelled\":%s}", o.robot, lab ? "true" : "false");
+      else std::snprintf(b, sizeof b, "{\"inter_range\":[%d,%d],\"labelled\":%s}", o.a, o.b, lab ? "true" : "false");
+      if (named.size() > 1) named += ',';
+      named += b;
     }
+    named += "]";
     if (log_ != nullptr) {
       std::string line = node::epoch_json(rep, m.id, &m.cfg.alert_limits);
       line.pop_back();
       char b[160];
-      std::snprintf(b, sizeof b, ",\"node\":%d,\"t_log_us\":%llu,\"labelled_bounds\":%zu}", m.id,
-                    static_cast<unsigned long long>(t_us), e.labelled);
-      std::fprintf(log_, "%s%s\n", line.c_str(), b);
+      std::snprintf(b, sizeof b,
+                    ",\"node\":%d,\"t_log_us\":%llu,\"labelled_bounds\":%zu,\"over_q\":%s,\"named\":", m.id,
+                    static_cast<unsigned long long>(t_us), e.labelled, e.over_q ? "true" : "false");
+      std::fprintf(log_, "%s%s%s}\n", line.c_str(), b, named.c_str());
     }
     if (m.alone) {
       node::EpochReport ra;
