@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   bool ok = true;
   for (const auto& r : s.robots) {
     std::size_t n = r.epochs.size(), avail = 0, within = 0, within_checked = 0, within_out = 0, over = 0, over_out = 0,
-                flags = 0, named = 0, named_lab = 0, alone_avail = 0;
+                flags = 0, named = 0, named_lab = 0, named_over = 0, alone_avail = 0;
     std::vector<double> wx, wy, hpl, awx, awy, cwx, cwy;
     std::string over_list;
     for (const auto& e : r.epochs) {
