@@ -30,7 +30,7 @@ const char* fault_colour(const std::string& kind) {
 std::string team_figure_svg(const TeamSummary& s) {
   const double W = 960, left = 70, right = 20, ph = 120, gap = 34;
   const int rows = 3;  // x, y, HPL
-  const double H = 40 + static_cast<double>(s.robots.size()) * (rows * (ph + gap) + 20) + 40;
+  const double H = 48 + static_cast<double>(s.robots.size()) * (rows * (ph + gap) + 20) + 40;
   double t1 = 0;
   for (const auto& r : s.robots)
     for (const auto& e : r.epochs) t1 = std::max(t1, static_cast<double>(e.t_us - kFlightStartUs) * 1e-6);
@@ -42,11 +42,14 @@ std::string team_figure_svg(const TeamSummary& s) {
       "font-size=\"11\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
       W, H);
   add(o,
-      "<text x=\"%.0f\" y=\"20\" font-size=\"14\">Team flight: each robot's own domain (hull, grey) with the truth "
-      "(black), fault windows shaded (orange NLOS, blue camera dropout, violet link loss); protection level vs alert "
-      "limit</text>\n",
+      "<text x=\"%.0f\" y=\"16\" font-size=\"13\">Each robot's own domain (hull: grey; red: the labels put the epoch "
+      "beyond q), truth black; HPL (blue, red when flagged) vs the alert limit</text>\n",
       left);
-  double y0 = 40;
+  add(o,
+      "<text x=\"%.0f\" y=\"32\">shaded: UWB NLOS (orange), camera dropout (blue), radio link loss (violet); a "
+      "red vertical line: empty domain</text>\n",
+      left);
+  double y0 = 48;
   for (const auto& r : s.robots) {
     for (int row = 0; row < rows; ++row) {
       const double top = y0 + row * (ph + gap) + 14;
