@@ -8,7 +8,7 @@ endif()
 boundloc_add_gtest(test_tool_conventions SOURCES test_tool_conventions.cpp LIBS boundloc_sim_common
   LABELS "integration;host-only" TIMEOUT 120)
 foreach(tool boundloc-node boundloc-demo boundloc-solve boundloc-sim boundloc-replay boundloc-synth-recording
-        boundloc-record boundloc-flight-gen boundloc-flight-replay boundloc-camera-eval
+        boundloc-record boundloc-flight-gen boundloc-flight-replay boundloc-team-replay boundloc-camera-eval
         boundloc-corner-accuracy)
   if(TARGET ${tool})
     string(REPLACE "-" "_" id ${tool})

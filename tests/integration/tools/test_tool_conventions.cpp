@@ -135,9 +135,11 @@ std::vector<Tool> tools() {
 #ifdef BOUNDLOC_FLIGHT_GEN_EXE
   t.push_back({"boundloc-flight-gen",
                BOUNDLOC_FLIGHT_GEN_EXE,
-               {"OUT.mcap", "--data-dir", "--seed", "--seconds", "--frame-period", "--jpeg-quality", "--arena"},
+               {"OUT.mcap", "--data-dir", "--seed", "--seconds", "--frame-period", "--jpeg-quality", "--robots",
+                "--no-faults", "--arena"},
                "o.mcap",
                {{"o.mcap --seconds 0", "--seconds"},
+                {"o.mcap --robots 4", "--robots"},
                 {"o.mcap --frame-period 0.01", "--frame-period"},
                 {"o.mcap --jpeg-quality 101", "--jpeg-quality"},
                 {"o.mcap --seed 1x", "--seed"}}});
@@ -148,6 +150,13 @@ std::vector<Tool> tools() {
                {"REC.mcap", "--svg", "--epochs", "--quiet", "--no-deadline"},
                "r.mcap",
                {{"r.mcap --svg", "--svg"}}});
+#endif
+#ifdef BOUNDLOC_TEAM_REPLAY_EXE
+  t.push_back({"boundloc-team-replay",
+               BOUNDLOC_TEAM_REPLAY_EXE,
+               {"REC.mcap", "--svg", "--epochs", "--no-deadline", "--latency-ms", "--jitter-ms", "--loss", "--link-seed"},
+               "r.mcap",
+               {{"r.mcap --loss 2", "--loss"}, {"r.mcap --latency-ms -1", "--latency-ms"}}});
 #endif
 #ifdef BOUNDLOC_CAMERA_EVAL_EXE
   t.push_back({"boundloc-camera-eval",
