@@ -31,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <string>
 #include <variant>
 #include <vector>
@@ -61,20 +62,33 @@ struct Frame {
 using Event = std::variant<hal::AttitudeSample, hal::AltitudeSample, hal::RangeSample,
                            std::pair<codec::CoopMessage, std::uint64_t>, std::size_t>;
 
+// Robot 1's inputs only: a team recording's channels of other robots (metadata "robot") are skipped.
 class Recorder final : public replay::ReplayObserver {
  public:
-  void on_attitude(const hal::AttitudeSample& s) noexcept override { events.emplace_back(s); }
-  void on_altitude(const hal::AltitudeSample& s) noexcept override { events.emplace_back(s); }
-  void on_range(const hal::RangeSample& s) noexcept override { events.emplace_back(s); }
-  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override {
-    events.emplace_back(std::make_pair(m, t));
+  void on_serial_message(const std::string& topic, std::uint64_t) override { mine_ = !others.count(topic); }
+  void on_attitude(const hal::AttitudeSample& s) noexcept override {
+    if (mine_) events.emplace_back(s);
   }
-  void on_camera_frame(const std::string&, std::uint64_t t_us, const std::vector<std::uint8_t>& data) override {
+  void on_altitude(const hal::AltitudeSample& s) noexcept override {
+    if (mine_) events.emplace_back(s);
+  }
+  void on_range(const hal::RangeSample& s) noexcept override {
+    if (mine_) events.emplace_back(s);
+  }
+  void on_coop(const codec::CoopMessage& m, std::uint64_t t) noexcept override {
+    if (mine_) events.emplace_back(std::make_pair(m, t));
+  }
+  void on_camera_frame(const std::string& topic, std::uint64_t t_us, const std::vector<std::uint8_t>& data) override {
+    if (others.count(topic)) return;
     events.emplace_back(frames.size());
     frames.push_back({t_us, data});
   }
+  std::set<std::string> others;
   std::vector<Event> events;
   std::vector<Frame> frames;
+
+ private:
+  bool mine_ = true;
 };
 
 // The flight, loaded once: node configuration, camera, map, scene, the recorded inputs,
@@ -132,6 +146,9 @@ bool load(Flight& f) {
   std::filesystem::remove_all(dir);
   if (!ok) return false;
   Recorder r;
+  for (const auto& [id, ch] : rec.channels())
+    if (const auto it = ch.metadata.find("robot"); it != ch.metadata.end() && it->second != "1")
+      r.others.insert(ch.topic);
   replay::Replayer rp;
   if (!rp.load(rec, f.error) || !rp.run(replay::ReplayOptions{}, r, f.error)) return false;
   f.events = std::move(r.events);
