@@ -152,11 +152,12 @@ std::vector<Tool> tools() {
                {{"r.mcap --svg", "--svg"}}});
 #endif
 #ifdef BOUNDLOC_TEAM_REPLAY_EXE
-  t.push_back({"boundloc-team-replay",
-               BOUNDLOC_TEAM_REPLAY_EXE,
-               {"REC.mcap", "--svg", "--epochs", "--no-deadline", "--latency-ms", "--jitter-ms", "--loss", "--link-seed"},
-               "r.mcap",
-               {{"r.mcap --loss 2", "--loss"}, {"r.mcap --latency-ms -1", "--latency-ms"}}});
+  t.push_back(
+      {"boundloc-team-replay",
+       BOUNDLOC_TEAM_REPLAY_EXE,
+       {"REC.mcap", "--svg", "--epochs", "--no-deadline", "--latency-ms", "--jitter-ms", "--loss", "--link-seed"},
+       "r.mcap",
+       {{"r.mcap --loss 2", "--loss"}, {"r.mcap --latency-ms -1", "--latency-ms"}}});
 #endif
 #ifdef BOUNDLOC_CAMERA_EVAL_EXE
   t.push_back({"boundloc-camera-eval",
