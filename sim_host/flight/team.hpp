@@ -8,8 +8,11 @@
 /// their cooperative messages (EpochAssembler::own_message, encoded and decoded by the coop
 /// codec) through a radio link model: each message leaves send_after_ms after its frame,
 /// and reaches each teammate after latency + jitter x U[0, 1), or is lost (loss
-/// probability, and every message inside a labelled coop_link_loss window). The link is
-/// an in-process time-ordered queue, not a pty pair: one step short of one process per node.
+/// probability, and every message inside a labelled coop_link_loss window). The air is an
+/// in-process time-ordered queue; at its delivery time a frame is written into the
+/// receiver's radio UART, a pty pair per node read by the real serial driver
+/// (platform::PosixSerialPort at the coop_port baud), then decoded by the coop codec. The
+/// nodes run in one process, one after the other: a step short of one process per node.
 ///
 /// Per robot it checks every epoch's domain against the recorded truth and counts, from
 /// the fault labels (metadata "boundloc.faults", flight.hpp FaultLabel), the bounds of that
@@ -67,6 +70,7 @@ struct TeamSummary {
   std::vector<FaultLabel> faults;
   std::vector<TeamRobot> robots;
   std::size_t link_sent = 0, link_lost_window = 0, link_lost_random = 0, link_delivered = 0, link_decoded = 0;
+  std::size_t link_pty_errors = 0;  ///< frames a radio pty did not carry whole (0 expected)
   std::vector<std::string> device_lines;
 };
 

@@ -71,9 +71,9 @@ int main(int argc, char** argv) {
                 f.other, f.start_s, f.end_s, f.magnitude, f.unit.c_str());
   std::printf(
       "radio link (latency %.0f ms + jitter %.0f ms, loss %.2f): %zu sent, %zu lost in labelled windows, %zu lost at "
-      "random, %zu delivered, %zu decoded\n",
+      "random, %zu delivered through the receivers' radio ptys (%zu not whole), %zu decoded\n",
       o.latency_ms, o.jitter_ms, o.loss, s.link_sent, s.link_lost_window, s.link_lost_random, s.link_delivered,
-      s.link_decoded);
+      s.link_pty_errors, s.link_decoded);
   bool ok = true;
   for (const auto& r : s.robots) {
     std::size_t n = r.epochs.size(), avail = 0, within = 0, within_checked = 0, within_out = 0, over = 0, over_out = 0,

@@ -21,6 +21,7 @@
 #include "boundloc/platform/camera/camera_files.hpp"
 #include "boundloc/platform/node/node.hpp"
 #include "boundloc/platform/posix_clock.hpp"
+#include "boundloc/platform/serial_port.hpp"
 #include "mcap.hpp"
 #include "recording_check.hpp"
 #include "replay.hpp"
@@ -50,13 +51,21 @@ std::string without_teammates(const std::string& conf) {
   return out;
 }
 
+/// A node's radio: its UART is a pty pair, read by the real serial driver on the slave side.
+struct Radio {
+  platform::PtyPair pty;
+  platform::PosixClock clock;
+  std::unique_ptr<platform::PosixSerialPort> port;
+};
+
 struct Member {
   std::int32_t id = 0;
   std::int64_t clock_off_us = 0;
   std::string uwb_topic, ap_topic, cam_topic;
   node::NodeConfig cfg, alone_cfg;
   std::unique_ptr<node::Node> node, alone;
-  codec::CoopDecoder rx;  ///< this robot's radio: teammates' frames in
+  std::unique_ptr<Radio> radio;  ///< teammates' frames in, through a pty
+  codec::CoopDecoder rx;         ///< and the coop codec
   std::uint16_t seq = 0;
   std::set<std::uint64_t> frame_times;  ///< log times of this robot's camera frames
   std::uint64_t hold_us = 0;
@@ -239,7 +248,26 @@ class TeamObserver final : public replay::ReplayObserver {
       sink.n = r.node.get();
       sink.decoded = &sum_.link_decoded;
       const auto t_rx = static_cast<std::uint64_t>(static_cast<std::int64_t>(d.t_us) + r.clock_off_us);
-      r.rx.feed(std::span<const std::uint8_t>(d.bytes.data(), d.bytes.size()), t_rx, sink);
+      // Through the receiver's radio UART: the pty, then the serial driver, then the codec.
+      if (!r.radio->pty.write_all(d.bytes.data(), d.bytes.size())) {
+        ++sum_.link_pty_errors;
+        continue;
+      }
+      std::uint8_t buf[1024];
+      std::size_t got = 0;
+      for (int tries = 0; got < d.bytes.size() && tries < 400; ++tries) {
+        std::size_t n = 0;
+        std::uint64_t t_wall = 0;
+        const hal::IoStatus st =
+            r.radio->port->read(std::span<std::uint8_t>(buf, std::min(sizeof buf, d.bytes.size() - got)), n, t_wall, 5);
+        if (st == hal::IoStatus::Ok) {
+          got += n;
+          r.rx.feed(std::span<const std::uint8_t>(buf, n), t_rx, sink);
+        } else if (st != hal::IoStatus::Timeout) {
+          break;
+        }
+      }
+      if (got < d.bytes.size()) ++sum_.link_pty_errors;
       ++sum_.link_delivered;
     }
   }
@@ -393,6 +421,17 @@ bool replay_team(const std::string& mcap_path, const TeamOptions& opt, TeamSumma
     if (!node::parse_node_config(conf, "", m.cfg, err) ||
         (opt.alone && !node::parse_node_config(without_teammates(conf), "", m.alone_cfg, err))) {
       err = name + " node_config: " + err;
+      return false;
+    }
+    m.radio = std::make_unique<Radio>();
+    if (!m.radio->pty.open()) {
+      err = "openpty failed";
+      return false;
+    }
+    m.radio->port = std::make_unique<platform::PosixSerialPort>(
+        m.radio->pty.slave_path(), m.cfg.coop_port.baud > 0 ? m.cfg.coop_port.baud : 115200, m.radio->clock);
+    if (!m.radio->port->open()) {
+      err = "cannot open " + m.radio->pty.slave_path();
       return false;
     }
     m.node = std::make_unique<node::Node>(m.cfg, cam, *map);

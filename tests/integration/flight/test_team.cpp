@@ -117,6 +117,8 @@ TEST(TeamReplay, BundledTeamHoldsTheTruthInEveryEpochWithinQ) {
   EXPECT_GT(named_labelled, 0u);      // the q-relaxed solver names labelled faults
   EXPECT_GT(s.link_lost_window, 0u);  // the labelled link loss
   EXPECT_GT(s.link_decoded, 0u);
+  EXPECT_EQ(s.link_pty_errors, 0u);  // every frame whole through the receivers' radio ptys
+  EXPECT_EQ(s.link_decoded, s.link_delivered);
   std::printf(
       "team replay: epochs within q checked: robot 1 %zu, robot 2 %zu; beyond q %zu; outliers named under a "
       "label %zu\n",
