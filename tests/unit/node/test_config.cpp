@@ -185,3 +185,23 @@ TEST(NodeConfig, SigningKeysAlertLimitsAndAutopilotOutput) {
   EXPECT_FALSE(c.coop_key_set || c.mavlink_key_set);
   EXPECT_TRUE(c.send_vision_position && c.send_odometry);
 }
+
+TEST(NodeConfig, MaxOutliersReachesTheSolver) {
+  const std::string base = "base_position = 0 0 0\nprior = 0 1 0 1 0 1 0 0 0 0 -1 1\n";
+  node::NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(node::parse_node_config(config(base), "", c, err)) << err;
+  EXPECT_EQ(c.max_outliers, 0u);  // default: every bound holds
+  ASSERT_TRUE(node::parse_node_config(config(base + "max_outliers = 2\n"), "", c, err)) << err;
+  EXPECT_EQ(c.max_outliers, 2u);
+  const camera::CameraModel cam = node::fallback_camera();
+  Problem scene;
+  pipeline::AssemblerConfig acfg;
+  ASSERT_TRUE(node::build_scene(c, cam, camera::LandmarkMap{}, scene, acfg, err)) << err;
+  EXPECT_EQ(scene.solver.max_outliers, 2u);
+  for (const char* bad : {"max_outliers = -1\n", "max_outliers = 1.5\n", "max_outliers = 65\n", "max_outliers = x\n"}) {
+    node::NodeConfig d;
+    EXPECT_FALSE(node::parse_node_config(config(base + bad), "", d, err)) << bad;
+    EXPECT_NE(err.find("max_outliers"), std::string::npos) << err;
+  }
+}
