@@ -49,9 +49,13 @@ Pose6 robot2_pose(double t) {
           -0.02 * std::sin(0.6 * t),      -M_PI / 2 + 0.17 + 0.05 * std::sin(0.5 * t) - 0.4 * step(t, 9.5, 11.5)};
 }
 Pose6 robot3_pose(double t) {
-  // Facing the +y wall (tag 10) from about 2.4 m.
-  return {0.2 + 0.4 * std::sin(0.4 * t), 1.8 + 0.3 * std::cos(0.3 * t), 1.1 + 0.05 * std::sin(0.7 * t),
-          0.02 * std::sin(0.7 * t),      0.02 * std::cos(0.5 * t),      M_PI / 2 + 0.2 * std::sin(0.35 * t)};
+  // Facing the +y wall between tags 2 and 10, about 3 m from each.
+  return {-1.0 + 0.3 * std::sin(0.4 * t),
+          1.2 + 0.3 * std::cos(0.3 * t),
+          1.1 + 0.05 * std::sin(0.7 * t),
+          0.02 * std::sin(0.7 * t),
+          0.02 * std::cos(0.5 * t),
+          M_PI / 2 + 0.08 + 0.1 * std::sin(0.35 * t)};
 }
 Pose6 robot_pose(std::int32_t id, double t_s) {
   return id == 1 ? robot1_pose(t_s) : id == 2 ? robot2_pose(t_s) : robot3_pose(t_s);
