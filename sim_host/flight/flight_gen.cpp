@@ -50,12 +50,8 @@ Pose6 robot2_pose(double t) {
 }
 Pose6 robot3_pose(double t) {
   // Facing the +y wall between tags 2 and 10, about 3 m from each.
-  return {-1.0 + 0.3 * std::sin(0.4 * t),
-          1.2 + 0.3 * std::cos(0.3 * t),
-          1.1 + 0.05 * std::sin(0.7 * t),
-          0.02 * std::sin(0.7 * t),
-          0.02 * std::cos(0.5 * t),
-          M_PI / 2 + 0.08 + 0.1 * std::sin(0.35 * t)};
+  return {-1.0 + 0.3 * std::sin(0.4 * t), 1.2 + 0.3 * std::cos(0.3 * t), 1.1 + 0.05 * std::sin(0.7 * t),
+          0.02 * std::sin(0.7 * t),       0.02 * std::cos(0.5 * t),      M_PI / 2 + 0.08 + 0.1 * std::sin(0.35 * t)};
 }
 Pose6 robot_pose(std::int32_t id, double t_s) {
   return id == 1 ? robot1_pose(t_s) : id == 2 ? robot2_pose(t_s) : robot3_pose(t_s);
