@@ -256,6 +256,25 @@ std::string epoch_json(const EpochReport& r, std::int32_t self_id, const AlertLi
     }
   }
   app(s, "]");
+  if (r.problem != nullptr) {  // the measurements in the problem (each point list starts with its robot's id)
+    const Problem& p = *r.problem;
+    app(s, ",\"inputs\":{\"base\":[");
+    const char* sep = "";
+    for (const RobotInput& ri : p.robots)
+      if (ri.has_range_to_base) app(s, "%s%d", sep, ri.id), sep = ",";
+    app(s, "],\"inter\":[");
+    sep = "";
+    for (const InterRange& l : p.inter_ranges) app(s, "%s[%d,%d]", sep, l.a, l.b), sep = ",";
+    app(s, "],\"points\":[");
+    sep = "";
+    for (const RobotInput& ri : p.robots) {
+      if (ri.image_points.size() == 0) continue;
+      app(s, "%s[%d", sep, ri.id), sep = ",";
+      for (const ImagePoint& ip : ri.image_points) app(s, ",%d", ip.landmark_id);
+      app(s, "]");
+    }
+    app(s, "]}");
+  }
   if (limits != nullptr) {
     Pose est{};
     const Integrity in = own_integrity(r, *limits, est);

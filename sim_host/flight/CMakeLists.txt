@@ -8,7 +8,7 @@ if(CMAKE_CROSSCOMPILING OR NOT TARGET boundloc_camera OR NOT BOUNDLOC_APRILTAG_T
   message(STATUS "boundloc: flight tools skipped (need camera, node, sim_common, arena)")
   return()
 endif()
-add_library(boundloc_flight STATIC flight_gen.cpp flight_replay.cpp flight_figure.cpp problem_json_bridge.cpp
+add_library(boundloc_flight STATIC flight_gen.cpp flight_replay.cpp flight_figure.cpp problem_json_bridge.cpp fault_labels.cpp
   team_replay.cpp team_figure.cpp)
 target_include_directories(boundloc_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(boundloc_flight PUBLIC boundloc_node boundloc_replay boundloc_render boundloc_arena boundloc_mcap

@@ -25,6 +25,7 @@
 #include "mcap.hpp"
 #include "recording_check.hpp"
 #include "replay.hpp"
+#include "fault_labels.hpp"
 #include "team.hpp"
 
 namespace boundloc::flight {
@@ -77,76 +78,6 @@ struct Delivery {
   std::vector<std::uint8_t> bytes;
   bool operator>(const Delivery& o) const { return t_us > o.t_us; }
 };
-
-bool covers(const FaultLabel& f, std::uint64_t t_us, std::uint64_t hold_us) {
-  const auto s = kFlightStartUs + static_cast<std::uint64_t>(std::llround(f.start_s * 1e6));
-  const auto e = kFlightStartUs + static_cast<std::uint64_t>(std::llround(f.end_s * 1e6)) + hold_us;
-  return t_us >= s && t_us < e;
-}
-
-/// Bounds of problem p that a fault active at t_us may violate.
-std::size_t labelled_bounds(const std::vector<FaultLabel>& faults, const Problem& p, std::uint64_t t_us,
-                            std::uint64_t hold_us) {
-  std::size_t n = 0;
-  for (const FaultLabel& f : faults) {
-    if (!covers(f, t_us, hold_us)) continue;
-    if (f.kind == "uwb_nlos" && f.measurement == "base_range") {
-      for (const RobotInput& r : p.robots)
-        if (r.id == f.robot && r.has_range_to_base) ++n;
-    } else if (f.kind == "uwb_nlos" && f.measurement == "inter_range") {
-      bool any = false;
-      for (const InterRange& l : p.inter_ranges)
-        any |= (l.a == f.robot && l.b == f.other) || (l.a == f.other && l.b == f.robot);
-      if (any) ++n;
-    } else if (f.kind == "tag_survey") {
-      for (const RobotInput& r : p.robots)
-        for (const ImagePoint& ip : r.image_points)
-          if (static_cast<std::int32_t>(camera::tag_of_landmark(ip.landmark_id)) == f.other) ++n;
-    }
-  }
-  return n;
-}
-
-/// True when a label active at t_us covers the named outlier.
-bool label_covers(const std::vector<FaultLabel>& faults, const MeasurementId& m, std::uint64_t t_us,
-                  std::uint64_t hold_us) {
-  for (const FaultLabel& f : faults) {
-    if (!covers(f, t_us, hold_us)) continue;
-    if (m.kind == MeasurementId::Kind::RangeToBase && f.kind == "uwb_nlos" && f.measurement == "base_range" &&
-        f.robot == m.robot)
-      return true;
-    if (m.kind == MeasurementId::Kind::InterRange && f.kind == "uwb_nlos" && f.measurement == "inter_range" &&
-        ((m.a == f.robot && m.b == f.other) || (m.a == f.other && m.b == f.robot)))
-      return true;
-    if (m.kind == MeasurementId::Kind::ImagePoint && f.kind == "tag_survey" &&
-        static_cast<std::int32_t>(camera::tag_of_landmark(m.landmark)) == f.other)
-      return true;
-  }
-  return false;
-}
-
-bool parse_faults(const char* text, std::vector<FaultLabel>& out, std::string& err) {
-  out.clear();
-  if (text == nullptr) return true;
-  try {
-    for (const auto& j : nlohmann::json::parse(text)) {
-      FaultLabel f;
-      f.kind = j.at("kind").get<std::string>();
-      f.robot = j.at("robot").get<std::int32_t>();
-      f.measurement = j.at("measurement").get<std::string>();
-      f.other = j.value("other", 0);
-      f.start_s = j.at("start_s").get<double>();
-      f.end_s = j.at("end_s").get<double>();
-      f.magnitude = j.at("magnitude").get<double>();
-      f.unit = j.value("unit", "");
-      out.push_back(f);
-    }
-  } catch (const std::exception& e) {
-    err = std::string("boundloc.faults: faults: ") + e.what();
-    return false;
-  }
-  return true;
-}
 
 class TeamObserver final : public replay::ReplayObserver {
  public:
@@ -294,9 +225,9 @@ class TeamObserver final : public replay::ReplayObserver {
     e.hpl = in.hpl_m, e.vpl = in.vpl_m, e.flag = in.flag;
     if (rep.problem != nullptr) e.labelled = labelled_bounds(sum_.faults, *rep.problem, t_us, m.hold_us);
     {
-      const bool carried = rep.tracking && (rep.path == TrackPath::Tracked || rep.path == TrackPath::Relaxed);
       const auto& past = sum_.robots[i].epochs;
-      e.over_q = e.labelled > m.cfg.max_outliers || (carried && !past.empty() && past.back().over_q);
+      e.over_q =
+          epoch_over_q(e.labelled, m.cfg.max_outliers, rep.tracking, rep.path, !past.empty() && past.back().over_q);
     }
     std::string named = "[";
     for (const MeasurementId& o : r.outliers) {

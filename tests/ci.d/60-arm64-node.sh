@@ -15,7 +15,7 @@ jobs=$(nproc)
 for p in host-release aarch64; do
   [ -f "build/$p/CMakeCache.txt" ] || cmake --preset "$p" >/dev/null
 done
-cmake --build --preset host-release -j "$jobs" --target test_node_integration
+cmake --build --preset host-release -j "$jobs" --target test_node_integration test_team_nodes_integration
 cmake --build --preset aarch64 -j "$jobs" --target boundloc-node
 node=build/aarch64/platform/node/boundloc-node
 # ELF e_machine (bytes 18-19) of an AArch64 executable is 183 = 0xb7.
@@ -30,3 +30,10 @@ BOUNDLOC_NODE_SLOWDOWN=${BOUNDLOC_NODE_SLOWDOWN:-6} BOUNDLOC_NODE_FLIGHT_S=12 \
   build/host-release/tests/integration/node/test_node_integration \
   --gtest_filter='NodeIntegration.WholeFlightDomainsContainTheTruthInAllComponents:NodeIntegration.CorruptFrameIsReportedAndTheNodeGoesOn'
 echo "60-arm64-node: passed in $(( $(date +%s) - t0 )) s"
+# The two-UAV team: two ARM64 node processes under qemu, their cooperative links bridged
+# by the harness's radio model (tests/integration/team/test_team_nodes.cpp).
+t1=$(date +%s)
+BOUNDLOC_NODE_EXE=$node BOUNDLOC_NODE_EMULATOR="$emulator" BOUNDLOC_NODE_FRAMES=pgm \
+BOUNDLOC_NODE_SLOWDOWN=${BOUNDLOC_TEAM_SLOWDOWN:-6} BOUNDLOC_TEAM_FLIGHT_S=${BOUNDLOC_TEAM_FLIGHT_S:-12} \
+  build/host-release/tests/integration/team/test_team_nodes_integration
+echo "60-arm64-node: two ARM64 nodes passed in $(( $(date +%s) - t1 )) s"

@@ -13,6 +13,7 @@ add_subdirectory(camera)
 add_subdirectory(flight)
 add_subdirectory(node)
 add_subdirectory(sim)
+add_subdirectory(team)
 add_subdirectory(tools)
 # Two robots with different clocks exchanging cooperative messages through a pty (host only).
 if(NOT CMAKE_CROSSCOMPILING AND TARGET boundloc_platform)

@@ -46,6 +46,7 @@
 #include "boundloc/result.hpp"
 #include "boundloc/platform/serial_port.hpp"
 #include "mcap.hpp"
+#include "node_harness.hpp"
 
 namespace fs = std::filesystem;
 
@@ -53,17 +54,10 @@ namespace {
 
 const std::string kData = std::string(BOUNDLOC_TEST_DATA_DIR) + "/flight";
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), {}};
-}
-
-std::string env_or(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::string(v) : fallback;
-}
-bool pgm_frames() { return env_or("BOUNDLOC_NODE_FRAMES", "jpg") == "pgm"; }
-double slowdown() { return std::max(1.0, std::strtod(env_or("BOUNDLOC_NODE_SLOWDOWN", "1").c_str(), nullptr)); }
+using node_harness::env_or;
+using node_harness::pgm_frames;
+using node_harness::slowdown;
+using node_harness::slurp;
 
 /// argv of the node under test: [emulator words...] node config.
 std::vector<std::string> node_argv(const std::string& config) {

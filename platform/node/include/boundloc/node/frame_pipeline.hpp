@@ -102,6 +102,8 @@ Integrity own_integrity(const EpochReport& r, const AlertLimits& limits, Pose& e
 /// (x y z roll pitch yaw intervals), number of subpaving boxes, centre and
 /// refined point, timing. With limits, this robot's "integrity": hpl_m, vpl_m and
 /// yaw_bound_rad (printed rounded up; null when there is no domain), flag and quality.
+/// With a problem, its "inputs": robots with a base range ("base"), inter-robot range
+/// pairs ("inter"), and per robot with image points [id, landmark ids...] ("points").
 std::string epoch_json(const EpochReport& r, std::int32_t self_id, const AlertLimits* limits = nullptr);
 
 }  // namespace boundloc::node

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// \file
+/// Which bounds of an epoch's problem the recording's fault labels (flight.hpp FaultLabel,
+/// metadata "boundloc.faults") may violate, and whether an epoch's guarantee holds by the
+/// labels (at most q such bounds, and no tracked history from an epoch beyond q). Shared by
+/// the in-process team replay (team_replay.cpp) and the harness that runs one boundloc-node
+/// process per UAV (tests/integration/team), which reads the problem's measurements back
+/// from each node's epoch log ("inputs", node::epoch_json).
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "boundloc/problem.hpp"
+#include "boundloc/result.hpp"
+#include "boundloc/tracker.hpp"
+#include "flight.hpp"
+
+namespace boundloc::flight {
+
+/// The measurements of one epoch's problem that a fault label can name.
+struct EpochInputs {
+  std::vector<std::int32_t> base_ranges;                            ///< robots with a range to the base
+  std::vector<std::pair<std::int32_t, std::int32_t>> inter_ranges;  ///< robot pairs with a range
+  std::vector<std::pair<std::int32_t, std::int32_t>> image_points;  ///< (robot, landmark id) per point
+};
+EpochInputs inputs_of(const Problem& p);
+
+/// True when label f's window, extended by hold_us after its end, covers log time t_us.
+bool covers(const FaultLabel& f, std::uint64_t t_us, std::uint64_t hold_us);
+/// Bounds of an epoch's problem that a fault active at t_us may violate.
+std::size_t labelled_bounds(const std::vector<FaultLabel>& faults, const EpochInputs& in, std::uint64_t t_us,
+                            std::uint64_t hold_us);
+std::size_t labelled_bounds(const std::vector<FaultLabel>& faults, const Problem& p, std::uint64_t t_us,
+                            std::uint64_t hold_us);
+/// True when a label active at t_us covers the named outlier.
+bool label_covers(const std::vector<FaultLabel>& faults, const MeasurementId& m, std::uint64_t t_us,
+                  std::uint64_t hold_us);
+/// The labels of a recording's "boundloc.faults" "faults" entry (nullptr: none).
+bool parse_faults(const char* text, std::vector<FaultLabel>& out, std::string& err);
+
+/// Whether an epoch is beyond q by the labels: more than q labelled bounds, or its domain
+/// was carried by the tracker (path Tracked or Relaxed) from an epoch beyond q.
+inline bool epoch_over_q(std::size_t labelled, std::uint32_t q, bool tracking, TrackPath path, bool previous_over_q) {
+  const bool carried = tracking && (path == TrackPath::Tracked || path == TrackPath::Relaxed);
+  return labelled > q || (carried && previous_over_q);
+}
+
+}  // namespace boundloc::flight
