@@ -21,7 +21,8 @@
 /// may stay in use (label_hold_us()), covers the epoch. An epoch with at most q (the
 /// node's max_outliers) such bounds must hold the truth; the others are listed. A tracked
 /// node carries its domain: an epoch after one with more than q is counted with it until
-/// the node solves alone again (TrackPath Alone, Reinit).
+/// the node solves alone again (TrackPath Alone, Reinit); and a teammate's epoch beyond q
+/// counts for the epochs that may use its shared domain.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,7 +48,9 @@ struct TeamEpoch {
   std::size_t tags = 0;
   std::size_t labelled = 0;  ///< bounds of the epoch's problem that a labelled fault may violate
   /// labelled > q here, or in an earlier epoch whose domain the tracker carried into this
-  /// one (no alone solve or reinit since): the epoch's guarantee does not hold by the labels.
+  /// one (no alone solve or reinit since), or in a teammate's epoch whose shared domain may
+  /// narrow this one (within domain_max_age_us + label_hold_us()): the epoch's guarantee
+  /// does not hold by the labels.
   bool over_q = false;
   std::size_t named = 0, named_labelled = 0;  ///< Result::outliers, and those a label covers
   double h[6][2]{}, est[6]{}, truth[6]{};

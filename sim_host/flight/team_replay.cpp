@@ -297,6 +297,14 @@ class TeamObserver final : public replay::ReplayObserver {
       const bool carried = rep.tracking && (rep.path == TrackPath::Tracked || rep.path == TrackPath::Relaxed);
       const auto& past = sum_.robots[i].epochs;
       e.over_q = e.labelled > m.cfg.max_outliers || (carried && !past.empty() && past.back().over_q);
+      // A teammate's shared domain narrows this problem: its guarantee is this epoch's too.
+      const pipeline::AssemblerConfig& ac = m.node->assembler_config();
+      const std::uint64_t win = ac.domain_max_age_us + m.hold_us;
+      for (std::size_t j = 0; ac.share_domain && !e.over_q && j < team_.size(); ++j)
+        for (auto it = sum_.robots[j].epochs.rbegin(); j != i && it != sum_.robots[j].epochs.rend(); ++it) {
+          if (it->t_us + win < t_us) break;
+          if (it->t_us <= t_us && it->over_q) e.over_q = true;
+        }
     }
     std::string named = "[";
     for (const MeasurementId& o : r.outliers) {
@@ -483,9 +491,10 @@ bool replay_team(const std::string& mcap_path, const TeamOptions& opt, TeamSumma
     char b[512];
     std::snprintf(b, sizeof b,
                   "assembler: stale %u, clock unknown %u, clock transfers %u (rejected %u, resets %u), image points "
-                  "aged %u, other node %u, unknown node %u",
+                  "aged %u, other node %u, unknown node %u; teammates' shared domains used %u (stale %u, conflicts %u, "
+                  "refused %u)",
                   c.stale, c.clock_unknown, c.clock_transfers, c.clock_rejected, c.clock_resets, c.image_aged,
-                  c.other_node, c.unknown_node);
+                  c.other_node, c.unknown_node, c.domains_used, c.domain_stale, c.domain_conflicts, c.domain_refused);
     std::string line = b;
     const std::uint64_t t_end = team[i].frame_times.empty() ? 0 : *team[i].frame_times.rbegin();
     for (std::size_t k = 0; k < a.config().robots.size(); ++k) {

@@ -110,7 +110,7 @@ TEST(TeamReplay, BundledTeamHoldsTheTruthInEveryEpochWithinQ) {
       named_labelled += e.named_labelled;
     }
   }
-  EXPECT_GE(checked[0], 55u);         // robot 1: nearly every epoch is within q
+  EXPECT_GE(checked[0], 45u);         // robot 1: all but the end, where robot 2's shared domain is beyond q
   EXPECT_GE(checked[1], 40u);         // robot 2: all but the end, where the mis-surveyed tag is in view
   EXPECT_GT(over, 0u);                // ... so the labels put some epochs beyond q
   EXPECT_GE(no_image, 10u);           // robot 2's 2 s camera dropout: epochs on the other sensors
