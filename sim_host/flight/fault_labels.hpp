@@ -3,7 +3,8 @@
 /// \file
 /// Which bounds of an epoch's problem the recording's fault labels (flight.hpp FaultLabel,
 /// metadata "boundloc.faults") may violate, and whether an epoch's guarantee holds by the
-/// labels (at most q such bounds, and no tracked history from an epoch beyond q). Shared by
+/// labels (at most q such bounds, no tracked history from an epoch beyond q, and no
+/// teammate's epoch beyond q whose shared domain it may use). Shared by
 /// the in-process team replay (team_replay.cpp) and the harness that runs one boundloc-node
 /// process per UAV (tests/integration/team), which reads the problem's measurements back
 /// from each node's epoch log ("inputs", node::epoch_json).
@@ -45,6 +46,18 @@ bool parse_faults(const char* text, std::vector<FaultLabel>& out, std::string& e
 inline bool epoch_over_q(std::size_t labelled, std::uint32_t q, bool tracking, TrackPath path, bool previous_over_q) {
   const bool carried = tracking && (path == TrackPath::Tracked || path == TrackPath::Relaxed);
   return labelled > q || (carried && previous_over_q);
+}
+
+/// Whether a teammate's epoch beyond q (element with t_us and over_q, in time order) at or
+/// before t_us, and at most window_us (the shared domain's age limit + the label hold)
+/// earlier, may have narrowed the epoch at t_us through its shared domain.
+template <class Epochs>
+bool teammate_over_q(const Epochs& teammate, std::uint64_t t_us, std::uint64_t window_us) {
+  for (auto it = teammate.rbegin(); it != teammate.rend(); ++it) {
+    if (it->t_us + window_us < t_us) break;
+    if (it->t_us <= t_us && it->over_q) return true;
+  }
+  return false;
 }
 
 }  // namespace boundloc::flight

@@ -20,8 +20,6 @@ inline std::string env_or(const char* name, const std::string& fallback) {
   return v != nullptr && *v != '\0' ? std::string(v) : fallback;
 }
 inline bool pgm_frames() { return env_or("BOUNDLOC_NODE_FRAMES", "jpg") == "pgm"; }
-inline double slowdown() {
-  return std::max(1.0, std::strtod(env_or("BOUNDLOC_NODE_SLOWDOWN", "1").c_str(), nullptr));
-}
+inline double slowdown() { return std::max(1.0, std::strtod(env_or("BOUNDLOC_NODE_SLOWDOWN", "1").c_str(), nullptr)); }
 
 }  // namespace node_harness

@@ -46,6 +46,7 @@
 
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/interval_angle.hpp"
+#include "boundloc/pipeline/epoch_assembler.hpp"
 #include "boundloc/platform/serial_port.hpp"
 #include "fault_labels.hpp"
 #include "mcap.hpp"
@@ -101,6 +102,8 @@ struct Uav {
   std::vector<std::uint64_t> frame_t_us;  ///< recorded times of its frames, in order
   std::uint32_t q = 0;
   double max_age_ms = 0, max_latency_ms = 0, frame_period_ms = 0;  ///< recorded time
+  bool share_domain = true;                                        ///< coop_share_domain
+  std::uint64_t domain_max_age_us = 0;                             ///< coop_domain_max_age_ms
   int status = -1;
   std::string log, err;
   // Radio statistics (frames this node sent, and their fate).
@@ -220,6 +223,10 @@ void run_team(TeamRun& run, double seconds) {
     ASSERT_TRUE(ok) << u.conf_file << ": a key to replace is missing";
     u.q = static_cast<std::uint32_t>(get_key(conf, "max_outliers"));
     u.max_age_ms = 400, u.max_latency_ms = 100, u.frame_period_ms = 200;  // recorded time (latency: at most)
+    const boundloc::pipeline::AssemblerConfig defaults;
+    const double share = get_key(conf, "coop_share_domain"), age = get_key(conf, "coop_domain_max_age_ms");
+    u.share_domain = std::isnan(share) ? defaults.share_domain : share != 0.0;
+    u.domain_max_age_us = std::isnan(age) ? defaults.domain_max_age_us : static_cast<std::uint64_t>(age * 1000.0);
     std::ofstream(u.dir / "node.conf") << conf;
   }
   // Start the nodes.
@@ -393,7 +400,19 @@ TEST(TeamNodes, TwoNodeProcessesOverARadioHoldTheTruthInEveryEpochWithinQ) {
   if (HasFatalFailure()) return;
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   static const char* names[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
-  for (Uav& u : run.uavs) {
+  // Every frame epoch with the team replay's verdict (fault_labels.hpp): its labelled bounds,
+  // its tracked history and, through the shared domains, its teammates' epochs beyond q,
+  // taken in time order over the team.
+  struct Epoch {
+    std::uint64_t t_us = 0;  ///< recorded time of its frame
+    std::size_t labelled = 0;
+    bool over_q = false;
+    nlohmann::json line;
+  };
+  std::vector<std::vector<Epoch>> ep(run.uavs.size());
+  std::vector<std::uint64_t> hold(run.uavs.size()), window(run.uavs.size());
+  for (std::size_t i = 0; i < run.uavs.size(); ++i) {
+    Uav& u = run.uavs[i];
     EXPECT_EQ(u.status, 0) << "robot " << u.id << ": " << u.err;
     std::vector<nlohmann::json> ls;
     {
@@ -405,33 +424,53 @@ TEST(TeamNodes, TwoNodeProcessesOverARadioHoldTheTruthInEveryEpochWithinQ) {
     ASSERT_GE(frames, 5u);
     ASSERT_GE(ls.size(), frames) << "robot " << u.id << ": " << u.err;
     // The time a faulty sample may stay in use after its window (the team replay's rule)
-    // with the sending delay at its worst: one frame period after the frame.
+    // with the sending delay at its worst: one frame period after the frame; a shared
+    // domain's age limit taken as recorded time (the played one is S times shorter).
     fl::TeamOptions opt;
     opt.send_after_ms = u.frame_period_ms;
     opt.latency_ms = run.radio.latency_ms, opt.jitter_ms = run.radio.jitter_ms;
-    const std::uint64_t hold = fl::label_hold_us(opt, u.max_age_ms, u.max_latency_ms, u.frame_period_ms);
-    std::size_t checked = 0, over = 0, teammate_inputs = 0, inside = 0;
-    bool prev_over = false;
-    double wx = 0, wy = 0;
+    hold[i] = fl::label_hold_us(opt, u.max_age_ms, u.max_latency_ms, u.frame_period_ms);
+    window[i] = u.domain_max_age_us + hold[i];
     for (std::size_t k = 0; k < frames; ++k) {  // line k is frame k's epoch (aligned camera time)
       const nlohmann::json& l = ls[k];
       ASSERT_TRUE(l.at("image").get<bool>()) << "robot " << u.id << " epoch " << k << ": " << l.dump();
       ASSERT_EQ(l.at("self").get<std::int32_t>(), u.id);
-      const std::uint64_t t = u.frame_t_us[k];
       ASSERT_TRUE(l.contains("inputs")) << l.dump();
-      const fl::EpochInputs in = logged_inputs(l.at("inputs"));
-      for (const auto& p : in.image_points) teammate_inputs += p.first != u.id;
-      const std::size_t labelled = fl::labelled_bounds(run.faults, in, t, hold);
-      const bool tracking = l.contains("track");
+      ep[i].push_back({u.frame_t_us[k],
+                       fl::labelled_bounds(run.faults, logged_inputs(l.at("inputs")), u.frame_t_us[k], hold[i]), false,
+                       l});
+    }
+  }
+  {
+    std::vector<std::pair<std::uint64_t, std::pair<std::size_t, std::size_t>>> order;  // (t, (robot, epoch))
+    for (std::size_t i = 0; i < ep.size(); ++i)
+      for (std::size_t k = 0; k < ep[i].size(); ++k) order.push_back({ep[i][k].t_us, {i, k}});
+    std::sort(order.begin(), order.end());
+    for (const auto& [t, ik] : order) {
+      const auto [i, k] = ik;
+      Epoch& e = ep[i][k];
+      const bool tracking = e.line.contains("track");
       boundloc::TrackPath path = boundloc::TrackPath::Alone;
-      if (tracking) {
-        const std::string s = l.at("track").get<std::string>();
+      if (tracking)
         for (auto p : {boundloc::TrackPath::Tracked, boundloc::TrackPath::Relaxed, boundloc::TrackPath::Reinit,
                        boundloc::TrackPath::Violation, boundloc::TrackPath::Infeasible})
-          if (s == boundloc::to_string(p)) path = p;
-      }
-      const bool over_q = fl::epoch_over_q(labelled, u.q, tracking, path, prev_over);
-      prev_over = over_q;
+          if (e.line.at("track").get<std::string>() == boundloc::to_string(p)) path = p;
+      e.over_q = fl::epoch_over_q(e.labelled, run.uavs[i].q, tracking, path, k > 0 && ep[i][k - 1].over_q);
+      for (std::size_t j = 0; run.uavs[i].share_domain && !e.over_q && j < ep.size(); ++j)
+        e.over_q = j != i && fl::teammate_over_q(ep[j], t, window[i]);
+    }
+  }
+  for (std::size_t i = 0; i < run.uavs.size(); ++i) {
+    Uav& u = run.uavs[i];
+    const std::size_t frames = ep[i].size();
+    std::size_t checked = 0, over = 0, teammate_inputs = 0, inside = 0;
+    double wx = 0, wy = 0;
+    for (std::size_t k = 0; k < frames; ++k) {
+      const nlohmann::json& l = ep[i][k].line;
+      const std::uint64_t t = ep[i][k].t_us;
+      const std::size_t labelled = ep[i][k].labelled;
+      for (const auto& p : logged_inputs(l.at("inputs")).image_points) teammate_inputs += p.first != u.id;
+      const bool over_q = ep[i][k].over_q;
       if (over_q) {
         ++over;
         continue;
