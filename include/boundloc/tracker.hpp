@@ -16,7 +16,8 @@
 /// Solver::start(), RobotSeed::filter): a box meeting none of them is dropped, and the
 /// result is cut to them. So its domain lies inside the dilated carried set, and for a
 /// robot without range links inside the epoch-alone domain too (the alone search's boxes,
-/// fewer of them). With range links each robot searches against its teammates' enclosures,
+/// fewer of them; with solver.epsilon_rel > 0 the stopping width reads the enclosure, which
+/// differs, so up to epsilon_rel of its extent). With range links each robot searches against its teammates' enclosures,
 /// which are tighter when tracked; the contractors' stopping rule is not monotone, so a
 /// bound may lie outside the alone hull's by up to a box of the search (measured in
 /// test_tracker: at most 1.37 epsilon, mean width 0.95-0.97 of alone).

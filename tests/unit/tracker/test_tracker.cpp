@@ -197,6 +197,7 @@ void run(ErrorMode mode, bool at_bounds, int q, std::uint64_t seed, const char* 
     for (int k = 0; k < kEpochs; ++k) {
       if (k > 0) move(g, at_bounds, q, team, heading, yaw_rate);
       build(g, mode, q, team, p);
+      if (n == 1) p.solver.epsilon_rel = 0.0;  // the exact case: epsilon_rel reads the (smaller) tracked enclosure
       const TrackPath path = g_tracker.solve(static_cast<std::uint64_t>(k) * kDtUs, p, m, g_ws.view(), nullptr, g_res);
       ASSERT_EQ(path, k == 0 ? TrackPath::Alone : TrackPath::Tracked) << what << " traj " << traj << " epoch " << k;
       expect_contains(g_res, team, what, traj, k);
