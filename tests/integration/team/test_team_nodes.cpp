@@ -505,6 +505,11 @@ TEST(TeamNodes, TwoNodeProcessesOverARadioHoldTheTruthInEveryEpochWithinQ) {
     // The two processes really talk: frames sent, delivered, and used.
     EXPECT_GE(u.decoded_sent, frames / 2) << "robot " << u.id << " sent few cooperative frames";
     EXPECT_GT(u.delivered, 0u);
+    // ... and decoded by the other node ("coop messages" of its stop line).
+    const Uav& v = run.uavs[1 - i];
+    const auto cm = v.err.find("coop messages ");
+    ASSERT_NE(cm, std::string::npos) << v.err;
+    EXPECT_GE(std::strtoul(v.err.c_str() + cm + 14, nullptr, 10), u.delivered / 2) << v.err;
     const auto dom = u.err.find("stopped");
     std::printf(
         "robot %d: %zu frame epochs, %zu within q checked (%zu truth inside), %zu beyond q; mean width x %.3f y %.3f "
