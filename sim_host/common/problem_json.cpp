@@ -290,6 +290,8 @@ void parse(const json& doc, Problem& p) {
 
   const json& s = need(doc, "solver", "");
   p.solver.epsilon_m = number(need(s, "epsilon", "solver"), "solver.epsilon");
+  // problem-v1's epsilon is absolute: every box at or above it is bisected (no epsilon_rel).
+  p.solver.epsilon_rel = 0.0;
   if (!(p.solver.epsilon_m > 0.0)) throw Bad{"solver.epsilon", "must be > 0"};
   p.solver.epsilon_yaw_rad = p.solver.epsilon_m;
   if (const json* e = opt(s, "epsilon_yaw")) {
