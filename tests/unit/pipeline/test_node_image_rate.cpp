@@ -51,7 +51,8 @@ double scene_rate(const Loaded& l) {
 }
 
 TEST(NodeImageRate, BundledFlightHasNoBoundSoPointsStayAtTheirFrameTime) {
-  // 1 m/s over 150 ms can bring a landmark at 0.3 m to 0.15 m: no finite pixel rate.
+  // 1 m/s over the bundled max_age_ms (300 ms) can bring a landmark at 0.3 m to the lens:
+  // no finite pixel rate.
   const auto l = load("");
   EXPECT_EQ(l->cfg.min_landmark_depth_m, 0.3);
   EXPECT_FALSE(l->cfg.image_rate_set);
@@ -59,8 +60,8 @@ TEST(NodeImageRate, BundledFlightHasNoBoundSoPointsStayAtTheirFrameTime) {
   EXPECT_EQ(in.fx_px, l->cam.fx);
   EXPECT_EQ(in.x_max, l->cam.domain_half_width);
   EXPECT_GT(in.x_max, 1.0);  // 848 px at fx 427, +10 %
-  EXPECT_GE(in.max_age_s, 0.15);
-  EXPECT_LE(in.max_age_s, 0.15 * (1 + 1e-12));
+  EXPECT_GE(in.max_age_s, 0.3);
+  EXPECT_LE(in.max_age_s, 0.3 * (1 + 1e-12));
   EXPECT_FALSE(pipeline::image_rate_bound(in).has_value());
   EXPECT_EQ(scene_rate(*l), 0.0);
 }
@@ -69,7 +70,7 @@ TEST(NodeImageRate, DerivedFromTheCalibrationAndTheMotionBounds) {
   const auto l = load("min_landmark_depth_m = 2.0\n");
   const double rate = scene_rate(*l);
   const auto direct = pipeline::image_rate_bound(
-      {l->cam.fx, l->cam.fy, l->cam.domain_half_width, l->cam.domain_half_width, 0.5, 1.0, 2.0, 0.15});
+      {l->cam.fx, l->cam.fy, l->cam.domain_half_width, l->cam.domain_half_width, 0.5, 1.0, 2.0, 0.3});
   ASSERT_TRUE(direct.has_value());
   EXPECT_GE(rate, direct->rate_px_per_s);
   EXPECT_LE(rate, direct->rate_px_per_s * (1 + 1e-9));
