@@ -126,7 +126,7 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
 
   // WHEN, while it runs, the attacker sends unsigned, forged and replayed frames on both links
   std::thread attacker([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
     const std::uint64_t t = sign_now();
     std::vector<std::uint8_t> a = altitude(1.8F, nullptr, 0, 2);  // unsigned
     const auto forged = altitude(1.8F, &wrong_mav, t, 3);         // wrong key, fresh timestamp
@@ -149,7 +149,11 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
   std::FILE* log = std::tmpfile();
   ASSERT_NE(log, nullptr);
   const volatile std::sig_atomic_t stop = 0;
-  const node::NodeStats st = n.run({uwb, ap, &cl}, clock, log, nullptr, stop, 25);
+  // 25 epochs of 20 ms (the node's own frames must fit the ptys' buffers, read only after
+  // the run); the attacker's frames, sent after 30 ms, arrive with about 0.45 s to spare (sent
+  // after 150 ms, a CI trial on a loaded machine once missed the last ones).
+  constexpr int kEpochs = 25;
+  const node::NodeStats st = n.run({uwb, ap, &cl}, clock, log, nullptr, stop, kEpochs);
   attacker.join();
 
   // THEN each kind is rejected and counted, on each link
@@ -161,7 +165,7 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
   // and nothing of theirs reached the assembler: two genuine altitudes (local + relative each), one teammate message
   EXPECT_EQ(st.autopilot_samples, 4u);
   EXPECT_EQ(st.coop_messages, 1u);
-  EXPECT_EQ(st.epochs, 25);
+  EXPECT_EQ(st.epochs, kEpochs);
   // and robot 1's z stayed at the genuine 1.0 m in every epoch after it arrived
   std::rewind(log);
   char buf[16384];
@@ -201,8 +205,8 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
     if (k <= 0) break;
     md.feed(std::span<const std::uint8_t>(rb, static_cast<std::size_t>(k)), 0, cnt);
   }
-  EXPECT_EQ(cnt.odo, 25);
-  EXPECT_EQ(cnt.vpe, 25);
+  EXPECT_EQ(cnt.odo, kEpochs);
+  EXPECT_EQ(cnt.vpe, kEpochs);
   EXPECT_EQ(md.bad_signature() + md.replayed(), 0u);
   codec::CoopAuth ca;
   ca.has_key = true;
@@ -213,6 +217,6 @@ TEST(LinkAuthIntegration, UnsignedForgedAndReplayedFramesAreRejectedCountedAndMo
     if (k <= 0) break;
     cd.feed(std::span<const std::uint8_t>(rb, static_cast<std::size_t>(k)), 0, cnt);
   }
-  EXPECT_EQ(cnt.coops, 25);
-  EXPECT_EQ(cd.signed_frames(), 25u);
+  EXPECT_EQ(cnt.coops, kEpochs);
+  EXPECT_EQ(cd.signed_frames(), static_cast<std::size_t>(kEpochs));
 }
