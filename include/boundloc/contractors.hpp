@@ -46,11 +46,14 @@ struct ObservationModel {
   Interval gamma;              ///< elevation slope e_z / |e_xy| (see alpha)
   bool has_bearing = false;    ///< false when |e_xy| may be 0 or alpha is wider than pi/2
   bool has_elevation = false;  ///< false when gamma is unbounded
-  /// libm's cos and sin of alpha's two ends (within rnd::kLibmUlps ulp of the exact values):
-  /// the wedge's edges are the yaw's ends turned by them (angle-sum formula), so no sine of
-  /// alpha is taken per box.
-  double cos_alpha_lb = 1.0, sin_alpha_lb = 0.0, cos_alpha_ub = 1.0, sin_alpha_ub = 0.0;
-  Interval inv_gamma;  ///< enclosure of 1 / gamma (entire when gamma may be 0)
+  // libm's cos and sin of alpha's two ends (within rnd::kLibmUlps ulp of the exact values):
+  // the wedge's edges are the yaw's ends turned by them (angle-sum formula), so no sine of
+  // alpha is taken per box.
+  double cos_alpha_lb = 1.0;  ///< cos(alpha.lb()) from libm (within rnd::kLibmUlps ulp)
+  double sin_alpha_lb = 0.0;  ///< sin(alpha.lb()) from libm (within rnd::kLibmUlps ulp)
+  double cos_alpha_ub = 1.0;  ///< cos(alpha.ub()) from libm (within rnd::kLibmUlps ulp)
+  double sin_alpha_ub = 0.0;  ///< sin(alpha.ub()) from libm (within rnd::kLibmUlps ulp)
+  Interval inv_gamma;         ///< enclosure of 1 / gamma (entire when gamma may be 0)
   /// Camera centre in the yaw-only frame, f = Ry Rx (-Rc^-1 t); zero when the camera is at the origin.
   std::array<Interval, 3> f{};
   bool camera_offset = false;  ///< true when f is not exactly zero
