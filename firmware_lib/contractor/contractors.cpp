@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <type_traits>
 
 namespace boundloc {
@@ -261,6 +262,92 @@ struct YawTrig {
   }
 };
 
+/// The corner of the box (x, y) with the least (lo) or the greatest (hi) bearing, for a
+/// box that does not meet the origin (the cases of atan2_corners(), and the box left of the
+/// origin across the negative x axis, whose bearings run through pi).
+void bearing_corner(const Interval& x, const Interval& y, bool hi, double& px, double& py) noexcept {
+  if (y.lb() > 0.0) {
+    px = hi ? x.lb() : x.ub();
+    py = hi ? (x.lb() < 0.0 ? y.lb() : y.ub()) : (x.ub() > 0.0 ? y.lb() : y.ub());
+  } else if (y.ub() < 0.0) {
+    px = hi ? x.ub() : x.lb();
+    py = hi ? (x.ub() > 0.0 ? y.ub() : y.lb()) : (x.lb() < 0.0 ? y.ub() : y.lb());
+  } else if (x.lb() > 0.0) {
+    px = x.lb();
+    py = hi ? y.ub() : y.lb();
+  } else {  // x.ub() < 0: the caller proved the box off the origin
+    px = x.ub();
+    py = hi ? y.lb() : y.ub();
+  }
+}
+
+/// Error bound of ray_cross() and ray_dot() per metre of |p_x| + |p_y| (see ray_margin()).
+constexpr double kRayErr = fast::kAngleSumErr;
+
+/// A bound on the error of ray_cross(c, s, p) or ray_dot(c, s, p) against the exact value
+/// for the direction (cos theta, sin theta) that c, s approximate (cos_sin_of_sum(): within
+/// 2^-47 each): 2^-47 (|p_x| + |p_y|) from c and s, and three roundings of at most 2^-53 of
+/// at most |p_x| + |p_y| (1 + 2^-47) each, or an absolute eta / 2 each in the subnormal
+/// range; kRayErr = 2e-14 > 2^-46.9 with room for the rounding of the bound itself, and
+/// 2^-1022 covers the subnormal terms.
+[[nodiscard]] double ray_margin(double px_mag, double py_mag) noexcept {
+  return kRayErr * (px_mag + py_mag) + std::numeric_limits<double>::min();
+}
+/// cross(u, p) = u_x p_y - u_y p_x for u = (c, s), in plain double (see ray_margin()).
+[[nodiscard]] double ray_cross(double c, double s, double px, double py) noexcept { return c * py - s * px; }
+/// dot(u, p) = u_x p_x + u_y p_y for u = (c, s), in plain double (see ray_margin()).
+[[nodiscard]] double ray_dot(double c, double s, double px, double py) noexcept { return c * px + s * py; }
+
+/// A lower bound of the angle from the direction u = (c, s) to the point p, turning left
+/// (sign 1) or right (sign -1), for p known to lie strictly on that side of u: atan of a
+/// lower bound of |cross| over an upper bound of dot (when dot may be <= 0 the angle is
+/// at least pi / 2 = atan(+inf)).
+[[nodiscard]] double ray_angle_lower(double c, double s, double px, double py, double sign) noexcept {
+  const double m = ray_margin(std::fabs(px), std::fabs(py));
+  const double cross_lb = fast::widen_sum_down(sign * ray_cross(c, s, px, py) - m);
+  const double dot_ub = fast::widen_sum_up(ray_dot(c, s, px, py) + m);
+  if (!(cross_lb > 0.0)) return 0.0;
+  return fast::atan_lower(dot_ub > 0.0 ? fast::widen_down(cross_lb / dot_ub) : kInf);
+}
+
+/// Yaw from the bearing of d = (dx, dy), without atan2: with u the direction at bearing
+/// psi.lb + alpha.ub, if every point of d lies strictly left of u (cross(u, d) > 0 on the
+/// whole box), each solution's yaw is at least psi.lb + delta, delta the least angle from
+/// u to a point of d (reached at the box's corner of least bearing): a solution p at yaw
+/// in psi, alpha' in alpha has bearing yaw + alpha' = the bearing of u + delta(p) + 2 pi k,
+/// so yaw - psi.lb = delta(p) + (alpha.ub - alpha') + 2 pi k, with delta(p) in (0, pi) and
+/// alpha' within pi / 2 of alpha.ub; k < 0 would make it negative, so yaw - psi.lb >=
+/// delta(p) >= delta. The upper end mirrors it with the direction at psi.ub + alpha.lb, d
+/// strictly right of it. The side tests and the angle's bound are plain double with the
+/// error bound of ray_margin() taken against them, the sums with psi rounded outward.
+/// Skipping a side never removes a solution. False when psi becomes empty.
+bool narrow_yaw_by_rays(Interval& psi, const Interval& dx, const Interval& dy, const ObservationModel& o,
+                        const YawTrig& trig) noexcept {
+  double lo = psi.lb(), hi = psi.ub();
+  const double m = ray_margin(dx.mag(), dy.mag());
+  // The extremes of cross(u, p) over the box: each term's over its own interval.
+  const double c_lo = trig.c_lb * o.cos_alpha_ub - trig.s_lb * o.sin_alpha_ub;
+  const double s_lo = trig.s_lb * o.cos_alpha_ub + trig.c_lb * o.sin_alpha_ub;
+  if (std::min(c_lo * dy.lb(), c_lo * dy.ub()) - std::max(s_lo * dx.lb(), s_lo * dx.ub()) > m) {
+    double px, py;
+    bearing_corner(dx, dy, false, px, py);
+    lo = std::max(lo, fast::widen_sum_down(lo + ray_angle_lower(c_lo, s_lo, px, py, 1.0)));
+  }
+  const double c_hi = trig.c_ub * o.cos_alpha_lb - trig.s_ub * o.sin_alpha_lb;
+  const double s_hi = trig.s_ub * o.cos_alpha_lb + trig.c_ub * o.sin_alpha_lb;
+  if (std::max(c_hi * dy.lb(), c_hi * dy.ub()) - std::min(s_hi * dx.lb(), s_hi * dx.ub()) < -m) {
+    double px, py;
+    bearing_corner(dx, dy, true, px, py);
+    hi = std::min(hi, fast::widen_sum_up(hi - ray_angle_lower(c_hi, s_hi, px, py, -1.0)));
+  }
+  if (!(lo <= hi)) {
+    psi.set_empty();
+    return false;
+  }
+  psi = Interval::raw(lo, hi);
+  return true;
+}
+
 /// ctc_projection_polar() with the yaw's sines and cosines from trig.
 bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landmark, YawTrig& trig) noexcept {
   Interval& psi = b[pose::kYaw];
@@ -296,6 +383,7 @@ bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landma
   }
   if (ok && o.has_bearing) {
     const Interval beta = fast::add(psi, o.alpha);  // horizontal bearing of d in W
+    bool by_rays = false;
     if (beta.diam() < kPi.lb()) {
       // Wedge between the bearings psi.lb + alpha.lb and psi.ub + alpha.ub (reals; their
       // difference is at most beta's width): two half-planes through the camera centre,
@@ -305,8 +393,11 @@ bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landma
       fast::cos_sin_of_sum(trig.c_lb, trig.s_lb, o.cos_alpha_lb, o.sin_alpha_lb, c1, s1);
       fast::cos_sin_of_sum(trig.c_ub, trig.s_ub, o.cos_alpha_ub, o.sin_alpha_ub, c2, s2);
       ok = halfplane(-s1, d[0], c1, d[1]) && halfplane(s2, d[0], -c2, d[1]);
+      // A bounded d: the yaw from the rays at its ends, without atan2 (see there).
+      by_rays = ok && fast::finite(d[0]) && fast::finite(d[1]);
+      if (by_rays) ok = narrow_yaw_by_rays(psi, d[0], d[1], o, trig);
     }
-    if (ok) ok = narrow_angle(psi, fast::sub(bearing(d[1], d[0]), o.alpha));
+    if (ok && !by_rays) ok = narrow_angle(psi, fast::sub(bearing(d[1], d[0]), o.alpha));
   }
   // Back to the robot position and the landmark: l - p = d + g.
   for (std::size_t i = 0; ok && i < 3; ++i) {

@@ -144,4 +144,25 @@ BOUNDLOC_FAST_INLINE void cos_sin_of_sum(double ca, double sa, double cb, double
   s = Interval::raw(std::max(-1.0, sv - kAngleSumErr), std::min(1.0, sv + kAngleSumErr));
 }
 
+/// atan_lower() uses its series up to this argument, libm's atan above.
+inline constexpr double kAtanSeriesMax = 0.125;
+
+/// A double <= atan(t) for t >= 0 (0 for t <= 0 or NaN). Up to kAtanSeriesMax the series'
+/// first four terms p(t) = t - t^3/3 + t^5/5 - t^7/7: for 0 <= t <= 1 the series alternates
+/// with decreasing terms, so a partial sum ending on a subtracted term is <= atan(t) (short
+/// by t^9/9 < 2e-9). Its plain-double Horner value r = t (1 - t^2 (1/3 - t^2 (1/5 - t^2/7)))
+/// is within 2^-51 of p(t) relatively (the bracket lies in [0.994, 1] and its inner part,
+/// below 0.0053, carries every rounding but the last two), so r - (r 2^-49 + eta), rounded to
+/// nearest, is at most r (1 - 2^-50) < p(t) for a normal r, and at most pred(t) < atan(t)
+/// when t is so small that r = t. Above, libm's atan moved rnd::kLibmUlps doubles down (the
+/// kernel's libm assumption, interval.hpp).
+[[nodiscard]] inline double atan_lower(double t) noexcept {
+  if (!(t > 0.0)) return 0.0;
+  if (t > kAtanSeriesMax) return std::max(0.0, rnd::libm_down(std::atan(t)));
+  constexpr double k3 = 1.0 / 3.0, k5 = 1.0 / 5.0, k7 = 1.0 / 7.0;  // the nearest doubles, at compile time
+  const double x2 = t * t;
+  const double r = t * (1.0 - x2 * (k3 - x2 * (k5 - x2 * k7)));
+  return std::max(0.0, r - (r * 0x1p-49 + kEta));
+}
+
 }  // namespace boundloc::fast
