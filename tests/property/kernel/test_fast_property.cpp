@@ -229,3 +229,57 @@ TEST(FastKernelProperty, CosSinOfSumHoldsTheExactValues) {
 
 }  // namespace fast_property
 }  // namespace
+
+namespace {
+namespace fast_atan_property {
+
+using namespace boundloc;
+using namespace boundloc::prop;
+
+TEST(FastKernelProperty, AtanLowerIsBelowTheExactAtan) {
+  // atan(t) in 256-bit MPFR must be >= atan_lower(t), for t in the series' range (both
+  // sides of kAtanSeriesMax), tiny and subnormal t, large t and the special values; and
+  // within 2e-9 (the series' truncation) plus 8 ulp of it (a lost bound would show).
+  Gen g(seed() ^ 0xa7a2);
+  mpfr_t r;
+  mpfr_init2(r, kPrec);
+  long bad = 0;
+  const long n = count(200000);
+  const double specials[] = {0.0,
+                             -0.0,
+                             kDenorm,
+                             0x1p-1022,
+                             1e-300,
+                             fast::kAtanSeriesMax,
+                             std::nextafter(fast::kAtanSeriesMax, 0.0),
+                             std::nextafter(fast::kAtanSeriesMax, 1.0),
+                             1.0,
+                             1e300,
+                             kMax,
+                             kInf};
+  for (long i = 0; i < n; ++i) {
+    double t;
+    const int k = g.irange(0, 9);
+    if (i < static_cast<long>(std::size(specials))) t = specials[i];
+    else if (k < 5) t = g.uni(0.0, fast::kAtanSeriesMax);
+    else if (k < 7) t = std::ldexp(g.uni(0.5, 1.0), g.irange(-1074, -3));  // tiny ones, subnormals too
+    else if (k < 8) t = fast::kAtanSeriesMax * (1.0 + g.uni(-1e-12, 1e-12));
+    else t = std::ldexp(g.uni(0.5, 1.0), g.irange(-3, 1023));
+    const double lo = fast::atan_lower(t);
+    mpfr_set_d(r, t, MPFR_RNDN);
+    mpfr_atan(r, r, MPFR_RNDD);  // rounded down at 256 bits: below the exact atan by < 2^-256
+    const bool below = mpfr_cmp_d(r, lo) > 0 || (t == 0.0 && lo == 0.0);
+    const double exact = mpfr_get_d(r, MPFR_RNDN);
+    const bool tight = exact - lo <= 2e-9 + 8.0 * (std::nextafter(exact, kInf) - exact);
+    if (!(below && tight && lo >= 0.0) && ++bad <= 10)
+      ADD_FAILURE() << "atan_lower(" << Stats::hex(t) << ") = " << Stats::hex(lo) << ", atan " << Stats::hex(exact)
+                    << (below ? " (too loose)" : " (above the exact atan)");
+  }
+  for (double t : {-1.0, -kInf, std::numeric_limits<double>::quiet_NaN()}) EXPECT_EQ(fast::atan_lower(t), 0.0) << t;
+  mpfr_clear(r);
+  EXPECT_EQ(bad, 0);
+  std::printf("[fast] atan_lower: %ld arguments checked\n", n);
+}
+
+}  // namespace fast_atan_property
+}  // namespace

@@ -154,6 +154,101 @@ TEST(CtcRobotSamples, KeepsTheTruthOnEveryBound) {
   std::printf("[samples] robot: %ld truths kept, %ld boxes contracted\n", kept, contracted);
 }
 
+/// The pixel of landmark l seen from pose t, enclosed: project_point() in the kernel's
+/// outward arithmetic (the exact pixel lies inside, a few 1e-13 px wide).
+bool enclose_pixel(const Camera& cam, const Pose& t, const std::array<double, 3>& l, Interval& u, Interval& v) {
+  const Interval cr = cos(Interval(t[3])), sr = sin(Interval(t[3])), cp = cos(Interval(t[4])), sp = sin(Interval(t[4])),
+                 cy = cos(Interval(t[5])), sy = sin(Interval(t[5]));
+  const Interval R[9] = {cy * cp,
+                         cy * sp * sr - sy * cr,
+                         cy * sp * cr + sy * sr,
+                         sy * cp,
+                         sy * sp * sr + cy * cr,
+                         sy * sp * cr - cy * sr,
+                         -sp,
+                         cp * sr,
+                         cp * cr};
+  const Interval d[3] = {Interval(l[0]) - Interval(t[0]), Interval(l[1]) - Interval(t[1]),
+                         Interval(l[2]) - Interval(t[2])};
+  Interval xr[3], xc[3];
+  for (int i = 0; i < 3; ++i) xr[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
+  for (int i = 0; i < 3; ++i)
+    xc[i] = Interval(cam.R_cam_robot[3 * i]) * xr[0] + Interval(cam.R_cam_robot[3 * i + 1]) * xr[1] +
+            Interval(cam.R_cam_robot[3 * i + 2]) * xr[2] + Interval(cam.t_cam_robot[i]);
+  if (!(xc[2].lb() > 0.0)) return false;
+  u = Interval(cam.fx) * xc[0] / xc[2] + Interval(cam.cx);
+  v = Interval(cam.fy) * xc[1] / xc[2] + Interval(cam.cy);
+  return true;
+}
+
+/// The polar contractor alone (its yaw from the wedge's rays): random poses (yaw anywhere,
+/// across pi too), the pixel's enclosure on a bound of the measurement (the truth within
+/// 1e-13 px of it), roll and pitch exact or in a prior, the truth on faces and corners of
+/// the box; the yaw must keep the truth, and is often raised or lowered right onto it.
+TEST(CtcPolarSamples, KeepsTheTruthOnEveryBoundAndFace) {
+  Rng r(1515);
+  long kept = 0, yaw_moved = 0, yaw_tight = 0;
+  for (int i = 0; i < 40000; ++i) {
+    Problem p;
+    if (i % 4 == 1) {  // an offset, tilted camera
+      p.camera.R_cam_robot = {0, -1, 0, 0.0998334166, 0, -0.9950041653, 0.9950041653, 0, 0.0998334166};
+      p.camera.t_cam_robot = {0.05, -0.02, 0.1};
+    }
+    const double yaw = r.coin(0.2) ? (r.coin(0.5) ? 1.0 : -1.0) * (kPi.lb() - r.uni(0.0, 0.05)) : r.uni(-3.2, 3.2);
+    const bool level = i % 4 != 1 && r.coin(0.4);  // level and exactly known: alpha's ends are the pixel's
+    const Pose t{r.uni(-10, 10),
+                 r.uni(-10, 10),
+                 r.uni(0.5, 3.0),
+                 level ? 0.0 : r.uni(-0.05, 0.05),
+                 level ? 0.0 : r.uni(-0.05, 0.05),
+                 yaw};
+    // A landmark in view: along the camera's forward axis turned by up to 0.45 rad, 1 to 15 m away.
+    const double dist = r.uni(1.0, 15.0), bear = yaw + r.uni(-0.45, 0.45);
+    const std::array<double, 3> l{t[0] + dist * std::cos(bear), t[1] + dist * std::sin(bear), t[2] + r.uni(-1.0, 1.0)};
+    Interval ue, ve;
+    if (!enclose_pixel(p.camera, t, l, ue, ve)) continue;
+    PoseBox prior;
+    prior[pose::kX] = Interval(-30, 30);
+    prior[pose::kY] = Interval(-30, 30);
+    prior[pose::kZ] = around(r, t[2], 0.05);
+    const bool exact_tilt = level || r.coin(0.5);
+    prior[pose::kRoll] = exact_tilt ? Interval(t[3]) : around(r, t[3], 0.01);
+    prior[pose::kPitch] = exact_tilt ? Interval(t[4]) : around(r, t[4], 0.01);
+    prior[pose::kYaw] = Interval(-4.0, 4.0);
+    if (!p.add_robot(1, prior).has_value()) continue;
+    if (!p.add_landmark(10, Box3(std::array<Interval, 3>{Interval(l[0]), Interval(l[1]), Interval(l[2])}))) continue;
+    const double w = r.coin(0.5) ? 0.5 : 3.0;
+    const Interval um =
+        r.coin(0.5) ? Interval(ue.lb(), ue.ub() + r.uni(0.0, w)) : Interval(ue.lb() - r.uni(0.0, w), ue.ub());
+    const Interval vm =
+        r.coin(0.5) ? Interval(ve.lb(), ve.ub() + r.uni(0.0, w)) : Interval(ve.lb() - r.uni(0.0, w), ve.ub());
+    if (!p.robots[0].add_image_point(10, um, vm) || !p.validate().ok()) continue;
+    RobotModel m;
+    build_robot_model(p, 0, m);
+    if (m.obs.empty() || !m.obs[0].has_bearing) continue;
+    PoseBox b = prior;
+    const double bw = r.coin(0.5) ? 0.05 : 1.0;
+    b[pose::kX] = around(r, t[0], bw);
+    b[pose::kY] = around(r, t[1], bw);
+    b[pose::kYaw] = around(r, t[5], r.coin(0.5) ? 0.02 : 0.4);
+    const Interval yaw0 = b[pose::kYaw];
+    Box3 lb = m.obs[0].l_w;
+    ASSERT_TRUE(ctc_projection_polar(b, lb, m.obs[0])) << i;
+    ASSERT_TRUE(b.contains(t)) << i << " yaw " << yaw << " in [" << yaw0.lb() << ", " << yaw0.ub() << "] -> ["
+                               << b[pose::kYaw].lb() << ", " << b[pose::kYaw].ub() << "]";
+    ASSERT_TRUE(lb.contains(l)) << i;
+    ++kept;
+    if (!(b[pose::kYaw] == yaw0)) ++yaw_moved;
+    if (b[pose::kYaw].lb() > yaw - 1e-11 && yaw0.lb() < yaw - 1e-6) ++yaw_tight;
+    if (b[pose::kYaw].ub() < yaw + 1e-11 && yaw0.ub() > yaw + 1e-6) ++yaw_tight;
+  }
+  EXPECT_GT(kept, 20000);
+  EXPECT_GT(yaw_moved, kept / 4);  // the rays do narrow the yaw
+  EXPECT_GT(yaw_tight, 100);       // and onto the truth (within 1e-11 rad) in the tight cases
+  std::printf("[samples] polar: %ld truths kept, yaw narrowed in %ld, onto the truth in %ld\n", kept, yaw_moved,
+              yaw_tight);
+}
+
 }  // namespace contractor_samples
 }  // namespace
 }  // namespace boundloc
