@@ -157,17 +157,20 @@ TEST(CtcRobotSamples, KeepsTheTruthOnEveryBound) {
 /// The pixel of landmark l seen from pose t, enclosed: project_point() in the kernel's
 /// outward arithmetic (the exact pixel lies inside, a few 1e-13 px wide).
 bool enclose_pixel(const Camera& cam, const Pose& t, const std::array<double, 3>& l, Interval& u, Interval& v) {
-  const Interval cr = cos(Interval(t[3])), sr = sin(Interval(t[3])), cp = cos(Interval(t[4])), sp = sin(Interval(t[4])),
-                 cy = cos(Interval(t[5])), sy = sin(Interval(t[5]));
-  const Interval R[9] = {cy * cp,
-                         cy * sp * sr - sy * cr,
-                         cy * sp * cr + sy * sr,
-                         sy * cp,
-                         sy * sp * sr + cy * cr,
-                         sy * sp * cr - cy * sr,
-                         -sp,
-                         cp * sr,
-                         cp * cr};
+  // R_w_r = Rz(yaw) Ry(pitch) Rx(roll), as three interval matrices multiplied.
+  const Interval c[3] = {cos(Interval(t[3])), cos(Interval(t[4])), cos(Interval(t[5]))};
+  const Interval sn[3] = {sin(Interval(t[3])), sin(Interval(t[4])), sin(Interval(t[5]))};
+  const Interval one(1.0), zero(0.0);
+  const Interval rx[9] = {one, zero, zero, zero, c[0], -sn[0], zero, sn[0], c[0]};
+  const Interval ry[9] = {c[1], zero, sn[1], zero, one, zero, -sn[1], zero, c[1]};
+  const Interval rz[9] = {c[2], -sn[2], zero, sn[2], c[2], zero, zero, zero, one};
+  auto mat_mul = [](const Interval* a, const Interval* b, Interval* out) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) out[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+  };
+  Interval ryx[9], R[9];
+  mat_mul(ry, rx, ryx);
+  mat_mul(rz, ryx, R);
   const Interval d[3] = {Interval(l[0]) - Interval(t[0]), Interval(l[1]) - Interval(t[1]),
                          Interval(l[2]) - Interval(t[2])};
   Interval xr[3], xc[3];
