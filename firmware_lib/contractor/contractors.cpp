@@ -244,21 +244,26 @@ bool halfplane(const Interval& a, Interval& p, const Interval& c, Interval& q) n
   return t2.lb() == t2_lb || narrow_quotient(q, t2, c);
 }
 
-/// libm's sin and cos of the two ends of a yaw interval psi, kept while the yaw does not
-/// change: the image points of a robot share them within a propagation round. (Reusing
+/// libm's sin and cos of the two ends of a yaw interval psi, each kept while that end does
+/// not change: the image points of a robot share them within a propagation round. (Reusing
 /// them for a narrower yaw would be sound but, tried with half the width, costs a fifth
 /// more boxes; turning them by the yaw's change with Taylor enclosures cost as many
 /// instructions as libm's sincos.)
 struct YawTrig {
-  Interval psi = Interval::empty();  // the yaw they belong to (none yet)
+  double lb = kInf, ub = -kInf;  // the yaw ends they belong to (none yet)
   double s_lb = 0.0, c_lb = 1.0, s_ub = 0.0, c_ub = 1.0;
+  /// Each end separately: the rays' narrowing often moves one end only.
   void update(const Interval& yaw) noexcept {
-    if (yaw == psi) return;
-    psi = yaw;
-    s_lb = std::sin(psi.lb());
-    c_lb = std::cos(psi.lb());
-    s_ub = std::sin(psi.ub());
-    c_ub = std::cos(psi.ub());
+    if (!(yaw.lb() == lb)) {
+      lb = yaw.lb();
+      s_lb = std::sin(lb);
+      c_lb = std::cos(lb);
+    }
+    if (!(yaw.ub() == ub)) {
+      ub = yaw.ub();
+      s_ub = std::sin(ub);
+      c_ub = std::cos(ub);
+    }
   }
 };
 
@@ -527,6 +532,36 @@ namespace {
 /// per call (one per set of q measurements left out); beyond it, the order statistics.
 constexpr std::size_t kMaxRelaxedSubsets = 64;
 
+/// Which contractors of a propagation have to run again: a contractor whose inputs (the
+/// position, and the yaw for an image point) no call changed since its own last one is
+/// skipped. Skipping never removes a solution; it only gives up re-applying a contractor to
+/// its own output. Used with the polar form only (the chain reads and narrows roll and pitch too).
+class Rerun {
+ public:
+  explicit Rerun(bool on) noexcept : on_(on) {}
+  /// Whether measurement i (with the yaw among its inputs or not) has to run.
+  [[nodiscard]] bool needed(std::size_t i, bool reads_yaw) const noexcept {
+    return !on_ || ran_[i] == 0 || pos_changed_ > ran_[i] || (reads_yaw && yaw_changed_ > ran_[i]);
+  }
+  /// The inputs before a call: x, y, z and yaw.
+  struct Inputs {
+    Interval v[4];
+    explicit Inputs(const PoseBox& b) noexcept : v{b[pose::kX], b[pose::kY], b[pose::kZ], b[pose::kYaw]} {}
+  };
+  /// Records that measurement i ran, taking the inputs from before to those of b.
+  void ran(std::size_t i, const Inputs& before, const PoseBox& b) noexcept {
+    ran_[i] = ++calls_;
+    if (!(before.v[0] == b[pose::kX] && before.v[1] == b[pose::kY] && before.v[2] == b[pose::kZ]))
+      pos_changed_ = calls_;
+    if (!(before.v[3] == b[pose::kYaw])) yaw_changed_ = calls_;
+  }
+
+ private:
+  bool on_;
+  std::uint32_t calls_ = 0, pos_changed_ = 0, yaw_changed_ = 0;  // call numbers, from 1
+  std::array<std::uint32_t, kMaxRobotMeasurements> ran_{};        // 0: not run yet
+};
+
 /// ctc_robot() with every measurement but those whose bit is set in skip (numbered as in
 /// RobotModel::n_measurements()), propagated in rounds.
 bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
@@ -536,22 +571,28 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
   const std::size_t first_link = m.obs.size() + (m.has_base ? 1u : 0u);
   auto skipped = [skip](std::size_t i) noexcept { return ((skip >> i) & 1u) != 0; };
   YawTrig trig;  // shared by the image points while the yaw does not move
+  Rerun rerun(!chain);
   for (int round = 0; round < kMaxPropagationRounds; ++round) {
     const NormalisedWidths before = NormalisedWidths::of(b, s);
     ++stats.propagation_rounds;
-    if (m.has_base && !skipped(m.obs.size())) {
+    if (m.has_base && !skipped(m.obs.size()) && rerun.needed(m.obs.size(), false)) {
       ++stats.contractor_calls;
+      const Rerun::Inputs b0(b);
       if (!range_fixed(b, base_p_w, m.range_base_m)) break;
+      rerun.ran(m.obs.size(), b0, b);
     }
     for (std::size_t k = 0; k < m.links.size(); ++k) {
-      if (skipped(first_link + k)) continue;
+      if (skipped(first_link + k) || !rerun.needed(first_link + k, false)) continue;
       ++stats.contractor_calls;
+      const Rerun::Inputs b0(b);
       if (!range_fixed(b, teammates[m.links[k].other], m.links[k].range_m)) break;
+      rerun.ran(first_link + k, b0, b);
     }
     if (b.is_empty()) break;
     for (std::size_t o = 0; o < m.obs.size(); ++o) {
-      if (skipped(o)) continue;
+      if (skipped(o) || !rerun.needed(o, true)) continue;
       Box3 l = m.obs[o].l_w;
+      const Rerun::Inputs b0(b);
       if (polar) {
         ++stats.contractor_calls;
         if (!polar_on(b, l, m.obs[o], chain, trig)) break;
@@ -560,6 +601,7 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
         ++stats.contractor_calls;
         if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
       }
+      rerun.ran(o, b0, b);
     }
     if (b.is_empty()) break;
     if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
