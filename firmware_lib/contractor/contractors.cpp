@@ -303,6 +303,15 @@ constexpr double kRayErr = fast::kAngleSumErr;
 /// dot(u, p) = u_x p_x + u_y p_y for u = (c, s), in plain double (see ray_margin()).
 [[nodiscard]] double ray_dot(double c, double s, double px, double py) noexcept { return c * px + s * py; }
 
+/// Whether every point of the box (dx, dy) lies strictly left (sign 1) or right (sign -1)
+/// of the exact direction that u = (c, s) approximates: the extreme of cross(u, p) over the
+/// box (each term's over its own interval) beyond the error bound of ray_margin().
+[[nodiscard]] bool strictly_on_side(double c, double s, const Interval& dx, const Interval& dy, double sign) noexcept {
+  const double m = ray_margin(dx.mag(), dy.mag());
+  if (sign > 0.0) return std::min(c * dy.lb(), c * dy.ub()) - std::max(s * dx.lb(), s * dx.ub()) > m;
+  return std::max(c * dy.lb(), c * dy.ub()) - std::min(s * dx.lb(), s * dx.ub()) < -m;
+}
+
 /// A lower bound of the angle from the direction u = (c, s) to the point p, turning left
 /// (sign 1) or right (sign -1), for p known to lie strictly on that side of u: atan of a
 /// lower bound of |cross| over an upper bound of dot (when dot may be <= 0 the angle is
@@ -329,18 +338,16 @@ constexpr double kRayErr = fast::kAngleSumErr;
 bool narrow_yaw_by_rays(Interval& psi, const Interval& dx, const Interval& dy, const ObservationModel& o,
                         const YawTrig& trig) noexcept {
   double lo = psi.lb(), hi = psi.ub();
-  const double m = ray_margin(dx.mag(), dy.mag());
-  // The extremes of cross(u, p) over the box: each term's over its own interval.
   const double c_lo = trig.c_lb * o.cos_alpha_ub - trig.s_lb * o.sin_alpha_ub;
   const double s_lo = trig.s_lb * o.cos_alpha_ub + trig.c_lb * o.sin_alpha_ub;
-  if (std::min(c_lo * dy.lb(), c_lo * dy.ub()) - std::max(s_lo * dx.lb(), s_lo * dx.ub()) > m) {
+  if (strictly_on_side(c_lo, s_lo, dx, dy, 1.0)) {
     double px, py;
     bearing_corner(dx, dy, false, px, py);
     lo = std::max(lo, fast::widen_sum_down(lo + ray_angle_lower(c_lo, s_lo, px, py, 1.0)));
   }
   const double c_hi = trig.c_ub * o.cos_alpha_lb - trig.s_ub * o.sin_alpha_lb;
   const double s_hi = trig.s_ub * o.cos_alpha_lb + trig.c_ub * o.sin_alpha_lb;
-  if (std::max(c_hi * dy.lb(), c_hi * dy.ub()) - std::min(s_hi * dx.lb(), s_hi * dx.ub()) < -m) {
+  if (strictly_on_side(c_hi, s_hi, dx, dy, -1.0)) {
     double px, py;
     bearing_corner(dx, dy, true, px, py);
     hi = std::min(hi, fast::widen_sum_up(hi - ray_angle_lower(c_hi, s_hi, px, py, -1.0)));
@@ -393,11 +400,18 @@ bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landma
       // Wedge between the bearings psi.lb + alpha.lb and psi.ub + alpha.ub (reals; their
       // difference is at most beta's width): two half-planes through the camera centre,
       // their normals from the angle-sum formulas on enclosures of the ends' sin and cos.
+      // A half-plane that holds on the whole of d (strictly_on_side(), on the centres of the
+      // enclosures) would narrow nothing: skipped.
       trig.update(psi);
       Interval c1, s1, c2, s2;
       fast::cos_sin_of_sum(trig.c_lb, trig.s_lb, o.cos_alpha_lb, o.sin_alpha_lb, c1, s1);
       fast::cos_sin_of_sum(trig.c_ub, trig.s_ub, o.cos_alpha_ub, o.sin_alpha_ub, c2, s2);
-      ok = halfplane(-s1, d[0], c1, d[1]) && halfplane(s2, d[0], -c2, d[1]);
+      const double c1m = trig.c_lb * o.cos_alpha_lb - trig.s_lb * o.sin_alpha_lb;
+      const double s1m = trig.s_lb * o.cos_alpha_lb + trig.c_lb * o.sin_alpha_lb;
+      const double c2m = trig.c_ub * o.cos_alpha_ub - trig.s_ub * o.sin_alpha_ub;
+      const double s2m = trig.s_ub * o.cos_alpha_ub + trig.c_ub * o.sin_alpha_ub;
+      ok = (strictly_on_side(c1m, s1m, d[0], d[1], 1.0) || halfplane(-s1, d[0], c1, d[1])) &&
+           (strictly_on_side(c2m, s2m, d[0], d[1], -1.0) || halfplane(s2, d[0], -c2, d[1]));
       // A bounded d: the yaw from the rays at its ends, without atan2 (see there).
       by_rays = ok && fast::finite(d[0]) && fast::finite(d[1]);
       if (by_rays) ok = narrow_yaw_by_rays(psi, d[0], d[1], o, trig);
@@ -559,7 +573,7 @@ class Rerun {
  private:
   bool on_;
   std::uint32_t calls_ = 0, pos_changed_ = 0, yaw_changed_ = 0;  // call numbers, from 1
-  std::array<std::uint32_t, kMaxRobotMeasurements> ran_{};        // 0: not run yet
+  std::array<std::uint32_t, kMaxRobotMeasurements> ran_{};       // 0: not run yet
 };
 
 /// ctc_robot() with every measurement but those whose bit is set in skip (numbered as in

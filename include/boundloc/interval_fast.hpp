@@ -119,7 +119,7 @@ inline constexpr double kEta = std::numeric_limits<double>::denorm_min();
   return Interval::raw(lo, a.ub() == 0.0 ? 0.0 : widen_up(std::sqrt(a.ub())));
 }
 /// bwd_sqr with the operations above: narrows x to {x : x² ∈ z}; false when empty.
-[[nodiscard]] inline bool bwd_sqr(const Interval& z, Interval& x) noexcept {
+[[nodiscard]] BOUNDLOC_FAST_INLINE bool bwd_sqr(const Interval& z, Interval& x) noexcept {
   const Interval r = fast::sqrt(z);
   x = hull(intersect(x, r), intersect(x, -r));
   return !x.is_empty();
