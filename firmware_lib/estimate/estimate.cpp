@@ -14,6 +14,9 @@ namespace {
 
 using Mat3 = std::array<std::array<double, 3>, 3>;
 
+/// Relative decrease of the cost below which the refinement stops.
+constexpr double kConvergedCost = 1e-12;
+
 double half_width(const Interval& a) noexcept { return std::max(0.5 * (a.ub() - a.lb()), 1e-6); }
 
 /// The measurements of robot r as centres and half-widths, looked up once per refinement.
@@ -205,6 +208,9 @@ bool refine_pose(const Problem& pb, std::size_t r, const std::array<Pose, kMaxRo
       Eigen::Matrix<double, 6, 6> A = jtj;
       for (Eigen::Index k = 0; k < 6; ++k) A(k, k) += lambda * std::max(jtj(k, k), 1e-12);
       const Eigen::Matrix<double, 6, 1> delta = A.ldlt().solve(-jtr);
+      // Converged: the model's decrease, 2 delta.J^T r + delta.J^T J delta, is below the cost's
+      // rounding (larger lambdas only shorten the step), so no try could gain but by noise.
+      if (tries == 0 && -(2.0 * delta.dot(jtr) + delta.dot(jtj * delta)) <= kConvergedCost * c0) break;
       Pose q = pose;
       for (std::size_t k = 0; k < 6; ++k) q[k] += delta(static_cast<Eigen::Index>(k));
       clamp_to(hull, q);
