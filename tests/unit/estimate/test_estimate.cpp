@@ -11,6 +11,7 @@
 #include "boundloc/interval_elem.hpp"
 #include "boundloc/solver.hpp"
 #include "property/solver/scenario.hpp"
+#include "support/alloc_guard.hpp"
 
 namespace boundloc {
 namespace {
@@ -309,6 +310,25 @@ TEST(PoseResiduals, BehindTheCameraAndAWholeCircleYawPriorHaveZeroDerivatives) {
   }
   EXPECT_EQ(res[n - 1], 0.0);
   for (std::size_t j = 0; j < 6; ++j) EXPECT_EQ(jac[n - 1][j], 0.0) << j;
+}
+
+TEST(RefinePose, MakesNoHeapAllocation) {
+  test::ScenarioGen gen(154);
+  static Case c;
+  ASSERT_TRUE(random_case(gen, 2, c));  // two robots, one of them seeing one landmark
+  PoseBox hull = c.p.robots[0].prior;
+  hull[pose::kX] = Interval(c.t.pose[0][0] - 0.2, c.t.pose[0][0] + 0.2);
+  hull[pose::kY] = Interval(c.t.pose[0][1] - 0.2, c.t.pose[0][1] + 0.2);
+  Pose x = c.t.pose[0];
+  x[0] += 0.1;
+  static PoseResiduals res;
+  static PoseJacobian jac;
+  const test::AllocGuard guard;
+  const bool ok = refine_pose(c.p, 0, c.others, hull, x);
+  const std::size_t n = pose_residuals(c.p, 1, c.others, x, res, jac);
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(n, 2u * 1u + 2u + 6u);
 }
 
 /// Largest difference between two poses, yaw modulo 2 pi.
