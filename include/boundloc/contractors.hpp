@@ -7,7 +7,12 @@
 /// does not depend on the box. Every contractor keeps all points of the box
 /// that satisfy its constraint (it never removes a solution) and returns false
 /// when it proved the box empty. All arithmetic on uncertain quantities goes
-/// through the interval kernel, so rounding is outward.
+/// through the interval kernel or its fast operations (interval_fast.hpp), so rounding is
+/// outward, with one exception proved in place: the polar form's yaw from the wedge's rays
+/// (contractors.cpp, narrow_yaw_by_rays()) tests sides and bounds angles in plain double
+/// against one error bound for the whole expression (2e-14 per metre of the box's extent,
+/// from the 2^-47 of fast::cos_sin_of_sum() and three roundings), then takes
+/// fast::atan_lower() of an outward-rounded quotient and adds it to the yaw rounded outward.
 ///
 /// The camera model is X_c = Rc X_r + t with Rc as given, which validate() accepts
 /// when it is orthonormal to 1e-6 only. Where a constraint needs X_r from X_c (the ray
@@ -153,6 +158,7 @@ void build_robot_model(const Problem& problem, std::size_t r, RobotModel& model)
 /// wedge of horizontal bearings yaw + alpha (front side only), and its height difference is
 /// gamma times its horizontal distance. Contracts x, y, z, yaw and l. Keeps every
 /// solution of ctc_projection_chain for roll and pitch inside the prior used by the model.
+/// The yaw comes from the wedge's rays without atan2 when d is bounded (see the file comment).
 /// narrow_landmark false leaves l as given (the solver discards its copy of l).
 [[nodiscard]] bool ctc_projection_polar(PoseBox& b, Box3& l, const ObservationModel& o,
                                         bool narrow_landmark = true) noexcept;
