@@ -438,6 +438,8 @@ void write_record(RecordWriter& w, const std::vector<TrackingEpoch>& flight) {
     w.u(static_cast<std::uint64_t>(e.path));
     w.b(e.camera_lost[0]);
     w.b(e.camera_lost[1]);
+    w.u(e.landmarks[0]);
+    w.u(e.landmarks[1]);
     for (const auto* side : {&e.alone, &e.tracked})
       for (const TrackedRobot& t : *side) {
         w.b(t.nonempty);
@@ -463,7 +465,9 @@ bool read_record(RecordReader& r, std::vector<TrackingEpoch>& flight) {
     if (!r.d("t_s", e.t_s) || !r.b("bounds_hold", e.bounds_hold) || !r.b("premise_alone", e.premise_alone) ||
         !r.b("premise_tracked", e.premise_tracked) ||
         !r.u("path", path, static_cast<std::uint64_t>(TrackPath::InvalidProblem)) ||
-        !r.b("camera_lost", e.camera_lost[0]) || !r.b("camera_lost", e.camera_lost[1]))
+        !r.b("camera_lost", e.camera_lost[0]) || !r.b("camera_lost", e.camera_lost[1]) ||
+        !r.count("landmarks", e.landmarks[0], kMaxObservationsPerRobot) ||
+        !r.count("landmarks", e.landmarks[1], kMaxObservationsPerRobot))
       return false;
     e.path = static_cast<TrackPath>(path);
     for (auto* side : {&e.alone, &e.tracked})

@@ -838,9 +838,12 @@ Markdown Study::report(const std::string& command, double wall_s) const {
 }
 
 void Study::tracking() {
-  std::vector<std::vector<TrackingEpoch>> flights(2);
+  const TrackingSequence kSequences[3] = {TrackingSequence::TableV, TrackingSequence::Dropouts,
+                                          TrackingSequence::Occlusions};
+  const char* const kSequenceNames[3] = {"table V", "dropouts", "occlusions"};
+  std::vector<std::vector<TrackingEpoch>> flights(3);
   runs(
-      "tracking", flights, [&](std::size_t i, std::vector<TrackingEpoch>& f) { f = run_tracking(opt_, i == 1); },
+      "tracking", flights, [&](std::size_t i, std::vector<TrackingEpoch>& f) { f = run_tracking(opt_, kSequences[i]); },
       false);  // one flight at a time, as the solve times have always been measured
   if (shard_only()) return;
   section("Campaign 7: set-membership tracking of campaign 6 (issue 13)");
@@ -848,8 +851,9 @@ void Study::tracking() {
   const std::array<double, 3> rates = trajectory_truth_rates(opt_);
   std::vector<std::vector<std::string>> rows;
   std::size_t bad = 0, epochs_run = 0;
-  for (const bool dropouts : {false, true}) {
-    const std::vector<TrackingEpoch>& ep = flights[dropouts ? 1 : 0];
+  for (std::size_t f = 0; f < 3; ++f) {
+    const bool dropouts = f > 0;
+    const std::vector<TrackingEpoch>& ep = flights[f];
     epochs_run += ep.size();
     std::size_t lost = 0;
     for (const auto& e : ep) lost += e.camera_lost[0] + e.camera_lost[1];
@@ -894,7 +898,7 @@ void Study::tracking() {
         return v.empty() ? 0.0 : s / static_cast<double>(v.size());
       };
       const double ne = static_cast<double>(ep.size());
-      rows.push_back({dropouts ? "dropouts" : "table V", tracked ? "tracked" : "alone", std::to_string(ep.size()),
+      rows.push_back({kSequenceNames[f], tracked ? "tracked" : "alone", std::to_string(ep.size()),
                       fmt(boxes / std::max<double>(1.0, static_cast<double>(wx.size())), 1), fmt(processed / ne, 0),
                       wall(ms / ne, 2) + " / " + wall(ms_max, 1), fmt(mean(wx), 1), fmt(mean(wy), 1),
                       fmt(mean(wyaw), 1),
@@ -924,11 +928,99 @@ void Study::tracking() {
       " rad/s), each epoch searched as alone, keeping only the boxes that meet the dilated carried "
       "subpaving (RobotSeed::filter). `dropouts`: the same flight with each robot's camera lost for 1-3 s "
       "windows, 2-5 s "
-      "apart (ranges kept). Available: robot-epochs with a domain of at most 1 m in x and y. The premise of the "
+      "apart (ranges kept); `occlusions`: each robot loses each landmark's image point on its own for 1-3 s "
+      "windows, 1-4 s apart (the column in parentheses counts the robot-epochs that see none). Available: robot-epochs "
+      "with a domain of at most 1 m in x and y. The premise of the "
       "guarantee: every bound of the epoch holds (alone), and of every epoch since the tracker's last reset "
       "(tracked); campaign 6 has epochs with tracking failures beyond the bound, so `truth outside, all` may "
       "count epochs after them. Widths and boxes are over the robot-epochs with a domain.");
   emit_table(t.str());
+  visibility_table(flights, kSequenceNames);
+}
+
+void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flights, const char* const* names) {
+  // Every flight, then all of them pooled (the figure's robot-epochs).
+  std::vector<TrackingEpoch> pooled;
+  for (const auto& f : flights) pooled.insert(pooled.end(), f.begin(), f.end());
+  std::vector<std::vector<std::string>> rows;
+  std::array<std::array<VisibilityClass, kVisibilityClasses>, 2> all{};
+  const char* const class_names[kVisibilityClasses] = {"0", "1", "2", "3"};
+  for (std::size_t f = 0; f <= flights.size(); ++f) {
+    const bool is_pooled = f == flights.size();
+    const std::vector<TrackingEpoch>& ep = is_pooled ? pooled : flights[f];
+    const std::array<VisibilityClass, kVisibilityClasses> by[2] = {visibility_classes(ep, false),
+                                                                   visibility_classes(ep, true)};
+    if (is_pooled) all = {by[0], by[1]};
+    for (std::size_t c = 0; c < kVisibilityClasses; ++c)
+      for (std::size_t w = 0; w < 2; ++w) {
+        const VisibilityClass& v = by[w][c];
+        const bool some = v.robot_epochs > 0, dom = v.with_domain > 0;
+        const auto mp = [&](const report::Summary& x, double scale, int digits) {
+          return dom ? fmt(scale * x.mean, digits) + " / " + fmt(scale * x.p95, digits) : std::string("-");
+        };
+        rows.push_back({is_pooled ? "all three" : names[f], class_names[c], w ? "tracked" : "alone",
+                        std::to_string(v.robot_epochs), std::to_string(v.with_domain),
+                        some ? wall(v.epoch_ms.mean, 2) + " / " + wall(v.epoch_ms.p95, 2) : "-",
+                        some ? fmt(v.processed_mean, 0) : "-", dom ? fmt(v.boxes_mean, 1) : "-", mp(v.wx_m, 100, 1),
+                        mp(v.wy_m, 100, 1), mp(v.wyaw_rad, kRad2Deg, 1), std::to_string(v.outside_premise),
+                        std::to_string(v.outside_all)});
+      }
+  }
+  Markdown t;
+  t.table({"trajectory", "landmarks in view", "solved", "robot-epochs", "with a domain",
+           "time ms per epoch mean / p95 (joint)", "boxes processed per epoch (joint)", "boxes / robot",
+           "width x cm mean / p95", "width y cm mean / p95", "width yaw deg mean / p95", "truth outside, premise holds",
+           "truth outside, all"},
+          rows);
+  body_.heading(3, "Campaign 7 by visibility class (issue 15)");
+  std::fprintf(out_, "\n### Campaign 7 by visibility class (issue 15)\n");
+  body_.paragraph(
+      "Every robot-epoch of the three flights classed by the "
+      "landmarks in that robot's view: the landmarks with an image point in the epoch's problem (after the "
+      "dropouts and occlusions; 3 = all three). Both robots are solved in one call (decoupled search), so time "
+      "and boxes processed are the epoch's, counted once for each of its robot-epochs in the class; boxes, "
+      "widths and truths outside are the robot's own (widths and boxes over the robot-epochs with a domain; "
+      "`truth outside` counts an empty domain too).");
+  emit_table(t.str());
+
+  report::SvgFigure svg(2, 2, 420, 300);
+  svg.title("Campaign 7 by landmarks in view: alone vs tracked",
+            "Robot-epochs of the three flights pooled (table V, dropouts, occlusions); means; time and boxes "
+            "processed are the epoch's (joint solve of both robots)");
+  const char* colors[2] = {"#b0b0b0", "#1f5fbf"};
+  const auto panel = [&](const std::string& title, const std::string& ylabel, auto value, int digits, bool timed) {
+    double top = 0;
+    for (std::size_t w = 0; w < 2; ++w)
+      for (std::size_t c = 0; c < kVisibilityClasses; ++c)
+        if (all[w][c].with_domain > 0) top = std::max(top, value(all[w][c]));
+    if (timed && !opt_.wallclock) top = 0;
+    report::SvgPanel p(-0.5, 3.5, 0, top > 0 ? 1.15 * top : 1.0, title, "landmarks in view", ylabel);
+    p.tick_steps(1, 0);
+    for (std::size_t w = 0; w < 2; ++w) {
+      for (std::size_t c = 0; c < kVisibilityClasses; ++c) {
+        if (all[w][c].with_domain == 0 || top == 0) continue;
+        const double x0 = static_cast<double>(c) - 0.38 + 0.38 * static_cast<double>(w);
+        const double y = value(all[w][c]);
+        p.rect(x0, x0 + 0.36, 0, y, colors[w], colors[w], 0.9);
+        p.text(x0 + 0.18, y + 0.02 * top, fmt(y, digits), "#000", 9, "middle");
+      }
+      p.legend(w ? "tracked" : "alone", colors[w], "rect");
+    }
+    if (timed && !opt_.wallclock) p.legend("wall-clock times off (--no-wallclock)", "#000", "note");
+    svg.add(p);
+  };
+  panel(
+      "x width", "mean hull width x (cm)", [](const VisibilityClass& v) { return 100 * v.wx_m.mean; }, 0, false);
+  panel(
+      "yaw width", "mean hull width yaw (deg)", [](const VisibilityClass& v) { return kRad2Deg * v.wyaw_rad.mean; }, 1,
+      false);
+  panel(
+      "time per epoch", "mean solve time (ms)", [](const VisibilityClass& v) { return v.epoch_ms.mean; }, 2, true);
+  panel(
+      "boxes processed per epoch", "mean boxes processed", [](const VisibilityClass& v) { return v.processed_mean; }, 0,
+      false);
+  (void)svg.write(fig("fig9_visibility.svg"));
+  body_.image("figure 9", "fig9_visibility.svg");
 }
 
 void Study::validation() {

@@ -59,6 +59,49 @@ void trajectory_sequence(const CampaignOptions& opt, bool dropouts, std::vector<
   }
 }
 
+void occlude_landmarks(const CampaignOptions& opt, std::vector<Problem>& problems,
+                       const std::vector<TrajectoryEpoch>& epochs, std::vector<std::array<bool, 2>>& lost) {
+  lost.assign(problems.size(), {false, false});
+  Rng rng(job_seed(opt.seed, 79'000'000ULL));  // its own draws: the base errors are unchanged
+  const double end = epochs.empty() ? 0.0 : epochs.back().t_s;
+  const std::size_t n = std::min(problems.size(), epochs.size());
+  std::vector<std::array<std::array<bool, 3>, 2>> hidden(n);
+  for (std::size_t k = 0; k < 2; ++k)
+    for (std::size_t li = 0; li < 3; ++li)
+      for (double t0 = rng.uniform(0.0, 3.0); t0 < end;) {
+        const double t1 = t0 + rng.uniform(1.0, 3.0);
+        for (std::size_t e = 0; e < n; ++e)
+          if (epochs[e].t_s >= t0 && epochs[e].t_s < t1) hidden[e][k][li] = true;
+        t0 = t1 + rng.uniform(1.0, 4.0);
+      }
+  for (std::size_t e = 0; e < n; ++e)
+    for (std::size_t k = 0; k < 2 && k < problems[e].robots.size(); ++k) {
+      auto& pts = problems[e].robots[k].image_points;
+      StaticVector<ImagePoint, kMaxObservationsPerRobot> kept;
+      const auto& marks = problems[e].landmarks;
+      for (const ImagePoint& ip : pts) {
+        bool hide = false;
+        for (std::size_t li = 0; li < 3 && li < marks.size(); ++li)
+          hide = hide || (hidden[e][k][li] && ip.landmark_id == marks[li].id);
+        if (!hide) (void)kept.push_back(ip);
+      }
+      pts = kept;
+      lost[e][k] = pts.empty();
+    }
+}
+
+std::size_t landmarks_in_view(const Problem& p, std::size_t k) {
+  if (k >= p.robots.size()) return 0;
+  const auto& pts = p.robots[k].image_points;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    bool first = true;
+    for (std::size_t j = 0; j < i; ++j) first = first && pts[j].landmark_id != pts[i].landmark_id;
+    n += first;
+  }
+  return n;
+}
+
 TrackedRobot evaluate_robot(const Result& r, std::size_t k, const Pose& truth) {
   TrackedRobot o;
   const RobotResult& rr = r.robots[k];
@@ -72,12 +115,49 @@ TrackedRobot evaluate_robot(const Result& r, std::size_t k, const Pose& truth) {
   return o;
 }
 
-std::vector<TrackingEpoch> run_tracking(const CampaignOptions& opt, bool dropouts) {
+std::vector<TrackingEpoch> run_tracking(const CampaignOptions& opt, TrackingSequence sequence) {
   std::vector<Problem> problems;
   std::vector<TrajectoryEpoch> ep;
   std::vector<std::array<bool, 2>> lost;
-  trajectory_sequence(opt, dropouts, problems, ep, lost);
+  trajectory_sequence(opt, sequence == TrackingSequence::Dropouts, problems, ep, lost);
+  if (sequence == TrackingSequence::Occlusions) occlude_landmarks(opt, problems, ep, lost);
   return track_flight(opt, problems, ep, lost);
+}
+
+std::array<VisibilityClass, kVisibilityClasses> visibility_classes(const std::vector<TrackingEpoch>& flight,
+                                                                   bool tracked) {
+  std::array<VisibilityClass, kVisibilityClasses> out{};
+  std::array<std::vector<double>, kVisibilityClasses> ms, wx, wy, wyaw;
+  for (const TrackingEpoch& e : flight)
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::size_t c = std::min(e.landmarks[k], kVisibilityClasses - 1);
+      VisibilityClass& v = out[c];
+      ++v.robot_epochs;
+      ms[c].push_back(tracked ? e.tracked_ms : e.alone_ms);
+      v.processed_mean += static_cast<double>(tracked ? e.tracked_boxes : e.alone_boxes);
+      const TrackedRobot& r = (tracked ? e.tracked : e.alone)[k];
+      const bool premise = tracked ? e.premise_tracked : e.premise_alone;
+      if (!r.nonempty || !r.contained) {
+        ++v.outside_all;
+        v.outside_premise += premise;
+      }
+      if (!r.nonempty) continue;
+      ++v.with_domain;
+      v.boxes_mean += static_cast<double>(r.n_boxes);
+      wx[c].push_back(r.wx);
+      wy[c].push_back(r.wy);
+      wyaw[c].push_back(r.wyaw);
+    }
+  for (std::size_t c = 0; c < kVisibilityClasses; ++c) {
+    VisibilityClass& v = out[c];
+    v.processed_mean /= std::max<double>(1.0, static_cast<double>(v.robot_epochs));
+    v.boxes_mean /= std::max<double>(1.0, static_cast<double>(v.with_domain));
+    v.epoch_ms = report::summarize(ms[c]);
+    v.wx_m = report::summarize(wx[c]);
+    v.wy_m = report::summarize(wy[c]);
+    v.wyaw_rad = report::summarize(wyaw[c]);
+  }
+  return out;
 }
 
 std::vector<TrackingEpoch> track_flight(const CampaignOptions& opt, std::vector<Problem>& problems,
@@ -97,6 +177,7 @@ std::vector<TrackingEpoch> track_flight(const CampaignOptions& opt, std::vector<
     TrackingEpoch& o = out[e];
     o.t_s = ep[e].t_s;
     o.camera_lost = lost[e];
+    for (std::size_t k = 0; k < 2; ++k) o.landmarks[k] = landmarks_in_view(p, k);
     o.bounds_hold = count_bound_violations(p, {ep[e].truth[0], ep[e].truth[1]}) == 0;
     o.premise_alone = o.bounds_hold;
     premise = (fresh || premise) && o.bounds_hold;

@@ -199,5 +199,136 @@ TEST(Tracking, TrajectoryTrackedHoldsTheTruthAndStaysAvailableThroughDropouts) {
   std::printf("%zu robot-epochs without camera: %zu usable alone, %zu tracked\n", lost, alone_ok, tracked_ok);
 }
 
+TEST(Visibility, LandmarksInViewCountDistinctLandmarksOfTheRobot) {
+  Problem p;
+  ASSERT_TRUE(p.robots.resize(2));
+  EXPECT_EQ(landmarks_in_view(p, 0), 0u);
+  (void)p.robots[0].add_image_point(2, Interval(1, 2), Interval(1, 2));
+  (void)p.robots[0].add_image_point(2, Interval(3, 4), Interval(1, 2));  // the same landmark twice
+  (void)p.robots[0].add_image_point(3, Interval(5, 6), Interval(1, 2));
+  EXPECT_EQ(landmarks_in_view(p, 0), 2u);
+  EXPECT_EQ(landmarks_in_view(p, 1), 0u);
+  EXPECT_EQ(landmarks_in_view(p, 7), 0u);  // not a robot of the problem
+}
+
+TEST(Visibility, ScriptedVisibilityGivesTheKnownCountsPerClass) {
+  // GIVEN campaign 6's first 12 epochs with robot 1 keeping the first e % 4 landmarks' image
+  // points and robot 2 the last 3 - e % 4 (scripted: 3 robot-epochs per robot and class)
+  CampaignOptions opt;
+  opt.trajectory_epochs = 12;
+  opt.epsilon_m = opt.epsilon_yaw_rad = 0.05;
+  opt.progress = false;
+  std::vector<Problem> problems;
+  std::vector<TrajectoryEpoch> ep;
+  std::vector<std::array<bool, 2>> lost;
+  trajectory_sequence(opt, false, problems, ep, lost, false);
+  ASSERT_EQ(problems.size(), 12u);
+  std::array<std::size_t, kVisibilityClasses> want{};
+  for (std::size_t e = 0; e < problems.size(); ++e) {
+    ASSERT_EQ(problems[e].landmarks.size(), 3u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::size_t keep = k == 0 ? e % 4 : 3 - e % 4;
+      auto& pts = problems[e].robots[k].image_points;
+      ASSERT_EQ(landmarks_in_view(problems[e], k), 3u) << e;  // campaign 6 sees all three
+      StaticVector<ImagePoint, kMaxObservationsPerRobot> kept;
+      for (const ImagePoint& ip : pts) {
+        const bool first = ip.landmark_id == problems[e].landmarks[0].id;
+        const bool last = ip.landmark_id == problems[e].landmarks[2].id;
+        const bool on = k == 0 ? (keep == 3 || (keep >= 1 && first) || (keep == 2 && !last))
+                               : (keep == 3 || (keep >= 1 && last) || (keep == 2 && !first));
+        if (on) {
+          ASSERT_TRUE(kept.push_back(ip));
+        }
+      }
+      pts = kept;
+      lost[e][k] = keep == 0;
+      ++want[keep];
+    }
+  }
+  // WHEN the flight is solved alone and tracked
+  const std::vector<TrackingEpoch> out = track_flight(opt, problems, ep, lost);
+  // THEN each robot-epoch has its scripted class, and the classes count them
+  for (std::size_t e = 0; e < out.size(); ++e) {
+    EXPECT_EQ(out[e].landmarks[0], e % 4) << e;
+    EXPECT_EQ(out[e].landmarks[1], 3 - e % 4) << e;
+  }
+  for (const bool tracked : {false, true}) {
+    const auto by = visibility_classes(out, tracked);
+    double processed = 0;
+    for (std::size_t c = 0; c < kVisibilityClasses; ++c) {
+      EXPECT_EQ(by[c].robot_epochs, want[c]) << c;
+      EXPECT_EQ(by[c].robot_epochs, 6u) << c;
+      EXPECT_EQ(by[c].epoch_ms.n, 6u) << c;
+      EXPECT_EQ(by[c].with_domain, by[c].wx_m.n) << c;
+      EXPECT_EQ(by[c].outside_premise, 0u) << c;
+      processed += by[c].processed_mean * static_cast<double>(by[c].robot_epochs);
+    }
+    // every epoch's boxes processed counted once per robot-epoch: twice in all
+    double sum = 0;
+    for (const TrackingEpoch& e : out) sum += static_cast<double>(tracked ? e.tracked_boxes : e.alone_boxes);
+    EXPECT_NEAR(processed, 2 * sum, 1e-6 * sum);
+    // a robot that sees no landmark is wider than one that sees three (same flight)
+    EXPECT_GT(by[0].wx_m.mean, by[3].wx_m.mean);
+  }
+}
+
+TEST(Visibility, ClassesAverageTheirOwnRobotEpochsAndPutFourAndMoreWithThree) {
+  // GIVEN two hand-made epochs: robot 1 sees 0 then 5 landmarks, robot 2 sees 1 then 3
+  std::vector<TrackingEpoch> f(2);
+  f[0].landmarks = {0, 1};
+  f[1].landmarks = {5, 3};
+  f[0].alone_ms = 4;
+  f[1].alone_ms = 2;
+  f[0].alone_boxes = 1000;
+  f[1].alone_boxes = 100;
+  f[0].alone[0] = TrackedRobot{true, true, 40, 4.0, 2.0, 0.7};
+  f[0].alone[1] = TrackedRobot{true, false, 20, 1.0, 0.5, 0.2};  // truth outside
+  f[1].alone[0] = TrackedRobot{true, true, 10, 0.2, 0.1, 0.05};
+  f[1].alone[1] = TrackedRobot{};  // no domain
+  f[1].premise_alone = false;
+  // WHEN classed
+  const auto by = visibility_classes(f, false);
+  // THEN class 3 holds the 5-landmark and the 3-landmark robot-epochs
+  EXPECT_EQ(by[0].robot_epochs, 1u);
+  EXPECT_EQ(by[1].robot_epochs, 1u);
+  EXPECT_EQ(by[2].robot_epochs, 0u);
+  EXPECT_EQ(by[3].robot_epochs, 2u);
+  EXPECT_EQ(by[3].with_domain, 1u);
+  EXPECT_DOUBLE_EQ(by[0].wx_m.mean, 4.0);
+  EXPECT_DOUBLE_EQ(by[0].processed_mean, 1000);
+  EXPECT_DOUBLE_EQ(by[0].epoch_ms.mean, 4);
+  EXPECT_DOUBLE_EQ(by[1].boxes_mean, 20);
+  EXPECT_EQ(by[1].outside_premise, 1u);
+  EXPECT_DOUBLE_EQ(by[3].processed_mean, 100);
+  EXPECT_DOUBLE_EQ(by[3].boxes_mean, 10);
+  EXPECT_DOUBLE_EQ(by[3].wyaw_rad.mean, 0.05);
+  EXPECT_EQ(by[3].outside_all, 1u);      // the empty domain
+  EXPECT_EQ(by[3].outside_premise, 0u);  // its premise does not hold
+  EXPECT_EQ(by[2].epoch_ms.n, 0u);
+}
+
+TEST(Visibility, OcclusionsHideSingleLandmarksSoEveryClassIsFlown) {
+  CampaignOptions opt;
+  opt.trajectory_epochs = 301;
+  std::vector<Problem> problems;
+  std::vector<TrajectoryEpoch> ep;
+  std::vector<std::array<bool, 2>> lost;
+  trajectory_sequence(opt, false, problems, ep, lost);
+  const std::vector<Problem> before = problems;
+  occlude_landmarks(opt, problems, ep, lost);
+  std::array<std::size_t, 4> n{};
+  for (std::size_t e = 0; e < problems.size(); ++e)
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::size_t c = landmarks_in_view(problems[e], k);
+      ASSERT_LE(c, 3u);
+      ++n[c];
+      EXPECT_EQ(lost[e][k], c == 0);
+      // ranges are kept
+      EXPECT_EQ(problems[e].robots[k].has_range_to_base, before[e].robots[k].has_range_to_base);
+    }
+  for (std::size_t c = 0; c < 4; ++c) EXPECT_GT(n[c], 10u) << c;
+  std::printf("robot-epochs seeing 0, 1, 2, 3 landmarks: %zu %zu %zu %zu\n", n[0], n[1], n[2], n[3]);
+}
+
 }  // namespace
 }  // namespace boundloc::sim

@@ -129,6 +129,49 @@ TEST(Shard, ShardsMergedGiveTheUnshardedReportAndFigures) {
   }
 }
 
+TEST(Shard, TrackingRecordsRoundTripEveryFieldAndRefuseABadLandmarkCount) {
+  // GIVEN a tracked flight's epochs with every field set, the landmarks in view included
+  std::vector<TrackingEpoch> flight(3);
+  for (std::size_t e = 0; e < flight.size(); ++e) {
+    TrackingEpoch& t = flight[e];
+    t.t_s = 0.1 * static_cast<double>(e) + 1e-17;
+    t.bounds_hold = e != 1;
+    t.premise_alone = e != 2;
+    t.premise_tracked = e == 0;
+    t.path = e == 1 ? boundloc::TrackPath::Violation : boundloc::TrackPath::Tracked;
+    t.camera_lost = {e == 2, false};
+    t.landmarks = {e, 3 - e};
+    for (std::size_t k = 0; k < 2; ++k) {
+      t.alone[k] = TrackedRobot{true, k == 0, 10 + e, 0.3 + 1e-16, 0.1 * static_cast<double>(k), 0.7};
+      t.tracked[k] = TrackedRobot{k == 1, true, 20 + e, 0.2, 0.05, 0.1 / 3};
+    }
+    t.alone_ms = 1.0 / 3;
+    t.tracked_ms = 2.0 / 7;
+    t.alone_boxes = 100 + e;
+    t.tracked_boxes = 50 + e;
+  }
+  // WHEN written to a record and read back
+  RecordWriter w;
+  write_record(w, flight);
+  std::vector<TrackingEpoch> back;
+  RecordReader r(w.str());
+  ASSERT_TRUE(read_record(r, back)) << r.error();
+  EXPECT_TRUE(r.done()) << r.error();
+  // THEN the landmarks in view are back, and every field is (the same record, hex floats)
+  ASSERT_EQ(back.size(), flight.size());
+  for (std::size_t e = 0; e < flight.size(); ++e) EXPECT_EQ(back[e].landmarks, flight[e].landmarks) << e;
+  RecordWriter again;
+  write_record(again, back);
+  EXPECT_EQ(again.str(), w.str());
+  // AND a landmark count beyond a robot's observations is refused by name
+  flight[1].landmarks[0] = 1u << 20;
+  RecordWriter w2;
+  write_record(w2, flight);
+  RecordReader r2(w2.str());
+  EXPECT_FALSE(read_record(r2, back));
+  EXPECT_NE(r2.error().find("landmarks"), std::string::npos) << r2.error();
+}
+
 TEST(Shard, EveryRunIsComputedByExactlyOneShard) {
   for (const std::size_t n : {1u, 2u, 7u})
     for (std::size_t run = 0; run < 50; ++run) {

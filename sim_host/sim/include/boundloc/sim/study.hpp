@@ -28,7 +28,8 @@ class Study {
   void timing();      ///< campaign 5: epsilon 30 mm and 60 mm
   void trajectory();  ///< campaign 6: table V, figure 8, empty epochs
   void joint();       ///< campaigns 2 and 3 again with the paper's joint SIVIA (comparison)
-  void tracking();    ///< campaign 6 tracked (tracker.hpp) against every epoch alone, with camera dropouts
+  void
+  tracking();  ///< campaign 6 tracked (tracker.hpp) against every epoch alone, with dropouts and occlusions; figure 9
   void outliers();    ///< campaign 8: q-relaxed solving, clean and with one corrupted measurement (outliers.cpp)
   void validation();  ///< the validation campaign (validation.hpp): opt.flights flights under fault models
 
@@ -61,6 +62,8 @@ class Study {
   [[nodiscard]] std::string wall(double v, int digits) const;
   void check(const std::string& name, const std::vector<Outcome>& out);
   void section(const std::string& title);
+  /// Campaign 7's robot-epochs by landmarks in view (issue 15): a table and figure 9.
+  void visibility_table(const std::vector<std::vector<TrackingEpoch>>& flights, const char* const* names);
   /// A table (text starting with a newline) into the report and on stdout.
   void emit_table(const std::string& t);
   std::string fig(const std::string& file) const;
