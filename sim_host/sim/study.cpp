@@ -945,6 +945,7 @@ void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flig
   std::vector<std::vector<std::string>> rows;
   std::array<std::array<VisibilityClass, kVisibilityClasses>, 2> all{};
   const char* const class_names[kVisibilityClasses] = {"0", "1", "2", "3"};
+  const double eps_rel = SolverSettings{}.epsilon_rel;  // the campaign's problems keep the default
   for (std::size_t f = 0; f <= flights.size(); ++f) {
     const bool is_pooled = f == flights.size();
     const std::vector<TrackingEpoch>& ep = is_pooled ? pooled : flights[f];
@@ -952,7 +953,7 @@ void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flig
                                                                    visibility_classes(ep, true)};
     if (is_pooled) all = {by[0], by[1]};
     for (std::size_t c = 0; c < kVisibilityClasses; ++c)
-      for (std::size_t w = 0; w < 2; ++w) {
+      for (std::size_t w = 0; w < 2 && by[0][c].robot_epochs > 0; ++w) {  // a class the flight never sees: no row
         const VisibilityClass& v = by[w][c];
         const bool some = v.robot_epochs > 0, dom = v.with_domain > 0;
         const auto mp = [&](const report::Summary& x, double scale, int digits) {
@@ -961,26 +962,37 @@ void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flig
         rows.push_back({is_pooled ? "all three" : names[f], class_names[c], w ? "tracked" : "alone",
                         std::to_string(v.robot_epochs), std::to_string(v.with_domain),
                         some ? wall(v.epoch_ms.mean, 2) + " / " + wall(v.epoch_ms.p95, 2) : "-",
-                        some ? fmt(v.processed_mean, 0) : "-", dom ? fmt(v.boxes_mean, 1) : "-", mp(v.wx_m, 100, 1),
-                        mp(v.wy_m, 100, 1), mp(v.wyaw_rad, kRad2Deg, 1), std::to_string(v.outside_premise),
-                        std::to_string(v.outside_all)});
+                        some ? fmt(v.processed_mean, 0) : "-",
+                        some && v.processed_mean > 0 ? wall(1000 * v.epoch_ms.mean / v.processed_mean, 1) : "-",
+                        dom ? fmt(v.boxes_mean, 1) : "-", mp(v.wx_m, 100, 1), mp(v.wy_m, 100, 1),
+                        mp(v.wyaw_rad, kRad2Deg, 1), std::to_string(v.outside_premise), std::to_string(v.outside_all)});
       }
   }
   Markdown t;
   t.table({"trajectory", "landmarks in view", "solved", "robot-epochs", "with a domain",
-           "time ms per epoch mean / p95 (joint)", "boxes processed per epoch (joint)", "boxes / robot",
-           "width x cm mean / p95", "width y cm mean / p95", "width yaw deg mean / p95", "truth outside, premise holds",
-           "truth outside, all"},
+           "time ms per epoch mean / p95 (joint)", "boxes processed per epoch (joint)", "us per box processed",
+           "boxes / robot", "width x cm mean / p95", "width y cm mean / p95", "width yaw deg mean / p95",
+           "truth outside, premise holds", "truth outside, all"},
           rows);
   body_.heading(3, "Campaign 7 by visibility class (issue 15)");
   std::fprintf(out_, "\n### Campaign 7 by visibility class (issue 15)\n");
   body_.paragraph(
       "Every robot-epoch of the three flights classed by the "
       "landmarks in that robot's view: the landmarks with an image point in the epoch's problem (after the "
-      "dropouts and occlusions; 3 = all three). Both robots are solved in one call (decoupled search), so time "
+      "dropouts and occlusions; 3 = all three; a class a flight never has gets no row). Both robots are solved in one "
+      "call (decoupled search), so time "
       "and boxes processed are the epoch's, counted once for each of its robot-epochs in the class; boxes, "
       "widths and truths outside are the robot's own (widths and boxes over the robot-epochs with a domain; "
-      "`truth outside` counts an empty domain too).");
+      "`truth outside` counts an empty domain too). The relative stop (solver.epsilon_rel = " +
+      fmt(eps_rel, 2) + ") reads the enclosure: with no landmark in view it stops boxes at " +
+      fmt(100 * eps_rel * all[0][0].wx_m.mean, 1) + " cm alone (of a " + fmt(100 * all[0][0].wx_m.mean, 0) +
+      " cm wide domain) and at " + fmt(100 * eps_rel * all[1][0].wx_m.mean, 1) + " cm tracked (" +
+      fmt(100 * all[1][0].wx_m.mean, 0) + " cm), " +
+      (eps_rel * all[1][0].wx_m.mean < opt_.epsilon_m ? "below" : "above") + " epsilon " +
+      fmt(100 * opt_.epsilon_m, 0) +
+      " cm, so tracked epochs are paved down to that absolute epsilon. Tracked, a box processed costs more "
+      "(the filter's cuts of the pending boxes at each enclosure refresh, and the carry): the profile is in "
+      "docs/benchmarks.md.");
   emit_table(t.str());
 
   report::SvgFigure svg(2, 2, 420, 300);
@@ -996,6 +1008,7 @@ void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flig
     if (timed && !opt_.wallclock) top = 0;
     report::SvgPanel p(-0.5, 3.5, 0, top > 0 ? 1.15 * top : 1.0, title, "landmarks in view", ylabel);
     p.tick_steps(1, 0);
+    p.compact_ticks(true);
     for (std::size_t w = 0; w < 2; ++w) {
       for (std::size_t c = 0; c < kVisibilityClasses; ++c) {
         if (all[w][c].with_domain == 0 || top == 0) continue;

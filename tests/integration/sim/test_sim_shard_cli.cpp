@@ -61,6 +61,10 @@ TEST(SimShardCli, ShardsMergeIntoTheUnshardedReportAndBadPartialsExitTwo) {
           d),
       0);
   EXPECT_EQ(body(read_text(d / "m" / "tracking.md")), body(read_text(d / "u" / "tracking.md")));
+  // AND the same figure of the visibility classes (landmarks in view read back from the partials)
+  EXPECT_NE(read_text(d / "u" / "tracking.md").find("by visibility class"), std::string::npos);
+  EXPECT_EQ(read_text(d / "m" / "fig9_visibility.svg"), read_text(d / "u" / "fig9_visibility.svg"));
+  EXPECT_FALSE(read_text(d / "u" / "fig9_visibility.svg").empty());
   // AND a missing shard, another seed, a damaged file and a bad --shard give exit 2, named
   std::string err;
   EXPECT_EQ(run(exe + " merge --out " + (d / "m2").string() + " " + p + "1-of-3.txt " + p + "3-of-3.txt", d, &err), 2);
