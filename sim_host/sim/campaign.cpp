@@ -84,6 +84,7 @@ std::vector<Config> make_configs(CampaignKind kind, const CampaignOptions& opt) 
     Scenario sc;
     sc.room = room;
     sc.epsilon_m = opt.epsilon_m;
+    sc.epsilon_rel = opt.epsilon_rel;
     sc.epsilon_yaw_rad = opt.epsilon_yaw_rad;
     sc.mode = opt.mode;
     return sc;
@@ -290,6 +291,7 @@ void trajectory_problems(const CampaignOptions& opt, std::vector<Problem>& probl
     Scenario sc;
     sc.room = room;
     sc.epsilon_m = opt.epsilon_m;
+    sc.epsilon_rel = opt.epsilon_rel;
     sc.epsilon_yaw_rad = opt.epsilon_yaw_rad;
     sc.mode = opt.mode;
     for (int k = 0; k < 2; ++k) sc.robots.push_back(RobotSpec{k + 1, truth_at(k, t), {0, 1, 2}, true});

@@ -107,6 +107,10 @@ int main(int argc, char** argv) {
   cli::checked(app, "--seed", opt.seed, "campaign seed", "S", cli::integer<std::uint64_t>(0));
   cli::checked(app, "--epochs", opt.trajectory_epochs, "trajectory epochs at 10 Hz", "N",
                cli::integer<std::size_t>(2, 100000));
+  cli::checked(app, "--epsilon-rel", opt.epsilon_rel,
+               "solver.epsilon_rel of every problem: no bisection below this fraction of the robot's enclosure "
+               "(decoupled search; 0: epsilon alone)",
+               "R", cli::real(0.0, 1.0, false, true));
   cli::checked(app, "--flights", opt.flights, "flights of the validation campaign", "N",
                cli::integer<std::size_t>(1, 100000000));
   app.add_option("--shard", shard_text,

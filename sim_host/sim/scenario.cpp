@@ -176,6 +176,7 @@ Problem build_problem(const Scenario& sc, const Measurements& m) {
   }
   p.solver.epsilon_m = sc.epsilon_m;
   p.solver.epsilon_yaw_rad = sc.epsilon_yaw_rad;
+  p.solver.epsilon_rel = sc.epsilon_rel;
   p.solver.mode = sc.mode;
   return p;
 }

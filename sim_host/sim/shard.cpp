@@ -152,9 +152,10 @@ bool RecordReader::done() {
 std::string result_options(const CampaignOptions& opt) {
   char b[256];
   std::snprintf(
-      b, sizeof b, "positions=%zu epochs=%zu flights=%zu mode=%s epsilon_m=%a epsilon_yaw_rad=%a wallclock=%d",
+      b, sizeof b,
+      "positions=%zu epochs=%zu flights=%zu mode=%s epsilon_m=%a epsilon_yaw_rad=%a epsilon_rel=%a wallclock=%d",
       opt.n_positions, opt.trajectory_epochs, opt.flights, opt.mode == SearchMode::Joint ? "joint" : "decoupled",
-      opt.epsilon_m, opt.epsilon_yaw_rad, opt.wallclock ? 1 : 0);
+      opt.epsilon_m, opt.epsilon_yaw_rad, opt.epsilon_rel, opt.wallclock ? 1 : 0);
   return b;
 }
 
@@ -174,6 +175,7 @@ std::string parse_result_options(const std::string& text, CampaignOptions& opt) 
     else if (key == "flights") ok = r.count("flights", o.flights, 100000000);
     else if (key == "epsilon_m") ok = r.d("epsilon_m", o.epsilon_m);
     else if (key == "epsilon_yaw_rad") ok = r.d("epsilon_yaw_rad", o.epsilon_yaw_rad);
+    else if (key == "epsilon_rel") ok = r.d("epsilon_rel", o.epsilon_rel);
     else if (key == "wallclock") ok = r.b("wallclock", o.wallclock);
     else if (key == "mode") {
       if (val != "joint" && val != "decoupled") return "mode '" + val + "' is not joint or decoupled";
@@ -184,7 +186,8 @@ std::string parse_result_options(const std::string& text, CampaignOptions& opt) 
     if (!ok || !r.done()) return r.error();
     seen.insert(key);
   }
-  for (const char* k : {"positions", "epochs", "flights", "mode", "epsilon_m", "epsilon_yaw_rad", "wallclock"})
+  for (const char* k :
+       {"positions", "epochs", "flights", "mode", "epsilon_m", "epsilon_yaw_rad", "epsilon_rel", "wallclock"})
     if (seen.count(k) == 0) return std::string("'") + k + "' missing";
   opt = o;
   return {};

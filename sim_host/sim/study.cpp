@@ -797,7 +797,8 @@ Markdown Study::report(const std::string& command, double wall_s) const {
       " deg. Errors are drawn uniformly within 0.999 of each bound (SplitMix64, seeded per configuration), and each "
       "interval is rounded outward. Solver: boundloc::Solver with its default settings (" +
       std::string(opt_.mode == SearchMode::Joint ? "joint search (the paper's)" : "decoupled search") +
-      ", polar projection contractor), epsilon 30 mm on x, y and 0.03 rad on yaw, no box budget, no deadline.");
+      ", polar projection contractor), epsilon 30 mm on x, y and 0.03 rad on yaw, epsilon_rel " +
+      fmt(opt_.epsilon_rel, 2) + ", no box budget, no deadline.");
   m.heading(2, "How to run");
   m.code(
       "cmake -S . -B build/sim -G Ninja -DCMAKE_BUILD_TYPE=Release\n"
@@ -945,7 +946,7 @@ void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flig
   std::vector<std::vector<std::string>> rows;
   std::array<std::array<VisibilityClass, kVisibilityClasses>, 2> all{};
   const char* const class_names[kVisibilityClasses] = {"0", "1", "2", "3"};
-  const double eps_rel = SolverSettings{}.epsilon_rel;  // the campaign's problems keep the default
+  const double eps_rel = opt_.epsilon_rel;
   for (std::size_t f = 0; f <= flights.size(); ++f) {
     const bool is_pooled = f == flights.size();
     const std::vector<TrackingEpoch>& ep = is_pooled ? pooled : flights[f];

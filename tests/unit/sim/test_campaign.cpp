@@ -272,6 +272,20 @@ TEST(Visibility, ScriptedVisibilityGivesTheKnownCountsPerClass) {
   }
 }
 
+TEST(Visibility, TheCampaignsEpsilonRelReachesEveryProblem) {
+  CampaignOptions opt;
+  opt.trajectory_epochs = 3;
+  EXPECT_EQ(opt.epsilon_rel, SolverSettings{}.epsilon_rel);
+  opt.epsilon_rel = 0.05;
+  std::vector<Problem> problems;
+  std::vector<TrajectoryEpoch> ep;
+  std::vector<std::array<bool, 2>> lost;
+  trajectory_sequence(opt, true, problems, ep, lost);
+  for (const Problem& p : problems) EXPECT_EQ(p.solver.epsilon_rel, 0.05);
+  opt.n_positions = 2;
+  for (const Config& c : make_configs(CampaignKind::Coop, opt)) EXPECT_EQ(c.scenario.epsilon_rel, 0.05);
+}
+
 TEST(Visibility, ClassesAverageTheirOwnRobotEpochsAndPutFourAndMoreWithThree) {
   // GIVEN two hand-made epochs: robot 1 sees 0 then 5 landmarks, robot 2 sees 1 then 3
   std::vector<TrackingEpoch> f(2);

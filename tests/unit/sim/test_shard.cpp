@@ -195,9 +195,11 @@ TEST(Shard, OptionsRoundTripAndBadOptionsAreNamed) {
   CampaignOptions o = small();
   o.mode = boundloc::SearchMode::Joint;
   o.epsilon_m = 0.06;
+  o.epsilon_rel = 0.03;
   CampaignOptions back;
   ASSERT_EQ(parse_result_options(result_options(o), back), "");
   EXPECT_EQ(result_options(back), result_options(o));
+  EXPECT_EQ(back.epsilon_rel, 0.03);
   EXPECT_NE(parse_result_options("positions=4", back).find("'epochs' missing"), std::string::npos);
   EXPECT_NE(parse_result_options(result_options(o) + " colour=red", back).find("colour"), std::string::npos);
   EXPECT_NE(parse_result_options("positions=x", back).find("positions"), std::string::npos);

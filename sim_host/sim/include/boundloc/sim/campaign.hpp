@@ -22,10 +22,11 @@ struct CampaignOptions {
   bool progress = true;
   double epsilon_m = 0.03;
   double epsilon_yaw_rad = 0.03;
-  std::size_t trajectory_epochs = 301;      ///< epochs of the trajectory campaign (10 Hz)
-  SearchMode mode = SearchMode::Decoupled;  ///< solver search; Joint is the paper's joint SIVIA
-  std::size_t flights = 8;                  ///< flights of the validation campaign
-  bool wallclock = true;                    ///< false: the report writes "-" for every wall-clock time
+  double epsilon_rel = SolverSettings{}.epsilon_rel;  ///< solver.epsilon_rel of every problem (decoupled search)
+  std::size_t trajectory_epochs = 301;                ///< epochs of the trajectory campaign (10 Hz)
+  SearchMode mode = SearchMode::Decoupled;            ///< solver search; Joint is the paper's joint SIVIA
+  std::size_t flights = 8;                            ///< flights of the validation campaign
+  bool wallclock = true;                              ///< false: the report writes "-" for every wall-clock time
 };
 
 /// The configurations of a campaign.

@@ -77,7 +77,8 @@ struct Scenario {
   SensorBounds bounds;
   double epsilon_m = 0.03;
   double epsilon_yaw_rad = 0.03;
-  SearchMode mode = SearchMode::Decoupled;  ///< the solver's search (Joint = the paper's)
+  double epsilon_rel = SolverSettings{}.epsilon_rel;  ///< solver.epsilon_rel
+  SearchMode mode = SearchMode::Decoupled;            ///< the solver's search (Joint = the paper's)
 };
 
 /// The measured values (centres of the measurement intervals) of one epoch.
