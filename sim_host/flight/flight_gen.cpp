@@ -62,6 +62,9 @@ std::vector<FaultLabel> scripted_faults(const FlightOptions& opt) {
   if (!opt.faults) return f;
   f.push_back({"uwb_nlos", 1, "base_range", 0, 1.5, 2.5, 0.6, "m"});
   f.push_back({"uwb_nlos", 2, "base_range", 0, 3.5, 5.0, 1.2, "m"});
+  // Robot 1's module ranges robot 2 0.9 m long (robot 2's own range stays true: the two
+  // ends' measurements are disjoint, and with q > 0 the assembler uses their hull).
+  f.push_back({"uwb_nlos", 1, "inter_range", 2, 6.5, 7.7, 0.9, "m"});
   f.push_back({"camera_dropout", 2, "camera", 0, 6.0, 8.0, 2.0, "s"});
   f.push_back({"coop_link_loss", 0, "coop", 0, 8.5, 9.5, 1.0, "s"});
   f.push_back({"uwb_nlos", 1, "base_range", 0, 10.0, 10.8, 0.4, "m"});

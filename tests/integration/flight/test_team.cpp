@@ -56,8 +56,10 @@ TEST(TeamFlight, FaultsAreLabelledAndTheRecordedMapIsTheSurveyedOne) {
   ASSERT_TRUE(fm.count("faults") && fm.count("landmarks_truth"));
   const auto faults = nlohmann::json::parse(fm.at("faults"));
   std::map<std::string, int> kinds;
+  int inter_nlos = 0;
   for (const auto& f : faults) {
     ++kinds[f.at("kind").get<std::string>()];
+    inter_nlos += f.at("kind") == "uwb_nlos" && f.at("measurement") == "inter_range";
     EXPECT_LT(f.at("start_s").get<double>(), f.at("end_s").get<double>()) << f.dump();
     if (f.at("kind") == "uwb_nlos") {  // the NLOS bursts: 0.3-1.5 m for 0.5-2 s
       EXPECT_GE(f.at("magnitude").get<double>(), 0.3);
@@ -67,7 +69,8 @@ TEST(TeamFlight, FaultsAreLabelledAndTheRecordedMapIsTheSurveyedOne) {
       EXPECT_LE(d, 2.0);
     }
   }
-  EXPECT_EQ(kinds["uwb_nlos"], 3);
+  EXPECT_EQ(kinds["uwb_nlos"], 4);
+  EXPECT_EQ(inter_nlos, 1) << "one NLOS burst on the inter-robot range";
   EXPECT_EQ(kinds["tag_survey"], 1);
   EXPECT_EQ(kinds["camera_dropout"], 1);
   EXPECT_EQ(kinds["coop_link_loss"], 1);
