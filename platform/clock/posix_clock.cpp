@@ -8,7 +8,9 @@ namespace boundloc::platform {
 std::uint64_t PosixClock::now_us() const noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
+  const std::uint64_t t =
+      static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
+  return static_cast<std::uint64_t>(static_cast<std::int64_t>(t) + offset_us_);
 }
 
 }  // namespace boundloc::platform

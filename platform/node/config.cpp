@@ -230,6 +230,10 @@ bool parse_node_config(const std::string& text, const std::string& base_dir, Nod
       ok = num(1, "an integer") && whole(v[0], 0.0, 64.0);
       if (!ok) return fail("max_outliers: expected an integer 0..64");
       c.max_outliers = static_cast<std::uint32_t>(v[0]);
+    } else if (key == "clock_offset_ms") {
+      ok = num(1, "one number") && std::fabs(v[0]) <= 86'400'000.0;
+      if (!ok) return fail("clock_offset_ms: expected a number of ms, at most a day either way");
+      c.clock_offset_us = static_cast<std::int64_t>(std::llround(v[0] * 1000.0));
     } else if (key == "heading_offset_rad") {
       ok = num(1, "one number");
       if (ok) c.heading_offset_rad = v[0];

@@ -109,6 +109,13 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   }
   out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   out.result = result_.get();
+  out.n_clocks = 0;
+  for (std::size_t k = 0; k < asm_.config().robots.size() && out.n_clocks < out.clocks.size(); ++k) {
+    if (k == asm_.config().self_index) continue;
+    EpochReport::TeammateClock& c = out.clocks[out.n_clocks++];
+    c.id = asm_.config().robots[k].robot_id;
+    c.known = asm_.clock_offset(k).offset_at(t_us, c.lo_us, c.hi_us);
+  }
   share_domain(t_us, image != nullptr ? asm_.config().camera_latency_us : 0);
   keep_domain(t_us);
 }
@@ -288,6 +295,28 @@ std::string epoch_json(const EpochReport& r, std::int32_t self_id, const AlertLi
       app(s, "]");
     }
     app(s, "]}");
+  }
+  if (r.result != nullptr && r.result->outliers.size() > 0) {  // named by the q-relaxed solver
+    app(s, ",\"outliers\":[");
+    const char* sep = "";
+    for (const MeasurementId& m : r.result->outliers) {
+      if (m.kind == MeasurementId::Kind::ImagePoint) app(s, "%s{\"point\":[%d,%d]}", sep, m.robot, m.landmark);
+      else if (m.kind == MeasurementId::Kind::RangeToBase) app(s, "%s{\"base\":%d}", sep, m.robot);
+      else app(s, "%s{\"inter\":[%d,%d]}", sep, m.a, m.b);
+      sep = ",";
+    }
+    app(s, "]");
+  }
+  if (r.n_clocks > 0) {  // teammates' clock offsets, teammate - own, seconds (null: unknown)
+    app(s, ",\"clocks\":[");
+    for (std::size_t i = 0; i < r.n_clocks; ++i) {
+      const EpochReport::TeammateClock& c = r.clocks[i];
+      if (c.known)
+        app(s, "%s[%d,%.6f,%.6f]", i ? "," : "", c.id, static_cast<double>(c.lo_us) * 1e-6,
+            static_cast<double>(c.hi_us) * 1e-6);
+      else app(s, "%s[%d,null,null]", i ? "," : "", c.id);
+    }
+    app(s, "]");
   }
   if (limits != nullptr) {
     Pose est{};

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  platform::PosixClock clock;
+  platform::PosixClock clock(cfg.clock_offset_us);
   platform::PosixSerialPort uwb(cfg.uwb_port.path, cfg.uwb_port.baud, clock);
   platform::PosixSerialPort ap(cfg.autopilot_port.path, cfg.autopilot_port.baud, clock);
   std::unique_ptr<platform::PosixSerialPort> coop;

@@ -7,6 +7,7 @@
 
 #include "boundloc/node/node.hpp"
 #include "boundloc/platform/node/node.hpp"
+#include "boundloc/platform/posix_clock.hpp"
 
 using namespace boundloc;
 namespace rnd = boundloc::rnd;
@@ -203,5 +204,27 @@ TEST(NodeConfig, MaxOutliersReachesTheSolver) {
     node::NodeConfig d;
     EXPECT_FALSE(node::parse_node_config(config(base + bad), "", d, err)) << bad;
     EXPECT_NE(err.find("max_outliers"), std::string::npos) << err;
+  }
+}
+
+TEST(NodeConfig, ClockOffsetIsAReplaySettingOfTheNodesClock) {
+  const std::string base = "base_position = 0 0 0\nprior = 0 1 0 1 0 1 0 0 0 0 -1 1\n";
+  node::NodeConfig c;
+  std::string err;
+  ASSERT_TRUE(node::parse_node_config(config(base), "", c, err)) << err;
+  EXPECT_EQ(c.clock_offset_us, 0);  // default: CLOCK_MONOTONIC itself
+  ASSERT_TRUE(node::parse_node_config(config(base + "clock_offset_ms = 400\n"), "", c, err)) << err;
+  EXPECT_EQ(c.clock_offset_us, 400'000);
+  ASSERT_TRUE(node::parse_node_config(config(base + "clock_offset_ms = -12.5\n"), "", c, err)) << err;
+  EXPECT_EQ(c.clock_offset_us, -12'500);
+  // THEN the node's clock reads CLOCK_MONOTONIC + the offset
+  const platform::PosixClock mono, ahead(400'000);
+  const std::uint64_t a = mono.now_us(), b = ahead.now_us(), d = mono.now_us();
+  EXPECT_GE(b, a + 400'000);
+  EXPECT_LE(b, d + 400'000);
+  for (const char* bad : {"clock_offset_ms = x\n", "clock_offset_ms = 1e12\n", "clock_offset_ms = 1 2\n"}) {
+    node::NodeConfig e;
+    EXPECT_FALSE(node::parse_node_config(config(base + bad), "", e, err)) << bad;
+    EXPECT_NE(err.find("clock_offset_ms"), std::string::npos) << err;
   }
 }

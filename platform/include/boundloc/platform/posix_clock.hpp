@@ -4,10 +4,16 @@
 
 namespace boundloc::platform {
 
-/// CLOCK_MONOTONIC in microseconds.
+/// CLOCK_MONOTONIC in microseconds, plus a fixed offset (0 but in replays that give a
+/// node its own clock: NodeConfig::clock_offset_us).
 class PosixClock final : public hal::Clock {
  public:
+  PosixClock() noexcept = default;
+  explicit PosixClock(std::int64_t offset_us) noexcept : offset_us_(offset_us) {}
   [[nodiscard]] std::uint64_t now_us() const noexcept override;
+
+ private:
+  std::int64_t offset_us_ = 0;
 };
 
 }  // namespace boundloc::platform

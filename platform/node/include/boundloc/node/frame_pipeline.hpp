@@ -42,6 +42,14 @@ struct EpochReport {
   double detect_ms = 0.0, solve_ms = 0.0;
   const Result* result = nullptr;    ///< valid until the next epoch
   const Problem* problem = nullptr;  ///< the assembled problem
+  /// The assembler's bound on each teammate's clock offset (teammate - own, µs) at t_us.
+  struct TeammateClock {
+    std::int32_t id = 0;
+    bool known = false;
+    std::int64_t lo_us = 0, hi_us = 0;
+  };
+  std::array<TeammateClock, kMaxRobots> clocks{};
+  std::size_t n_clocks = 0;
 };
 
 class FramePipeline {

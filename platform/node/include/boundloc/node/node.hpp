@@ -55,6 +55,9 @@
 ///                                  # bounds (solver.max_outliers, the q-relaxed solver) [0]
 ///     heading_offset_rad = 0       # yaw_W = h0 - yaw_NED
 ///     log = path | -               # epoch log (JSON lines) [-: stdout]
+///     clock_offset_ms = 400        # test/replay setting: the node's clock is CLOCK_MONOTONIC
+///                                  # + this (may be negative), so a hardware-in-the-loop replay
+///                                  # gives each node process its own clock [0]
 ///     coop_key = <64 hex digits>   # team key of the cooperative link [none: unsigned]; or
 ///     coop_key_file = team.key     # a file holding the 64 hex digits (keep it out of logs)
 ///     coop_require_signed = 1      # with a key: drop unsigned teammates' frames [1]
@@ -153,6 +156,7 @@ struct NodeConfig {
   double epsilon_m = 0.05, epsilon_yaw_rad = 0.02;
   std::uint32_t max_outliers = 0;  ///< solver.max_outliers (q)
   double heading_offset_rad = 0.0;
+  std::int64_t clock_offset_us = 0;         ///< clock_offset_ms: the node's clock is CLOCK_MONOTONIC + this
   bool coop_key_set = false;                ///< coop_key or coop_key_file given
   std::array<std::uint8_t, 32> coop_key{};  ///< the team key
   bool coop_require_signed = true;
