@@ -9,7 +9,7 @@ if(CMAKE_CROSSCOMPILING OR NOT TARGET boundloc_camera OR NOT BOUNDLOC_APRILTAG_T
   return()
 endif()
 add_library(boundloc_flight STATIC flight_gen.cpp flight_replay.cpp flight_figure.cpp problem_json_bridge.cpp fault_labels.cpp
-  team_replay.cpp team_figure.cpp)
+  team_replay.cpp team_figure.cpp team_nodes.cpp)
 target_include_directories(boundloc_flight PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(boundloc_flight PUBLIC boundloc_node boundloc_replay boundloc_render boundloc_arena boundloc_mcap
   boundloc_sim_common PRIVATE boundloc_report boundloc_flags)
@@ -21,3 +21,7 @@ add_executable(boundloc-flight-replay replay_main.cpp)
 target_link_libraries(boundloc-flight-replay PRIVATE boundloc_flight boundloc_cli boundloc_flags)
 add_executable(boundloc-team-replay team_main.cpp)
 target_link_libraries(boundloc-team-replay PRIVATE boundloc_flight boundloc_cli boundloc_flags)
+if(TARGET boundloc-node)  # the node process it runs per UAV (--node overrides)
+  target_compile_definitions(boundloc-team-replay PRIVATE BOUNDLOC_NODE_EXE="$<TARGET_FILE:boundloc-node>")
+  add_dependencies(boundloc-team-replay boundloc-node)
+endif()

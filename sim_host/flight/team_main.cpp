@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// boundloc-team-replay: the main job on a team flight recording (team.hpp): one node per
-// UAV, cooperative messages over a radio link model, and per robot: the truth inside every
-// epoch whose labelled faults stay within q, availability, widths, faults named against the
-// labels, protection levels, and the cooperation gain (each robot also without teammates).
-//   boundloc-team-replay REC.mcap [--svg OUT.svg] [--epochs FILE] [--no-deadline]
+// boundloc-team-replay: the main job on a team flight recording: one boundloc-node PROCESS
+// per UAV (team_nodes.hpp: its own ptys, camera frames and clock), cooperative messages over
+// a radio link model, and per robot: the truth inside every epoch whose labelled faults stay
+// within q, availability, widths, faults named against the labels, protection levels,
+// teammates' clock offsets, and the cooperation gain (each robot without teammates: a
+// second run of the node processes with no teammate and no radio, matched by frame time).
+// --in-process runs the whole team in-process instead (team.hpp; deterministic with
+// --no-deadline).
+//   boundloc-team-replay REC.mcap [--svg OUT.svg] [--epochs FILE] [--node EXE] [--slowdown S]
+//                        [--in-process [--no-deadline]] [--no-alone]
 //                        [--latency-ms L] [--jitter-ms J] [--loss P] [--link-seed S]
 // Exit: 0 the truth inside every epoch the labels put within q; 3 not; 2 bad input; 1 failure.
 #include <algorithm>
@@ -15,6 +20,7 @@
 
 #include "boundloc/cli/cli.hpp"
 #include "team.hpp"
+#include "team_nodes.hpp"
 
 namespace {
 double pct(std::vector<double> v, double p) {
@@ -37,16 +43,26 @@ int main(int argc, char** argv) {
   fl::TeamOptions o;
   std::string path;
   CLI::App app{
-      "The main job on a team flight recording: one node per UAV, cooperative messages over a radio link "
-      "model, and the per-robot report.",
+      "The main job on a team flight recording: one boundloc-node process per UAV, cooperative messages over a "
+      "radio link model, and the per-robot report.",
       "boundloc-team-replay"};
   app.add_option("REC.mcap", path, "the team flight recording (e.g. tests/data/flight/flight.mcap)")
       ->type_name("FILE")
       ->required();
   app.add_option("--svg", o.svg_path, "write the figure here")->type_name("OUT.svg");
   app.add_option("--epochs", o.epochs_path, "write one JSON line per robot and epoch here")->type_name("FILE");
-  bool no_deadline = false;
-  app.add_flag("--no-deadline", no_deadline, "solve without the per-frame deadline (deterministic)");
+  bool no_deadline = false, in_process = false, no_alone = false, keep = false;
+  fl::TeamNodesOptions np;
+#ifdef BOUNDLOC_NODE_EXE
+  np.node_exe = BOUNDLOC_NODE_EXE;
+#endif
+  app.add_option("--node", np.node_exe, "the boundloc-node executable run per UAV")->type_name("EXE");
+  cli::checked(app, "--slowdown", np.slowdown, "play the recording this many times slower (loaded machines)", "S",
+               cli::real(1.0, 1000.0));
+  app.add_flag("--keep", keep, "keep the nodes' folders (configuration, frames, logs) in the temp folder");
+  app.add_flag("--in-process", in_process, "run the team's nodes in this process (team.hpp) instead");
+  app.add_flag("--no-deadline", no_deadline, "with --in-process: solve without the per-frame deadline (deterministic)");
+  app.add_flag("--no-alone", no_alone, "skip the cooperation baseline (each robot without teammates)");
   cli::checked(app, "--latency-ms", o.latency_ms, "radio link latency, ms", "L", cli::real(0.0));
   cli::checked(app, "--jitter-ms", o.jitter_ms, "radio link jitter (uniform, added), ms", "J", cli::real(0.0));
   cli::checked(app, "--loss", o.loss, "radio link loss probability per message", "P", cli::real(0.0, 1.0));
@@ -59,9 +75,64 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   fl::TeamSummary s;
   std::string err;
-  if (!fl::replay_team(path, o, s, err)) {
-    std::fprintf(stderr, "boundloc-team-replay: %s\n", err.c_str());
-    return 2;
+  if (in_process) {
+    o.alone = !no_alone;
+    if (!fl::replay_team(path, o, s, err)) {
+      std::fprintf(stderr, "boundloc-team-replay: %s\n", err.c_str());
+      return 2;
+    }
+    std::printf("the team in this process (one node::Node per UAV)\n");
+  } else {
+    if (np.node_exe.empty()) {
+      std::fprintf(stderr, "boundloc-team-replay: --node: no boundloc-node executable given\n");
+      return 2;
+    }
+    np.radio = {o.latency_ms, o.jitter_ms, o.loss, o.link_seed};
+    np.keep = keep;
+    np.progress = [](const std::string& l) { std::printf("  %s\n", l.c_str()); };
+    fl::TeamNodesRun run;
+    std::printf("the team as node processes (%s), played at 1/%.3g of real time\n", np.node_exe.c_str(), np.slowdown);
+    if (!fl::run_team_nodes(path, np, run, err)) {
+      std::fprintf(stderr, "boundloc-team-replay: %s\n", err.c_str());
+      return 2;
+    }
+    for (const auto& u : run.nodes)
+      if (u.status != 0) {
+        std::fprintf(stderr, "boundloc-team-replay: robot %d's node exited with %d: %s\n", u.id, u.status,
+                     u.err.c_str());
+        return 1;
+      }
+    if (!fl::team_nodes_summary(run, np, s, err)) {
+      std::fprintf(stderr, "boundloc-team-replay: %s\n", err.c_str());
+      return 1;
+    }
+    std::printf("%zu node processes: %.1f s of flight in %.1f s wall\n", run.nodes.size(), run.played_s, run.wall_s);
+    if (!o.epochs_path.empty()) {
+      std::ofstream f(o.epochs_path);
+      for (const auto& u : run.nodes) f << u.log;
+      if (!f) {
+        std::fprintf(stderr, "boundloc-team-replay: cannot write %s\n", o.epochs_path.c_str());
+        return 1;
+      }
+    }
+    if (!no_alone) {  // the baseline: every robot's node without teammates, as processes again
+      std::printf("cooperation baseline: each robot's node process again, without teammates\n");
+      fl::TeamNodesOptions a = np;
+      a.alone = true;
+      fl::TeamNodesRun arun;
+      fl::TeamSummary as;
+      if (!fl::run_team_nodes(path, a, arun, err) || !fl::team_nodes_summary(arun, a, as, err)) {
+        std::fprintf(stderr, "boundloc-team-replay: baseline: %s\n", err.c_str());
+        return 1;
+      }
+      for (std::size_t i = 0; i < s.robots.size() && i < as.robots.size(); ++i)
+        for (auto& e : s.robots[i].epochs)
+          for (const auto& b : as.robots[i].epochs)
+            if (b.t_us == e.t_us) {
+              e.alone_empty = b.empty;
+              for (int k = 0; k < 2; ++k) e.alone_h[k][0] = b.h[k][0], e.alone_h[k][1] = b.h[k][1];
+            }
+    }
   }
   for (const std::string& w : s.warnings) std::printf("warning: %s\n", w.c_str());
   for (const auto& l : s.device_lines) std::printf("%s\n", l.c_str());
