@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// \file
-/// The team replay (boundloc-team-replay, the main job): every UAV of a team flight
+/// The in-process team replay (boundloc-team-replay --in-process; the main job runs node
+/// processes instead, team_nodes.hpp): every UAV of a team flight
 /// recording (boundloc-flight-gen) runs its own node::Node, fed from its own recorded
 /// streams through ptys and the real drivers (replay::Replayer) on its own clock (log time
 /// + the robot's clock_offset_us), and from its own camera frames. The nodes exchange

@@ -323,7 +323,8 @@ bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, T
     }
     if (!up) {
       stop_all();
-      err = "robot " + std::to_string(u.id) + "'s node did not start: " + slurp((fs::path(u.dir) / "stderr.txt").string());
+      err = "robot " + std::to_string(u.id) +
+            "'s node did not start: " + slurp((fs::path(u.dir) / "stderr.txt").string());
       return false;
     }
   }
@@ -510,8 +511,8 @@ bool team_nodes_summary(const TeamNodesRun& run, const TeamNodesOptions& opt, Te
         const nlohmann::json& l = lines[i][k];
         if (!l.is_object() || !l.at("image").get<bool>() || l.at("self").get<std::int32_t>() != u.id ||
             !l.contains("inputs")) {
-          err = "robot " + std::to_string(u.id) + " epoch " + std::to_string(k) + ": not its frame's epoch: " +
-                l.dump();
+          err =
+              "robot " + std::to_string(u.id) + " epoch " + std::to_string(k) + ": not its frame's epoch: " + l.dump();
           return false;
         }
         TeamEpoch e;
@@ -568,7 +569,8 @@ bool team_nodes_summary(const TeamNodesRun& run, const TeamNodesOptions& opt, Te
   // for the epochs that may use its shared domain).
   std::vector<std::pair<std::uint64_t, std::pair<std::size_t, std::size_t>>> order;  // (t, (robot, epoch))
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < out.robots[i].epochs.size(); ++k) order.push_back({out.robots[i].epochs[k].t_us, {i, k}});
+    for (std::size_t k = 0; k < out.robots[i].epochs.size(); ++k)
+      order.push_back({out.robots[i].epochs[k].t_us, {i, k}});
   std::sort(order.begin(), order.end());
   for (const auto& [t, ik] : order) {
     const auto [i, k] = ik;
@@ -577,8 +579,8 @@ bool team_nodes_summary(const TeamNodesRun& run, const TeamNodesOptions& opt, Te
     const bool tracking = l.contains("track");
     TrackPath path = TrackPath::Alone;
     if (tracking)
-      for (auto p : {TrackPath::Tracked, TrackPath::Relaxed, TrackPath::Reinit, TrackPath::Violation,
-                     TrackPath::Infeasible})
+      for (auto p :
+           {TrackPath::Tracked, TrackPath::Relaxed, TrackPath::Reinit, TrackPath::Violation, TrackPath::Infeasible})
         if (l.at("track").get<std::string>() == to_string(p)) path = p;
     e.over_q = epoch_over_q(e.labelled, run.nodes[i].q, tracking, path, k > 0 && out.robots[i].epochs[k - 1].over_q);
     for (std::size_t j = 0; run.nodes[i].share_domain && !e.over_q && j < n; ++j)

@@ -35,16 +35,16 @@ struct RadioModel {
 };
 
 struct TeamNodesOptions {
-  std::string node_exe;                ///< the boundloc-node executable
-  std::vector<std::string> emulator;   ///< words run before it (e.g. qemu-aarch64), none: native
-  double seconds = 0.0;                ///< of the flight played (0: all of it)
-  double slowdown = 1.0;               ///< played this many times slower than recorded (>= 1)
-  bool pgm_frames = false;             ///< frames decoded to PGM (nodes built without imgcodecs)
-  bool own_clocks = true;              ///< each node on its robot's recorded clock offset
-  bool alone = false;                  ///< every node without teammates (no teammate lines, no coop port)
+  std::string node_exe;               ///< the boundloc-node executable
+  std::vector<std::string> emulator;  ///< words run before it (e.g. qemu-aarch64), none: native
+  double seconds = 0.0;               ///< of the flight played (0: all of it)
+  double slowdown = 1.0;              ///< played this many times slower than recorded (>= 1)
+  bool pgm_frames = false;            ///< frames decoded to PGM (nodes built without imgcodecs)
+  bool own_clocks = true;             ///< each node on its robot's recorded clock offset
+  bool alone = false;                 ///< every node without teammates (no teammate lines, no coop port)
   RadioModel radio;
-  std::string work_dir;                ///< the nodes' folders go under it (empty: the temp folder)
-  bool keep = false;                   ///< keep the nodes' folders
+  std::string work_dir;                              ///< the nodes' folders go under it (empty: the temp folder)
+  bool keep = false;                                 ///< keep the nodes' folders
   std::function<void(const std::string&)> progress;  ///< a line now and then (empty: quiet)
 };
 
@@ -55,8 +55,8 @@ struct NodeProcess {
   std::string dir;
   platform::PtyPair uwb, ap, coop;
   int pid = -1;
-  std::int64_t clock_offset_us = 0;        ///< the node's clock - the recording's
-  std::vector<std::uint64_t> frame_t_us;   ///< recorded times of its frames, in order
+  std::int64_t clock_offset_us = 0;       ///< the node's clock - the recording's
+  std::vector<std::uint64_t> frame_t_us;  ///< recorded times of its frames, in order
   std::uint32_t q = 0;
   double max_age_ms = 0, max_latency_ms = 0, frame_period_ms = 0;  ///< recorded time
   double hal_m = 0, val_m = 0;                                     ///< alert limits
@@ -72,8 +72,8 @@ struct TeamNodesRun {
   std::deque<NodeProcess> nodes;  ///< (ptys do not move)
   std::vector<FaultLabel> faults;
   std::map<std::uint64_t, std::map<std::int32_t, std::array<double, 6>>> truth;  ///< recorded time -> robot -> pose
-  std::uint64_t t0 = 0;   ///< recorded time of the first message
-  double played_s = 0.0;  ///< seconds of the flight played
+  std::uint64_t t0 = 0;                                                          ///< recorded time of the first message
+  double played_s = 0.0;                                                         ///< seconds of the flight played
   double wall_s = 0.0;
 };
 

@@ -121,7 +121,10 @@ TEST(TeamNodes, TwoNodeProcessesOverARadioHoldTheTruthInEveryEpochWithinQ) {
         << "robot " << run.nodes[i].id << " never bounded its teammate's clock";
     EXPECT_LE(lo, truth) << "robot " << run.nodes[i].id;
     EXPECT_GE(hi, truth) << "robot " << run.nodes[i].id;
-    EXPECT_LT(hi - lo, 0.5) << "robot " << run.nodes[i].id << ": the transfer narrows the offset";
+    // The interval is about a round trip wide (radio delays S times longer when slowed).
+    EXPECT_LT(hi - lo, 0.2 * o.slowdown) << "robot " << run.nodes[i].id << ": the transfer narrows the offset";
+    std::printf("robot %d: clock of robot %d - own in [%.4f, %.4f] s, true %.4f s\n", run.nodes[i].id,
+                run.nodes[1 - i].id, lo, hi, truth);
   }
   std::printf(
       "team of %zu node processes: %.1f s of flight at slowdown %.3g, radio latency %.1f ms jitter %.1f ms loss %.3f, "
