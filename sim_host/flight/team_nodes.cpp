@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -297,6 +299,8 @@ bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, T
       const int fd = ::open(errf.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       dup2(fd, 2);
       execvp(argv[0], argv.data());
+      const std::string m = std::string("cannot run ") + argv[0] + ": " + std::strerror(errno) + "\n";
+      (void)!::write(2, m.data(), m.size());
       _exit(127);
     }
     if (u.pid < 0) {
@@ -319,6 +323,11 @@ bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, T
     bool up = false;
     for (int i = 0; !up && i < static_cast<int>(300 * slow); ++i) {
       up = slurp((fs::path(u.dir) / "stderr.txt").string()).find("boundloc-node: running") != std::string::npos;
+      int st = 0;
+      if (!up && ::waitpid(u.pid, &st, WNOHANG) == u.pid) {  // it exited before running
+        u.pid = -1;
+        break;
+      }
       if (!up) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     if (!up) {

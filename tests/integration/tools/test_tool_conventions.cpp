@@ -152,12 +152,14 @@ std::vector<Tool> tools() {
                {{"r.mcap --svg", "--svg"}}});
 #endif
 #ifdef BOUNDLOC_TEAM_REPLAY_EXE
-  t.push_back(
-      {"boundloc-team-replay",
-       BOUNDLOC_TEAM_REPLAY_EXE,
-       {"REC.mcap", "--svg", "--epochs", "--no-deadline", "--latency-ms", "--jitter-ms", "--loss", "--link-seed"},
-       "r.mcap",
-       {{"r.mcap --loss 2", "--loss"}, {"r.mcap --latency-ms -1", "--latency-ms"}}});
+  t.push_back({"boundloc-team-replay",
+               BOUNDLOC_TEAM_REPLAY_EXE,
+               {"REC.mcap", "--svg", "--epochs", "--node", "--slowdown", "--in-process", "--no-deadline", "--no-alone",
+                "--latency-ms", "--jitter-ms", "--loss", "--link-seed"},
+               "r.mcap",
+               {{"r.mcap --loss 2", "--loss"},
+                {"r.mcap --latency-ms -1", "--latency-ms"},
+                {"r.mcap --slowdown 0", "--slowdown"}}});
 #endif
 #ifdef BOUNDLOC_CAMERA_EVAL_EXE
   t.push_back({"boundloc-camera-eval",
