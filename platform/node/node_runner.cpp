@@ -285,8 +285,8 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
   };
 
   const std::uint64_t period_us = static_cast<std::uint64_t>(cfg_.frame_period_ms * 1000.0);
-  bool have_pending = false, frame0_set = false;
-  std::uint64_t frame0_us = 0, pending_t_us = 0;
+  bool have_pending = false, frame0_set = false, have_last = false;
+  std::uint64_t frame0_us = 0, pending_t_us = 0, last_t_us = 0;  // last: the last aligned epoch's stamp
   std::uint64_t next_epoch_us = clock.now_us() + period_us;
   while (stop == 0 && (max_epochs < 0 || st.epochs < max_epochs)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -306,8 +306,17 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
           next_epoch_us = now + period_us;
         }
       }
+      // A gap in the recording (a camera dropout): epochs without image on the frames' ticks.
+      if (have_pending && have_last) {
+        if (const auto g = gap_epoch_us(last_t_us, pending_t_us, period_us, now, kAlignedTransportUs)) {
+          last_t_us = *g;
+          run_epoch(*g, nullptr, {});
+          continue;
+        }
+      }
       if (have_pending && now >= pending_t_us + kAlignedTransportUs) {
         have_pending = false;
+        last_t_us = pending_t_us, have_last = true;
         run_epoch(pending_t_us, &frame.image, {});
       }
       continue;

@@ -125,6 +125,10 @@ std::vector<MeasurementId> logged_outliers(const nlohmann::json& l) {
   return v;
 }
 
+/// An epoch without image is given the recorded truth sample this close to its time (the
+/// rounding of the played-to-recorded mapping; at 3 m/s, 0.15 mm), else no truth.
+constexpr std::uint64_t kGapTruthToleranceUs = 50;
+
 std::vector<nlohmann::json> log_lines(const std::string& log) {
   std::vector<nlohmann::json> ls;
   std::istringstream in(log);
@@ -449,7 +453,10 @@ bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, T
     bool all = true;
     for (NodeProcess& u : run.nodes) {
       const std::string log = slurp((fs::path(u.dir) / "epochs.jsonl").string());
-      all = all && static_cast<std::size_t>(std::count(log.begin(), log.end(), '\n')) >= u.frame_t_us.size() + 1;
+      std::size_t frames = 0;  // frame epochs (gaps add epochs without image)
+      for (auto p = log.find("\"image\":true"); p != std::string::npos; p = log.find("\"image\":true", p + 1)) ++frames;
+      all = all && frames >= u.frame_t_us.size() &&
+            static_cast<std::size_t>(std::count(log.begin(), log.end(), '\n')) >= u.frame_t_us.size() + 1;
     }
     if (all) break;
   }
@@ -516,17 +523,44 @@ bool team_nodes_summary(const TeamNodesRun& run, const TeamNodesOptions& opt, Te
       to.latency_ms = opt.radio.latency_ms, to.jitter_ms = opt.radio.jitter_ms;
       hold[i] = label_hold_us(to, u.max_age_ms, u.max_latency_ms, u.frame_period_ms);
       window[i] = u.domain_max_age_us + hold[i];
-      for (std::size_t k = 0; k < u.frame_t_us.size(); ++k) {  // line k is frame k's epoch (aligned camera time)
-        const nlohmann::json& l = lines[i][k];
-        if (!l.is_object() || !l.at("image").get<bool>() || l.at("self").get<std::int32_t>() != u.id ||
-            !l.contains("inputs")) {
-          err =
-              "robot " + std::to_string(u.id) + " epoch " + std::to_string(k) + ": not its frame's epoch: " + l.dump();
+      // The lines up to the last frame's epoch: each frame's epoch in order, and epochs
+      // without image (gaps in the recording) put back on recorded time from the frame
+      // epoch before them (the node's stamps differ by S x the recorded ones); the lines
+      // after the last frame (end of stream, the node's own pace) are not read.
+      std::size_t k = 0;  // frames seen
+      std::uint64_t frame_log_us = 0;
+      std::vector<nlohmann::json> kept;
+      for (std::size_t j = 0; j < lines[i].size() && k < u.frame_t_us.size(); ++j) {
+        const nlohmann::json& l = lines[i][j];
+        const std::string where = "robot " + std::to_string(u.id) + " epoch " + std::to_string(j) + ": ";
+        if (!l.is_object() || l.at("self").get<std::int32_t>() != u.id || !l.contains("inputs")) {
+          err = where + "not its epoch: " + l.dump();
           return false;
         }
         TeamEpoch e;
-        e.t_us = u.frame_t_us[k];
-        e.have_image = true;
+        e.have_image = l.at("image").get<bool>();
+        const std::uint64_t t_log = l.at("t_us").get<std::uint64_t>();
+        if (e.have_image) {
+          e.t_us = u.frame_t_us[k++];
+          frame_log_us = t_log;
+        } else {
+          if (k == 0 || t_log <= frame_log_us) {
+            err = where + "an epoch without image before a frame's or out of order: " + l.dump();
+            return false;
+          }
+          const auto rec = static_cast<std::uint64_t>(
+              std::llround(static_cast<double>(t_log - frame_log_us) / std::max(1.0, opt.slowdown)));
+          e.t_us = u.frame_t_us[k - 1] + rec;
+          if (e.t_us >= u.frame_t_us[k]) {
+            err = where + "an epoch without image at or after the next frame: " + l.dump();
+            return false;
+          }
+          // The node stamps gaps on the frames' ticks, where the recording has the truth;
+          // only the mapping's rounding is forgiven (kGapTruthToleranceUs).
+          const auto tt = run.truth.lower_bound(e.t_us > kGapTruthToleranceUs ? e.t_us - kGapTruthToleranceUs : 0);
+          if (tt != run.truth.end() && tt->first <= e.t_us + kGapTruthToleranceUs) e.t_us = tt->first;
+        }
+        kept.push_back(l);
         e.tags = l.at("tags").get<std::size_t>();
         e.labelled = labelled_bounds(run.faults, logged_inputs(l.at("inputs")), e.t_us, hold[i]);
         for (const MeasurementId& m : logged_outliers(l)) {
@@ -559,6 +593,12 @@ bool team_nodes_summary(const TeamNodesRun& run, const TeamNodesOptions& opt, Te
         }
         r.epochs.push_back(e);
       }
+      if (k < u.frame_t_us.size()) {
+        err = "robot " + std::to_string(u.id) + ": " + std::to_string(k) + " frame epochs logged for " +
+              std::to_string(u.frame_t_us.size()) + " frames: " + u.err;
+        return false;
+      }
+      lines[i] = std::move(kept);  // line k is epoch k from here on
       double lo = 0, hi = 0;
       for (const NodeProcess& v : run.nodes) {
         if (v.id == u.id) continue;

@@ -11,8 +11,9 @@
 /// kept whole and in order per receiver). Then SIGTERM, and each node's epoch log.
 /// Used by the main job (boundloc-team-replay) and tests/integration/team.
 ///
-/// The report (team_nodes_summary()) reads each node's epoch log back: line k is its frame
-/// k's epoch; the bounds a labelled fault may violate are counted on the problem's inputs
+/// The report (team_nodes_summary()) reads each node's epoch log back: each frame's epoch,
+/// and the epochs without image the node runs in a gap of its recorded frames (a camera
+/// dropout), put back on recorded time (they fall on the truth ticks); the bounds a labelled fault may violate are counted on the problem's inputs
 /// the log lists, with the team replay's rules (fault_labels.hpp, team.hpp).
 #include <array>
 #include <cstdint>
@@ -81,7 +82,8 @@ struct TeamNodesRun {
 /// recording, its metadata) or when the processes cannot be set up.
 bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, TeamNodesRun& run, std::string& err);
 
-/// The per-robot report of a run (TeamSummary; alone fields unset): per frame epoch the
+/// The per-robot report of a run (TeamSummary; alone fields unset): per epoch up to the
+/// last frame's (have_image: a frame's; else in a gap of the recorded frames) the
 /// labelled bounds, the verdict beyond q, the truth check, hull, estimate, protection
 /// levels, named outliers against the labels; the teammates' clock offsets of the last
 /// epoch in assembler_line. False and err when a log is not what the node writes.

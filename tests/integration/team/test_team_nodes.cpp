@@ -8,8 +8,9 @@
 // the labelled link-loss window). From each node's epoch log, every frame epoch whose
 // labelled faults stay within the node's q (sim_host/flight/fault_labels.hpp, the team
 // replay's rule, on the problem's inputs the log lists) must hold the recorded truth of its
-// own robot in all six components, and robot 1's bound on robot 2's clock offset must hold
-// the true 0.4 s.
+// own robot in all six components (so must robot 2's epochs without image in its camera
+// dropout, which the node runs on the frame ticks of the gap), and robot 1's bound on
+// robot 2's clock offset must hold the true 0.4 s.
 //
 // Environment (besides test_node.cpp's BOUNDLOC_NODE_EXE, _EMULATOR, _FRAMES, _SLOWDOWN):
 //   BOUNDLOC_TEAM_FLIGHT_S     seconds of the flight played (default 12: all of it)
@@ -27,6 +28,7 @@
 #include <string>
 
 #include "boundloc/interval_angle.hpp"
+#include "fault_labels.hpp"
 #include "integration/node/node_harness.hpp"
 #include "team_nodes.hpp"
 
@@ -95,7 +97,7 @@ TEST(TeamNodes, TwoNodeProcessesOverARadioHoldTheTruthInEveryEpochWithinQ) {
       wx += e.h[0][1] - e.h[0][0];
       wy += e.h[1][1] - e.h[1][0];
     }
-    EXPECT_GE(checked, r.epochs.size() / 2) << "robot " << r.id << ": most frame epochs are within q by the labels";
+    EXPECT_GE(checked, r.epochs.size() / 2) << "robot " << r.id << ": most epochs are within q by the labels";
     // The two processes really talk: frames sent, delivered, and decoded by the other node
     // ("coop messages" of its stop line).
     EXPECT_GE(u.decoded_sent, r.epochs.size() / 2) << "robot " << r.id << " sent few cooperative frames";
@@ -105,12 +107,58 @@ TEST(TeamNodes, TwoNodeProcessesOverARadioHoldTheTruthInEveryEpochWithinQ) {
     ASSERT_NE(cm, std::string::npos) << v.err;
     EXPECT_GE(std::strtoul(v.err.c_str() + cm + 14, nullptr, 10), u.delivered / 2) << v.err;
     std::printf(
-        "robot %d: %zu frame epochs, %zu within q checked (%zu truth inside), %zu beyond q; mean width x %.3f y %.3f "
+        "robot %d: %zu epochs, %zu within q checked (%zu truth inside), %zu beyond q; mean width x %.3f y %.3f "
         "m; radio: %zu sent, %zu lost in the labelled window, %zu lost at random, %zu delivered\n  %s\n",
         r.id, r.epochs.size(), checked, inside, over, checked ? wx / static_cast<double>(checked) : 0.0,
         checked ? wy / static_cast<double>(checked) : 0.0, u.sent, u.lost_window, u.lost_random, u.delivered,
         r.assembler_line.c_str());
   }
+  // Robot 2's camera dropout: its node runs epochs without image on the frame ticks of the
+  // window (UWB and robot 1's shared domain only), checked above like the frame epochs; no
+  // node runs one anywhere else (a node lagging behind its frames, as under qemu, included).
+  std::size_t dropouts = 0;
+  for (const fl::FaultLabel& f : run.faults) {
+    if (f.kind != "camera_dropout") continue;
+    ++dropouts;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const fl::TeamRobot& r = s.robots[i];
+      if (r.id != f.robot) continue;
+      const auto period_us = static_cast<std::uint64_t>(run.nodes[i].frame_period_ms * 1000.0);
+      std::size_t gap = 0, gap_checked = 0, gap_inside = 0;
+      double wx = 0, wy = 0;
+      for (const fl::TeamEpoch& e : r.epochs) {
+        if (e.have_image || !fl::covers(f, e.t_us, 0)) continue;
+        ++gap;
+        EXPECT_EQ((e.t_us - run.nodes[i].frame_t_us.front()) % period_us, 0u) << "robot " << r.id << ": off the ticks";
+        if (e.over_q) continue;
+        ++gap_checked;
+        gap_inside += e.inside;
+        EXPECT_TRUE(e.inside) << "robot " << r.id << " without image at "
+                              << static_cast<double>(e.t_us - fl::kFlightStartUs) * 1e-6 << " s";
+        if (!e.empty) wx += e.h[0][1] - e.h[0][0], wy += e.h[1][1] - e.h[1][0];
+      }
+      // The window's ticks less the one the frame after it may take.
+      const auto ticks =
+          static_cast<std::size_t>(std::llround((f.end_s - f.start_s) * 1e6 / static_cast<double>(period_us)));
+      EXPECT_GE(gap, ticks - 1) << "robot " << r.id << ": epochs without image in its " << f.start_s << "-" << f.end_s
+                                << " s dropout";
+      std::printf(
+          "robot %d's camera dropout %.1f-%.1f s: %zu epochs without image, %zu within q, truth inside in %zu; "
+          "mean width x %.3f y %.3f m\n",
+          r.id, f.start_s, f.end_s, gap, gap_checked, gap_inside,
+          gap_checked ? wx / static_cast<double>(gap_checked) : 0.0,
+          gap_checked ? wy / static_cast<double>(gap_checked) : 0.0);
+    }
+  }
+  EXPECT_EQ(dropouts, 1u) << "the recording's camera dropout";
+  for (const fl::TeamRobot& r : s.robots)
+    for (const fl::TeamEpoch& e : r.epochs) {
+      if (e.have_image) continue;
+      bool in_dropout = false;
+      for (const fl::FaultLabel& f : run.faults)
+        in_dropout |= f.kind == "camera_dropout" && f.robot == r.id && fl::covers(f, e.t_us, 0);
+      EXPECT_TRUE(in_dropout) << "robot " << r.id << ": an epoch without image outside a dropout at " << e.t_us;
+    }
   // Robot 2's node runs 0.4 s ahead (clock_offset_ms from the recording): robot 1's
   // time transfer must bound it, and robot 2's must bound -0.4 s.
   ASSERT_EQ(run.nodes[1].clock_offset_us - run.nodes[0].clock_offset_us, 400'000) << "the recording's clock fault";

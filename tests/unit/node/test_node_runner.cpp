@@ -4,6 +4,7 @@
 // the autopilot and the team; and the fixed chunk ring that carries the bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -257,3 +258,74 @@ TEST(ChunkRing, KeepsOrderWrapsAndCountsWhatItRefuses) {
   EXPECT_EQ(r.dropped(), 2u);
   EXPECT_EQ(news, 0u);
 }
+
+namespace gap_epoch_test {
+namespace {
+
+constexpr std::uint64_t kP = 200'000, kT = node::Node::kAlignedTransportUs;
+
+/// The aligned loop's stamps (node_runner.cpp) over recorded frame times, with the node's
+/// clock lag_us behind each due time: gap epochs (negated) and frame epochs, in order.
+std::vector<std::int64_t> stamps(const std::vector<std::uint64_t>& frames, std::uint64_t lag_us) {
+  std::vector<std::int64_t> out;
+  std::uint64_t last = 0;
+  bool have_last = false;
+  for (const std::uint64_t f : frames) {
+    for (int guard = 0; have_last && guard < 1000; ++guard) {
+      const std::uint64_t now = std::max(last + kP + kT, f + kT) + lag_us;  // late, never early
+      const auto g = node::gap_epoch_us(last, f, kP, now, kT);
+      if (!g) break;
+      out.push_back(-static_cast<std::int64_t>(*g));
+      last = *g;
+    }
+    out.push_back(static_cast<std::int64_t>(f));
+    last = f, have_last = true;
+  }
+  return out;
+}
+
+TEST(GapEpoch, FillsADropoutOnTheFrameTicksOnly) {
+  // GIVEN frames every period at 0..1.0 s, then none until 3.2 s (a 2 s camera dropout)
+  std::vector<std::uint64_t> f;
+  for (std::uint64_t k = 0; k <= 5; ++k) f.push_back(k * kP);
+  for (std::uint64_t k = 16; k <= 18; ++k) f.push_back(k * kP);
+  // WHEN the loop runs on time, and 10 s late
+  const auto on_time = stamps(f, 0), late = stamps(f, 10'000'000);
+  // THEN epochs without image at 1.2 .. 3.0 s, each on a frame tick, and the same when late
+  std::vector<std::int64_t> want;
+  for (std::int64_t k = 0; k <= 18; ++k) want.push_back(k >= 6 && k <= 15 ? -k * 200'000 : k * 200'000);
+  EXPECT_EQ(on_time, want);
+  EXPECT_EQ(late, want);
+}
+
+TEST(GapEpoch, NoEpochWithoutAGapEvenWhenLateOrJittered) {
+  // GIVEN frames every period, one of them 0.4 period late (under 1.5 periods after its predecessor)
+  std::vector<std::uint64_t> f;
+  for (std::uint64_t k = 0; k < 10; ++k) f.push_back(k * kP + (k == 4 ? 80'000 : 0));
+  // WHEN the loop runs on time and far behind its clock
+  // THEN only the frames' epochs
+  std::vector<std::int64_t> want(f.begin(), f.end());
+  EXPECT_EQ(stamps(f, 0), want);
+  EXPECT_EQ(stamps(f, 60'000'000), want);
+  // and at exactly 1.5 periods neither
+  EXPECT_FALSE(node::gap_epoch_us(0, 3 * kP / 2, kP, ~0ull / 2, kT));
+  EXPECT_FALSE(node::gap_epoch_us(kP, kP, kP, ~0ull / 2, kT));      // the frame itself
+  EXPECT_FALSE(node::gap_epoch_us(2 * kP, kP, kP, ~0ull / 2, kT));  // a frame out of order
+  EXPECT_FALSE(node::gap_epoch_us(0, 10 * kP, 0, ~0ull / 2, kT));   // no period
+}
+
+TEST(GapEpoch, DueOnlyWhenTheClockPassesTheStampPlusTransport) {
+  // GIVEN the last epoch at 1.0 s and the next frame at 2.0 s
+  const std::uint64_t last = 1'000'000, next = 2'000'000;
+  // WHEN asked before, at and after 1.2 s + the transport allowance
+  // THEN none before, 1.2 s from then on
+  EXPECT_FALSE(node::gap_epoch_us(last, next, kP, last + kP + kT - 1, kT));
+  EXPECT_EQ(node::gap_epoch_us(last, next, kP, last + kP + kT, kT), last + kP);
+  EXPECT_EQ(node::gap_epoch_us(last, next, kP, next + 5'000'000, kT), last + kP);
+  // and a missing frame (bad or skipped) gives one epoch at its tick
+  EXPECT_EQ(node::gap_epoch_us(last, last + 2 * kP, kP, ~0ull / 2, kT), last + kP);
+  EXPECT_FALSE(node::gap_epoch_us(last + kP, last + 2 * kP, kP, ~0ull / 2, kT));
+}
+
+}  // namespace
+}  // namespace gap_epoch_test

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -60,6 +61,20 @@ camera::CameraModel fallback_camera() noexcept;
 /// Loads cfg.calibration and cfg.landmarks. On a failure it says so on diag (may be null)
 /// and returns false (run without the camera): cam is then fallback_camera(), map empty.
 bool load_camera_files(const NodeConfig& cfg, camera::CameraModel& cam, camera::LandmarkMap& map, std::FILE* diag);
+
+/// Replayed frames (camera_time = aligned): the stamp of the epoch without image due at
+/// now_us in a gap of the recording, or none. A gap is a pending frame more than 1.5
+/// periods after the last epoch's stamp; it is filled at last_us + period_us (at least half
+/// a period before the frame), due once now_us reaches the stamp + transport_us. Decided on
+/// the recording's times only: a node lagging behind its frames runs no extra epoch.
+[[nodiscard]] constexpr std::optional<std::uint64_t> gap_epoch_us(std::uint64_t last_us, std::uint64_t pending_us,
+                                                                  std::uint64_t period_us, std::uint64_t now_us,
+                                                                  std::uint64_t transport_us) noexcept {
+  if (period_us == 0 || pending_us <= last_us || 2 * (pending_us - last_us) <= 3 * period_us) return std::nullopt;
+  const std::uint64_t t_us = last_us + period_us;
+  if (now_us < t_us + transport_us) return std::nullopt;
+  return t_us;
+}
 
 /// The onboard node: one robot's scene, epoch assembler and frame pipeline, and its loop.
 class Node {

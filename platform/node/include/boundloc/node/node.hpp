@@ -33,7 +33,8 @@
 ///     coop_domain_max_age_ms = 1000  # teammates' domains older than this are not used [1000]
 ///     camera = folder:/data/frames          # frame source (see frame_source.hpp) [none]
 ///     camera_time = source | aligned        # frame time: the source's clock, or the first
-///                                           # frame put at the first serial byte [source]
+///                                           # frame put at the first serial byte [source];
+///                                           # aligned: gaps filled by epochs without image
 ///     calibration = cam.yaml       # OpenCV calibration file
 ///     landmarks = map.txt          # boundloc-landmarks 1 file
 ///     camera_rotation = 0 -1 0 0 0 -1 1 0 0  # R_cam_robot, row-major [forward-looking]
