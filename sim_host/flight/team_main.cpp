@@ -12,6 +12,7 @@
 //                        [--latency-ms L] [--jitter-ms J] [--loss P] [--link-seed S]
 // Exit: 0 the truth inside every epoch the labels put within q; 3 not; 2 bad input; 1 failure.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -150,8 +151,19 @@ int main(int argc, char** argv) {
     std::size_t n = r.epochs.size(), avail = 0, within = 0, within_checked = 0, within_out = 0, over = 0, over_out = 0,
                 flags = 0, named = 0, named_lab = 0, named_over = 0, alone_avail = 0;
     std::vector<double> wx, wy, hpl, awx, awy, cwx, cwy;
+    std::array<std::vector<double>, 2> iwx, iwy, iax;  // [have_image]: frame epochs, epochs without image
+    std::array<std::size_t, 2> in_n{}, in_avail{}, in_checked{}, in_inside{};
     std::string over_list;
     for (const auto& e : r.epochs) {
+      const std::size_t im = e.have_image ? 1 : 0;
+      ++in_n[im];
+      if (!e.empty) {
+        ++in_avail[im];
+        iwx[im].push_back(e.h[0][1] - e.h[0][0]);
+        iwy[im].push_back(e.h[1][1] - e.h[1][0]);
+      }
+      if (!e.empty && !e.alone_empty) iax[im].push_back(e.alone_h[0][1] - e.alone_h[0][0]);
+      if (!e.over_q && e.have_truth) ++in_checked[im], in_inside[im] += e.inside;
       if (!e.empty) {
         ++avail;
         wx.push_back(e.h[0][1] - e.h[0][0]);
@@ -198,6 +210,16 @@ int main(int argc, char** argv) {
         "  availability: %zu of %zu epochs with a domain (%.1f %%), integrity flag down (HPL <= %.2f m, VPL "
         "<= %.2f m) in %zu\n",
         avail, n, n ? 100.0 * static_cast<double>(avail) / static_cast<double>(n) : 0.0, r.hal_m, r.val_m, n - flags);
+    for (std::size_t im : {std::size_t{1}, std::size_t{0}}) {
+      char alone[48] = "";
+      if (!iax[im].empty()) std::snprintf(alone, sizeof alone, " (x alone %.3f m)", mean(iax[im]));
+      if (in_n[im] > 0 && in_n[im] < n)
+        std::printf(
+            "  %s: %zu with a domain of %zu, truth inside in %zu of %zu checked, width x mean %.3f m y mean %.3f "
+            "m%s\n",
+            im == 1 ? "frame epochs" : "epochs without image (gaps in the camera's frames)", in_avail[im], in_n[im],
+            in_inside[im], in_checked[im], mean(iwx[im]), mean(iwy[im]), alone);
+    }
     std::printf("  hull width x mean %.3f m p95 %.3f m, y mean %.3f m p95 %.3f m; HPL mean %.3f m p95 %.3f m\n",
                 mean(wx), pct(wx, 95), mean(wy), pct(wy, 95), mean(hpl), pct(hpl, 95));
     std::printf(
