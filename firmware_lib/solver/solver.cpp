@@ -159,6 +159,66 @@ bool meet_pose(PoseBox& b, const PoseBox& c) noexcept {
   return !b[pose::kYaw].is_empty();
 }
 
+/// Below this sum of a's and b's extents on the line a shift of b by a whole turn (2 pi,
+/// 6.2831853...) surely misses a: the margin, 1.8e-4 rad, is far above the rounding of
+/// shift_turns() and of the plain differences for bounds below kYawFastMag.
+constexpr double kYawNoWrap = 6.283;
+constexpr double kYawFastMag = 1e6;
+
+/// detail::intersect_in(a, b), the same interval bit for bit, computed without the
+/// shifted pieces when none can meet a: when a.ub - b.lb and b.ub - a.lb are below
+/// kYawNoWrap, intersect_in's shifts k run over [-2, 2] and each k != 0 is empty, so its
+/// result is the k = 0 piece, a ∩ b. Anything else (empty, unbounded, large) goes to it.
+Interval yaw_in(const Interval& a, const Interval& b) noexcept {
+  const double m =
+      std::max(std::max(std::fabs(a.lb()), std::fabs(a.ub())), std::max(std::fabs(b.lb()), std::fabs(b.ub())));
+  if (m < kYawFastMag && a.ub() - b.lb() < kYawNoWrap && b.ub() - a.lb() < kYawNoWrap) return intersect(a, b);
+  return detail::intersect_in(a, b);
+}
+
+/// meet_pose(copy of b, c) without the copy: true when b and c meet (yaw modulo 2 pi).
+bool meets_pose(const PoseBox& b, const PoseBox& c) noexcept {
+  if (!b[pose::kX].intersects(c[pose::kX]) || !b[pose::kY].intersects(c[pose::kY])) return false;
+  for (std::size_t k = 2; k < 5; ++k)  // z, roll, pitch
+    if (!b[k].intersects(c[k])) return false;
+  const Interval& by = b[pose::kYaw];
+  const Interval& cy = c[pose::kYaw];
+  if (covers_circle(cy)) return !by.is_empty();
+  // Meeting on the line: intersect_in's k = 0 piece is a ∩ b, or it returns b whole.
+  return by.intersects(cy) || !yaw_in(by, cy).is_empty();
+}
+
+/// True when meet_pose(b, c) leaves b unchanged: b is not empty and lies inside c (yaw on
+/// the line, or c covering the circle).
+bool inside_pose(const PoseBox& b, const PoseBox& c) noexcept {
+  for (std::size_t k = 0; k < 5; ++k)
+    if (b[k].is_empty() || !b[k].is_subset(c[k])) return false;
+  const Interval& by = b[pose::kYaw];
+  return !by.is_empty() && (by.is_subset(c[pose::kYaw]) || covers_circle(c[pose::kYaw]));
+}
+
+/// The hull of meet_pose(b, f) over the filter boxes f (empty when none meets b),
+/// without a copy of b per f.
+PoseBox cut_pose(const PoseBox& b, std::span<const PoseBox> filter) noexcept {
+  // Each part lies in b (meet_pose only narrows), so b inside one f is the hull.
+  for (const PoseBox& f : filter)
+    if (inside_pose(b, f)) return b;
+  PoseBox h;
+  h.set_empty();
+  for (const PoseBox& f : filter) {
+    PoseBox c;
+    bool ok = true;
+    for (std::size_t k = 0; ok && k < 5; ++k) {
+      c[k] = intersect(b[k], f[k]);
+      ok = !c[k].is_empty();
+    }
+    if (!ok) continue;
+    c[pose::kYaw] = covers_circle(f[pose::kYaw]) ? b[pose::kYaw] : yaw_in(b[pose::kYaw], f[pose::kYaw]);
+    if (!c[pose::kYaw].is_empty()) h.unite(c);  // yaw in b's representation: one hull
+  }
+  return h;
+}
+
 }  // namespace
 
 bool SearchContext::contract(std::size_t r, PoseBox& b, std::span<const Box3> teammates) const noexcept {
@@ -229,23 +289,15 @@ void SearchContext::accept(std::size_t r, const PoseBox& b) const noexcept {
 bool SearchContext::meets_filter(std::size_t r, const PoseBox& b) const noexcept {
   const RobotWork& w = ws.robots[r];
   if (w.filter.empty()) return true;
-  for (const PoseBox& f : w.filter) {
-    PoseBox c = b;
-    if (meet_pose(c, f)) return true;
-  }
+  for (const PoseBox& f : w.filter)
+    if (meets_pose(b, f)) return true;
   return false;
 }
 
 bool SearchContext::cut_to_filter(std::size_t r, PoseBox& b) const noexcept {
   const RobotWork& w = ws.robots[r];
   if (w.filter.empty()) return !b.is_empty();
-  PoseBox h;
-  h.set_empty();
-  for (const PoseBox& f : w.filter) {
-    PoseBox c = b;
-    if (meet_pose(c, f)) h.unite(c);  // yaw in b's representation: one hull
-  }
-  b = h;
+  b = cut_pose(b, w.filter);
   return !b.is_empty();
 }
 
@@ -255,9 +307,40 @@ void SearchContext::update_enclosure(std::size_t r) const noexcept {
   PoseBox h;
   h.set_empty();
   for (const PoseBox& a : w.accepted) h.unite(a);
+  if (w.filter.empty()) {
+    for (const PoseBox& p : w.stack) h.unite(p);
+    w.enclosure = h;
+    return;
+  }
+  // A pending box's cut lies inside the box and, but for yaw, inside the filter's hull fh;
+  // its yaw too when no filter box can meet it shifted by a turn (yaw_in()'s test on fh,
+  // which holds every filter yaw). A cut inside h leaves h unchanged: it is not computed.
+  PoseBox fh;
+  fh.set_empty();
+  bool any_covers = false;
+  for (const PoseBox& f : w.filter) {
+    fh.unite(f);
+    any_covers = any_covers || covers_circle(f[pose::kYaw]);
+  }
   for (const PoseBox& p : w.stack) {
-    PoseBox c = p;
-    if (cut_to_filter(r, c)) h.unite(c);
+    if (!h.is_empty()) {
+      PoseBox s = p;
+      bool in = true, none = false;  // none: a component of p misses fh, so no filter box meets p
+      for (std::size_t k = 0; !none && k < 5; ++k) {
+        none = !s[k].narrow(fh[k]);
+        in = in && s[k].is_subset(h[k]);
+      }
+      if (none) continue;
+      if (in && !any_covers) {
+        const Interval& a = p[pose::kYaw];
+        const Interval& y = fh[pose::kYaw];
+        const double m =
+            std::max(std::max(std::fabs(a.lb()), std::fabs(a.ub())), std::max(std::fabs(y.lb()), std::fabs(y.ub())));
+        if (m < kYawFastMag && a.ub() - y.lb() < kYawNoWrap && y.ub() - a.lb() < kYawNoWrap) s[pose::kYaw].narrow(y);
+      }
+      if (in && s[pose::kYaw].is_subset(h[pose::kYaw])) continue;  // an empty yaw too: no part
+    }
+    h.unite(cut_pose(p, w.filter));
   }
   w.enclosure = h;
 }
