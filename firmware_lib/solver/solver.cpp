@@ -149,19 +149,9 @@ class YawArc {
   double cut_ = 0.0;
 };
 
-/// b ∩ c, the yaw taken modulo 2 pi inside b's representation; false when empty.
-bool meet_pose(PoseBox& b, const PoseBox& c) noexcept {
-  for (std::size_t k = 0; k < 6; ++k) {
-    if (k == pose::kYaw) continue;
-    if (!b[k].narrow(c[k])) return false;
-  }
-  if (!covers_circle(c[pose::kYaw])) b[pose::kYaw] = detail::intersect_in(b[pose::kYaw], c[pose::kYaw]);
-  return !b[pose::kYaw].is_empty();
-}
-
-/// Below this sum of a's and b's extents on the line a shift of b by a whole turn (2 pi,
+/// With a.ub - b.lb and b.ub - a.lb below this, b shifted by a whole turn (2 pi =
 /// 6.2831853...) surely misses a: the margin, 1.8e-4 rad, is far above the rounding of
-/// shift_turns() and of the plain differences for bounds below kYawFastMag.
+/// shift_turns() and of those plain differences for bounds below kYawFastMag.
 constexpr double kYawNoWrap = 6.283;
 constexpr double kYawFastMag = 1e6;
 
@@ -174,6 +164,16 @@ Interval yaw_in(const Interval& a, const Interval& b) noexcept {
       std::max(std::max(std::fabs(a.lb()), std::fabs(a.ub())), std::max(std::fabs(b.lb()), std::fabs(b.ub())));
   if (m < kYawFastMag && a.ub() - b.lb() < kYawNoWrap && b.ub() - a.lb() < kYawNoWrap) return intersect(a, b);
   return detail::intersect_in(a, b);
+}
+
+/// b ∩ c, the yaw taken modulo 2 pi inside b's representation; false when empty.
+bool meet_pose(PoseBox& b, const PoseBox& c) noexcept {
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (k == pose::kYaw) continue;
+    if (!b[k].narrow(c[k])) return false;
+  }
+  if (!covers_circle(c[pose::kYaw])) b[pose::kYaw] = yaw_in(b[pose::kYaw], c[pose::kYaw]);
+  return !b[pose::kYaw].is_empty();
 }
 
 /// meet_pose(copy of b, c) without the copy: true when b and c meet (yaw modulo 2 pi).

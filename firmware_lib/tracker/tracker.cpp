@@ -96,10 +96,11 @@ std::size_t merge_boxes(std::span<XyYawBox> boxes, std::size_t n, std::size_t ca
   if (cap == 0 || n <= cap) return n;
   XyYawBox h = boxes[0];
   for (std::size_t i = 1; i < n; ++i) h.unite(boxes[i]);
-  const auto key = [&h](const XyYawBox& b) {
+  const double hw[3] = {h[0].diam(), h[1].diam(), h[2].diam()};  // once, not per comparison
+  const auto key = [&h, &hw](const XyYawBox& b) {
     std::uint32_t k = 0;
     for (std::size_t d = 0; d < 3; ++d) {
-      const double w = h[d].diam();
+      const double w = hw[d];
       const double f = w > 0.0 ? (b[d].mid() - h[d].lb()) / w : 0.0;
       const double cell = std::clamp(f * 1023.0, 0.0, 1023.0);
       k |= spread(static_cast<std::uint32_t>(cell)) << d;
