@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <type_traits>
 
 namespace boundloc {
@@ -243,23 +244,121 @@ bool halfplane(const Interval& a, Interval& p, const Interval& c, Interval& q) n
   return t2.lb() == t2_lb || narrow_quotient(q, t2, c);
 }
 
-/// libm's sin and cos of the two ends of a yaw interval psi, kept while the yaw does not
-/// change: the image points of a robot share them within a propagation round. (Reusing
+/// libm's sin and cos of the two ends of a yaw interval psi, each kept while that end does
+/// not change: the image points of a robot share them within a propagation round. (Reusing
 /// them for a narrower yaw would be sound but, tried with half the width, costs a fifth
 /// more boxes; turning them by the yaw's change with Taylor enclosures cost as many
 /// instructions as libm's sincos.)
 struct YawTrig {
-  Interval psi = Interval::empty();  // the yaw they belong to (none yet)
+  double lb = kInf, ub = -kInf;  // the yaw ends they belong to (none yet)
   double s_lb = 0.0, c_lb = 1.0, s_ub = 0.0, c_ub = 1.0;
+  /// Each end separately: the rays' narrowing often moves one end only.
   void update(const Interval& yaw) noexcept {
-    if (yaw == psi) return;
-    psi = yaw;
-    s_lb = std::sin(psi.lb());
-    c_lb = std::cos(psi.lb());
-    s_ub = std::sin(psi.ub());
-    c_ub = std::cos(psi.ub());
+    if (!(yaw.lb() == lb)) {
+      lb = yaw.lb();
+      s_lb = std::sin(lb);
+      c_lb = std::cos(lb);
+    }
+    if (!(yaw.ub() == ub)) {
+      ub = yaw.ub();
+      s_ub = std::sin(ub);
+      c_ub = std::cos(ub);
+    }
   }
 };
+
+/// The corner of the box (x, y) with the least (lo) or the greatest (hi) bearing, for a
+/// box that does not meet the origin (the cases of atan2_corners(), and the box left of the
+/// origin across the negative x axis, whose bearings run through pi).
+void bearing_corner(const Interval& x, const Interval& y, bool hi, double& px, double& py) noexcept {
+  if (y.lb() > 0.0) {
+    px = hi ? x.lb() : x.ub();
+    py = hi ? (x.lb() < 0.0 ? y.lb() : y.ub()) : (x.ub() > 0.0 ? y.lb() : y.ub());
+  } else if (y.ub() < 0.0) {
+    px = hi ? x.ub() : x.lb();
+    py = hi ? (x.ub() > 0.0 ? y.ub() : y.lb()) : (x.lb() < 0.0 ? y.ub() : y.lb());
+  } else if (x.lb() > 0.0) {
+    px = x.lb();
+    py = hi ? y.ub() : y.lb();
+  } else {  // x.ub() < 0: the caller proved the box off the origin
+    px = x.ub();
+    py = hi ? y.lb() : y.ub();
+  }
+}
+
+/// Error bound of ray_cross() and ray_dot() per metre of |p_x| + |p_y| (see ray_margin()).
+constexpr double kRayErr = fast::kAngleSumErr;
+
+/// A bound on the error of ray_cross(c, s, p) or ray_dot(c, s, p) against the exact value
+/// for the direction (cos theta, sin theta) that c, s approximate (cos_sin_of_sum(): within
+/// 2^-47 each): 2^-47 (|p_x| + |p_y|) from c and s, and three roundings of at most 2^-53 of
+/// at most |p_x| + |p_y| (1 + 2^-47) each, or an absolute eta / 2 each in the subnormal
+/// range; kRayErr = 2e-14 > 2^-46.9 with room for the rounding of the bound itself, and
+/// 2^-1022 covers the subnormal terms.
+[[nodiscard]] double ray_margin(double px_mag, double py_mag) noexcept {
+  return kRayErr * (px_mag + py_mag) + std::numeric_limits<double>::min();
+}
+/// cross(u, p) = u_x p_y - u_y p_x for u = (c, s), in plain double (see ray_margin()).
+[[nodiscard]] double ray_cross(double c, double s, double px, double py) noexcept { return c * py - s * px; }
+/// dot(u, p) = u_x p_x + u_y p_y for u = (c, s), in plain double (see ray_margin()).
+[[nodiscard]] double ray_dot(double c, double s, double px, double py) noexcept { return c * px + s * py; }
+
+/// Whether every point of the box (dx, dy) lies strictly left (sign 1) or right (sign -1)
+/// of the exact direction that u = (c, s) approximates: the extreme of cross(u, p) over the
+/// box (each term's over its own interval) beyond the error bound of ray_margin().
+[[nodiscard]] bool strictly_on_side(double c, double s, const Interval& dx, const Interval& dy, double sign) noexcept {
+  const double m = ray_margin(dx.mag(), dy.mag());
+  if (sign > 0.0) return std::min(c * dy.lb(), c * dy.ub()) - std::max(s * dx.lb(), s * dx.ub()) > m;
+  return std::max(c * dy.lb(), c * dy.ub()) - std::min(s * dx.lb(), s * dx.ub()) < -m;
+}
+
+/// A lower bound of the angle from the direction u = (c, s) to the point p, turning left
+/// (sign 1) or right (sign -1), for p known to lie strictly on that side of u: atan of a
+/// lower bound of |cross| over an upper bound of dot (when dot may be <= 0 the angle is
+/// at least pi / 2 = atan(+inf)).
+[[nodiscard]] double ray_angle_lower(double c, double s, double px, double py, double sign) noexcept {
+  const double m = ray_margin(std::fabs(px), std::fabs(py));
+  const double cross_lb = fast::widen_sum_down(sign * ray_cross(c, s, px, py) - m);
+  const double dot_ub = fast::widen_sum_up(ray_dot(c, s, px, py) + m);
+  if (!(cross_lb > 0.0)) return 0.0;
+  return fast::atan_lower(dot_ub > 0.0 ? fast::widen_down(cross_lb / dot_ub) : kInf);
+}
+
+/// Yaw from the bearing of d = (dx, dy), without atan2: with u the direction at bearing
+/// psi.lb + alpha.ub, if every point of d lies strictly left of u (cross(u, d) > 0 on the
+/// whole box), each solution's yaw is at least psi.lb + delta, delta the least angle from
+/// u to a point of d (reached at the box's corner of least bearing): a solution p at yaw
+/// in psi, alpha' in alpha has bearing yaw + alpha' = the bearing of u + delta(p) + 2 pi k,
+/// so yaw - psi.lb = delta(p) + (alpha.ub - alpha') + 2 pi k, with delta(p) in (0, pi) and
+/// alpha' within pi / 2 of alpha.ub; k < 0 would make it negative, so yaw - psi.lb >=
+/// delta(p) >= delta. The upper end mirrors it with the direction at psi.ub + alpha.lb, d
+/// strictly right of it. The side tests and the angle's bound are plain double with the
+/// error bound of ray_margin() taken against them, the sums with psi rounded outward.
+/// Skipping a side never removes a solution. False when psi becomes empty.
+bool narrow_yaw_by_rays(Interval& psi, const Interval& dx, const Interval& dy, const ObservationModel& o,
+                        const YawTrig& trig) noexcept {
+  double lo = psi.lb(), hi = psi.ub();
+  const double c_lo = trig.c_lb * o.cos_alpha_ub - trig.s_lb * o.sin_alpha_ub;
+  const double s_lo = trig.s_lb * o.cos_alpha_ub + trig.c_lb * o.sin_alpha_ub;
+  if (strictly_on_side(c_lo, s_lo, dx, dy, 1.0)) {
+    double px, py;
+    bearing_corner(dx, dy, false, px, py);
+    lo = std::max(lo, fast::widen_sum_down(lo + ray_angle_lower(c_lo, s_lo, px, py, 1.0)));
+  }
+  const double c_hi = trig.c_ub * o.cos_alpha_lb - trig.s_ub * o.sin_alpha_lb;
+  const double s_hi = trig.s_ub * o.cos_alpha_lb + trig.c_ub * o.sin_alpha_lb;
+  if (strictly_on_side(c_hi, s_hi, dx, dy, -1.0)) {
+    double px, py;
+    bearing_corner(dx, dy, true, px, py);
+    hi = std::min(hi, fast::widen_sum_up(hi - ray_angle_lower(c_hi, s_hi, px, py, -1.0)));
+  }
+  if (!(lo <= hi)) {
+    psi.set_empty();
+    return false;
+  }
+  psi = Interval::raw(lo, hi);
+  return true;
+}
 
 /// ctc_projection_polar() with the yaw's sines and cosines from trig.
 bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landmark, YawTrig& trig) noexcept {
@@ -296,17 +395,28 @@ bool polar_on(PoseBox& b, Box3& l, const ObservationModel& o, bool narrow_landma
   }
   if (ok && o.has_bearing) {
     const Interval beta = fast::add(psi, o.alpha);  // horizontal bearing of d in W
+    bool by_rays = false;
     if (beta.diam() < kPi.lb()) {
       // Wedge between the bearings psi.lb + alpha.lb and psi.ub + alpha.ub (reals; their
       // difference is at most beta's width): two half-planes through the camera centre,
       // their normals from the angle-sum formulas on enclosures of the ends' sin and cos.
+      // A half-plane that holds on the whole of d (strictly_on_side(), on the centres of the
+      // enclosures) would narrow nothing: skipped.
       trig.update(psi);
       Interval c1, s1, c2, s2;
       fast::cos_sin_of_sum(trig.c_lb, trig.s_lb, o.cos_alpha_lb, o.sin_alpha_lb, c1, s1);
       fast::cos_sin_of_sum(trig.c_ub, trig.s_ub, o.cos_alpha_ub, o.sin_alpha_ub, c2, s2);
-      ok = halfplane(-s1, d[0], c1, d[1]) && halfplane(s2, d[0], -c2, d[1]);
+      const double c1m = trig.c_lb * o.cos_alpha_lb - trig.s_lb * o.sin_alpha_lb;
+      const double s1m = trig.s_lb * o.cos_alpha_lb + trig.c_lb * o.sin_alpha_lb;
+      const double c2m = trig.c_ub * o.cos_alpha_ub - trig.s_ub * o.sin_alpha_ub;
+      const double s2m = trig.s_ub * o.cos_alpha_ub + trig.c_ub * o.sin_alpha_ub;
+      ok = (strictly_on_side(c1m, s1m, d[0], d[1], 1.0) || halfplane(-s1, d[0], c1, d[1])) &&
+           (strictly_on_side(c2m, s2m, d[0], d[1], -1.0) || halfplane(s2, d[0], -c2, d[1]));
+      // A bounded d: the yaw from the rays at its ends, without atan2 (see there).
+      by_rays = ok && fast::finite(d[0]) && fast::finite(d[1]);
+      if (by_rays) ok = narrow_yaw_by_rays(psi, d[0], d[1], o, trig);
     }
-    if (ok) ok = narrow_angle(psi, fast::sub(bearing(d[1], d[0]), o.alpha));
+    if (ok && !by_rays) ok = narrow_angle(psi, fast::sub(bearing(d[1], d[0]), o.alpha));
   }
   // Back to the robot position and the landmark: l - p = d + g.
   for (std::size_t i = 0; ok && i < 3; ++i) {
@@ -436,6 +546,36 @@ namespace {
 /// per call (one per set of q measurements left out); beyond it, the order statistics.
 constexpr std::size_t kMaxRelaxedSubsets = 64;
 
+/// Which contractors of a propagation have to run again: a contractor whose inputs (the
+/// position, and the yaw for an image point) no call changed since its own last one is
+/// skipped. Skipping never removes a solution; it only gives up re-applying a contractor to
+/// its own output. Used with the polar form only (the chain reads and narrows roll and pitch too).
+class Rerun {
+ public:
+  explicit Rerun(bool on) noexcept : on_(on) {}
+  /// Whether measurement i (with the yaw among its inputs or not) has to run.
+  [[nodiscard]] bool needed(std::size_t i, bool reads_yaw) const noexcept {
+    return !on_ || ran_[i] == 0 || pos_changed_ > ran_[i] || (reads_yaw && yaw_changed_ > ran_[i]);
+  }
+  /// The inputs before a call: x, y, z and yaw.
+  struct Inputs {
+    Interval v[4];
+    explicit Inputs(const PoseBox& b) noexcept : v{b[pose::kX], b[pose::kY], b[pose::kZ], b[pose::kYaw]} {}
+  };
+  /// Records that measurement i ran, taking the inputs from before to those of b.
+  void ran(std::size_t i, const Inputs& before, const PoseBox& b) noexcept {
+    ran_[i] = ++calls_;
+    if (!(before.v[0] == b[pose::kX] && before.v[1] == b[pose::kY] && before.v[2] == b[pose::kZ]))
+      pos_changed_ = calls_;
+    if (!(before.v[3] == b[pose::kYaw])) yaw_changed_ = calls_;
+  }
+
+ private:
+  bool on_;
+  std::uint32_t calls_ = 0, pos_changed_ = 0, yaw_changed_ = 0;  // call numbers, from 1
+  std::array<std::uint32_t, kMaxRobotMeasurements> ran_{};       // 0: not run yet
+};
+
 /// ctc_robot() with every measurement but those whose bit is set in skip (numbered as in
 /// RobotModel::n_measurements()), propagated in rounds.
 bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<const Box3> teammates,
@@ -445,22 +585,28 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
   const std::size_t first_link = m.obs.size() + (m.has_base ? 1u : 0u);
   auto skipped = [skip](std::size_t i) noexcept { return ((skip >> i) & 1u) != 0; };
   YawTrig trig;  // shared by the image points while the yaw does not move
+  Rerun rerun(!chain);
   for (int round = 0; round < kMaxPropagationRounds; ++round) {
     const NormalisedWidths before = NormalisedWidths::of(b, s);
     ++stats.propagation_rounds;
-    if (m.has_base && !skipped(m.obs.size())) {
+    if (m.has_base && !skipped(m.obs.size()) && rerun.needed(m.obs.size(), false)) {
       ++stats.contractor_calls;
+      const Rerun::Inputs b0(b);
       if (!range_fixed(b, base_p_w, m.range_base_m)) break;
+      rerun.ran(m.obs.size(), b0, b);
     }
     for (std::size_t k = 0; k < m.links.size(); ++k) {
-      if (skipped(first_link + k)) continue;
+      if (skipped(first_link + k) || !rerun.needed(first_link + k, false)) continue;
       ++stats.contractor_calls;
+      const Rerun::Inputs b0(b);
       if (!range_fixed(b, teammates[m.links[k].other], m.links[k].range_m)) break;
+      rerun.ran(first_link + k, b0, b);
     }
     if (b.is_empty()) break;
     for (std::size_t o = 0; o < m.obs.size(); ++o) {
-      if (skipped(o)) continue;
+      if (skipped(o) || !rerun.needed(o, true)) continue;
       Box3 l = m.obs[o].l_w;
+      const Rerun::Inputs b0(b);
       if (polar) {
         ++stats.contractor_calls;
         if (!polar_on(b, l, m.obs[o], chain, trig)) break;
@@ -469,6 +615,7 @@ bool propagate(PoseBox& b, const RobotModel& m, const Box3& base_p_w, std::span<
         ++stats.contractor_calls;
         if (!ctc_projection_chain(b, l, m.obs[o], m.rc, m.tc)) break;
       }
+      rerun.ran(o, b0, b);
     }
     if (b.is_empty()) break;
     if (before.shrink_to(NormalisedWidths::of(b, s)) < s.stop_ratio) break;
