@@ -219,8 +219,8 @@ TEST(FilterPredicates, EqualTheirFirstDefinitionsOnRandomBoxes) {
     }
     ctx.update_enclosure(0);
     const PoseBox e_ref = ref_enclosure(w.filter, w.accepted, w.stack);
-    ASSERT_TRUE(same_bits(w.enclosure, e_ref)) << "case " << i << "\n new " << show(w.enclosure) << "\n ref "
-                                               << show(e_ref);
+    ASSERT_TRUE(same_bits(w.enclosure, e_ref))
+        << "case " << i << "\n new " << show(w.enclosure) << "\n ref " << show(e_ref);
   }
   w.filter = {};
   w.accepted.clear();
