@@ -155,15 +155,18 @@ class YawArc {
 constexpr double kYawNoWrap = 6.283;
 constexpr double kYawFastMag = 1e6;
 
+/// no_wrap(a, b): b shifted by a whole turn cannot meet a. yaw_in(a, b):
 /// detail::intersect_in(a, b), the same interval bit for bit, computed without the
 /// shifted pieces when none can meet a: when a.ub - b.lb and b.ub - a.lb are below
 /// kYawNoWrap, intersect_in's shifts k run over [-2, 2] and each k != 0 is empty, so its
 /// result is the k = 0 piece, a ∩ b. Anything else (empty, unbounded, large) goes to it.
-Interval yaw_in(const Interval& a, const Interval& b) noexcept {
+bool no_wrap(const Interval& a, const Interval& b) noexcept {
   const double m =
       std::max(std::max(std::fabs(a.lb()), std::fabs(a.ub())), std::max(std::fabs(b.lb()), std::fabs(b.ub())));
-  if (m < kYawFastMag && a.ub() - b.lb() < kYawNoWrap && b.ub() - a.lb() < kYawNoWrap) return intersect(a, b);
-  return detail::intersect_in(a, b);
+  return m < kYawFastMag && a.ub() - b.lb() < kYawNoWrap && b.ub() - a.lb() < kYawNoWrap;
+}
+Interval yaw_in(const Interval& a, const Interval& b) noexcept {
+  return no_wrap(a, b) ? intersect(a, b) : detail::intersect_in(a, b);
 }
 
 /// b ∩ c, the yaw taken modulo 2 pi inside b's representation; false when empty.
@@ -313,7 +316,7 @@ void SearchContext::update_enclosure(std::size_t r) const noexcept {
     return;
   }
   // A pending box's cut lies inside the box and, but for yaw, inside the filter's hull fh;
-  // its yaw too when no filter box can meet it shifted by a turn (yaw_in()'s test on fh,
+  // its yaw too when no filter box can meet it shifted by a turn (no_wrap() on fh,
   // which holds every filter yaw). A cut inside h leaves h unchanged: it is not computed.
   PoseBox fh;
   fh.set_empty();
@@ -322,25 +325,26 @@ void SearchContext::update_enclosure(std::size_t r) const noexcept {
     fh.unite(f);
     any_covers = any_covers || covers_circle(f[pose::kYaw]);
   }
+  const Interval& fy = fh[pose::kYaw];
+  bool h_set = !h.is_empty();
   for (const PoseBox& p : w.stack) {
-    if (!h.is_empty()) {
-      PoseBox s = p;
-      bool in = true, none = false;  // none: a component of p misses fh, so no filter box meets p
+    if (h_set) {
+      // p's part in fh (no copy) inside h? none: a component of p misses fh, so no part.
+      bool in = true, none = false;
       for (std::size_t k = 0; !none && k < 5; ++k) {
-        none = !s[k].narrow(fh[k]);
-        in = in && s[k].is_subset(h[k]);
+        const double lo = std::max(p[k].lb(), fh[k].lb()), hi = std::min(p[k].ub(), fh[k].ub());
+        none = lo > hi;
+        in = in && h[k].lb() <= lo && hi <= h[k].ub();
       }
       if (none) continue;
-      if (in && !any_covers) {
-        const Interval& a = p[pose::kYaw];
-        const Interval& y = fh[pose::kYaw];
-        const double m =
-            std::max(std::max(std::fabs(a.lb()), std::fabs(a.ub())), std::max(std::fabs(y.lb()), std::fabs(y.ub())));
-        if (m < kYawFastMag && a.ub() - y.lb() < kYawNoWrap && y.ub() - a.lb() < kYawNoWrap) s[pose::kYaw].narrow(y);
+      if (in) {
+        Interval y = p[pose::kYaw];
+        if (!any_covers && no_wrap(y, fy)) y.narrow(fy);
+        if (y.is_subset(h[pose::kYaw])) continue;  // an empty yaw too: no part
       }
-      if (in && s[pose::kYaw].is_subset(h[pose::kYaw])) continue;  // an empty yaw too: no part
     }
     h.unite(cut_pose(p, w.filter));
+    h_set = !h.is_empty();
   }
   w.enclosure = h;
 }
