@@ -2,6 +2,7 @@
 #include "boundloc/tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "boundloc/interval_angle.hpp"
@@ -36,6 +37,32 @@ std::uint32_t spread(std::uint32_t v) noexcept {
   v = (v | (v << 4)) & 0x30c30c3u;
   v = (v | (v << 2)) & 0x9249249u;
   return v;
+}
+
+/// A box's Morton key and its index before the sort (merge_boxes()).
+struct KeyIndex {
+  std::uint32_t key;
+  std::uint32_t index;
+};
+
+/// boxes[i] = (boxes before)[ki[i].index] for i < n, in place by following each cycle of
+/// the permutation (n moves and one box of storage); ki's indices are spent.
+void permute(std::span<XyYawBox> boxes, std::span<KeyIndex> ki, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ki[i].index == i) continue;
+    const XyYawBox first = boxes[i];
+    std::size_t j = i;
+    for (;;) {  // each step places one box: at most n steps over all cycles
+      const std::size_t k = ki[j].index;
+      ki[j].index = static_cast<std::uint32_t>(j);
+      if (k == i) {
+        boxes[j] = first;
+        break;
+      }
+      boxes[j] = boxes[k];
+      j = k;
+    }
+  }
 }
 
 /// The union of boxes (yaw in one representation) as disjoint seeds: their (x, y) hull cut
@@ -107,8 +134,19 @@ std::size_t merge_boxes(std::span<XyYawBox> boxes, std::size_t n, std::size_t ca
     }
     return k;
   };
-  std::sort(boxes.begin(), boxes.begin() + static_cast<std::ptrdiff_t>(n),
-            [&key](const XyYawBox& a, const XyYawBox& b) { return key(a) < key(b); });
+  if (n <= kMaxSubpavingBoxes) {
+    // Each key once: the (key, index) pairs sorted by key. std::sort's moves follow only
+    // its comparisons' outcomes, which are those of sorting the boxes by key (ties too), so
+    // the boxes then take the same order, by the pairs' permutation.
+    std::array<KeyIndex, kMaxSubpavingBoxes> ki;  // 4 KiB of stack
+    for (std::size_t i = 0; i < n; ++i) ki[i] = KeyIndex{key(boxes[i]), static_cast<std::uint32_t>(i)};
+    std::sort(ki.begin(), ki.begin() + static_cast<std::ptrdiff_t>(n),
+              [](const KeyIndex& a, const KeyIndex& b) { return a.key < b.key; });
+    permute(boxes, ki, n);
+  } else {
+    std::sort(boxes.begin(), boxes.begin() + static_cast<std::ptrdiff_t>(n),
+              [&key](const XyYawBox& a, const XyYawBox& b) { return key(a) < key(b); });
+  }
   // Halve by merging Morton neighbours until at most 2 cap remain (<= log2(n) passes),
   // then merge just enough neighbouring pairs.
   while (n > 2 * cap) {
