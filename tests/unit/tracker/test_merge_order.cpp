@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -78,7 +79,8 @@ TEST(TrackerMerge, SameBoxesInTheSameOrderAsTheFirstDefinition) {
         for (std::size_t i = 0; i < n; ++i) {
           // rep 0: few centres, boxes of several sizes around each (ties of the key); rep 2:
           // a degenerate hull side (yaw).
-          const double x = rep == 0 ? std::floor(uni(0, 4)) : uni(-3, 3), y = rep == 0 ? std::floor(uni(0, 3)) : uni(0, 6);
+          const double x = rep == 0 ? std::floor(uni(0, 4)) : uni(-3, 3),
+                       y = rep == 0 ? std::floor(uni(0, 3)) : uni(0, 6);
           const double a = rep == 2 ? 0.5 : uni(2.5, 3.8), r = 0.01 * static_cast<double>(1 + i % 5);
           ref[i] = XyYawBox(std::array<Interval, 3>{Interval(x - r, x + r), Interval(y - r, y + r),
                                                     Interval(a, a + (rep == 2 ? 0.0 : 0.05))});
