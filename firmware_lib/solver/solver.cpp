@@ -187,7 +187,7 @@ bool meets_pose(const PoseBox& b, const PoseBox& c) noexcept {
   const Interval& by = b[pose::kYaw];
   const Interval& cy = c[pose::kYaw];
   if (covers_circle(cy)) return !by.is_empty();
-  // Meeting on the line: intersect_in's k = 0 piece is a ∩ b, or it returns b whole.
+  // Meeting on the line: intersect_in(by, cy) then holds by ∩ cy (its k = 0 piece) or is by.
   return by.intersects(cy) || !yaw_in(by, cy).is_empty();
 }
 
