@@ -93,6 +93,9 @@ RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox
   if (!(xc[2].ub() > 0.0)) return RoiStatus::Outside;
   const double tz = (t * Interval(xc[2].ub())).ub();
   if (xc[0].mig() > tz || xc[1].mig() > tz) return RoiStatus::Outside;
+  // The same cone bounds Z from below on the imaged part: Z >= |X| / t >= mig(X) / t.
+  const double z_min = (Interval(std::max(xc[0].mig(), xc[1].mig())) / t).lb();
+  if (z_min > 0.0) xc[2] = intersect(xc[2], Interval(z_min, kInf));
   if (!(xc[2].lb() > 0.0)) return RoiStatus::Unbounded;
   const Interval T(-cam.fov_half_width, cam.fov_half_width);
   const Interval x = intersect(xc[0] / xc[2], T), y = intersect(xc[1] / xc[2], T);
@@ -146,6 +149,38 @@ RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagS
   if (unbounded) return RoiStatus::Unbounded;
   if (rect.is_empty()) return RoiStatus::Outside;
   out = rect;
+  return RoiStatus::Inside;
+}
+
+RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagSurvey& tag,
+                         std::span<const PoseBox> boxes, const TagRoiSettings& hull_settings,
+                         const TagRoiSettings& box_settings, PixelRect& out) noexcept {
+  if (boxes.empty()) return RoiStatus::Unbounded;
+  PoseBox h = boxes[0];
+  for (const PoseBox& b : boxes)
+    for (std::size_t k = 0; k < 6; ++k) h[k] = hull(h[k], b[k]);
+  PixelRect rect;
+  RoiStatus st = tag_pixel_rect(cam, mount, tag, h, hull_settings, rect);
+  if (st == RoiStatus::Outside || boxes.size() == 1) {
+    if (st == RoiStatus::Inside) out = rect;
+    return st;
+  }
+  PixelRect u;
+  for (const PoseBox& b : boxes) {
+    PixelRect r;
+    const RoiStatus sb = tag_pixel_rect(cam, mount, tag, b, box_settings, r);
+    if (sb == RoiStatus::Unbounded) {  // the hull's rectangle alone, if it has one
+      if (st == RoiStatus::Inside) out = rect;
+      return st;
+    }
+    if (sb == RoiStatus::Inside) u.unite(r);
+  }
+  if (u.is_empty()) return RoiStatus::Outside;
+  if (st == RoiStatus::Inside)
+    u = PixelRect{std::max(rect.u_lo, u.u_lo), std::min(rect.u_hi, u.u_hi), std::max(rect.v_lo, u.v_lo),
+                  std::min(rect.v_hi, u.v_hi)};
+  if (u.is_empty()) return RoiStatus::Outside;  // two enclosures that do not meet: nothing is imaged
+  out = u;
   return RoiStatus::Inside;
 }
 

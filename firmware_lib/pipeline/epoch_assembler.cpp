@@ -329,15 +329,55 @@ std::uint64_t EpochAssembler::worst_age_us(const Timed& s, Epoch e) noexcept {
 }
 
 bool EpochAssembler::age(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us) noexcept {
+  std::uint32_t stale = 0;
+  const bool ok = fresh(s, e, age_s, worst_us, stale);
+  counters_.stale += stale;
+  return ok;
+}
+
+bool EpochAssembler::fresh(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us,
+                           std::uint32_t& stale) const noexcept {
   if (!s.valid) return false;
   const std::uint64_t worst = worst_age_us(s, e);
   if (worst > cfg_.max_age_us) {
-    ++counters_.stale;
+    ++stale;
     return false;
   }
   age_s = rnd::next_up(static_cast<double>(worst) * 1e-6);
   worst_us = worst;
   return true;
+}
+
+bool EpochAssembler::own_sensor_prior(std::size_t i, Epoch ep, PoseBox& prior, std::uint32_t& stale) const noexcept {
+  const RobotSensorConfig& rc = cfg_.robots[i];
+  const RobotState& st = state_[i];
+  prior = rc.prior;
+  bool consistent = true;
+  double dt = 0.0;
+  std::uint64_t worst_us = 0;
+  if (fresh(st.att, ep, dt, worst_us, stale)) {
+    const EulerDrift dr = euler_drift(st.att.pitch, cfg_.max_angular_rate_rps, dt);
+    consistent &= prior[pose::kPitch].narrow(widen(st.att.pitch, dr.pitch));
+    if (dr.bounded()) {  // else roll and yaw keep the prior (pitch may reach 90 deg)
+      const double w = dr.roll_yaw;
+      consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
+      // Yaw is periodic: the prior and the autopilot's yaw meet modulo 2 pi.
+      if (rc.use_yaw) consistent &= narrow_yaw(prior[pose::kYaw], widen(st.att.yaw, w));
+    }
+  }
+  if (fresh(st.alt, ep, dt, worst_us, stale))
+    consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));
+  return consistent;
+}
+
+std::optional<PoseBox> EpochAssembler::prior_of(std::int32_t robot_id, std::uint64_t t_epoch_us,
+                                                std::uint64_t epoch_slack_us) const noexcept {
+  const std::optional<std::size_t> i = robot_of_id(robot_id);
+  if (!i || *i != cfg_.self_index) return std::nullopt;
+  PoseBox prior;
+  std::uint32_t stale = 0;
+  if (!own_sensor_prior(*i, Epoch{t_epoch_us, epoch_slack_us}, prior, stale)) return std::nullopt;
+  return prior;
 }
 
 bool EpochAssembler::image_at(const Img& im, Epoch e, bool same_instant, Interval& u, Interval& v) noexcept {
@@ -367,20 +407,9 @@ AssembleStatus EpochAssembler::assemble(std::uint64_t t_epoch_us, Problem& out, 
   for (std::size_t i = 0; i < cfg_.robots.size(); ++i) {
     const RobotSensorConfig& rc = cfg_.robots[i];
     RobotState& st = state_[i];
-    PoseBox prior = rc.prior;
+    PoseBox prior;
+    consistent &= own_sensor_prior(i, ep, prior, counters_.stale);
     double dt = 0.0;
-    if (age(st.att, ep, dt)) {
-      const EulerDrift dr = euler_drift(st.att.pitch, cfg_.max_angular_rate_rps, dt);
-      consistent &= prior[pose::kPitch].narrow(widen(st.att.pitch, dr.pitch));
-      if (dr.bounded()) {  // else roll and yaw keep the prior (pitch may reach 90 deg)
-        const double w = dr.roll_yaw;
-        consistent &= prior[pose::kRoll].narrow(widen(st.att.roll, w));
-        // Yaw is periodic: the prior and the autopilot's yaw meet modulo 2 pi.
-        if (rc.use_yaw) consistent &= narrow_yaw(prior[pose::kYaw], widen(st.att.yaw, w));
-      }
-    }
-    if (age(st.alt, ep, dt))
-      consistent &= prior[pose::kZ].narrow(widen(st.alt.z, rnd::next_up(cfg_.max_vertical_speed_mps * dt)));
     if (i != cfg_.self_index && consistent) apply_shared(i, ep, prior);
     const std::optional<std::size_t> idx = out.add_robot(rc.robot_id, prior);
     if (!idx) {

@@ -63,42 +63,51 @@ void RoiTagDetector::plan(std::span<const PoseBox> domain, RoiPlan& out) const {
   }
   const double W = cam_.width, H = cam_.height;
   const double bm = det_.config().border_margin_px;
+  bc::TagRoiSettings per_box = config_.projection;  // small boxes: the tag's patches suffice
+  per_box.yaw_splits = 1;
+  per_box.xy_splits = 1;
+  std::vector<cv::Rect>& own = tag_crops_;
+  own.clear();
   for (const bc::TagSurvey& tag : map_.tags()) {
     bc::PixelRect rect;
-    for (const PoseBox& box : domain) {
-      bc::PixelRect r;
-      const bc::RoiStatus st = bc::tag_pixel_rect(cam_, mount_, tag, box, config_.projection, r);
-      if (st == bc::RoiStatus::Unbounded) {
-        out.mode = RoiMode::Unbounded;
-        out.crops.clear();
-        return;
-      }
-      if (st == bc::RoiStatus::Inside) rect.unite(r);
+    const bc::RoiStatus st = bc::tag_pixel_rect(cam_, mount_, tag, domain, config_.projection, per_box, rect);
+    if (st == bc::RoiStatus::Outside) continue;
+    if (st == bc::RoiStatus::Unbounded) {
+      out.mode = RoiMode::Unbounded;
+      out.crops.clear();
+      out.tags.clear();
+      return;
     }
-    if (rect.is_empty()) continue;
     // The detector keeps a tag whose white border is within [bm, size - bm] in its own
     // convention (pixel corners at integers): ours + 0.5.
     const bool expected =
         rect.u_lo + 0.5 >= bm && rect.u_hi + 0.5 <= W - bm && rect.v_lo + 0.5 >= bm && rect.v_hi + 0.5 <= H - bm;
-    out.tags.push_back({tag.id, rect, expected});
     // Pixel index i covers [i - 0.5, i + 0.5]: the crop holds the pixels the rectangle meets, plus the margin.
     const int x0 = std::max(0, floor_to_tile(std::floor(rect.u_lo + 0.5) - config_.margin_px));
     const int y0 = std::max(0, floor_to_tile(std::floor(rect.v_lo + 0.5) - config_.margin_px));
     const int x1 = std::min(static_cast<int>(W), ceil_to_tile(std::floor(rect.u_hi + 0.5) + 1 + config_.margin_px));
     const int y1 = std::min(static_cast<int>(H), ceil_to_tile(std::floor(rect.v_hi + 0.5) + 1 + config_.margin_px));
-    if (x1 - x0 >= 16 && y1 - y0 >= 16) out.crops.emplace_back(x0, y0, x1 - x0, y1 - y0);
+    out.tags.push_back({tag.id, rect, expected, -1});
+    own.emplace_back(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
+    if (x1 - x0 >= 16 && y1 - y0 >= 16) out.crops.push_back(own.back());
   }
-  // Merge overlapping crops into their bounding box until none overlap (at most n - 1 merges).
+  // Overlapping crops are merged into their bounding box when that searches no more pixels
+  // than the two apart (at most n - 1 merges); the others are searched apart.
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t i = 0; i < out.crops.size() && !merged; ++i)
       for (std::size_t j = i + 1; j < out.crops.size() && !merged; ++j)
-        if ((out.crops[i] & out.crops[j]).area() > 0) {
+        if ((out.crops[i] & out.crops[j]).area() > 0 &&
+            (out.crops[i] | out.crops[j]).area() <= out.crops[i].area() + out.crops[j].area()) {
           out.crops[i] |= out.crops[j];
           out.crops.erase(out.crops.begin() + static_cast<std::ptrdiff_t>(j));
           merged = true;
         }
   }
+  // Each tag is searched in the crop holding its own crop (its margin all around).
+  for (std::size_t t = 0; t < out.tags.size(); ++t)
+    for (std::size_t c = 0; c < out.crops.size() && out.tags[t].crop < 0; ++c)
+      if (own[t].area() > 0 && (out.crops[c] & own[t]) == own[t]) out.tags[t].crop = static_cast<int>(c);
   double area = 0;
   for (const cv::Rect& r : out.crops) area += static_cast<double>(r.area());
   out.area_fraction = area / (W * H);
@@ -128,9 +137,18 @@ bool RoiTagDetector::detect(const cv::Mat& gray, std::span<const PoseBox> domain
   }
   stats.regions = plan_.crops.size();
   stats.area_fraction = plan_.area_fraction;
-  for (const cv::Rect& r : plan_.crops) {
+  for (std::size_t ci = 0; ci < plan_.crops.size(); ++ci) {
+    const cv::Rect& r = plan_.crops[ci];
     if (!det_.detect(gray(r), crop_dets_, error)) return false;
     for (TagDetection d : crop_dets_) {
+      // A predicted tag is taken from its own crop only (another crop may cut it); any
+      // other id once.
+      const auto t =
+          std::find_if(plan_.tags.begin(), plan_.tags.end(), [&d](const RoiPlan::Tag& p) { return p.id == d.id; });
+      if (t != plan_.tags.end()
+              ? t->crop != static_cast<int>(ci)
+              : std::any_of(out.begin(), out.end(), [&d](const TagDetection& o) { return o.id == d.id; }))
+        continue;
       for (auto& c : d.corners_px) {
         c[0] += r.x;
         c[1] += r.y;

@@ -1,15 +1,25 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "boundloc/node/frame_pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <optional>
 
 #include "boundloc/camera/tag_roi.hpp"
 
 namespace boundloc::node {
+namespace {
+double thread_cpu_ms() noexcept {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
 
 FramePipeline::FramePipeline(pipeline::EpochAssembler& assembler, const camera::CameraModel& cam,
                              const camera::LandmarkMap& map)
@@ -65,6 +75,7 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
   out.t_us = t_us;
   if (image != nullptr && obs_) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_ms();
     carry_domain(t_us);
     std::string err;
     if (obs_->observe(*image, {}, pts_, out.observe, err)) {
@@ -85,6 +96,7 @@ void FramePipeline::epoch(std::uint64_t t_us, const cv::Mat* image, const hal::C
     }
     out.roi = obs_->roi_stats();
     out.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.detect_cpu_ms = thread_cpu_ms() - c0;
   }
   // An epoch with a frame is that frame's exposure, which lies in [t_us - camera latency,
   // t_us]; the assembler ages the other samples against that whole window.
@@ -134,14 +146,17 @@ void FramePipeline::keep_domain(std::uint64_t t_us) {
   for (std::size_t i = 0; i < result_->robots.size(); ++i) {
     const RobotResult& r = result_->robots[i];
     if (r.id != self || r.hull.is_empty()) continue;
-    // The subpaving's boxes (x, y, yaw) with the hull's z, roll, pitch; the hull alone
-    // when they are many (each box costs a projection per tag).
-    const std::size_t n = r.boxes.size() <= kRoiMaxBoxes ? r.boxes.size() : 0;
-    for (std::size_t b = 0; b < n; ++b) {
+    // The subpaving's boxes (x, y, yaw) with the hull's z, roll, pitch, neighbours merged
+    // into their hulls down to kRoiMaxBoxes (the union only grows; each box costs a
+    // projection per tag in view).
+    const std::size_t n = std::min(r.boxes.size(), roi_boxes_.size());
+    std::copy_n(r.boxes.data(), n, roi_boxes_.data());
+    const std::size_t m = n > 1 ? merge_boxes(std::span<XyYawBox>(roi_boxes_), n, kRoiMaxBoxes) : n;
+    for (std::size_t b = 0; b < m && n == r.boxes.size(); ++b) {
       PoseBox p = r.hull;
-      p[pose::kX] = r.boxes[b][0];
-      p[pose::kY] = r.boxes[b][1];
-      p[pose::kYaw] = r.boxes[b][2];
+      p[pose::kX] = roi_boxes_[b][0];
+      p[pose::kY] = roi_boxes_[b][1];
+      p[pose::kYaw] = roi_boxes_[b][2];
       domain_.push_back(p);
     }
     if (domain_.empty()) domain_.push_back(r.hull);
@@ -169,24 +184,18 @@ void FramePipeline::carry_domain(std::uint64_t t_us) {
       carried_.push_back(d);
     }
     // This frame's own prior (z, roll, pitch, and yaw when used, from the latest samples) is
-    // a bound too: meet it, from a copy of the assembler, so the real one counts nothing.
+    // a bound too: meet it (a const query: the assembler counts nothing).
     if (!carried_.empty()) {
-      if (!probe_) probe_ = std::make_unique<pipeline::EpochAssembler>(asm_);
-      *probe_ = asm_;
-      const std::int32_t self = a.robots[a.self_index].robot_id;
-      const PoseBox* prior = nullptr;
-      if (probe_->assemble(t_us, *problem_, a.camera_latency_us) == pipeline::AssembleStatus::Ok)
-        for (std::size_t i = 0; i < problem_->robots.size(); ++i)
-          if (problem_->robots[i].id == self) prior = &problem_->robots[i].prior;
+      const std::optional<PoseBox> prior = asm_.prior_of(a.robots[a.self_index].robot_id, t_us, a.camera_latency_us);
       std::size_t kept = 0;
-      for (std::size_t i = 0; prior != nullptr && i < carried_.size(); ++i) {
+      for (std::size_t i = 0; prior && i < carried_.size(); ++i) {
         PoseBox c = carried_[i];
         bool ok = true;
         for (std::size_t k = 0; k < pose::kYaw; ++k) ok = ok && c[k].narrow((*prior)[k]);
         ok = ok && narrow_yaw(c[pose::kYaw], (*prior)[pose::kYaw]);
         if (ok) carried_[kept++] = c;  // a box outside the prior holds no pose of this frame
       }
-      if (prior != nullptr) carried_.resize(kept);
+      if (prior) carried_.resize(kept);
     }
   }
   obs_->set_domain(carried_);

@@ -13,8 +13,9 @@
 /// - World box -> camera frame in outward-rounded interval arithmetic over the pose box
 ///   (R_wr = Rz(yaw) Ry(pitch) Rx(roll); interval sin and cos are rigorous).
 /// - Camera frame -> normalised: points with Z <= 0, or outside the cone |X|, |Y| <= t Z
-///   (t = fov_half_width), are not imaged; otherwise x = X / Z, y = Y / Z needs Z > 0 on
-///   the whole box, else the piece is Unbounded. The normalised box is cut to the proved
+///   (t = fov_half_width), are not imaged; so the imaged part has Z >= max(mig X, mig Y) / t
+///   (rounded down), which cuts a box straddling the camera plane beside the camera; then
+///   x = X / Z, y = Y / Z needs Z > 0 on the whole box, else the piece is Unbounded. The normalised box is cut to the proved
 ///   field-of-view square T = [-t, t]^2: every point of the domain square S whose distorted
 ///   pixel is in the image lies in T (CameraModel::check_injective()), and points outside S
 ///   are taken as not imaged (the lens model's validity, the same assumption as undistortion).
@@ -87,5 +88,13 @@ struct TagRoiSettings {
 /// bounds (file comment). Outside: no patch can be imaged; Unbounded: some patch has no bound.
 [[nodiscard]] RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagSurvey& tag,
                                        const PoseBox& pose, const TagRoiSettings& s, PixelRect& out) noexcept;
+
+/// The same for the union of `boxes` (a subpaving's boxes): the rectangle of their hull
+/// (hull_settings) met with the hull of the boxes' own rectangles (box_settings); both hold
+/// the tag's image, so their intersection does. The hull's status when a box is Unbounded;
+/// Outside when the hull or every box is. Work: one tag_pixel_rect() per box, plus the hull's.
+[[nodiscard]] RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagSurvey& tag,
+                                       std::span<const PoseBox> boxes, const TagRoiSettings& hull_settings,
+                                       const TagRoiSettings& box_settings, PixelRect& out) noexcept;
 
 }  // namespace boundloc::camera

@@ -200,6 +200,13 @@ class EpochAssembler {
   /// With epoch_slack_us = 0 the epoch is exactly t_epoch_us.
   [[nodiscard]] AssembleStatus assemble(std::uint64_t t_epoch_us, Problem& out,
                                         std::uint64_t epoch_slack_us = 0) noexcept;
+  /// The prior that assemble(t_epoch_us, out, epoch_slack_us) would give the own robot
+  /// `robot_id` (the configured prior met with its latest attitude and altitude, aged
+  /// against the epoch window), without assembling and without counting anything.
+  /// nullopt: not the own robot, or a measurement contradicts the prior (assemble() would
+  /// report Inconsistent). Bounded work, no heap.
+  [[nodiscard]] std::optional<PoseBox> prior_of(std::int32_t robot_id, std::uint64_t t_epoch_us,
+                                                std::uint64_t epoch_slack_us = 0) const noexcept;
   /// This robot's own measurements at t_epoch_us (an exact instant), as intervals, for
   /// broadcasting. Each interval is the one at its capture time and dt is the earliest
   /// possible capture (window start) minus t_epoch_us; the receiver rebuilds the window
@@ -274,6 +281,12 @@ class EpochAssembler {
   void apply_shared(std::size_t i, Epoch e, PoseBox& prior) noexcept;
   /// Worst |e - c| of a sample (e in the epoch window, c in its capture window), or false if stale.
   [[nodiscard]] bool age(const Timed& s, Epoch e, double& age_s) noexcept;
+  /// age() without counting: a stale sample adds one to `stale`.
+  [[nodiscard]] bool fresh(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us,
+                           std::uint32_t& stale) const noexcept;
+  /// Robot i's configured prior met with its own attitude and altitude at epoch e; false
+  /// when a measurement contradicts it. Stale samples add to `stale`.
+  [[nodiscard]] bool own_sensor_prior(std::size_t i, Epoch e, PoseBox& prior, std::uint32_t& stale) const noexcept;
   /// age() plus the worst age in whole microseconds.
   [[nodiscard]] bool age(const Timed& s, Epoch e, double& age_s, std::uint64_t& worst_us) noexcept;
   /// Image point im at epoch e, widened for its age (none when same_instant: taken at the

@@ -9,7 +9,8 @@
 //                    from the last domain (the node's default), threads: AprilTag's nthreads
 //                    (4 on a 2-core machine oversubscribes it: a 4-core board's setting)
 //   FrameToDomain counters also give detect_ms (detection + observation per frame, the
-//   regions' planning included), roi_frames (fraction searched in regions only),
+//   regions' planning included; detect_cpu_ms the same in CPU time of the calling thread,
+//   the figure to read on a loaded machine with threads:1), roi_frames (fraction searched in regions only),
 //   roi_area (mean fraction of the frame searched in those), same_tags (fraction of frames
 //   whose tags are the whole frame's) and max_lost (longest run of frames a tag of the
 //   whole frame was not found).
@@ -366,7 +367,8 @@ void BM_FrameToDomain(benchmark::State& state) {
   roi.enabled = state.range(0) != 0;
   roi.full_frame_every = f.cfg.roi_full_frame_every;
   const int threads = static_cast<int>(state.range(1));
-  double wx = 0, n_wx = 0, infeasible = 0, bad = 0, detect_s = 0, roi_frames = 0, roi_area = 0, same = 0;
+  double wx = 0, n_wx = 0, infeasible = 0, bad = 0, detect_s = 0, roi_frames = 0, roi_area = 0, same = 0,
+         detect_cpu_s = 0;
   std::size_t max_lost = 0;
   std::array<double, 7> modes{};
   for (auto _ : state) {
@@ -385,6 +387,7 @@ void BM_FrameToDomain(benchmark::State& state) {
       pipe->epoch(fr.t_us, img.empty() ? nullptr : &img, clock, /*deadline_us=*/0, rep);
       iter_s += st.add(t0);
       detect_s += 1e-3 * rep.detect_ms;
+      detect_cpu_s += 1e-3 * rep.detect_cpu_ms;
       bad += img.empty() || !rep.have_image ? 1 : 0;
       if (rep.status == SolveStatus::Infeasible) infeasible += 1;
       else add_robot_widths(*rep.result, wx, n_wx);
@@ -407,6 +410,7 @@ void BM_FrameToDomain(benchmark::State& state) {
   state.counters["infeasible"] = infeasible / it;
   state.counters["r1_wx_cm"] = n_wx > 0 ? 100.0 * wx / n_wx : 0.0;
   state.counters["detect_ms"] = 1e3 * detect_s / n;
+  state.counters["detect_cpu_ms"] = 1e3 * detect_cpu_s / n;
   state.counters["roi_frames"] = roi_frames / n;
   state.counters["roi_area"] = roi_frames > 0 ? roi_area / roi_frames : 0.0;
   state.counters["same_tags"] = same / n;

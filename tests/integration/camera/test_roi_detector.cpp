@@ -147,6 +147,21 @@ TEST_P(RoiRealPhotos, SameTagsAndCornersAsWholeFrame) {
     ASSERT_EQ(plan.tags.size(), 1u);
     for (const auto& c : d.corners_px)  // the projection from the true box holds the tag
       EXPECT_TRUE(plan.tags[0].rect.contains(c[0], c[1])) << "tag " << i << " corner (" << c[0] << ", " << c[1] << ")";
+    // The same pose box as a subpaving of four boxes: the tag still in its rectangle and crop.
+    std::vector<PoseBox> cells;
+    for (int c = 0; c < 4; ++c) {
+      PoseBox b = s.truth;
+      b[0] = c % 2 ? Interval(s.truth[0].mid(), s.truth[0].ub()) : Interval(s.truth[0].lb(), s.truth[0].mid());
+      b[5] = c / 2 ? Interval(s.truth[5].mid(), s.truth[5].ub()) : Interval(s.truth[5].lb(), s.truth[5].mid());
+      cells.push_back(b);
+    }
+    pc::RoiPlan plan4;
+    roi.plan(cells, plan4);
+    ASSERT_EQ(plan4.mode, pc::RoiMode::Regions);
+    ASSERT_EQ(plan4.tags.size(), 1u);
+    EXPECT_EQ(plan4.tags[0].crop, 0);
+    for (const auto& c : d.corners_px)
+      EXPECT_TRUE(plan4.tags[0].rect.contains(c[0], c[1])) << "tag " << i << " corner (" << c[0] << ", " << c[1] << ")";
     std::vector<pc::TagDetection> got;
     pc::RoiFrameStats st;
     ASSERT_TRUE(roi.detect(s.gray, domain, got, st, err)) << err;
@@ -240,9 +255,10 @@ TEST(RoiFallbacks, NoDomainPeriodicAndMissing) {
   ASSERT_TRUE(off.detect(s.gray, domain, got, st, err));
   EXPECT_EQ(st.mode, pc::RoiMode::Disabled);
   EXPECT_EQ(got.size(), s.whole.size());
-  // GIVEN a domain box that straddles the tag's camera plane THEN the whole frame.
+  // GIVEN a domain box that straddles the tag's camera plane on the optical axis (beside
+  // the camera the field of view's cone bounds it) THEN the whole frame.
   PoseBox wide = s.truth;
-  wide[0] = Interval(-10.0, 10.0);
+  for (std::size_t k = 0; k < 3; ++k) wide[k] = Interval(-10.0, 10.0);
   const std::vector<PoseBox> wide_domain{wide};
   ASSERT_TRUE(roi.detect(s.gray, wide_domain, got, st, err));
   EXPECT_EQ(st.mode, pc::RoiMode::Unbounded);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <vector>
 
 #include "support/alloc_guard.hpp"
 
@@ -256,6 +257,140 @@ TEST(TagRoi, BadInputIsUnbounded) {
   EXPECT_EQ(bc::project_box(cam, mount, b, behind, u, v), bc::RoiStatus::Outside);
   const boundloc::Box3 beside = box3(0.0, 5.0, 1.0);  // on the camera plane, to the left
   EXPECT_EQ(bc::project_box(cam, mount, b, beside, u, v), bc::RoiStatus::Outside);
+}
+
+// One point of the tag's outer square (any survey error, bounds included) seen from a pose
+// of `box` (bounds included): false when it is not imaged.
+bool sample_pixel(std::mt19937_64& rng, const Trial& t, const PoseBox& box, double border_scale, double& u, double& v) {
+  const double h = 0.5 * t.tag.size_m * border_scale;
+  Pose p;
+  for (int i = 0; i < 6; ++i) p[static_cast<std::size_t>(i)] = draw(rng, box[i].lb(), box[i].ub());
+  Vec3 axis{draw(rng, -1, 1), draw(rng, -1, 1), draw(rng, -1, 1)};
+  const double an = std::hypot(axis[0], axis[1], axis[2]);
+  if (an == 0) axis = {1, 0, 0};
+  else
+    for (double& a : axis) a /= an;
+  Mat3 Rt;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Rt[i][j] = t.tag.R_w_tag[i][j];
+  Rt = mul(axis_angle(axis, draw(rng, 0, t.tag.rot_bound_rad)), Rt);
+  const double pb = t.tag.pos_bound_m;
+  const Vec3 off{draw(rng, -pb, pb), draw(rng, -pb, pb), draw(rng, -pb, pb)};
+  const Vec3 o{draw(rng, -h, h), draw(rng, -h, h), 0.0};
+  const Vec3 ro = mul(Rt, o);
+  const Vec3 X{t.tag.p_w[0] + off[0] + ro[0], t.tag.p_w[1] + off[1] + ro[1], t.tag.p_w[2] + off[2] + ro[2]};
+  return point_pixel(t.cam, t.mount, p, X, u, v);
+}
+
+// Property: for a subpaving (random cells of a grid over the box, so their union is
+// smaller than the hull), every imaged point seen from a pose of some cell lies in the
+// union rule's rectangle; a rectangle shrunk by 2 % of its side on one side is caught.
+TEST(TagRoi, UnionOfBoxesEnclosesPointProjections) {
+  std::mt19937_64 rng(20261218);
+  const int n_trials = std::max(20, static_cast<int>(500 * scale()));
+  int trials = 0, inside = 0, caught = 0, checked = 0;
+  double ratio = 0;
+  for (int tr = 0; tr < n_trials; ++tr) {
+    Trial t;
+    if (!make_trial(rng, t)) continue;
+    ++trials;
+    // A 3 x 3 x 3 grid over x, y, yaw; cells kept with probability 1/3 (at least one).
+    std::vector<PoseBox> cells;
+    for (int c = 0; c < 27; ++c) {
+      if (std::uniform_int_distribution<int>(0, 2)(rng) != 0 && !(c == 26 && cells.empty())) continue;
+      PoseBox b = t.box;
+      const int idx[3] = {c % 3, (c / 3) % 3, c / 9};
+      const std::size_t comp[3] = {pose::kX, pose::kY, pose::kYaw};
+      for (int k = 0; k < 3; ++k) {
+        const Interval& a = t.box[comp[k]];
+        const double lo = idx[k] == 0 ? a.lb() : a.lb() + a.diam() * idx[k] / 3;
+        const double hi = idx[k] == 2 ? a.ub() : a.lb() + a.diam() * (idx[k] + 1) / 3;
+        b[comp[k]] = Interval(lo, hi);
+      }
+      cells.push_back(b);
+    }
+    bc::TagRoiSettings hs, bs;
+    hs.tag_splits = std::uniform_int_distribution<int>(1, 3)(rng);
+    bs.tag_splits = std::uniform_int_distribution<int>(1, 2)(rng);
+    bs.yaw_splits = 1;
+    bc::PixelRect rect, hull_rect;
+    const bc::RoiStatus st = bc::tag_pixel_rect(t.cam, t.mount, t.tag, cells, hs, bs, rect);
+    PoseBox h = cells[0];
+    for (const PoseBox& b : cells)
+      for (std::size_t k = 0; k < 6; ++k) h[k] = boundloc::hull(h[k], b[k]);
+    const bc::RoiStatus hst = bc::tag_pixel_rect(t.cam, t.mount, t.tag, h, hs, hull_rect);
+    if (hst == bc::RoiStatus::Outside) {
+      EXPECT_EQ(st, bc::RoiStatus::Outside) << "trial " << tr;
+    }
+    inside += st == bc::RoiStatus::Inside;
+    double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
+    int imaged = 0;
+    for (int k = 0; k < 600; ++k) {
+      const PoseBox& b = cells[std::uniform_int_distribution<std::size_t>(0, cells.size() - 1)(rng)];
+      double u = 0, v = 0;
+      if (!sample_pixel(rng, t, b, hs.border_scale, u, v)) continue;
+      ++imaged;
+      u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
+      if (st == bc::RoiStatus::Unbounded) continue;
+      ASSERT_EQ(st, bc::RoiStatus::Inside) << "trial " << tr << ": an imaged point but the tag was proved outside";
+      EXPECT_TRUE(rect.u_lo - 1e-9 <= u && u <= rect.u_hi + 1e-9 && rect.v_lo - 1e-9 <= v && v <= rect.v_hi + 1e-9)
+          << "trial " << tr << ": (" << u << ", " << v << ") outside [" << rect.u_lo << ", " << rect.u_hi << "] x ["
+          << rect.v_lo << ", " << rect.v_hi << "]";
+    }
+    if (st != bc::RoiStatus::Inside || imaged < 50) continue;
+    ++checked;
+    if (hst == bc::RoiStatus::Inside)
+      ratio += (rect.u_hi - rect.u_lo) * (rect.v_hi - rect.v_lo) /
+               ((hull_rect.u_hi - hull_rect.u_lo) * (hull_rect.v_hi - hull_rect.v_lo));
+    // The sampled points reach within 2 % of the side on some side: a rectangle shrunk there fails.
+    const double su = 0.02 * (rect.u_hi - rect.u_lo), sv = 0.02 * (rect.v_hi - rect.v_lo);
+    caught += u_lo < rect.u_lo + su || u_hi > rect.u_hi - su || v_lo < rect.v_lo + sv || v_hi > rect.v_hi - sv;
+  }
+  std::printf(
+      "tag_pixel_rect over unions: %d trials (%d inside), %d checked, a shrunk rectangle caught in %d; "
+      "mean area over the hull's rectangle %.3f\n",
+      trials, inside, checked, caught, checked > 0 ? ratio / checked : 0.0);
+  EXPECT_GT(inside, trials / 4);
+  EXPECT_GT(caught, checked / 2);
+}
+
+// A box straddling the camera plane beside the camera: its imaged part lies in the cone
+// |X| <= t Z, so Z >= mig(X) / t > 0 there and the rectangle is bounded.
+TEST(TagRoi, BoxStraddlingTheCameraPlaneBesideItIsBounded) {
+  bc::CameraModel cam;
+  cam.fx = cam.fy = 300;
+  cam.cx = 320;
+  cam.cy = 240;
+  cam.width = 640;
+  cam.height = 480;
+  ASSERT_EQ(cam.check_injective(), bc::CameraError::Ok);
+  const double t = cam.fov_half_width;
+  Camera mount;
+  mount.mount({0, -1, 0, 0, 0, -1, 1, 0, 0}, {0, 0, 0});  // camera Z = world x, X = -world y
+  PoseBox b;
+  for (int k = 0; k < 6; ++k) b[k] = Interval(0.0);
+  b[pose::kX] = Interval(-0.05, 0.05);
+  b[pose::kYaw] = Interval(-0.02, 0.02);
+  // World x in [-0.5, 3] (behind to ahead), y in [-1.1, -1.0] (camera X about 1.0 to 1.1).
+  boundloc::Box3 pw;
+  pw[0] = Interval(-0.5, 3.0);
+  pw[1] = Interval(-1.1, -1.0);
+  pw[2] = Interval(-0.1, 0.1);
+  Interval u, v;
+  ASSERT_EQ(bc::project_box(cam, mount, b, pw, u, v), bc::RoiStatus::Inside) << "t = " << t;
+  std::mt19937_64 rng(3);
+  int imaged = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Pose p;
+    for (int i = 0; i < 6; ++i) p[static_cast<std::size_t>(i)] = draw(rng, b[i].lb(), b[i].ub());
+    const Vec3 X{draw(rng, pw[0].lb(), pw[0].ub()), draw(rng, pw[1].lb(), pw[1].ub()),
+                 draw(rng, pw[2].lb(), pw[2].ub())};
+    double pu = 0, pv = 0;
+    if (!point_pixel(cam, mount, p, X, pu, pv)) continue;
+    ++imaged;
+    ASSERT_TRUE(u.lb() <= pu && pu <= u.ub() && v.lb() <= pv && pv <= v.ub()) << pu << " " << pv;
+  }
+  EXPECT_GT(imaged, 100);
 }
 
 // Property: a robot moving within the bounds (speed, vertical speed, body rate, at the

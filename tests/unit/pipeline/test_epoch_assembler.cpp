@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "boundloc/codec/coop.hpp"
 #include "boundloc/codec/nlink.hpp"
@@ -473,6 +475,76 @@ TEST(EpochAssembler, SharingDomainsNeedsNoHeap) {
   EXPECT_EQ(sent_boxes, 20 * codec::kCoopMaxDomainBoxes);
   EXPECT_EQ(a.counters().domains_used, 20u);
   EXPECT_TRUE(p.robots[1].prior[pose::kX].is_subset(Interval(-10.1, 10.1)));
+}
+
+TEST(EpochAssembler, PriorOfEqualsTheAssembledOwnPriorAndCountsNothing) {
+  // GIVEN random attitude and altitude samples (some stale, some contradicting the prior),
+  // with and without the autopilot yaw, epochs with and without an exposure window
+  std::uint64_t seed = 12345;
+  const auto next = [&seed] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  std::size_t compared = 0, refused = 0;
+  for (int run = 0; run < 40; ++run) {
+    AssemblerConfig cfg = two_robots();
+    cfg.camera_latency_us = run % 2 ? 30'000 : 0;
+    cfg.robots[0].use_yaw = run % 3 == 0;
+    cfg.robots[0].attitude_bound_rad = 0.01;
+    cfg.max_angular_rate_rps = 0.5;
+    cfg.max_vertical_speed_mps = 0.5;
+    EpochAssembler a(cfg, scene());
+    Problem p;
+    for (int k = 0; k < 30; ++k) {
+      const std::uint64_t t = 1'000'000 + 40'000 * static_cast<std::uint64_t>(k);
+      if (next() < 0.7) {
+        hal::AttitudeSample att;
+        att.t_sample_us = t - static_cast<std::uint64_t>(next() * 150'000);
+        att.t_rx_us = att.t_sample_us;
+        att.roll_rad = next() < 0.05 ? 0.9 : 0.4 * (next() - 0.5);  // 0.9: outside the prior
+        att.pitch_rad = 0.4 * (next() - 0.5);
+        att.yaw_rad = 6.0 * (next() - 0.5);
+        a.on_attitude(att);
+      }
+      if (next() < 0.7) {
+        hal::AltitudeSample alt;
+        alt.t_sample_us = t - static_cast<std::uint64_t>(next() * 150'000);
+        alt.t_rx_us = alt.t_sample_us;
+        alt.altitude_m = 5.0 * next();
+        a.on_altitude(alt);
+      }
+      const std::uint64_t slack = next() < 0.5 ? cfg.camera_latency_us : 0;
+      // WHEN the prior is queried, then the problem assembled
+      const AssemblerCounters before = a.counters();
+      std::optional<PoseBox> q;
+      {
+        test::AllocGuard g;
+        q = a.prior_of(1, t, slack);
+        EXPECT_EQ(g.count(), 0u);
+      }
+      // THEN the query counted nothing and equals the assembled own prior
+      EXPECT_EQ(a.counters().epochs, before.epochs);
+      EXPECT_EQ(a.counters().stale, before.stale);
+      EXPECT_EQ(a.counters().inconsistent, before.inconsistent);
+      EXPECT_FALSE(a.prior_of(2, t, slack).has_value());  // not the own robot
+      const AssembleStatus st = a.assemble(t, p, slack);
+      if (!q) {
+        ++refused;
+        EXPECT_EQ(st, AssembleStatus::Inconsistent);
+        continue;
+      }
+      ASSERT_EQ(st, AssembleStatus::Ok);
+      ASSERT_GE(p.robots.size(), 1u);
+      for (std::size_t c = 0; c < 6; ++c) {
+        EXPECT_EQ((*q)[c].lb(), p.robots[0].prior[c].lb()) << "component " << c;
+        EXPECT_EQ((*q)[c].ub(), p.robots[0].prior[c].ub()) << "component " << c;
+      }
+      ++compared;
+    }
+  }
+  std::printf("prior_of: %zu epochs compared, %zu inconsistent\n", compared, refused);
+  EXPECT_GT(compared, 500u);
+  EXPECT_GT(refused, 5u);
 }
 
 }  // namespace

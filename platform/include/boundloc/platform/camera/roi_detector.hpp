@@ -5,8 +5,11 @@
 /// carried to the frame's time, boundloc::camera::dilate_pose_box) each tag of the map is
 /// projected to a pixel rectangle that holds its image whenever the bounds hold
 /// (boundloc::camera::tag_pixel_rect); the detector runs only on those rectangles, widened
-/// by the margin AprilTag needs, aligned to its 4-pixel threshold tiles, merged where they
-/// overlap and clamped to the image. Detections are mapped back to full-frame pixels.
+/// by the margin AprilTag needs, aligned to its 4-pixel threshold tiles and clamped to the
+/// image; overlapping crops are merged into their bounding box when that searches no more
+/// pixels. A domain of several boxes gives each tag the hull's rectangle met with the union
+/// of the boxes' rectangles. A predicted tag is taken from the crop holding its own crop
+/// only. Detections are mapped back to full-frame pixels.
 ///
 /// The whole frame is searched instead when there is no domain, every
 /// `full_frame_every`-th frame (tags newly in view: a tag outside the map is never
@@ -94,6 +97,7 @@ struct RoiPlan {
     std::uint32_t id = 0;              ///< tag id of the map
     boundloc::camera::PixelRect rect;  ///< where its outer square is, distorted pixels
     bool expected = false;             ///< rect inside the image by the border margin
+    int crop = -1;                     ///< index of the crop that holds its own crop and margin (-1: none)
   };
   std::vector<Tag> tags;       ///< the tags whose rectangle meets the image
   double area_fraction = 0.0;  ///< crop pixels / frame pixels
@@ -130,6 +134,7 @@ class RoiTagDetector {
   std::uint64_t frame_ = 0;
   RoiPlan plan_;
   std::vector<TagDetection> crop_dets_;
+  mutable std::vector<cv::Rect> tag_crops_;  // plan()'s per-tag crops before merging (reused)
 };
 
 }  // namespace boundloc::platform::camera

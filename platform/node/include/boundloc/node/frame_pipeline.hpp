@@ -40,6 +40,9 @@ struct EpochReport {
   bool tracking = false;              ///< solved by the tracker (AssemblerConfig::track)
   TrackPath path = TrackPath::Alone;  ///< the tracker's path (when tracking)
   double detect_ms = 0.0, solve_ms = 0.0;
+  /// CPU time of the calling thread in detection + observation (AprilTag's own worker
+  /// threads, nthreads > 1, are not counted), ms.
+  double detect_cpu_ms = 0.0;
   const Result* result = nullptr;    ///< valid until the next epoch
   const Problem* problem = nullptr;  ///< the assembled problem
 };
@@ -66,8 +69,8 @@ class FramePipeline {
              EpochReport& out);
 
  private:
-  /// Subpaving boxes above which the domain of a frame's regions is the hull.
-  static constexpr std::size_t kRoiMaxBoxes = 8;
+  /// Boxes of the domain that drives a frame's regions (the subpaving merged down to it).
+  static constexpr std::size_t kRoiMaxBoxes = 16;
   void keep_domain(std::uint64_t t_us);
   void carry_domain(std::uint64_t t_us);
   /// Gives the assembler this robot's domain of the epoch for its cooperative messages.
@@ -83,7 +86,7 @@ class FramePipeline {
   std::unique_ptr<platform::camera::RoiTagDetector> roi_;  // made at the first domain (needs the mount)
   std::vector<PoseBox> domain_, carried_;                  // this robot's last domain, and carried to a frame
   std::uint64_t domain_t_us_ = 0;
-  std::unique_ptr<pipeline::EpochAssembler> probe_;  // copy of asm_ for this frame's prior
+  std::vector<XyYawBox> roi_boxes_ = std::vector<XyYawBox>(kMaxSubpavingBoxes);  // keep_domain()'s scratch
   std::unique_ptr<Problem> problem_;
   std::unique_ptr<SolverWorkspace<kMaxRobots>> ws_;
   std::unique_ptr<Result> result_;
