@@ -155,6 +155,35 @@ boundloc::Box3 box3(double x, double y, double z) {
   return b;
 }
 
+// A pose of `box` and a placement of the tag within its survey bounds (bounds included).
+struct TagDraw {
+  Pose p;
+  Mat3 Rt;
+  Vec3 off;
+};
+TagDraw draw_tag_pose(std::mt19937_64& rng, const Trial& t, const PoseBox& box) {
+  TagDraw d;
+  for (int i = 0; i < 6; ++i) d.p[static_cast<std::size_t>(i)] = draw(rng, box[i].lb(), box[i].ub());
+  Vec3 axis{draw(rng, -1, 1), draw(rng, -1, 1), draw(rng, -1, 1)};
+  const double an = std::hypot(axis[0], axis[1], axis[2]);
+  if (an == 0) axis = {1, 0, 0};
+  else
+    for (double& a : axis) a /= an;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) d.Rt[i][j] = t.tag.R_w_tag[i][j];
+  d.Rt = mul(axis_angle(axis, draw(rng, 0, t.tag.rot_bound_rad)), d.Rt);
+  const double pb = t.tag.pos_bound_m;
+  d.off = {draw(rng, -pb, pb), draw(rng, -pb, pb), draw(rng, -pb, pb)};
+  return d;
+}
+// A point of the tag's outer square (half side h) under d: false when it is not imaged.
+bool tag_point_pixel(std::mt19937_64& rng, const Trial& t, const TagDraw& d, double h, double& u, double& v) {
+  const Vec3 o{draw(rng, -h, h), draw(rng, -h, h), 0.0};
+  const Vec3 ro = mul(d.Rt, o);
+  const Vec3 X{t.tag.p_w[0] + d.off[0] + ro[0], t.tag.p_w[1] + d.off[1] + ro[1], t.tag.p_w[2] + d.off[2] + ro[2]};
+  return point_pixel(t.cam, t.mount, d.p, X, u, v);
+}
+
 // Property: every imaged point of the tag's outer square, for poses in the box (bounds
 // included) and tags within their survey bounds (bounds included), lies in the rectangle.
 TEST(TagRoi, RectEnclosesPointProjections) {
@@ -178,26 +207,11 @@ TEST(TagRoi, RectEnclosesPointProjections) {
     const double h = 0.5 * t.tag.size_m * s.border_scale;
     double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
     for (int k = 0; k < 60; ++k) {
-      Pose p;
-      for (int i = 0; i < 6; ++i) p[static_cast<std::size_t>(i)] = draw(rng, t.box[i].lb(), t.box[i].ub());
-      Vec3 axis{draw(rng, -1, 1), draw(rng, -1, 1), draw(rng, -1, 1)};
-      const double an = std::hypot(axis[0], axis[1], axis[2]);
-      if (an == 0) axis = {1, 0, 0};
-      else
-        for (double& a : axis) a /= an;
-      Mat3 Rt;
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) Rt[i][j] = t.tag.R_w_tag[i][j];
-      Rt = mul(axis_angle(axis, draw(rng, 0, t.tag.rot_bound_rad)), Rt);
-      const Vec3 off{draw(rng, -t.tag.pos_bound_m, t.tag.pos_bound_m), draw(rng, -t.tag.pos_bound_m, t.tag.pos_bound_m),
-                     draw(rng, -t.tag.pos_bound_m, t.tag.pos_bound_m)};
+      const TagDraw dr = draw_tag_pose(rng, t, t.box);
       for (int q = 0; q < 8; ++q) {
-        const Vec3 o{draw(rng, -h, h), draw(rng, -h, h), 0.0};
-        const Vec3 ro = mul(Rt, o);
-        const Vec3 X{t.tag.p_w[0] + off[0] + ro[0], t.tag.p_w[1] + off[1] + ro[1], t.tag.p_w[2] + off[2] + ro[2]};
         double u = 0, v = 0;
         ++points;
-        if (!point_pixel(t.cam, t.mount, p, X, u, v)) continue;
+        if (!tag_point_pixel(rng, t, dr, h, u, v)) continue;
         ++imaged;
         u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
         if (st == bc::RoiStatus::Unbounded) continue;
@@ -259,29 +273,6 @@ TEST(TagRoi, BadInputIsUnbounded) {
   EXPECT_EQ(bc::project_box(cam, mount, b, beside, u, v), bc::RoiStatus::Outside);
 }
 
-// One point of the tag's outer square (any survey error, bounds included) seen from a pose
-// of `box` (bounds included): false when it is not imaged.
-bool sample_pixel(std::mt19937_64& rng, const Trial& t, const PoseBox& box, double border_scale, double& u, double& v) {
-  const double h = 0.5 * t.tag.size_m * border_scale;
-  Pose p;
-  for (int i = 0; i < 6; ++i) p[static_cast<std::size_t>(i)] = draw(rng, box[i].lb(), box[i].ub());
-  Vec3 axis{draw(rng, -1, 1), draw(rng, -1, 1), draw(rng, -1, 1)};
-  const double an = std::hypot(axis[0], axis[1], axis[2]);
-  if (an == 0) axis = {1, 0, 0};
-  else
-    for (double& a : axis) a /= an;
-  Mat3 Rt;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) Rt[i][j] = t.tag.R_w_tag[i][j];
-  Rt = mul(axis_angle(axis, draw(rng, 0, t.tag.rot_bound_rad)), Rt);
-  const double pb = t.tag.pos_bound_m;
-  const Vec3 off{draw(rng, -pb, pb), draw(rng, -pb, pb), draw(rng, -pb, pb)};
-  const Vec3 o{draw(rng, -h, h), draw(rng, -h, h), 0.0};
-  const Vec3 ro = mul(Rt, o);
-  const Vec3 X{t.tag.p_w[0] + off[0] + ro[0], t.tag.p_w[1] + off[1] + ro[1], t.tag.p_w[2] + off[2] + ro[2]};
-  return point_pixel(t.cam, t.mount, p, X, u, v);
-}
-
 // Property: for a subpaving (random cells of a grid over the box, so their union is
 // smaller than the hull), every imaged point seen from a pose of some cell lies in the
 // union rule's rectangle; a rectangle shrunk by 2 % of its side on one side is caught.
@@ -328,7 +319,7 @@ TEST(TagRoi, UnionOfBoxesEnclosesPointProjections) {
     for (int k = 0; k < 600; ++k) {
       const PoseBox& b = cells[std::uniform_int_distribution<std::size_t>(0, cells.size() - 1)(rng)];
       double u = 0, v = 0;
-      if (!sample_pixel(rng, t, b, hs.border_scale, u, v)) continue;
+      if (!tag_point_pixel(rng, t, draw_tag_pose(rng, t, b), 0.5 * t.tag.size_m * hs.border_scale, u, v)) continue;
       ++imaged;
       u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u), v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
       if (st == bc::RoiStatus::Unbounded) continue;
