@@ -67,21 +67,33 @@ bool dilate_pose_box(const PoseBox& in, const RoiMotion& m, double dt_s, PoseBox
   return true;
 }
 
-RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox& pose, const Box3& p_w, Interval& u_px,
-                      Interval& v_px) noexcept {
-  if (!(cam.fov_half_width > 0.0)) return RoiStatus::Unbounded;
+namespace {
+
+// The pose box's rigorous sines and cosines, computed once for all the patches of a piece.
+struct PoseTrig {
+  Interval x, y, z, cy, sy, cp, sp, cr, sr;
+};
+
+bool pose_trig(const PoseBox& pose, PoseTrig& t) noexcept {
   for (std::size_t k = 0; k < 6; ++k)
-    if (!finite_box(pose[k])) return RoiStatus::Unbounded;
+    if (!finite_box(pose[k])) return false;
+  t.x = pose[pose::kX], t.y = pose[pose::kY], t.z = pose[pose::kZ];
+  t.cy = cos(pose[pose::kYaw]), t.sy = sin(pose[pose::kYaw]);
+  t.cp = cos(pose[pose::kPitch]), t.sp = sin(pose[pose::kPitch]);
+  t.cr = cos(pose[pose::kRoll]), t.sr = sin(pose[pose::kRoll]);
+  return true;
+}
+
+RoiStatus project_trig(const CameraModel& cam, const Camera& mount, const PoseTrig& pt, const Box3& p_w, Interval& u_px,
+                       Interval& v_px) noexcept {
+  if (!(cam.fov_half_width > 0.0)) return RoiStatus::Unbounded;
   for (std::size_t k = 0; k < 3; ++k)
     if (!finite_box(p_w[k])) return RoiStatus::Unbounded;
   // d = p_w - position, then X_r = Rx(-roll) Ry(-pitch) Rz(-yaw) d (R_wr^T d).
-  const Interval d0 = p_w[0] - pose[pose::kX], d1 = p_w[1] - pose[pose::kY], d2 = p_w[2] - pose[pose::kZ];
-  const Interval cy = cos(pose[pose::kYaw]), sy = sin(pose[pose::kYaw]);
-  const Interval e0 = cy * d0 + sy * d1, e1 = cy * d1 - sy * d0;
-  const Interval cp = cos(pose[pose::kPitch]), sp = sin(pose[pose::kPitch]);
-  const Interval f0 = cp * e0 - sp * d2, f2 = sp * e0 + cp * d2;
-  const Interval cr = cos(pose[pose::kRoll]), sr = sin(pose[pose::kRoll]);
-  const Interval xr[3] = {f0, cr * e1 + sr * f2, cr * f2 - sr * e1};
+  const Interval d0 = p_w[0] - pt.x, d1 = p_w[1] - pt.y, d2 = p_w[2] - pt.z;
+  const Interval e0 = pt.cy * d0 + pt.sy * d1, e1 = pt.cy * d1 - pt.sy * d0;
+  const Interval f0 = pt.cp * e0 - pt.sp * d2, f2 = pt.sp * e0 + pt.cp * d2;
+  const Interval xr[3] = {f0, pt.cr * e1 + pt.sr * f2, pt.cr * f2 - pt.sr * e1};
   Interval xc[3];
   for (std::size_t i = 0; i < 3; ++i) {
     xc[i] = Interval(mount.t_cam_robot[i]);
@@ -110,6 +122,16 @@ RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox
   return RoiStatus::Inside;
 }
 
+}  // namespace
+
+RoiStatus project_box(const CameraModel& cam, const Camera& mount, const PoseBox& pose, const Box3& p_w, Interval& u_px,
+                      Interval& v_px) noexcept {
+  if (!(cam.fov_half_width > 0.0)) return RoiStatus::Unbounded;
+  PoseTrig pt;
+  if (!pose_trig(pose, pt)) return RoiStatus::Unbounded;
+  return project_trig(cam, mount, pt, p_w, u_px, v_px);
+}
+
 RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagSurvey& tag, const PoseBox& pose,
                          const TagRoiSettings& s, PixelRect& out) noexcept {
   if (s.tag_splits < 1 || s.tag_splits > 8 || s.yaw_splits < 1 || s.yaw_splits > 16 || s.xy_splits < 1 ||
@@ -132,6 +154,8 @@ RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagS
     piece[pose::kX] = piece_of(pose[pose::kX], ip % nxy, nxy);
     piece[pose::kY] = piece_of(pose[pose::kY], (ip / nxy) % nxy, nxy);
     piece[pose::kYaw] = piece_of(pose[pose::kYaw], ip / (nxy * nxy), nyaw);
+    PoseTrig pt;
+    if (!pose_trig(piece, pt)) return RoiStatus::Unbounded;
     for (int ia = 0; ia < s.tag_splits; ++ia) {
       const double a0 = ia == 0 ? -h : -h + 2.0 * h * ia / s.tag_splits;
       const double a1 = ia + 1 == s.tag_splits ? h : -h + 2.0 * h * (ia + 1) / s.tag_splits;
@@ -140,7 +164,7 @@ RoiStatus tag_pixel_rect(const CameraModel& cam, const Camera& mount, const TagS
         const double b1 = ib + 1 == s.tag_splits ? h : -h + 2.0 * h * (ib + 1) / s.tag_splits;
         const Box3 pw = patch_box(tag, Interval(a0, a1), Interval(b0, b1), defect);
         Interval u, v;
-        const RoiStatus st = project_box(cam, mount, piece, pw, u, v);
+        const RoiStatus st = project_trig(cam, mount, pt, pw, u, v);
         if (st == RoiStatus::Unbounded) unbounded = true;
         if (st == RoiStatus::Inside) rect.unite(PixelRect{u.lb(), u.ub(), v.lb(), v.ub()});
       }

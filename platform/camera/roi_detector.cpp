@@ -63,7 +63,10 @@ void RoiTagDetector::plan(std::span<const PoseBox> domain, RoiPlan& out) const {
   }
   const double W = cam_.width, H = cam_.height;
   const double bm = det_.config().border_margin_px;
-  bc::TagRoiSettings per_box = config_.projection;  // small boxes: the tag's patches suffice
+  // The subpaving's boxes are small: one patch and no pieces each (on the 25 Hz flight half
+  // the planning time of 2 x 2 patches for 1 % more area).
+  bc::TagRoiSettings per_box = config_.projection;
+  per_box.tag_splits = 1;
   per_box.yaw_splits = 1;
   per_box.xy_splits = 1;
   std::vector<cv::Rect>& own = tag_crops_;

@@ -6,7 +6,8 @@
 //                    at the node's epsilon and at the paper's 0.03 / 0.06 m
 //   FrameToDomain    all of it, through the node's FramePipeline (decode + FramePipeline::epoch);
 //                    roi:0 whole-frame AprilTag (before issue 15), roi:1 regions of interest
-//                    from the last domain (the node's default), threads: AprilTag's nthreads
+//                    from the last domain (the node's default), roi:2 regions without the
+//                    periodic whole frame (roi_full_frame_every = 0), threads: AprilTag's nthreads
 //                    (4 on a 2-core machine oversubscribes it: a 4-core board's setting)
 //   FrameToDomain counters also give detect_ms (detection + observation per frame, the
 //   regions' planning included; detect_cpu_ms the same in CPU time of the calling thread,
@@ -365,7 +366,7 @@ void BM_FrameToDomain(benchmark::State& state) {
   StageTimes st;
   platform::camera::RoiConfig roi;
   roi.enabled = state.range(0) != 0;
-  roi.full_frame_every = f.cfg.roi_full_frame_every;
+  roi.full_frame_every = state.range(0) == 2 ? 0 : f.cfg.roi_full_frame_every;
   const int threads = static_cast<int>(state.range(1));
   double wx = 0, n_wx = 0, infeasible = 0, bad = 0, detect_s = 0, roi_frames = 0, roi_area = 0, same = 0,
          detect_cpu_s = 0;
@@ -435,6 +436,7 @@ BENCHMARK(BM_FrameToDomain)
     ->ArgNames({"roi", "threads"})
     ->Args({0, 1})
     ->Args({1, 1})
+    ->Args({2, 1})
     ->Args({0, 2})
     ->Args({1, 2})
     ->Args({0, 4})

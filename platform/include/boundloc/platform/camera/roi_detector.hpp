@@ -47,7 +47,7 @@ struct RoiConfig {
   int full_frame_every = 10;  ///< every N-th frame the whole frame (1: always; 0: only the other fallbacks)
   int margin_px = 16;         ///< image kept around each predicted rectangle, pixels (>= 8: two tiles)
   /// Whole frame when the merged regions cover more than this fraction of it.
-  double max_area_fraction = 0.5;
+  double max_area_fraction = 0.75;
   boundloc::camera::TagRoiSettings projection{};  ///< border_scale is set from the detector's family
   /// Empty when valid, else a message naming the setting.
   [[nodiscard]] std::string validate() const;
