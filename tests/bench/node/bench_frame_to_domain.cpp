@@ -106,6 +106,7 @@ struct Flight {
   std::vector<cv::Mat> grey;
   std::vector<std::vector<camera::ImagePoint>> points;
   std::vector<std::vector<std::uint32_t>> tags;  // per frame, the whole frame's tags (sorted)
+  std::string calibration_text, landmarks_text;  // the recording's files
   std::string error;
 };
 
@@ -141,6 +142,8 @@ bool load(Flight& f) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "calibration.yaml") << md->entries.at("calibration");
   std::ofstream(dir / "landmarks.txt") << md->entries.at("landmarks");
+  f.calibration_text = md->entries.at("calibration");
+  f.landmarks_text = md->entries.at("landmarks");
   const bool ok = node::parse_node_config(md->entries.at("node_config"), dir.string(), f.cfg, f.error) &&
                   platform::camera::load_calibration(f.cfg.calibration, f.cam, f.error) &&
                   platform::camera::load_landmark_map(f.cfg.landmarks, f.map, f.error) &&
@@ -382,11 +385,36 @@ void BM_FrameToDomain(benchmark::State& state) {
     node::EpochReport rep;
     double iter_s = 0;
     std::vector<std::size_t> lost;  // per tag id: frames in a row not found
+    // BOUNDLOC_ROI_DUMP=DIR (roi:1, threads:1, first iteration): the frames and their
+    // carried domains for boundloc-roi-timing (tests/bench/roi_timing).
+    const char* dump_dir = std::getenv("BOUNDLOC_ROI_DUMP");
+    std::ofstream dump;
+    if (dump_dir != nullptr && state.range(0) == 1 && threads == 1 && state.iterations() == 0) {
+      std::filesystem::create_directories(dump_dir);
+      std::ofstream(std::string(dump_dir) + "/calibration.yaml") << f.calibration_text;
+      std::ofstream(std::string(dump_dir) + "/landmarks.txt") << f.landmarks_text;
+      std::ofstream setup(std::string(dump_dir) + "/setup.txt");
+      setup.precision(17);
+      for (double r : f.scene.camera.R_cam_robot) setup << r << ' ';
+      for (double t : f.scene.camera.t_cam_robot) setup << t << ' ';
+      setup << f.cfg.pixel_bound_px << ' ' << (f.cfg.refine_edges ? 1 : 0) << ' ' << f.cfg.roi_full_frame_every << '\n';
+      dump.open(std::string(dump_dir) + "/domains.txt");
+      dump.precision(17);
+    }
     play(f, *a, [&](const Frame& fr, std::size_t fi) {
       const Stamp t0 = stamp();
       const cv::Mat img = cv::imdecode(fr.jpeg, cv::IMREAD_GRAYSCALE);
       pipe->epoch(fr.t_us, img.empty() ? nullptr : &img, clock, /*deadline_us=*/0, rep);
       iter_s += st.add(t0);
+      if (dump.is_open() && !img.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/%04zu.pgm", fi);
+        cv::imwrite(std::string(dump_dir) + name, img);
+        dump << pipe->carried_domain().size();
+        for (const PoseBox& b : pipe->carried_domain())
+          for (std::size_t k = 0; k < 6; ++k) dump << ' ' << b[k].lb() << ' ' << b[k].ub();
+        dump << '\n';
+      }
       detect_s += 1e-3 * rep.detect_ms;
       detect_cpu_s += 1e-3 * rep.detect_cpu_ms;
       bad += img.empty() || !rep.have_image ? 1 : 0;

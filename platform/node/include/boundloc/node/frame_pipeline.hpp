@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,9 @@ class FramePipeline {
   /// of the assembler's configuration; without one it is exactly t_us.
   void epoch(std::uint64_t t_us, const cv::Mat* image, const hal::Clock& clock, std::uint64_t deadline_us,
              EpochReport& out);
+  /// The domain that drove the last frame's regions (this robot's last domain carried to
+  /// the frame and met with its prior); empty: none. Valid until the next epoch.
+  [[nodiscard]] std::span<const PoseBox> carried_domain() const noexcept { return carried_; }
 
  private:
   /// Boxes of the domain that drives a frame's regions (the subpaving merged down to it).
