@@ -69,7 +69,8 @@ int main(int argc, char** argv) {
   std::string err;
   bc::CameraModel cam;
   bc::LandmarkMap map;
-  if (!pc::load_calibration(dir + "/calibration.yaml", cam, err) || !pc::load_landmark_map(dir + "/landmarks.txt", map, err))
+  if (!pc::load_calibration(dir + "/calibration.yaml", cam, err) ||
+      !pc::load_landmark_map(dir + "/landmarks.txt", map, err))
     return fail(err);
   std::ifstream setup(dir + "/setup.txt");
   boundloc::Camera mount;
@@ -77,7 +78,8 @@ int main(int argc, char** argv) {
   int refine = 0, every = 0;
   for (double& r : mount.R_cam_robot) setup >> r;
   for (double& t : mount.t_cam_robot) setup >> t;
-  if (!(setup >> pixel_bound >> refine >> every)) return fail(dir + "/setup.txt: expected R (9), t (3), pixel_bound_px, refine_edges, roi_full_frame_every");
+  if (!(setup >> pixel_bound >> refine >> every))
+    return fail(dir + "/setup.txt: expected R (9), t (3), pixel_bound_px, refine_edges, roi_full_frame_every");
   pc::DetectorConfig dc;
   dc.family = map.family();
   dc.pixel_bound_px = pixel_bound;
