@@ -6,10 +6,12 @@
 //                    at the node's epsilon and at the paper's 0.03 / 0.06 m
 //   FrameToDomain    all of it, through the node's FramePipeline (decode + FramePipeline::epoch);
 //                    roi:0 whole-frame AprilTag (before issue 15), roi:1 regions of interest
-//                    from the last domain (the node's default), threads: AprilTag's nthreads
+//                    from the last domain (the node's default), roi:2 regions without the
+//                    periodic whole frame (roi_full_frame_every = 0), threads: AprilTag's nthreads
 //                    (4 on a 2-core machine oversubscribes it: a 4-core board's setting)
 //   FrameToDomain counters also give detect_ms (detection + observation per frame, the
-//   regions' planning included), roi_frames (fraction searched in regions only),
+//   regions' planning included; detect_cpu_ms the same in CPU time of the calling thread,
+//   the figure to read on a loaded machine with threads:1), roi_frames (fraction searched in regions only),
 //   roi_area (mean fraction of the frame searched in those), same_tags (fraction of frames
 //   whose tags are the whole frame's) and max_lost (longest run of frames a tag of the
 //   whole frame was not found).
@@ -104,6 +106,7 @@ struct Flight {
   std::vector<cv::Mat> grey;
   std::vector<std::vector<camera::ImagePoint>> points;
   std::vector<std::vector<std::uint32_t>> tags;  // per frame, the whole frame's tags (sorted)
+  std::string calibration_text, landmarks_text;  // the recording's files
   std::string error;
 };
 
@@ -139,6 +142,8 @@ bool load(Flight& f) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "calibration.yaml") << md->entries.at("calibration");
   std::ofstream(dir / "landmarks.txt") << md->entries.at("landmarks");
+  f.calibration_text = md->entries.at("calibration");
+  f.landmarks_text = md->entries.at("landmarks");
   const bool ok = node::parse_node_config(md->entries.at("node_config"), dir.string(), f.cfg, f.error) &&
                   platform::camera::load_calibration(f.cfg.calibration, f.cam, f.error) &&
                   platform::camera::load_landmark_map(f.cfg.landmarks, f.map, f.error) &&
@@ -364,9 +369,10 @@ void BM_FrameToDomain(benchmark::State& state) {
   StageTimes st;
   platform::camera::RoiConfig roi;
   roi.enabled = state.range(0) != 0;
-  roi.full_frame_every = f.cfg.roi_full_frame_every;
+  roi.full_frame_every = state.range(0) == 2 ? 0 : f.cfg.roi_full_frame_every;
   const int threads = static_cast<int>(state.range(1));
-  double wx = 0, n_wx = 0, infeasible = 0, bad = 0, detect_s = 0, roi_frames = 0, roi_area = 0, same = 0;
+  double wx = 0, n_wx = 0, infeasible = 0, bad = 0, detect_s = 0, roi_frames = 0, roi_area = 0, same = 0,
+         detect_cpu_s = 0;
   std::size_t max_lost = 0;
   std::array<double, 7> modes{};
   for (auto _ : state) {
@@ -379,12 +385,38 @@ void BM_FrameToDomain(benchmark::State& state) {
     node::EpochReport rep;
     double iter_s = 0;
     std::vector<std::size_t> lost;  // per tag id: frames in a row not found
+    // BOUNDLOC_ROI_DUMP=DIR (roi:1, threads:1, first iteration): the frames and their
+    // carried domains for boundloc-roi-timing (tests/bench/roi_timing).
+    const char* dump_dir = std::getenv("BOUNDLOC_ROI_DUMP");
+    std::ofstream dump;
+    if (dump_dir != nullptr && state.range(0) == 1 && threads == 1 && state.iterations() == 0) {
+      std::filesystem::create_directories(dump_dir);
+      std::ofstream(std::string(dump_dir) + "/calibration.yaml") << f.calibration_text;
+      std::ofstream(std::string(dump_dir) + "/landmarks.txt") << f.landmarks_text;
+      std::ofstream setup(std::string(dump_dir) + "/setup.txt");
+      setup.precision(17);
+      for (double r : f.scene.camera.R_cam_robot) setup << r << ' ';
+      for (double t : f.scene.camera.t_cam_robot) setup << t << ' ';
+      setup << f.cfg.pixel_bound_px << ' ' << (f.cfg.refine_edges ? 1 : 0) << ' ' << f.cfg.roi_full_frame_every << '\n';
+      dump.open(std::string(dump_dir) + "/domains.txt");
+      dump.precision(17);
+    }
     play(f, *a, [&](const Frame& fr, std::size_t fi) {
       const Stamp t0 = stamp();
       const cv::Mat img = cv::imdecode(fr.jpeg, cv::IMREAD_GRAYSCALE);
       pipe->epoch(fr.t_us, img.empty() ? nullptr : &img, clock, /*deadline_us=*/0, rep);
       iter_s += st.add(t0);
+      if (dump.is_open() && !img.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/%04zu.pgm", fi);
+        cv::imwrite(std::string(dump_dir) + name, img);
+        dump << pipe->carried_domain().size();
+        for (const PoseBox& b : pipe->carried_domain())
+          for (std::size_t k = 0; k < 6; ++k) dump << ' ' << b[k].lb() << ' ' << b[k].ub();
+        dump << '\n';
+      }
       detect_s += 1e-3 * rep.detect_ms;
+      detect_cpu_s += 1e-3 * rep.detect_cpu_ms;
       bad += img.empty() || !rep.have_image ? 1 : 0;
       if (rep.status == SolveStatus::Infeasible) infeasible += 1;
       else add_robot_widths(*rep.result, wx, n_wx);
@@ -407,6 +439,7 @@ void BM_FrameToDomain(benchmark::State& state) {
   state.counters["infeasible"] = infeasible / it;
   state.counters["r1_wx_cm"] = n_wx > 0 ? 100.0 * wx / n_wx : 0.0;
   state.counters["detect_ms"] = 1e3 * detect_s / n;
+  state.counters["detect_cpu_ms"] = 1e3 * detect_cpu_s / n;
   state.counters["roi_frames"] = roi_frames / n;
   state.counters["roi_area"] = roi_frames > 0 ? roi_area / roi_frames : 0.0;
   state.counters["same_tags"] = same / n;
@@ -431,6 +464,7 @@ BENCHMARK(BM_FrameToDomain)
     ->ArgNames({"roi", "threads"})
     ->Args({0, 1})
     ->Args({1, 1})
+    ->Args({2, 1})
     ->Args({0, 2})
     ->Args({1, 2})
     ->Args({0, 4})
