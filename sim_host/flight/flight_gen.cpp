@@ -310,7 +310,7 @@ bool write_flight(const std::string& mcap_path, const std::string& data_dir, con
   std::array<std::uint8_t, codec::kMavMaxPayload> pl{};
   std::array<std::uint8_t, 3> seq{};
   const std::uint64_t end_us = kStartUs + static_cast<std::uint64_t>(opt.seconds * 1e6);
-  const std::uint64_t frame_us = static_cast<std::uint64_t>(opt.frame_period_s * 1e6);
+  const std::uint64_t frame_us = static_cast<std::uint64_t>(std::llround(opt.frame_period_s * 1e6));
   auto rclock = [&](std::int32_t id, std::uint64_t t) {  // robot id's clock at log time t
     return static_cast<std::uint64_t>(static_cast<std::int64_t>(t) + clock_off_us(id));
   };

@@ -2,6 +2,7 @@
 // boundloc-flight-gen: writes the bundled two-UAV flight recording deterministically from a seed.
 //   boundloc-flight-gen OUT.mcap [--data-dir DIR] [--seed S] [--seconds T] [--frame-period S]
 //                       [--jpeg-quality Q] [--robots 2|3] [--no-faults] [--arena DIR]   (--help: the options)
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
       ->type_name("DIR");
   cli::checked(app, "--seed", o.seed, "random seed", "S", cli::integer<std::uint32_t>(0));
   cli::checked(app, "--seconds", o.seconds, "flight duration, s", "T", cli::positive());
-  cli::checked(app, "--frame-period", o.frame_period_s, "camera frame period, s", "S", cli::real(0.02));
+  cli::checked(app, "--frame-period", o.frame_period_s, "camera frame period, s, a multiple of 0.01 (the 100 Hz sample tick)",
+               "S", cli::real(0.02));
   cli::checked(app, "--jpeg-quality", o.jpeg_quality, "JPEG quality of the frames", "Q", cli::integer(1, 100));
   cli::checked(app, "--robots", o.robots, "UAVs of the team (2 or 3)", "N", cli::integer(2, 3));
   bool no_faults = false;
@@ -28,6 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("--arena", o.arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
   app.footer("Exit status: 0 written; 2 bad arguments; 1 failure.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  // Frames are rendered on the generator's 100 Hz tick: any other period would put a frame
+  // only where the two grids meet (0.033 s gave one frame in 0.33 s).
+  if (const double ticks = o.frame_period_s * 100.0; std::fabs(ticks - std::round(ticks)) > 1e-9)
+    return cli::usage_error(app, "--frame-period: " + std::to_string(o.frame_period_s) +
+                                     " s is not a multiple of 0.01 s (frames are on the 100 Hz sample tick)");
   o.faults = !no_faults;
   std::string err;
   if (!boundloc::flight::write_flight(out, data_dir, o, err)) {

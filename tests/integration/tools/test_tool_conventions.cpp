@@ -141,6 +141,7 @@ std::vector<Tool> tools() {
                {{"o.mcap --seconds 0", "--seconds"},
                 {"o.mcap --robots 4", "--robots"},
                 {"o.mcap --frame-period 0.01", "--frame-period"},
+                {"o.mcap --frame-period 0.033", "--frame-period"},
                 {"o.mcap --jpeg-quality 101", "--jpeg-quality"},
                 {"o.mcap --seed 1x", "--seed"}}});
 #endif
