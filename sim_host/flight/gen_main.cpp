@@ -21,8 +21,8 @@ int main(int argc, char** argv) {
       ->type_name("DIR");
   cli::checked(app, "--seed", o.seed, "random seed", "S", cli::integer<std::uint32_t>(0));
   cli::checked(app, "--seconds", o.seconds, "flight duration, s", "T", cli::positive());
-  cli::checked(app, "--frame-period", o.frame_period_s, "camera frame period, s, a multiple of 0.01 (the 100 Hz sample tick)",
-               "S", cli::real(0.02));
+  cli::checked(app, "--frame-period", o.frame_period_s,
+               "camera frame period, s, a multiple of 0.01 (the 100 Hz sample tick)", "S", cli::real(0.02));
   cli::checked(app, "--jpeg-quality", o.jpeg_quality, "JPEG quality of the frames", "Q", cli::integer(1, 100));
   cli::checked(app, "--robots", o.robots, "UAVs of the team (2 or 3)", "N", cli::integer(2, 3));
   bool no_faults = false;
