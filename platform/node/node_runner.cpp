@@ -48,7 +48,7 @@ class Inputs final : public codec::MavlinkSink, public codec::CoopSink {
 /// increasing per link (MAVLink message signing).
 class SignClock {
  public:
-  enum Link : std::uint8_t { kMav = 0, kCoop = 1 };
+  enum Link : std::uint8_t { kMavLink = 0, kCoopLink = 1 };
   [[nodiscard]] static std::uint64_t wall_now() noexcept {
     const auto us =
         std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -244,7 +244,8 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
       const std::size_t n =
           cfg_.mavlink_key_set
               ? codec::encode_mav_v2_signed(
-                    id, payload, hd, {cfg_.mavlink_key, cfg_.mavlink_link_id, sign_clock.next(SignClock::kMav)}, out)
+                    id, payload, hd, {cfg_.mavlink_key, cfg_.mavlink_link_id, sign_clock.next(SignClock::kMavLink)},
+                    out)
               : codec::encode_mav_v2(id, payload, hd, out);
       if (n > 0 && !tx.push(kAutopilot, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
     };
@@ -258,10 +259,10 @@ NodeStats Node::run(NodePorts ports, const hal::Clock& clock, std::FILE* log, st
     if (ports.coop != nullptr) {
       codec::CoopMessage m = assembler_->own_message(t_us, coop_seq++);
       m.t_send_us = clock.now_us();  // before the frame is queued, so before it leaves
-      const std::size_t n =
-          cfg_.coop_key_set
-              ? codec::encode_coop_signed(m, {cfg_.coop_key, cfg_.coop_link_id, sign_clock.next(SignClock::kCoop)}, out)
-              : codec::encode_coop(m, out);
+      const std::size_t n = cfg_.coop_key_set
+                                ? codec::encode_coop_signed(
+                                      m, {cfg_.coop_key, cfg_.coop_link_id, sign_clock.next(SignClock::kCoopLink)}, out)
+                                : codec::encode_coop(m, out);
       if (n > 0 && !tx.push(kCoop, t_us, std::span<const std::uint8_t>(out.data(), n))) ++st.tx_dropped;
     }
   };

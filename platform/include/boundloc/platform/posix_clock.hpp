@@ -9,6 +9,7 @@ namespace boundloc::platform {
 class PosixClock final : public hal::Clock {
  public:
   PosixClock() noexcept = default;
+  /// The monotonic clock shifted by offset_us (may be negative; the sum is clamped at 0).
   explicit PosixClock(std::int64_t offset_us) noexcept : offset_us_(offset_us) {}
   [[nodiscard]] std::uint64_t now_us() const noexcept override;
 
