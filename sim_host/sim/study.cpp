@@ -989,11 +989,12 @@ void Study::visibility_table(const std::vector<std::vector<TrackingEpoch>>& flig
       fmt(100 * eps_rel * all[0][0].wx_m.mean, 1) + " cm alone (of a " + fmt(100 * all[0][0].wx_m.mean, 0) +
       " cm wide domain) and at " + fmt(100 * eps_rel * all[1][0].wx_m.mean, 1) + " cm tracked (" +
       fmt(100 * all[1][0].wx_m.mean, 0) + " cm), " +
-      (eps_rel * all[1][0].wx_m.mean < opt_.epsilon_m ? "below" : "above") + " epsilon " +
-      fmt(100 * opt_.epsilon_m, 0) +
-      " cm, so tracked epochs are paved down to that absolute epsilon. Tracked, a box processed costs more "
-      "(the filter's cuts of the pending boxes at each enclosure refresh, and the carry): the profile is in "
-      "docs/benchmarks.md.");
+      (eps_rel * all[1][0].wx_m.mean < opt_.epsilon_m
+           ? "below epsilon " + fmt(100 * opt_.epsilon_m, 0) +
+                 " cm, so tracked epochs are paved down to that absolute epsilon"
+           : "above epsilon " + fmt(100 * opt_.epsilon_m, 0) + " cm, so the relative stop governs there too") +
+      ". The time per box processed has its own column; the tracked search's per-box work (the filter tests "
+      "and the carry) is profiled in docs/benchmarks.md.");
   emit_table(t.str());
 
   report::SvgFigure svg(2, 2, 420, 300);
