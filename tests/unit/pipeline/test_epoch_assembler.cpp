@@ -36,6 +36,16 @@ AssemblerConfig two_robots() {
   return c;
 }
 
+/// A range from node `from` to node `to`, sampled at t_us.
+hal::RangeSample range_sample(std::uint64_t t_us, std::uint32_t from, std::uint32_t to, double m) {
+  hal::RangeSample r;
+  r.t_sample_us = t_us;
+  r.from_node = from;
+  r.to_node = to;
+  r.range_m = m;
+  return r;
+}
+
 Problem scene() {
   Problem p;
   (void)p.add_landmark(7, Box3(std::array<Interval, 3>{Interval(1.0), Interval(2.0), Interval(1.0)}));
@@ -63,11 +73,7 @@ TEST(EpochAssembler, BuildsAProblemWhoseIntervalsContainTheTruth) {
   alt.kind = hal::AltitudeKind::LocalUp;
   alt.altitude_m = 1.5;
   a.on_altitude(alt);
-  hal::RangeSample rb;
-  rb.t_sample_us = t - 5'000;
-  rb.from_node = 1;
-  rb.to_node = 0;
-  rb.range_m = 4.2;
+  const hal::RangeSample rb = range_sample(t - 5'000, 1, 0, 4.2);
   a.on_range(rb);
   hal::RangeSample rr = rb;
   rr.to_node = 2;
@@ -167,12 +173,7 @@ TEST(EpochAssembler, RangesMeasuredByAnotherNodeAreDropped) {
 TEST(EpochAssembler, StaleSamplesAreDropped) {
   const AssemblerConfig cfg = two_robots();
   EpochAssembler a(cfg, scene());
-  hal::RangeSample rb;
-  rb.t_sample_us = 1'000'000;
-  rb.from_node = 1;
-  rb.to_node = 0;
-  rb.range_m = 3.0;
-  a.on_range(rb);
+  a.on_range(range_sample(1'000'000, 1, 0, 3.0));
   Problem p;
   ASSERT_EQ(a.assemble(1'050'000, p), AssembleStatus::Ok);
   EXPECT_TRUE(p.robots[0].has_range_to_base);
@@ -203,12 +204,7 @@ TEST(EpochAssembler, DisjointRangeEndsAreOneOutlierWhenOutliersAreAllowed) {
     sc.solver.max_outliers = q;
     EpochAssembler a(two_robots(), sc);
     const std::uint64_t t = 10'000'000;
-    hal::RangeSample rr;
-    rr.t_sample_us = t - 5'000;
-    rr.from_node = 1;
-    rr.to_node = 2;
-    rr.range_m = 2.5;
-    a.on_range(rr);
+    a.on_range(range_sample(t - 5'000, 1, 2, 2.5));
     codec::CoopMessage m;
     m.robot_id = 2;
     m.t_epoch_us = t - 10'000;
@@ -235,12 +231,7 @@ TEST(EpochAssembler, DisjointRangeEndsAreOneOutlierWhenOutliersAreAllowed) {
 TEST(EpochAssembler, OwnMessageRoundTripsThroughTheCoopCodec) {
   const AssemblerConfig cfg = two_robots();
   EpochAssembler a(cfg, scene());
-  hal::RangeSample rr;
-  rr.t_sample_us = 2'000'000;
-  rr.from_node = 1;
-  rr.to_node = 2;
-  rr.range_m = 2.0;
-  a.on_range(rr);
+  a.on_range(range_sample(2'000'000, 1, 2, 2.0));
   const codec::CoopMessage m = a.own_message(2'010'000, 5);
   ASSERT_EQ(m.ranges.size(), 1u);
   std::uint8_t buf[codec::kCoopMaxFrame];
