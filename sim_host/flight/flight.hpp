@@ -78,6 +78,10 @@ struct FaultLabel {
 std::vector<FaultLabel> scripted_faults(const FlightOptions& opt);
 std::string faults_json(const std::vector<FaultLabel>& faults, std::uint64_t start_us);
 
+/// Empty when frame_period_s is a whole number of the generator's 100 Hz sample ticks (frames
+/// are rendered on them), else why not; write_flight() refuses such a period.
+std::string frame_period_error(double frame_period_s);
+
 /// Writes the recording to `mcap_path` and, if `data_dir` is non-empty, the node's files
 /// there (calibration.yaml, landmarks.txt, node.conf). False and err on failure.
 bool write_flight(const std::string& mcap_path, const std::string& data_dir, const FlightOptions& opt,

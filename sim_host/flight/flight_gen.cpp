@@ -178,10 +178,22 @@ bool active(const std::vector<FaultLabel>& faults, const char* kind, std::int32_
 
 }  // namespace
 
+std::string frame_period_error(double frame_period_s) {
+  // Any other period would put a frame only where the two grids meet (0.033 s gave one
+  // frame in 0.33 s).
+  const double ticks = frame_period_s * 100.0;
+  if (std::isfinite(ticks) && ticks >= 1.0 && std::fabs(ticks - std::round(ticks)) <= 1e-9) return {};
+  return std::to_string(frame_period_s) + " s is not a multiple of 0.01 s (frames are on the 100 Hz sample tick)";
+}
+
 bool write_flight(const std::string& mcap_path, const std::string& data_dir, const FlightOptions& opt,
                   std::string& err) {
   if (opt.robots < 2 || opt.robots > 3) {
     err = "robots: 2 or 3";
+    return false;
+  }
+  if (const std::string why = frame_period_error(opt.frame_period_s); !why.empty()) {
+    err = "frame period: " + why;
     return false;
   }
   const int n_robots = opt.robots;

@@ -2,7 +2,6 @@
 // boundloc-flight-gen: writes the bundled two-UAV flight recording deterministically from a seed.
 //   boundloc-flight-gen OUT.mcap [--data-dir DIR] [--seed S] [--seconds T] [--frame-period S]
 //                       [--jpeg-quality Q] [--robots 2|3] [--no-faults] [--arena DIR]   (--help: the options)
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -30,11 +29,8 @@ int main(int argc, char** argv) {
   app.add_option("--arena", o.arena_dir, "MILUV arena configuration folder")->type_name("DIR")->capture_default_str();
   app.footer("Exit status: 0 written; 2 bad arguments; 1 failure.");
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
-  // Frames are rendered on the generator's 100 Hz tick: any other period would put a frame
-  // only where the two grids meet (0.033 s gave one frame in 0.33 s).
-  if (const double ticks = o.frame_period_s * 100.0; std::fabs(ticks - std::round(ticks)) > 1e-9)
-    return cli::usage_error(app, "--frame-period: " + std::to_string(o.frame_period_s) +
-                                     " s is not a multiple of 0.01 s (frames are on the 100 Hz sample tick)");
+  if (const std::string why = boundloc::flight::frame_period_error(o.frame_period_s); !why.empty())
+    return cli::usage_error(app, "--frame-period: " + why);
   o.faults = !no_faults;
   std::string err;
   if (!boundloc::flight::write_flight(out, data_dir, o, err)) {
