@@ -25,6 +25,18 @@ bool covers(const FaultLabel& f, std::uint64_t t_us, std::uint64_t hold_us) {
   return t_us >= s && t_us < e;
 }
 
+LinkFate radio_fate(const std::vector<FaultLabel>& faults, std::int32_t from, std::int32_t to, std::uint64_t t_us,
+                    double latency_ms, double jitter_ms, double loss, std::mt19937& rng, double& delay_ms) {
+  bool window = false;
+  for (const FaultLabel& f : faults)
+    window |= f.kind == "coop_link_loss" && (f.robot == 0 || f.robot == from || f.robot == to) && covers(f, t_us, 0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double draw = u(rng), jit = u(rng);
+  delay_ms = latency_ms + jitter_ms * jit;
+  if (window) return LinkFate::LostInWindow;
+  return draw < loss ? LinkFate::LostAtRandom : LinkFate::Delivered;
+}
+
 std::size_t labelled_bounds(const std::vector<FaultLabel>& faults, const EpochInputs& in, std::uint64_t t_us,
                             std::uint64_t hold_us) {
   std::size_t n = 0;

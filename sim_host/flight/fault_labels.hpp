@@ -9,6 +9,7 @@
 /// process per UAV (tests/integration/team), which reads the problem's measurements back
 /// from each node's epoch log ("inputs", node::epoch_json).
 #include <cstdint>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,6 +39,14 @@ std::size_t labelled_bounds(const std::vector<FaultLabel>& faults, const Problem
 /// True when a label active at t_us covers the named outlier.
 bool label_covers(const std::vector<FaultLabel>& faults, const MeasurementId& m, std::uint64_t t_us,
                   std::uint64_t hold_us);
+/// What the radio model does with one cooperative frame from robot `from` to robot `to`
+/// sent at log time t_us: lost in a labelled coop_link_loss window (robot 0: every link),
+/// lost at random (probability loss), or delivered after delay_ms = latency_ms +
+/// jitter_ms x U[0, 1). Draws two uniforms from rng whatever the outcome, so the sequence
+/// does not depend on the labels. Shared by the in-process replay and the node harness.
+enum class LinkFate { LostInWindow, LostAtRandom, Delivered };
+LinkFate radio_fate(const std::vector<FaultLabel>& faults, std::int32_t from, std::int32_t to, std::uint64_t t_us,
+                    double latency_ms, double jitter_ms, double loss, std::mt19937& rng, double& delay_ms);
 /// The labels of a recording's "boundloc.faults" "faults" entry (nullptr: none).
 bool parse_faults(const char* text, std::vector<FaultLabel>& out, std::string& err);
 

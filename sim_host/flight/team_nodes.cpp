@@ -357,7 +357,6 @@ bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, T
       std::vector<std::uint8_t> bytes;
     };
     std::mt19937 rng(opt.radio.seed);
-    std::uniform_real_distribution<double> U(0.0, 1.0);
     const std::size_t n = run.nodes.size();
     std::vector<std::vector<std::uint8_t>> rx(n);
     std::vector<std::deque<Pending>> to(n);  // per receiver, in order
@@ -396,20 +395,18 @@ bool run_team_nodes(const std::string& mcap_path, const TeamNodesOptions& opt, T
           for (std::size_t j = 0; j < n; ++j) {
             if (j == i) continue;
             ++u.sent;
-            bool window = false;
-            for (const FaultLabel& f : run.faults)
-              window |= f.kind == "coop_link_loss" && (f.robot == 0 || f.robot == u.id || f.robot == run.nodes[j].id) &&
-                        covers(f, t_rec, 0);
-            const double draw = U(rng), jit = U(rng);
-            if (window) {
+            double delay_ms = 0.0;
+            const LinkFate fate = radio_fate(run.faults, u.id, run.nodes[j].id, t_rec, opt.radio.latency_ms,
+                                             opt.radio.jitter_ms, opt.radio.loss, rng, delay_ms);
+            if (fate == LinkFate::LostInWindow) {
               ++u.lost_window;
               continue;
             }
-            if (draw < opt.radio.loss) {
+            if (fate == LinkFate::LostAtRandom) {
               ++u.lost_random;
               continue;
             }
-            const double delay_us = (opt.radio.latency_ms + opt.radio.jitter_ms * jit) * 1000.0 * slow;
+            const double delay_us = delay_ms * 1000.0 * slow;
             Clock::time_point at = Clock::now() + std::chrono::microseconds(static_cast<long long>(delay_us));
             if (!to[j].empty()) at = std::max(at, to[j].back().at);  // one radio UART: in order
             to[j].push_back({at, frame});

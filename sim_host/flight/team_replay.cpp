@@ -281,25 +281,21 @@ class TeamObserver final : public replay::ReplayObserver {
     if (n == 0) return;
     bytes.resize(n);
     const std::uint64_t t_send = t_us + static_cast<std::uint64_t>(send_after_us);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     for (std::size_t j = 0; j < team_.size(); ++j) {
       if (j == i) continue;
       ++sum_.link_sent;
-      bool window = false;
-      for (const FaultLabel& f : sum_.faults)
-        window |= f.kind == "coop_link_loss" && (f.robot == 0 || f.robot == m.id || f.robot == team_[j].id) &&
-                  covers(f, t_send, 0);
-      const double draw = u(rng_), jit = u(rng_);
-      if (window) {
+      double delay_ms = 0.0;
+      const LinkFate fate = radio_fate(sum_.faults, m.id, team_[j].id, t_send, opt_.latency_ms, opt_.jitter_ms,
+                                       opt_.loss, rng_, delay_ms);
+      if (fate == LinkFate::LostInWindow) {
         ++sum_.link_lost_window;
         continue;
       }
-      if (draw < opt_.loss) {
+      if (fate == LinkFate::LostAtRandom) {
         ++sum_.link_lost_random;
         continue;
       }
-      const auto delay = static_cast<std::uint64_t>((opt_.latency_ms + opt_.jitter_ms * jit) * 1000.0);
-      queue_.push({t_send + delay, j, bytes});
+      queue_.push({t_send + static_cast<std::uint64_t>(delay_ms * 1000.0), j, bytes});
     }
   }
 
